@@ -1,0 +1,45 @@
+/* hc_comp.h: the executor of the generated compensator H of eq 4 (data: hc_design.h).
+ *
+ * Difference equations, per step k (e, y, y_applied in R^2, x in R^nx):
+ *   y_k     = C x_k + D e_k                                   (hc_comp_output)
+ *   x_{k+1} = A x_k + B e_k + L (y_applied,k - y_k)           (hc_comp_update)
+ * with e_k = f_s,k - f_d,k (N) and y_k the term H*(f_s - f_d) of eq 4 (m/s^2). y_applied is what
+ * the loop realized after torque clipping (back-calculation anti-windup); y_applied = y when
+ * nothing saturates. nx = 0 is a pure gain y = D e (A, B, C, L may then be NULL).
+ *
+ * Instance + init + step, caller-owned state, const coefficients: init validates the design
+ * (ABI, order, finite coefficients) and may fail; reset, output and update cannot fail and never
+ * allocate. The state lives in a fixed array of HC_COMP_MAX_NX floats.
+ */
+#ifndef HC_COMP_H
+#define HC_COMP_H
+
+#include "hc_design.h"
+
+typedef struct hc_comp {
+    const hc_design *design;
+    float x[HC_COMP_MAX_NX];
+} hc_comp;
+
+/* 0, or -EINVAL when the design is NULL, has another ABI, nx > HC_COMP_MAX_NX, a needed matrix
+ * pointer is NULL, or any coefficient, gain, ts_s or torque limit is non-finite (ts_s and
+ * tau_max_nm must be > 0, kp and kv >= 0). On success the state is reset. */
+int hc_comp_init(hc_comp *c, const hc_design *design);
+
+/* Same checks as hc_comp_init without an instance. */
+int hc_design_check(const hc_design *design);
+
+/* x <- 0 */
+void hc_comp_reset(hc_comp *c);
+
+/* y = C x + D e */
+void hc_comp_output(const hc_comp *c, const float e[HC_AXES], float y[HC_AXES]);
+
+/* x <- A x + B e + L (y_applied - y), with y the value hc_comp_output gave for this e. */
+void hc_comp_update(hc_comp *c, const float e[HC_AXES], const float y[HC_AXES],
+                    const float y_applied[HC_AXES]);
+
+/* 1 when every state is finite. */
+int hc_comp_state_finite(const hc_comp *c);
+
+#endif

@@ -1,0 +1,381 @@
+/* hc_ctrl.c: guard, mode machine and the law of eqs 3-4 (documented in hc_ctrl.h). */
+#include "hc_ctrl.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stddef.h>
+
+#define HC_PI_F 3.14159265f
+
+void hc_ctrl_config_default(hc_ctrl_config *cfg, const hc_design *design)
+{
+    hc_arm_params_default(&cfg->arm);
+    cfg->design = design;
+    cfg->period_s = design != NULL ? design->ts_s : 0.001f;
+    for (int i = 0; i < 2; ++i) {
+        cfg->q_min_rad[i] = -HC_PI_F;
+        cfg->q_max_rad[i] = HC_PI_F;
+    }
+    cfg->qd_max_rad_s = 20.0f;
+    cfg->f_max_n = 1000.0f;
+    cfg->sin_q2_min = 0.05f;
+    cfg->max_missed_steps = 2;
+    cfg->hold_damping_nms = 2.0f;
+    cfg->ramp_max_s = 60.0f;
+}
+
+static int pos_finite(float v)
+{
+    return isfinite(v) && v > 0.0f;
+}
+
+static void reset_state(hc_ctrl *c)
+{
+    hc_comp_reset(&c->comp);
+    c->mode = HC_CTRL_DISABLED;
+    c->fault = HC_FAULT_NONE;
+    c->last_violation = HC_FAULT_NONE;
+    c->have_sample = 0;
+    c->have_seq = 0;
+    c->last_seq = 0;
+    c->missed_run = 0;
+    for (int i = 0; i < 2; ++i) {
+        c->q_rad[i] = 0.0f;
+        c->qd_rad_s[i] = 0.0f;
+        c->f_n[i] = 0.0f;
+    }
+    const float zero[2] = {0.0f, 0.0f};
+    hc_ramp_hold(&c->x_ramp, zero);
+    hc_ramp_hold(&c->f_ramp, zero);
+}
+
+int hc_ctrl_init(hc_ctrl *c, const hc_ctrl_config *cfg)
+{
+    if (cfg == NULL || hc_arm_params_check(&cfg->arm) < 0)
+        return -EINVAL;
+    if (hc_design_check(cfg->design) < 0 || !pos_finite(cfg->period_s))
+        return -EINVAL;
+    if (!(fabsf(cfg->period_s - cfg->design->ts_s) <= 1e-4f * cfg->period_s))
+        return -EINVAL;
+    for (int i = 0; i < 2; ++i)
+        if (!isfinite(cfg->q_min_rad[i]) || !isfinite(cfg->q_max_rad[i]) ||
+            !(cfg->q_min_rad[i] < cfg->q_max_rad[i]))
+            return -EINVAL;
+    if (!pos_finite(cfg->qd_max_rad_s) || !pos_finite(cfg->f_max_n) ||
+        !pos_finite(cfg->sin_q2_min) || !(cfg->sin_q2_min < 1.0f) ||
+        !isfinite(cfg->hold_damping_nms) || cfg->hold_damping_nms < 0.0f ||
+        !isfinite(cfg->ramp_max_s) || cfg->ramp_max_s < 0.0f)
+        return -EINVAL;
+    c->cfg = *cfg;
+    if (hc_comp_init(&c->comp, cfg->design) < 0)
+        return -EINVAL;
+    reset_state(c);
+    c->have_target = 0;
+    c->target_steps = 0;
+    for (int i = 0; i < 2; ++i) {
+        c->target_x_m[i] = 0.0f;
+        c->target_f_n[i] = 0.0f;
+    }
+    c->k = 0;
+    c->count = (hc_ctrl_counters){0, 0, 0, 0, 0, 0};
+    return 0;
+}
+
+static void latch(hc_ctrl *c, int code)
+{
+    if (c->mode == HC_CTRL_ARMED || c->mode == HC_CTRL_RUNNING) {
+        c->mode = HC_CTRL_FAULT;
+        c->fault = (uint8_t)code;
+        c->count.faults++;
+    }
+}
+
+void hc_ctrl_report_fault(hc_ctrl *c, hc_fault_code code)
+{
+    if (code == HC_FAULT_NONE)
+        return;
+    c->last_violation = (uint8_t)code;
+    latch(c, code);
+}
+
+/* Value checks of one sample; HC_FAULT_NONE when it may be used. */
+static int check_values(const hc_ctrl_config *cfg, const hc_ctrl_input *in)
+{
+    for (int i = 0; i < 2; ++i)
+        if (!isfinite(in->q_rad[i]) || !isfinite(in->qd_rad_s[i]) || !isfinite(in->f_n[i]))
+            return HC_FAULT_SENSOR_NONFINITE;
+    for (int i = 0; i < 2; ++i)
+        if (in->q_rad[i] < cfg->q_min_rad[i] || in->q_rad[i] > cfg->q_max_rad[i])
+            return HC_FAULT_Q_RANGE;
+    for (int i = 0; i < 2; ++i)
+        if (fabsf(in->qd_rad_s[i]) > cfg->qd_max_rad_s)
+            return HC_FAULT_QD_RANGE;
+    for (int i = 0; i < 2; ++i)
+        if (fabsf(in->f_n[i]) > cfg->f_max_n)
+            return HC_FAULT_F_RANGE;
+    if (fabsf(sinf(in->q_rad[1])) < cfg->sin_q2_min)
+        return HC_FAULT_SINGULAR;
+    return HC_FAULT_NONE;
+}
+
+/* The guard: returns the violation (HC_FAULT_NONE if none); sets *use (this step's sample is
+ * valid and stored) and *held (bridging a missing sample with the stored one). */
+static int guard(hc_ctrl *c, const hc_ctrl_input *in, int *use, int *held)
+{
+    *use = 0;
+    *held = 0;
+    if (in->fresh) {
+        uint32_t lost = 0;
+        if (c->have_seq) {
+            const uint32_t gap = (uint32_t)(in->seq - c->last_seq) & (HC_SEQ_MOD - 1u);
+            if (gap == 0)
+                return HC_FAULT_SENSOR_COUNTER;
+            lost = gap - 1u;
+        }
+        c->have_seq = 1;
+        c->last_seq = in->seq & (HC_SEQ_MOD - 1u);
+        c->count.missed += lost;
+        /* In lockstep, lost samples show only as a gap; in realtime also as steps without data
+         * (missed_run): both count the same misses, so take the larger. */
+        const uint32_t run = lost > c->missed_run ? lost : c->missed_run;
+        if (run > c->cfg.max_missed_steps)
+            return HC_FAULT_SENSOR_TIMEOUT;
+        const int v = check_values(&c->cfg, in);
+        if (v != HC_FAULT_NONE)
+            return v;
+        for (int i = 0; i < 2; ++i) {
+            c->q_rad[i] = in->q_rad[i];
+            c->qd_rad_s[i] = in->qd_rad_s[i];
+            c->f_n[i] = in->f_n[i];
+        }
+        c->have_sample = 1;
+        c->missed_run = 0;
+        *use = 1;
+        return HC_FAULT_NONE;
+    }
+    c->count.missed++;
+    if (c->missed_run < 0xffffu)
+        c->missed_run++;
+    if (c->missed_run > c->cfg.max_missed_steps)
+        return HC_FAULT_SENSOR_TIMEOUT;
+    *held = c->have_sample;
+    return HC_FAULT_NONE;
+}
+
+static int clip(float *tau, const float lim[2])
+{
+    int sat = 0;
+    for (int i = 0; i < 2; ++i) {
+        if (tau[i] > lim[i]) {
+            tau[i] = lim[i];
+            sat = 1;
+        } else if (tau[i] < -lim[i]) {
+            tau[i] = -lim[i];
+            sat = 1;
+        }
+    }
+    return sat;
+}
+
+/* Hold output: tau = clip(g(q) - d qd), q the latest valid sample, qd = 0 unless fresh. */
+static int hold_output(const hc_ctrl *c, int use, float tau[2], float x_m[2])
+{
+    if (!c->have_sample) {
+        tau[0] = tau[1] = 0.0f;
+        x_m[0] = x_m[1] = 0.0f;
+        return 0;
+    }
+    const float zero[2] = {0.0f, 0.0f};
+    hc_arm_eval ev;
+    hc_arm_evaluate(&c->cfg.arm, c->q_rad, zero, &ev);
+    for (int i = 0; i < 2; ++i) {
+        const float qd = use ? c->qd_rad_s[i] : 0.0f;
+        tau[i] = ev.g_nm[i] - c->cfg.hold_damping_nms * qd;
+        x_m[i] = ev.x_m[i];
+    }
+    return clip(tau, c->cfg.design->tau_max_nm);
+}
+
+/* The law of eqs 3-4 on the stored sample. Returns 0, or -EDOM when J or M cannot be inverted
+ * or a result is non-finite (the caller latches HC_FAULT_OUTPUT_NONFINITE). */
+static int law(hc_ctrl *c, hc_ctrl_output *out, int *sat)
+{
+    const hc_design *d = c->cfg.design;
+    const float ts = c->cfg.period_s;
+    hc_arm_eval ev;
+    hc_arm_evaluate(&c->cfg.arm, c->q_rad, c->qd_rad_s, &ev);
+
+    float x_d[2], xd_d[2], xdd_d[2], fd[2];   /* setpoint position, rate, acceleration */
+    hc_ramp_eval(&c->x_ramp, c->k, ts, x_d, xd_d, xdd_d);
+    hc_ramp_eval(&c->f_ramp, c->k, ts, fd, NULL, NULL);
+
+    float e[2], y[2], a[2];
+    for (int i = 0; i < 2; ++i)
+        e[i] = c->f_n[i] - fd[i];
+    hc_comp_output(&c->comp, e, y);
+    for (int i = 0; i < 2; ++i) {
+        const float x_e = x_d[i] - ev.x_m[i];
+        const float xd_e = xd_d[i] - ev.xd_m_s[i];
+        a[i] = xdd_d[i] + d->kv_per_s[i] * xd_e + d->kp_per_s2[i] * x_e - y[i] - ev.jdot_qd[i];
+    }
+    float u[2];
+    /* eq 4: u = J^-1 [xdd_d + Kv xd_e + Kp x_e - y - Jdot qd] */
+    if (hc_mat2_solve(ev.j[0][0], ev.j[0][1], ev.j[1][0], ev.j[1][1], a, 0.0f, u) < 0)
+        return -EDOM;
+    float tau[2], tau_c[2];
+    for (int i = 0; i < 2; ++i)                               /* eq 3 (f by the arm: +J^T f) */
+        tau[i] = ev.v_nm[i] + ev.m[i][0] * u[0] + ev.m[i][1] * u[1] + ev.j[0][i] * c->f_n[0] +
+                 ev.j[1][i] * c->f_n[1];
+    tau_c[0] = tau[0];
+    tau_c[1] = tau[1];
+    *sat = clip(tau_c, d->tau_max_nm);
+
+    /* anti-windup: y_applied = y - J M^-1 (tau_c - tau) */
+    float y_app[2] = {y[0], y[1]};
+    if (*sat) {
+        const float dtau[2] = {tau_c[0] - tau[0], tau_c[1] - tau[1]};
+        float mi[2];
+        if (hc_mat2_solve(ev.m[0][0], ev.m[0][1], ev.m[1][0], ev.m[1][1], dtau, 0.0f, mi) < 0)
+            return -EDOM;
+        for (int i = 0; i < 2; ++i)
+            y_app[i] = y[i] - (ev.j[i][0] * mi[0] + ev.j[i][1] * mi[1]);
+    }
+    if (!isfinite(tau_c[0]) || !isfinite(tau_c[1]) || !isfinite(y_app[0]) || !isfinite(y_app[1]))
+        return -EDOM;
+    hc_comp_update(&c->comp, e, y, y_app);
+    if (!hc_comp_state_finite(&c->comp))
+        return -EDOM;
+    for (int i = 0; i < 2; ++i) {
+        out->tau_nm[i] = tau_c[i];
+        out->x_m[i] = ev.x_m[i];
+        out->x_d_m[i] = x_d[i];
+        out->f_d_n[i] = fd[i];
+        out->y[i] = y[i];
+    }
+    return 0;
+}
+
+void hc_ctrl_step(hc_ctrl *c, const hc_ctrl_input *in, hc_ctrl_output *out)
+{
+    int use = 0, held = 0, sat = 0;
+    const int v = guard(c, in, &use, &held);
+    c->last_violation = (uint8_t)v;
+    if (v != HC_FAULT_NONE)
+        latch(c, v);
+    c->count.steps++;
+    if (held)
+        c->count.held++;
+
+    for (int i = 0; i < 2; ++i) {
+        out->tau_nm[i] = 0.0f;
+        out->x_m[i] = out->x_d_m[i] = out->f_d_n[i] = out->y[i] = 0.0f;
+    }
+    out->echo_seq = c->last_seq;
+    out->held = (uint8_t)held;
+
+    if (c->mode == HC_CTRL_RUNNING) {
+        if (law(c, out, &sat) < 0) {
+            hc_comp_reset(&c->comp);
+            latch(c, HC_FAULT_OUTPUT_NONFINITE);
+            c->last_violation = HC_FAULT_OUTPUT_NONFINITE;
+            sat = 0;
+        }
+    }
+    if (c->mode == HC_CTRL_ARMED || c->mode == HC_CTRL_FAULT)
+        sat = hold_output(c, use, out->tau_nm, out->x_m);
+    /* DISABLED: zero torque, set above. */
+    if (sat)
+        c->count.saturated++;
+    out->saturated = (uint8_t)sat;
+    out->mode = c->mode;
+    out->fault = c->fault;
+    c->k++;
+}
+
+int hc_ctrl_command(hc_ctrl *c, int cmd)
+{
+    int rc = 0;
+    switch (cmd) {
+    case HC_CTRL_CMD_ARM:
+        if (c->mode == HC_CTRL_ARMED)
+            break;
+        if (c->mode != HC_CTRL_DISABLED)
+            rc = -EPERM;
+        else if (!c->have_sample || c->missed_run != 0 || c->last_violation != HC_FAULT_NONE)
+            rc = -EAGAIN;
+        else
+            c->mode = HC_CTRL_ARMED;
+        break;
+    case HC_CTRL_CMD_RUN:
+        if (c->mode == HC_CTRL_RUNNING)
+            break;
+        if (c->mode != HC_CTRL_ARMED) {
+            rc = -EPERM;
+            break;
+        }
+        {
+            float x[2];
+            const float zero[2] = {0.0f, 0.0f};
+            hc_arm_fk(&c->cfg.arm, c->q_rad, x);
+            hc_ramp_hold(&c->x_ramp, x);
+            hc_ramp_hold(&c->f_ramp, zero);
+            if (c->have_target) {
+                hc_ramp_start(&c->x_ramp, c->k, c->cfg.period_s, c->target_x_m, c->target_steps);
+                hc_ramp_start(&c->f_ramp, c->k, c->cfg.period_s, c->target_f_n, c->target_steps);
+            }
+            hc_comp_reset(&c->comp);
+            c->mode = HC_CTRL_RUNNING;
+        }
+        break;
+    case HC_CTRL_CMD_DISARM:
+        if (c->mode == HC_CTRL_FAULT)
+            rc = -EPERM;
+        else
+            c->mode = HC_CTRL_DISABLED;
+        break;
+    case HC_CTRL_CMD_CLEAR_FAULT:
+        if (c->mode == HC_CTRL_ARMED || c->mode == HC_CTRL_RUNNING)
+            rc = -EPERM;
+        else if (c->mode == HC_CTRL_FAULT)
+            reset_state(c);
+        break;
+    default:
+        rc = -EINVAL;
+        break;
+    }
+    if (rc < 0)
+        c->count.rejected++;
+    return rc;
+}
+
+int hc_ctrl_set_target(hc_ctrl *c, const float x_m[2], const float f_n[2], float ramp_s)
+{
+    const hc_arm_params *p = &c->cfg.arm;
+    int ok = isfinite(x_m[0]) && isfinite(x_m[1]) && isfinite(f_n[0]) && isfinite(f_n[1]) &&
+             isfinite(ramp_s) && ramp_s >= 0.0f && ramp_s <= c->cfg.ramp_max_s;
+    if (ok) {
+        /* reachable with |sin q2| >= s_min  <=>  |cos q2| <= sqrt(1 - s_min^2) */
+        const float s = c->cfg.sin_q2_min;
+        const float cmax = sqrtf(1.0f - s * s);
+        const float l1 = p->l_m[0], l2 = p->l_m[1];
+        const float r2 = x_m[0] * x_m[0] + x_m[1] * x_m[1];
+        const float base = l1 * l1 + l2 * l2;
+        ok = r2 >= base - 2.0f * l1 * l2 * cmax && r2 <= base + 2.0f * l1 * l2 * cmax &&
+             fabsf(f_n[0]) <= c->cfg.f_max_n && fabsf(f_n[1]) <= c->cfg.f_max_n;
+    }
+    if (!ok) {
+        c->count.rejected++;
+        return -EINVAL;
+    }
+    for (int i = 0; i < 2; ++i) {
+        c->target_x_m[i] = x_m[i];
+        c->target_f_n[i] = f_n[i];
+    }
+    c->target_steps = (uint32_t)(ramp_s / c->cfg.period_s + 0.5f);
+    c->have_target = 1;
+    if (c->mode == HC_CTRL_RUNNING) {
+        hc_ramp_start(&c->x_ramp, c->k, c->cfg.period_s, c->target_x_m, c->target_steps);
+        hc_ramp_start(&c->f_ramp, c->k, c->cfg.period_s, c->target_f_n, c->target_steps);
+    }
+    return 0;
+}
