@@ -1,0 +1,270 @@
+/* test_closed_loop.c: the whole core (hc_ctrl) against a small C model of the rigid arm (eq 1 in
+ * double, RK4 with 10 substeps per 1 ms step) and a frictionless spring wall (E = 1e5 N/m, at a
+ * height the controller is not told), with the one-step delay the design assumes: the torque
+ * computed from the samples of step k acts during step k+1.
+ *
+ * Test compensator: a constant gain H = h I. With the wall, G x_e = H (f_s - f_d) gives the loop
+ * characteristic s^2 + kv s + kp + h E; kp = 400 /s^2, kv = 60 /s, h = 0.01 m/s^2/N makes it
+ * s^2 + 60 s + 1400 (wn = 37 rad/s, zeta = 0.80) in contact and s^2 + 60 s + 400 in free motion.
+ * test_sampled_margin checks the exactly discretized loop (Ts = 1 ms, ZOH, one step of delay,
+ * the wall's own dynamics and the delayed J^T f_s cancellation) is stable and prints its
+ * spectral radius and how far h may grow: rho = 0.9961 in contact (the slow real pole; the
+ * delayed cancellation adds damping E Ts / m_eff), 0.9924 in free motion, and h may grow
+ * x234 (to h = 2.3) before the sampled loop goes unstable.
+ *
+ * Scenario: start at q = (60, -120) deg (x = (2, 0)) at rest; ramp to (2.2, 0) in free motion
+ * (the wall at z_o = -0.1 m is not touched); then ramp x_d to 1 mm below where the wall was
+ * guessed and f_d to -10 N: contact, force regulation to the DC prediction
+ * f = E (z - z_o) with kp (z_d - z) = h (f - f_d), and no bounce (once in contact, stays). */
+#include "fw_test_util.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "hc_ctrl.h"
+
+#define E_WALL 1e5
+#define Z_WALL (-0.1)
+#define KP 400.0
+#define KV 60.0
+#ifndef H_GAIN
+#define H_GAIN 0.01
+#endif
+#define TS 0.001
+#define PI 3.14159265358979323846
+
+/* ---- the plant: the paper's arm in double (independent of the core's float model) ---------- */
+typedef struct plant { double q[2], qd[2]; } plant;
+
+static void fk(const double q[2], double x[2])
+{
+    x[0] = 2 * cos(q[0]) + 2 * cos(q[0] + q[1]);
+    x[1] = 2 * sin(q[0]) + 2 * sin(q[0] + q[1]);
+}
+
+static void jac(const double q[2], double j[2][2])
+{
+    const double s1 = sin(q[0]), c1 = cos(q[0]), s12 = sin(q[0] + q[1]), c12 = cos(q[0] + q[1]);
+    j[0][0] = -2 * s1 - 2 * s12;
+    j[0][1] = -2 * s12;
+    j[1][0] = 2 * c1 + 2 * c12;
+    j[1][1] = 2 * c12;
+}
+
+/* force by the end effector on the wall (frictionless: normal only) */
+static void wall_force(const double q[2], double f[2])
+{
+    double x[2];
+    fk(q, x);
+    f[0] = 0;
+    f[1] = x[1] < Z_WALL ? E_WALL * (x[1] - Z_WALL) : 0.0;
+}
+
+/* qdd from M qdd + v = tau - J^T f (f by the arm on the wall, so -f acts on the arm) */
+static void accel(const double q[2], const double qd[2], const double tau[2], double qdd[2])
+{
+    const double c2 = cos(q[1]), s2 = sin(q[1]), g = 9.81;
+    const double m11 = 1 + 1.0 / 12 + (4 + 1 + 4 * c2) + 1.0 / 12;
+    const double m12 = (1 + 2 * c2) + 1.0 / 12, m22 = 1 + 1.0 / 12;
+    const double h = 2 * s2;
+    const double v1 = -h * (2 * qd[0] * qd[1] + qd[1] * qd[1]) + 3 * g * cos(q[0]) + g * cos(q[0] + q[1]);
+    const double v2 = h * qd[0] * qd[0] + g * cos(q[0] + q[1]);
+    double f[2], j[2][2];
+    wall_force(q, f);
+    jac(q, j);
+    const double r1 = tau[0] - v1 - (j[0][0] * f[0] + j[1][0] * f[1]);
+    const double r2 = tau[1] - v2 - (j[0][1] * f[0] + j[1][1] * f[1]);
+    const double det = m11 * m22 - m12 * m12;
+    qdd[0] = (m22 * r1 - m12 * r2) / det;
+    qdd[1] = (m11 * r2 - m12 * r1) / det;
+}
+
+static void rk4(plant *p, const double tau[2], double dt)
+{
+    double k1q[2], k1v[2], k2q[2], k2v[2], k3q[2], k3v[2], k4q[2], k4v[2], q[2], v[2];
+    memcpy(k1q, p->qd, sizeof k1q);
+    accel(p->q, p->qd, tau, k1v);
+    for (int i = 0; i < 2; ++i) { q[i] = p->q[i] + dt / 2 * k1q[i]; v[i] = p->qd[i] + dt / 2 * k1v[i]; }
+    memcpy(k2q, v, sizeof k2q);
+    accel(q, v, tau, k2v);
+    for (int i = 0; i < 2; ++i) { q[i] = p->q[i] + dt / 2 * k2q[i]; v[i] = p->qd[i] + dt / 2 * k2v[i]; }
+    memcpy(k3q, v, sizeof k3q);
+    accel(q, v, tau, k3v);
+    for (int i = 0; i < 2; ++i) { q[i] = p->q[i] + dt * k3q[i]; v[i] = p->qd[i] + dt * k3v[i]; }
+    memcpy(k4q, v, sizeof k4q);
+    accel(q, v, tau, k4v);
+    for (int i = 0; i < 2; ++i) {
+        p->q[i] += dt / 6 * (k1q[i] + 2 * k2q[i] + 2 * k3q[i] + k4q[i]);
+        p->qd[i] += dt / 6 * (k1v[i] + 2 * k2v[i] + 2 * k3v[i] + k4v[i]);
+    }
+}
+
+/* ---- the sampled linear loop along z: spectral radius of its one-step map ------------------- */
+/* state [p, v, a_prev, p_prev], p = z - z_o in contact; over a step the plant obeys
+ * pdd = a_prev + w^2 (p_prev - p) (delayed J^T f_s cancellation), w^2 = E / m_eff;
+ * the controller computes a = -(kp + h E) p - kv v from the sample. */
+static void loop_map(double h, double e_wall, double m_eff, double a[4][4])
+{
+    memset(a, 0, sizeof(double) * 16);
+    const double w2 = e_wall / m_eff;
+    double cw, sw_w, omc_w2, w_sw;   /* cos wT, sin(wT)/w, (1 - cos wT)/w^2, w sin wT */
+    if (w2 > 0) {
+        const double w = sqrt(w2);
+        cw = cos(w * TS); sw_w = sin(w * TS) / w; omc_w2 = (1 - cw) / w2; w_sw = w * sin(w * TS);
+    } else {
+        cw = 1; sw_w = TS; omc_w2 = TS * TS / 2; w_sw = 0;
+    }
+    /* c = a_prev + w2 p_prev; p+ = c omc_w2 + p cw + v sw_w; v+ = (c / w2 - p) w sin + v cw */
+    a[0][0] = cw;  a[0][1] = sw_w; a[0][2] = omc_w2; a[0][3] = w2 * omc_w2;
+    a[1][0] = -w_sw; a[1][1] = cw; a[1][2] = w2 > 0 ? w_sw / w2 : TS; a[1][3] = w_sw;
+    a[2][0] = -(KP + h * e_wall); a[2][1] = -KV;
+    a[3][0] = 1;
+}
+
+static double spectral_radius(double a[4][4])
+{
+    /* Gelfand: rho = lim ||A^n||^(1/n), by 40 normalized squarings */
+    double m[4][4], t[4][4], logscale = 0;
+    memcpy(m, a, sizeof m);
+    for (int s = 0; s < 40; ++s) {
+        double nrm = 0;
+        for (int i = 0; i < 4; ++i)
+            for (int j = 0; j < 4; ++j) {
+                double acc = 0;
+                for (int k = 0; k < 4; ++k)
+                    acc += m[i][k] * m[k][j];
+                t[i][j] = acc;
+                nrm = fmax(nrm, fabs(acc));
+            }
+        logscale = 2 * logscale + log(nrm);
+        for (int i = 0; i < 4; ++i)
+            for (int j = 0; j < 4; ++j)
+                m[i][j] = t[i][j] / nrm;
+    }
+    return exp(logscale / pow(2, 40));
+}
+
+static double z_eff_mass(const double q[2])
+{
+    /* m_eff = 1 / (J M^-1 J^T)_zz */
+    const double c2 = cos(q[1]);
+    const double m11 = 1 + 1.0 / 12 + (4 + 1 + 4 * c2) + 1.0 / 12, m12 = (1 + 2 * c2) + 1.0 / 12, m22 = 1 + 1.0 / 12;
+    const double det = m11 * m22 - m12 * m12;
+    const double mi[2][2] = {{m22 / det, -m12 / det}, {-m12 / det, m11 / det}};
+    double j[2][2];
+    jac(q, j);
+    double s = 0;
+    for (int a = 0; a < 2; ++a)
+        for (int b = 0; b < 2; ++b)
+            s += j[1][a] * mi[a][b] * j[1][b];
+    return 1 / s;
+}
+
+static void test_sampled_margin(void **state)
+{
+    (void)state;
+    /* configuration in contact: x = (2.2, -0.1) */
+    const double q[2] = {0.2995, -1.0614};   /* close to it; m_eff varies slowly */
+    const double m = z_eff_mass(q);
+    double a[4][4];
+    loop_map(H_GAIN, E_WALL, m, a);
+    const double rho = spectral_radius(a);
+    loop_map(0, 0, m, a);
+    const double rho_free = spectral_radius(a);
+    double lo = 1, hi = 1000;   /* largest factor on h that keeps rho < 1 */
+    for (int it = 0; it < 60; ++it) {
+        const double mid = sqrt(lo * hi);
+        loop_map(H_GAIN * mid, E_WALL, m, a);
+        if (spectral_radius(a) < 1) lo = mid; else hi = mid;
+    }
+    print_message("sampled loop: m_eff %.3f kg, rho contact %.5f, rho free %.5f, h gain margin x%.2f\n",
+                  m, rho, rho_free, lo);
+    assert_true(rho < 1);
+    assert_true(rho_free < 1);
+    assert_true(lo > 2);     /* at least 6 dB on h */
+    /* the boundary is real: 1.5 x beyond it the map is unstable (the nonlinear simulation
+     * agrees: h = 2.2 still converges but bounces, h = 2.5 diverges out of contact) */
+    loop_map(H_GAIN * lo * 1.5, E_WALL, m, a);
+    assert_true(spectral_radius(a) > 1);
+}
+
+static void test_free_motion_contact_force(void **state)
+{
+    (void)state;
+    fw_test_design td;
+    fw_test_design_init(&td, 0);
+    td.d.a = td.d.b = td.d.c = td.d.l = NULL;
+    td.dd[0] = td.dd[3] = (float)H_GAIN;
+    hc_ctrl_config cfg;
+    hc_ctrl_config_default(&cfg, &td.d);
+    hc_ctrl ctl;
+    assert_int_equal(0, hc_ctrl_init(&ctl, &cfg));
+
+    plant p = {{60 * PI / 180, -120 * PI / 180}, {0, 0}};
+    double tau_applied[2] = {3 * 9.81 * 0.5 + 9.81 * 0.5, 9.81 * 0.5};   /* g(q0) by hand */
+    const float x1[2] = {2.2f, 0.0f}, f0[2] = {0, 0};
+    const float x2[2] = {2.2f, (float)(Z_WALL - 0.001)}, f2[2] = {0, -10.0f};
+    assert_int_equal(0, hc_ctrl_set_target(&ctl, x1, f0, 0.5f));
+
+    int first_contact = -1, lost_contact = 0;
+    double f_peak = 0, free_err = 1, x_err_contact = 1;
+    const int n = 4000;
+    for (int k = 0; k < n; ++k) {
+        double f[2], x[2];
+        wall_force(p.q, f);
+        fk(p.q, x);
+        hc_ctrl_input in = {1, (uint8_t)(k & 15),
+                            {(float)p.q[0], (float)p.q[1]}, {(float)p.qd[0], (float)p.qd[1]},
+                            {(float)f[0], (float)f[1]}};
+        hc_ctrl_output out;
+        hc_ctrl_step(&ctl, &in, &out);
+        if (k == 0) assert_int_equal(0, hc_ctrl_command(&ctl, HC_CTRL_CMD_ARM));
+        if (k == 1) assert_int_equal(0, hc_ctrl_command(&ctl, HC_CTRL_CMD_RUN));
+        if (k == 1000) {
+            free_err = hypot(x[0] - 2.2, x[1] - 0.0);
+            assert_true(first_contact < 0);
+            assert_int_equal(0, hc_ctrl_set_target(&ctl, x2, f2, 1.0f));
+        }
+        if (k > 1)
+            assert_int_equal(HC_CTRL_RUNNING, out.mode);
+        if (f[1] < 0 && first_contact < 0)
+            first_contact = k;
+        if (first_contact >= 0 && f[1] == 0)
+            lost_contact++;
+        f_peak = fmin(f_peak, f[1]);
+        if (k == n - 1)
+            x_err_contact = fabs(x[0] - 2.2);
+        /* the plant runs this step on the previous command (one step of delay) */
+        for (int s = 0; s < 10; ++s)
+            rk4(&p, tau_applied, TS / 10);
+        tau_applied[0] = out.tau_nm[0];
+        tau_applied[1] = out.tau_nm[1];
+    }
+    double f_end[2], x_end[2];
+    wall_force(p.q, f_end);
+    fk(p.q, x_end);
+    const double zd = Z_WALL - 0.001, fd = -10;
+    const double z_pred = (KP * zd + H_GAIN * E_WALL * Z_WALL + H_GAIN * fd) / (KP + H_GAIN * E_WALL);
+    const double f_pred = E_WALL * (z_pred - Z_WALL);
+    print_message("free motion error at 1 s: %.3g m; first contact at %.3f s; force %.3f N "
+                  "(DC prediction %.3f N), peak %.3f N; x error in contact %.3g m; "
+                  "steps out of contact after touching: %d\n",
+                  free_err, first_contact * TS, f_end[1], f_pred, f_peak, x_err_contact,
+                  lost_contact);
+    EXPECT_NEAR(0, free_err, 1e-3);
+    assert_true(first_contact > 1000);
+    EXPECT_NEAR(f_pred, f_end[1], 0.02 * fabs(f_pred));
+    EXPECT_NEAR(0, x_err_contact, 1e-3);
+    EXPECT_EQ(0, lost_contact);                     /* no bounce */
+    assert_true(f_peak > 1.5 * f_pred);             /* overshoot below 50 % */
+    EXPECT_EQ(0, ctl.count.saturated);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_sampled_margin),
+        cmocka_unit_test(test_free_motion_contact_force),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
