@@ -86,3 +86,15 @@ TEST_SUITES += $(MCU_ST_SUITE)
 TEST_DEPS += $(MCU_ST_DEPS)
 
 -include $(shell find $(MCU_OUT)/obj -name '*.d' 2>/dev/null)
+
+# ---- host tests of the drivers against fake register blocks -----------------------------------
+MCU_HOST_INC := -I$(MCU_DIR) -Ican/proto
+EXTRA_CFLAGS_$(MCU_DIR)/bxcan.c := $(MCU_HOST_INC)
+EXTRA_CFLAGS_$(MCU_DIR)/tim.c := $(MCU_HOST_INC)
+EXTRA_CFLAGS_tests/firmware/mcu_bxcan_test.c := $(MCU_HOST_INC)
+$(BIN)/tests/firmware/mcu_bxcan_test: $(BUILD)/obj/tests/firmware/mcu_bxcan_test.o \
+  $(BUILD)/obj/$(MCU_DIR)/bxcan.o $(BUILD)/obj/$(MCU_DIR)/tim.o
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lcmocka
+TEST_SUITES += $(BIN)/tests/firmware/mcu_bxcan_test
