@@ -3,7 +3,9 @@
 
 HOSTSIM_ODE_CFLAGS := $(shell pkg-config --cflags ode) -DdDOUBLE
 HOSTSIM_ODE_LIBS   := $(shell pkg-config --libs ode)
-CPPFLAGS_hostsim   += -Ihostsim/sim $(HOSTSIM_ODE_CFLAGS)
+HOSTSIM_TOML_CFLAGS := $(shell pkg-config --cflags tomlplusplus)
+HOSTSIM_TOML_LIBS   := $(shell pkg-config --libs tomlplusplus)
+CPPFLAGS_hostsim   += -Ihostsim/sim $(HOSTSIM_ODE_CFLAGS) $(HOSTSIM_TOML_CFLAGS)
 
 HOSTSIM_SIM_SRC := $(wildcard hostsim/sim/*.cpp)
 HOSTSIM_SIM_OBJ := $(HOSTSIM_SIM_SRC:%.cpp=$(BUILD)/obj/%.o)
@@ -17,12 +19,12 @@ $(HOSTSIM_LIB): $(HOSTSIM_SIM_OBJ)
 # Unit tests (GoogleTest), one executable per file under tests/hostsim/test_*.cpp.
 HOSTSIM_TEST_SRC := $(wildcard tests/hostsim/test_*.cpp)
 HOSTSIM_TESTS    := $(HOSTSIM_TEST_SRC:tests/hostsim/%.cpp=$(BUILD)/tests/hostsim/%)
-$(foreach f,$(HOSTSIM_TEST_SRC),$(eval EXTRA_CXXFLAGS_$(f) := -Ihostsim/sim $(HOSTSIM_ODE_CFLAGS)))
+$(foreach f,$(HOSTSIM_TEST_SRC),$(eval EXTRA_CXXFLAGS_$(f) := -Ihostsim/sim $(HOSTSIM_ODE_CFLAGS) $(HOSTSIM_TOML_CFLAGS)))
 
 $(BUILD)/tests/hostsim/%: $(BUILD)/obj/tests/hostsim/%.o $(HOSTSIM_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
-	$(Q)$(CXX) $(LDFLAGS) $< $(HOSTSIM_LIB) $(HOSTSIM_ODE_LIBS) -lgtest -lgtest_main -pthread -o $@
+	$(Q)$(CXX) $(LDFLAGS) $< $(HOSTSIM_LIB) $(HOSTSIM_ODE_LIBS) $(HOSTSIM_TOML_LIBS) -lgtest -lgtest_main -pthread -o $@
 
 ALL_TARGETS += $(HOSTSIM_LIB)
 TEST_SUITES += $(HOSTSIM_TESTS)

@@ -1,0 +1,106 @@
+// plant_loop.cpp: see plant_loop.hpp.
+#include "plant_loop.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+
+namespace hc::sim {
+namespace {
+int64_t now_ns() {
+    timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+}  // namespace
+
+LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions &opt,
+                     const std::function<void(const StepRecord &)> &sink) {
+    const double ts = sc.control_step_s;
+    const long substeps = std::lround(ts / sc.physics_step_s);
+    const long n_steps = std::lround(sc.duration_s / ts);
+    const Vec2 q0 = inverse_kinematics(sc.arm, sc.start_tip_m);
+    ArmWorld world(sc.arm, sc.surface, sc.tool_radius_m, q0, sc.physics_step_s);
+    SensorChain sensors(sc.sensors, ts);
+    Timeline timeline(sc.setpoints, ts, sc.start_tip_m);
+    LoopResult res;
+    res.contact_tip_z_m = world.contact_tip_z_m();
+
+    Vec2 tau_apply{0.0, 0.0};  // torque acting over the present step (answer to step k - 1)
+    Vec2 tau_last{0.0, 0.0};
+    long steps_since_answer = 0;
+    const long watchdog_steps = std::max(1L, std::lround(opt.watchdog_s / ts));
+    size_t next_cmd = 0;
+    const int64_t period_ns = std::llround(ts * 1e9);
+    const int64_t t0_ns = now_ns();
+    int last_pct = -1;
+
+    for (long k = 0; k < n_steps; ++k) {
+        if (!opt.lockstep) {
+            // Realtime: step k starts at t0 + k Ts of wall time.
+            const int64_t start = t0_ns + k * period_ns;
+            timespec dl{static_cast<time_t>(start / 1000000000), static_cast<long>(start % 1000000000)};
+            while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &dl, nullptr) != 0) {
+            }
+        }
+        while (next_cmd < sc.setpoints.size() && timeline.step_of(next_cmd) <= k)
+            port.send_command(sc.setpoints[next_cmd++]);
+        StepRecord r;
+        r.k = k;
+        r.t_s = static_cast<double>(k) * ts;
+        r.truth = world.state();
+        r.sensed = sensors.sample(r.truth);
+        r.targets = timeline.at(k);
+        const uint8_t seq = static_cast<uint8_t>(k & 15);
+        port.send_sensors(seq, r.sensed);
+        TorqueAnswer ans;
+        const TorqueWait w = port.wait_torque(seq, opt.lockstep, opt.lockstep_timeout_s,
+                                              t0_ns + (k + 1) * period_ns, &ans);
+        r.tau_applied_nm = tau_apply;
+        r.answered = w == TorqueWait::kGot;
+        double fz_peak = std::fabs(r.truth.f_n[1]);
+        bool was = r.truth.in_contact;
+        for (long i = 0; i < substeps; ++i) {
+            world.step(tau_apply);
+            const ArmState &s = world.state();
+            fz_peak = std::max(fz_peak, std::fabs(s.f_n[1]));
+            if (s.in_contact && !was) {
+                ++r.contact_gains;
+                if (r.first_contact_s < 0.0) r.first_contact_s = world.time_s() - sc.physics_step_s;
+            }
+            if (!s.in_contact && was) ++r.contact_losses;
+            was = s.in_contact;
+        }
+        r.fz_peak_n = fz_peak;
+        // The answer to step k acts over the next step.
+        if (r.answered) {
+            tau_last = ans.tau_nm;
+            steps_since_answer = 0;
+            r.mode = ans.mode;
+            r.saturated = ans.saturated != 0;
+            tau_apply = tau_last;
+        } else {
+            ++res.deadline_misses;
+            ++steps_since_answer;
+            if (steps_since_answer >= watchdog_steps) {
+                tau_apply = {0.0, 0.0};
+                ++res.watchdog_zeroed_steps;
+            } else {
+                tau_apply = tau_last;  // hold
+            }
+        }
+        sink(r);
+        ++res.steps;
+        if (opt.progress) {
+            const int pct = static_cast<int>(100 * (k + 1) / n_steps);
+            if (pct / 10 != last_pct / 10) {
+                std::fprintf(stderr, "hostsim: %3d%% (t = %.2f s of %.2f s, misses %ld)\n", pct,
+                             (k + 1) * ts, sc.duration_s, res.deadline_misses);
+                last_pct = pct;
+            }
+        }
+    }
+    return res;
+}
+
+}  // namespace hc::sim

@@ -1,0 +1,82 @@
+// plant_loop.hpp: the plant side of the HIL loop, independent of the bus. Per control step k
+// (period Ts, t_k = k Ts):
+//   1. send the operator commands due at step k (scenario timeline);
+//   2. sample the sensors at t_k and send them with seq = k mod 16;
+//   3. get the torque that answers seq k (lockstep: wait for it, up to a timeout that counts a
+//      deadline miss; realtime: whatever arrived by t_k+1 of wall time);
+//   4. integrate t_k -> t_k+1 in physics substeps with the torque that answered step k - 1:
+//      the torque computed from the samples of step k acts from t_k+1, one control step of
+//      delay, as the design assumed (preamble, "timing convention").
+// A missing answer holds the last torque; after watchdog_s without an answer the torque is
+// zeroed, as a robot-side watchdog would.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "arm_world.hpp"
+#include "scenario.hpp"
+#include "sensors.hpp"
+#include "timeline.hpp"
+
+namespace hc::sim {
+
+enum class TorqueWait { kGot, kMissed };
+
+struct TorqueAnswer {
+    Vec2 tau_nm{};
+    uint8_t mode = 0;
+    uint8_t saturated = 0;
+    uint8_t fault = 0;
+};
+
+// What the loop needs from the bus (hostsim/io implements it over can/ and SocketCAN; tests
+// may implement it in process).
+class ControllerPort {
+  public:
+    virtual ~ControllerPort() = default;
+    virtual void send_command(const SetpointCmd &cmd) = 0;
+    virtual void send_sensors(uint8_t seq, const SensorSample &s) = 0;
+    // Lockstep: wait up to timeout_s of wall time for the torque echoing seq.
+    // Realtime: collect until the absolute wall deadline (CLOCK_MONOTONIC ns) for seq.
+    virtual TorqueWait wait_torque(uint8_t seq, bool lockstep, double timeout_s,
+                                   int64_t deadline_ns, TorqueAnswer *out) = 0;
+};
+
+struct LoopOptions {
+    bool lockstep = true;
+    double lockstep_timeout_s = 2.0;  // per step; generous for the VM
+    double watchdog_s = 0.02;         // zero the torque after this long without an answer
+    bool progress = false;            // print progress to stderr on long runs
+};
+
+// One control step's record (t_k sample and what happened over [t_k, t_k+1)).
+struct StepRecord {
+    long k = 0;
+    double t_s = 0.0;
+    ArmState truth;            // at t_k
+    SensorSample sensed;       // sent at t_k
+    Targets targets;           // x_d, f_d in force at step k (timeline.hpp)
+    Vec2 tau_applied_nm{};     // over [t_k, t_k+1)
+    bool answered = false;     // torque for seq k arrived in time
+    uint8_t mode = 0;          // controller mode in the answer
+    bool saturated = false;
+    double fz_peak_n = 0.0;    // largest |f_z| of the substeps in [t_k, t_k+1)
+    int contact_losses = 0;    // contact -> no contact transitions in the substeps
+    int contact_gains = 0;
+    double first_contact_s = -1.0;  // substep time of a no contact -> contact transition
+};
+
+struct LoopResult {
+    long steps = 0;
+    long deadline_misses = 0;
+    long watchdog_zeroed_steps = 0;
+    double contact_tip_z_m = 0.0;  // x_o in z
+};
+
+// Runs the scenario to its end, calling sink for every step. Throws on bad input.
+LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions &opt,
+                     const std::function<void(const StepRecord &)> &sink);
+
+}  // namespace hc::sim

@@ -1,0 +1,246 @@
+// scenario.cpp: TOML scenario reader (see scenario.hpp). Every key is checked against the
+// tables' known keys, so a typo is an error rather than a silently ignored setting.
+#include "scenario.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace hc::sim {
+namespace {
+
+struct Ctx {
+    std::string path;
+    [[noreturn]] void fail(const toml::source_region &where, const std::string &what) const {
+        std::ostringstream os;
+        os << path << ":" << where.begin.line << ": " << what;
+        throw std::runtime_error(os.str());
+    }
+    [[noreturn]] void fail(const std::string &what) const {
+        throw std::runtime_error(path + ": " + what);
+    }
+};
+
+void check_keys(const Ctx &c, const toml::table &t, const std::string &name,
+                const std::set<std::string> &known) {
+    for (auto &&[k, v] : t) {
+        if (!known.count(std::string(k.str())))
+            c.fail(v.source(), "unknown key '" + std::string(k.str()) + "' in " + name);
+    }
+}
+
+double num(const Ctx &c, const toml::node &n, const std::string &key) {
+    if (auto d = n.value_exact<double>()) return *d;
+    if (auto i = n.value_exact<int64_t>()) return static_cast<double>(*i);
+    c.fail(n.source(), "'" + key + "' must be a number");
+}
+
+// Reads an optional number; keeps def when absent. Checks finiteness and lo <= v (<= hi).
+double get_num(const Ctx &c, const toml::table &t, const std::string &key, double def,
+               double lo = -INFINITY, double hi = INFINITY, bool lo_open = false) {
+    const toml::node *n = t.get(key);
+    if (!n) return def;
+    const double v = num(c, *n, key);
+    if (!std::isfinite(v)) c.fail(n->source(), "'" + key + "' must be finite");
+    if (v < lo || v > hi || (lo_open && v == lo)) {
+        std::ostringstream os;
+        os << "'" << key << "' = " << v << " is out of range " << (lo_open ? "(" : "[") << lo
+           << ", " << hi << "]";
+        c.fail(n->source(), os.str());
+    }
+    return v;
+}
+
+double req_num(const Ctx &c, const toml::table &t, const std::string &key, const std::string &tname,
+               double lo = -INFINITY, double hi = INFINITY, bool lo_open = false) {
+    if (!t.get(key)) c.fail(t.source(), "missing key '" + key + "' in " + tname);
+    return get_num(c, t, key, 0.0, lo, hi, lo_open);
+}
+
+Vec2 get_vec2(const Ctx &c, const toml::table &t, const std::string &key, Vec2 def) {
+    const toml::node *n = t.get(key);
+    if (!n) return def;
+    const toml::array *a = n->as_array();
+    if (!a || a->size() != 2) c.fail(n->source(), "'" + key + "' must be an array of 2 numbers");
+    Vec2 v{num(c, *a->get(0), key), num(c, *a->get(1), key)};
+    if (!std::isfinite(v[0]) || !std::isfinite(v[1])) c.fail(n->source(), "'" + key + "' must be finite");
+    return v;
+}
+
+std::string get_str(const Ctx &c, const toml::table &t, const std::string &key, const std::string &def) {
+    const toml::node *n = t.get(key);
+    if (!n) return def;
+    auto s = n->value_exact<std::string>();
+    if (!s) c.fail(n->source(), "'" + key + "' must be a string");
+    return *s;
+}
+
+const toml::table *sub(const Ctx &c, const toml::table &t, const std::string &key) {
+    const toml::node *n = t.get(key);
+    if (!n) return nullptr;
+    if (!n->is_table()) c.fail(n->source(), "'" + key + "' must be a table");
+    return n->as_table();
+}
+
+// base's keys overridden by over's, tables merged recursively, arrays replaced whole.
+void overlay(toml::table &base, const toml::table &over) {
+    for (auto &&[k, v] : over) {
+        toml::node *b = base.get(k);
+        if (b && b->is_table() && v.is_table()) {
+            overlay(*b->as_table(), *v.as_table());
+        } else {
+            base.insert_or_assign(k, v);
+        }
+    }
+}
+
+toml::table parse_table(const std::string &text, const std::string &path) {
+    try {
+        return toml::parse(text, path);
+    } catch (const toml::parse_error &e) {
+        std::ostringstream os;
+        os << path << ":" << e.source().begin.line << ": TOML syntax error: " << e.description();
+        throw std::runtime_error(os.str());
+    }
+}
+
+std::string read_text(const std::string &path) {
+    std::ifstream in(path);
+    if (!in) throw std::runtime_error(path + ": cannot open scenario file");
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+toml::table resolve(const std::string &text, const std::string &path, int depth) {
+    toml::table t = parse_table(text, path);
+    const toml::node *b = t.get("base");
+    if (!b) return t;
+    if (depth > 4) throw std::runtime_error(path + ": 'base' nests deeper than 4 files");
+    auto name = b->value_exact<std::string>();
+    if (!name) {
+        std::ostringstream os;
+        os << path << ":" << b->source().begin.line << ": 'base' must be a string";
+        throw std::runtime_error(os.str());
+    }
+    const auto slash = path.find_last_of('/');
+    const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
+    const std::string bpath = (!name->empty() && (*name)[0] == '/') ? *name : dir + *name;
+    toml::table merged = resolve(read_text(bpath), bpath, depth + 1);
+    t.erase("base");
+    merged.erase("name");
+    merged.erase("description");
+    overlay(merged, t);
+    return merged;
+}
+
+}  // namespace
+
+Scenario parse_scenario(const std::string &text, const std::string &path) {
+    const Ctx c{path};
+    const toml::table t = resolve(text, path, 0);
+    check_keys(c, t, "the top level",
+               {"name", "description", "design", "duration_s", "sim", "arm", "tool", "surface",
+                "sensors", "setpoint", "figures"});
+    Scenario s;
+    s.source_path = path;
+    s.name = get_str(c, t, "name", "");
+    if (s.name.empty()) c.fail("missing key 'name'");
+    for (char ch : s.name)
+        if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-'))
+            c.fail(t.get("name")->source(), "'name' may hold only letters, digits, '_' and '-'");
+    s.description = get_str(c, t, "description", "");
+    s.design = get_str(c, t, "design", "lee_yae_example");
+    s.duration_s = req_num(c, t, "duration_s", "the top level", 0.0, 3600.0, true);
+
+    if (const toml::table *sim = sub(c, t, "sim")) {
+        check_keys(c, *sim, "[sim]", {"control_step_s", "physics_step_s"});
+        s.control_step_s = get_num(c, *sim, "control_step_s", s.control_step_s, 0.0, 0.1, true);
+        s.physics_step_s = get_num(c, *sim, "physics_step_s", s.physics_step_s, 0.0, 1e-3, true);
+    }
+    const double ratio = s.control_step_s / s.physics_step_s;
+    if (std::fabs(ratio - std::round(ratio)) > 1e-9 * ratio)
+        c.fail("[sim] control_step_s must be a whole multiple of physics_step_s");
+    if (const toml::table *arm = sub(c, t, "arm")) {
+        check_keys(c, *arm, "[arm]", {"start_m"});
+        s.start_tip_m = get_vec2(c, *arm, "start_m", s.start_tip_m);
+    }
+    if (const toml::table *tool = sub(c, t, "tool")) {
+        check_keys(c, *tool, "[tool]", {"radius_m"});
+        s.tool_radius_m = get_num(c, *tool, "radius_m", s.tool_radius_m, 0.0, 0.5, true);
+    }
+    const toml::table *surf = sub(c, t, "surface");
+    if (!surf) c.fail("missing table [surface]");
+    check_keys(c, *surf, "[surface]", {"z_m", "stiffness_n_per_m", "damping_n_s_per_m", "friction_mu"});
+    s.surface.z_m = req_num(c, *surf, "z_m", "[surface]");
+    s.surface.stiffness_n_per_m = get_num(c, *surf, "stiffness_n_per_m", 1e5, 0.0, 1e9, true);
+    s.surface.damping_n_s_per_m = get_num(c, *surf, "damping_n_s_per_m", 0.0, 0.0, 1e7);
+    s.surface.friction_mu = get_num(c, *surf, "friction_mu", 0.0, 0.0, 10.0);
+
+    if (const toml::table *sen = sub(c, t, "sensors")) {
+        check_keys(c, *sen, "[sensors]", {"q_quantum_rad", "q_noise_rad", "qd_noise_rad_s",
+                                          "f_noise_n", "f_bias_n", "f_lowpass_hz", "seed"});
+        SensorModel &m = s.sensors;
+        m.q_quantum_rad = get_num(c, *sen, "q_quantum_rad", 0.0, 0.0, 0.1);
+        m.q_noise_rad = get_num(c, *sen, "q_noise_rad", 0.0, 0.0, 0.1);
+        m.qd_noise_rad_s = get_num(c, *sen, "qd_noise_rad_s", 0.0, 0.0, 10.0);
+        m.f_noise_n = get_num(c, *sen, "f_noise_n", 0.0, 0.0, 100.0);
+        m.f_bias_n = get_vec2(c, *sen, "f_bias_n", m.f_bias_n);
+        m.f_lowpass_hz = get_num(c, *sen, "f_lowpass_hz", 0.0, 0.0, 0.5 / s.control_step_s);
+        m.seed = static_cast<unsigned>(get_num(c, *sen, "seed", 1.0, 0.0, 4294967295.0));
+    }
+
+    const toml::node *sp = t.get("setpoint");
+    if (!sp) c.fail("missing [[setpoint]] entries (the timeline)");
+    const toml::array *arr = sp->as_array();
+    if (!arr || !arr->is_array_of_tables()) c.fail(sp->source(), "'setpoint' must be an array of tables [[setpoint]]");
+    for (const toml::node &n : *arr) {
+        const toml::table &e = *n.as_table();
+        check_keys(c, e, "[[setpoint]]", {"t_s", "x_m", "z_m", "fx_n", "fz_n", "ramp_s"});
+        SetpointCmd cmd;
+        cmd.t_s = req_num(c, e, "t_s", "[[setpoint]]", 0.0, s.duration_s);
+        cmd.x_m = req_num(c, e, "x_m", "[[setpoint]]", -4.0, 4.0);
+        cmd.z_m = req_num(c, e, "z_m", "[[setpoint]]", -4.0, 4.0);
+        cmd.fx_n = get_num(c, e, "fx_n", 0.0, -300.0, 300.0);
+        cmd.fz_n = get_num(c, e, "fz_n", 0.0, -300.0, 300.0);
+        cmd.ramp_s = get_num(c, e, "ramp_s", 0.0, 0.0, 60.0);
+        if (!s.setpoints.empty() && cmd.t_s <= s.setpoints.back().t_s)
+            c.fail(e.source(), "[[setpoint]] entries must have strictly increasing t_s");
+        s.setpoints.push_back(cmd);
+    }
+    if (s.setpoints.empty() || s.setpoints.front().t_s != 0.0)
+        c.fail(sp->source(), "the first [[setpoint]] must be at t_s = 0");
+
+    const toml::table *fig = sub(c, t, "figures");
+    if (!fig) c.fail("missing table [figures] (time windows of the summary figures)");
+    check_keys(c, *fig, "[figures]", {"hold_s", "slide_s", "contact_end_s", "ss_fraction"});
+    const Vec2 hold = get_vec2(c, *fig, "hold_s", {0.0, 0.0});
+    const Vec2 slide = get_vec2(c, *fig, "slide_s", {0.0, 0.0});
+    if (!(hold[0] < hold[1]) || hold[1] > s.duration_s) c.fail(fig->source(), "[figures] hold_s must be [begin, end] within the run");
+    if (!(slide[0] < slide[1]) || slide[1] > s.duration_s) c.fail(fig->source(), "[figures] slide_s must be [begin, end] within the run");
+    s.figures.hold_begin_s = hold[0];
+    s.figures.hold_end_s = hold[1];
+    s.figures.slide_begin_s = slide[0];
+    s.figures.slide_end_s = slide[1];
+    s.figures.contact_end_s = req_num(c, *fig, "contact_end_s", "[figures]", 0.0, s.duration_s);
+    s.figures.ss_fraction = get_num(c, *fig, "ss_fraction", 0.25, 0.0, 1.0, true);
+
+    // The start pose must be reachable and above the surface.
+    try {
+        inverse_kinematics(s.arm, s.start_tip_m);
+    } catch (const std::invalid_argument &e) {
+        c.fail(std::string("[arm] start_m: ") + e.what());
+    }
+    if (s.start_tip_m[1] - s.tool_radius_m <= s.surface.z_m)
+        c.fail("[arm] start_m must put the tool above the surface (free space at t = 0)");
+    return s;
+}
+
+Scenario load_scenario(const std::string &path) { return parse_scenario(read_text(path), path); }
+
+}  // namespace hc::sim

@@ -1,0 +1,64 @@
+// scenario.hpp: a HIL run described in TOML (hostsim/scenarios/*.toml; format in
+// hostsim/README.md). Parsing validates every field and throws std::runtime_error naming the
+// file, the line and the condition; nothing is defaulted silently except the documented
+// defaults below.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "arm_world.hpp"
+
+namespace hc::sim {
+
+// One operator command: from t_s the targets move to these values over ramp_s (the firmware
+// does the ramp; hostsim sends the command frame at the first control step with t >= t_s).
+struct SetpointCmd {
+    double t_s = 0.0;
+    double x_m = 0.0, z_m = 0.0;     // x_d
+    double fx_n = 0.0, fz_n = 0.0;   // f_d (applied by the tool to the surface; press = fz < 0)
+    double ramp_s = 0.0;
+};
+
+struct SensorModel {
+    double q_quantum_rad = 0.0;      // encoder resolution (0: none)
+    double q_noise_rad = 0.0;        // white noise sigma
+    double qd_noise_rad_s = 0.0;
+    double f_noise_n = 0.0;
+    Vec2 f_bias_n{0.0, 0.0};
+    double f_lowpass_hz = 0.0;       // first-order low-pass on the force (0: none)
+    unsigned seed = 1;               // noise generator seed (runs are reproducible)
+};
+
+// Time windows the figures are computed over (summary.json).
+struct FigureWindows {
+    double hold_begin_s = 0.0, hold_end_s = 0.0;   // force regulation: overshoot, settling, ss
+    double slide_begin_s = 0.0, slide_end_s = 0.0; // x tracking rms
+    double contact_end_s = 0.0;                    // bounces counted up to here (lift-off after)
+    double ss_fraction = 0.25;                     // last part of the hold averaged for ss error
+};
+
+struct Scenario {
+    std::string name;
+    std::string description;
+    std::string design;              // design the scenario is meant for (make hil DESIGN=...)
+    std::string source_path;
+    double duration_s = 0.0;
+    double control_step_s = 1e-3;
+    double physics_step_s = 1e-4;
+    ArmParams arm;
+    Vec2 start_tip_m{2.0, 0.0};      // start pose of the tip (elbow down), at rest
+    double tool_radius_m = 0.01;
+    SurfaceParams surface;
+    SensorModel sensors;
+    std::vector<SetpointCmd> setpoints;  // sorted by t_s
+    FigureWindows figures;
+};
+
+// Reads a scenario file. A scenario may name `base = "other.toml"` (relative to its own folder);
+// its tables are read first and this file's keys override them key by key.
+Scenario load_scenario(const std::string &path);
+// Parses TOML text (path is used in messages and to resolve `base`).
+Scenario parse_scenario(const std::string &text, const std::string &path);
+
+}  // namespace hc::sim

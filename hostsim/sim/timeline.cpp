@@ -1,0 +1,49 @@
+// timeline.cpp: see timeline.hpp.
+#include "timeline.hpp"
+
+#include <cmath>
+
+namespace hc::sim {
+
+double quintic(double r) {
+    if (r <= 0.0) return 0.0;
+    if (r >= 1.0) return 1.0;
+    return r * r * r * (10.0 + r * (-15.0 + 6.0 * r));
+}
+
+Targets Timeline::final_of(const SetpointCmd &c) {
+    return Targets{{c.x_m, c.z_m}, {c.fx_n, c.fz_n}};
+}
+
+Timeline::Timeline(const std::vector<SetpointCmd> &cmds, double ts, const Vec2 &start) {
+    start_.x_m = start;
+    start_.f_n = {0.0, 0.0};
+    Targets cur = start_;
+    for (const SetpointCmd &c : cmds) {
+        const long k0 = static_cast<long>(std::ceil(c.t_s / ts - 1e-9));
+        const long n = static_cast<long>(std::llround(c.ramp_s / ts));
+        // Value of the previous segment at k0: the new ramp starts from it.
+        if (!segs_.empty()) cur = at(k0);
+        segs_.push_back(Seg{k0, n, cur, final_of(c)});
+        k_of_.push_back(k0);
+    }
+}
+
+long Timeline::step_of(size_t i) const { return k_of_.at(i); }
+
+Targets Timeline::at(long k) const {
+    const Seg *s = nullptr;
+    for (const Seg &g : segs_)
+        if (g.k0 <= k) s = &g;
+    if (!s) return start_;
+    const double r = s->n == 0 ? 1.0 : static_cast<double>(k - s->k0) / static_cast<double>(s->n);
+    const double b = quintic(r);
+    Targets t;
+    for (int i = 0; i < 2; ++i) {
+        t.x_m[i] = s->from.x_m[i] + (s->to.x_m[i] - s->from.x_m[i]) * b;
+        t.f_n[i] = s->from.f_n[i] + (s->to.f_n[i] - s->from.f_n[i]) * b;
+    }
+    return t;
+}
+
+}  // namespace hc::sim

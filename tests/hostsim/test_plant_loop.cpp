@@ -1,0 +1,101 @@
+// Closed-loop tests of hostsim's plant loop and figures against a TEST DOUBLE controller
+// (impedance_double.hpp: the paper's law with a constant H), checked against closed forms:
+// the DC force error of eq 8/9 for a constant H, no bounce, timing of the one-step delay.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "figures.hpp"
+#include "impedance_double.hpp"
+#include "plant_loop.hpp"
+
+using namespace hc::sim;
+
+namespace {
+Scenario paper() { return load_scenario("hostsim/scenarios/paper_contact.toml"); }
+
+std::vector<StepRecord> run(const Scenario &sc, hc::test::InProcessPort &port, LoopResult *res) {
+    std::vector<StepRecord> rec;
+    LoopOptions opt;
+    *res = run_plant(sc, port, opt, [&](const StepRecord &r) { rec.push_back(r); });
+    return rec;
+}
+}  // namespace
+
+TEST(PlantLoop, ConstantGainReachesTheClosedFormDcForce) {
+    const Scenario sc = paper();
+    hc::test::InProcessPort port;
+    LoopResult res;
+    const auto rec = run(sc, port, &res);
+    ASSERT_EQ(res.steps, std::lround(sc.duration_s / sc.control_step_s));
+    EXPECT_EQ(res.deadline_misses, 0);
+    const Figures f = compute_figures(sc, rec);
+    ASSERT_GE(f.contact_time_s, 0.0);
+    // S_ff = 1 / (1 + E h / Kp), f_e = S_ff (f_d - E (z_d - z_o)).
+    const double E = sc.surface.stiffness_n_per_m, sff = 1.0 / (1.0 + E * port.ctl.h / port.ctl.kp);
+    const double zd = -0.0002, zo = sc.surface.z_m + sc.tool_radius_m, fd = -10.0;
+    const double want = sff * (fd - E * (zd - zo));
+    EXPECT_NEAR(f.force_ss_error_n, want, 0.02 * std::fabs(want) + 0.01)
+        << "closed form " << want << " N, measured " << f.force_ss_error_n << " N";
+    // The same through figures.hpp's eq 8 with S_fx = -E S_ff (f_e = f_d - f_s convention).
+    SampledDc dc;
+    dc.sff[1][1] = sff;
+    dc.sfx[1][1] = -E * sff;
+    Targets hold{{2.0, zd}, {0.0, fd}};
+    EXPECT_NEAR(predict_force_ss_error_z(dc, hold, zo), want, 1e-12);
+    EXPECT_EQ(f.bounces_after_first_contact, 0);
+    EXPECT_LT(f.x_tracking_rms_m, 0.01);
+    std::printf("double: contact %.4f s, peak %.2f N, final %.2f N, overshoot %.3f, settling %.3f s, "
+                "ss %.4f N (closed form %.4f), x rms %.5f m\n",
+                f.contact_time_s, f.impact_peak_force_n, f.force_final_n, f.force_overshoot_rel,
+                f.force_settling_time_s, f.force_ss_error_n, want, f.x_tracking_rms_m);
+}
+
+// The torque answering step k acts from t_k+1: with a double that answers a constant torque
+// only from step 5 on, the state at t_6 is the first to differ from free fall.
+TEST(PlantLoop, MissingAnswersAreCountedHeldAndZeroedByTheWatchdog) {
+    Scenario sc = paper();
+    sc.duration_s = 0.2;
+    hc::test::InProcessPort port;
+    port.drop_every = 10;
+    LoopResult res;
+    run(sc, port, &res);
+    EXPECT_EQ(res.deadline_misses, 20);
+    EXPECT_EQ(res.watchdog_zeroed_steps, 0);  // a single miss is held, not zeroed
+    hc::test::InProcessPort dead;
+    dead.drop_every = 1;  // never answers
+    run(sc, dead, &res);
+    EXPECT_EQ(res.deadline_misses, 200);
+    EXPECT_EQ(res.watchdog_zeroed_steps, 200 - 19);  // 20 ms watchdog at 1 ms
+}
+
+// The torque answering step k acts over [t_k+1, t_k+2): a port that answers a torque only to
+// step 5 leaves the samples at t_0..t_6 equal to those of a run with zero torque, and t_7 not.
+namespace {
+class OneShotPort : public ControllerPort {
+  public:
+    long answer_step = -1;
+    long n = 0;
+    void send_command(const SetpointCmd &) override {}
+    void send_sensors(uint8_t, const SensorSample &) override {}
+    TorqueWait wait_torque(uint8_t, bool, double, int64_t, TorqueAnswer *out) override {
+        out->tau_nm = (n++ == answer_step) ? Vec2{50.0, 0.0} : Vec2{0.0, 0.0};
+        return TorqueWait::kGot;
+    }
+};
+}  // namespace
+
+TEST(PlantLoop, TorqueActsOneControlStepAfterTheSamplesItAnswers) {
+    Scenario sc = paper();
+    sc.duration_s = 0.01;
+    OneShotPort zero, shot;
+    shot.answer_step = 5;
+    std::vector<StepRecord> a, b;
+    run_plant(sc, zero, LoopOptions{}, [&](const StepRecord &r) { a.push_back(r); });
+    run_plant(sc, shot, LoopOptions{}, [&](const StepRecord &r) { b.push_back(r); });
+    ASSERT_EQ(a.size(), 10u);
+    for (size_t k = 0; k <= 6; ++k) EXPECT_EQ(a[k].truth.q_rad[0], b[k].truth.q_rad[0]) << "k = " << k;
+    EXPECT_GT(b[7].truth.qd_rad_s[0] - a[7].truth.qd_rad_s[0], 0.0);
+    EXPECT_EQ(b[6].tau_applied_nm[0], 50.0);
+    EXPECT_EQ(b[5].tau_applied_nm[0], 0.0);
+}

@@ -1,0 +1,99 @@
+// Scenario parsing: the shipped files load, `base` overlays key by key, and every kind of bad
+// input is refused with a message naming the file, the line and the condition.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "scenario.hpp"
+
+using hc::sim::parse_scenario;
+using hc::sim::Scenario;
+
+namespace {
+const char *kGood = R"(name = "t"
+duration_s = 1.0
+[arm]
+start_m = [2.0, 0.02]
+[surface]
+z_m = -0.01
+[[setpoint]]
+t_s = 0.0
+x_m = 2.0
+z_m = 0.02
+[[setpoint]]
+t_s = 0.5
+x_m = 2.0
+z_m = -0.001
+fz_n = -10.0
+ramp_s = 0.2
+[figures]
+hold_s = [0.5, 1.0]
+slide_s = [0.5, 1.0]
+contact_end_s = 1.0
+)";
+
+// Parses text, expects a failure whose message contains every piece of want.
+void expect_error(const std::string &text, const std::vector<std::string> &want) {
+    try {
+        parse_scenario(text, "x.toml");
+        ADD_FAILURE() << "expected an error containing '" << want[0] << "', got none";
+    } catch (const std::runtime_error &e) {
+        for (const auto &w : want)
+            EXPECT_NE(std::string(e.what()).find(w), std::string::npos)
+                << "expected '" << w << "' in: " << e.what();
+    }
+}
+
+std::string replace(std::string s, const std::string &from, const std::string &to) {
+    const auto p = s.find(from);
+    EXPECT_NE(p, std::string::npos) << from;
+    return s.replace(p, from.size(), to);
+}
+}  // namespace
+
+TEST(Scenario, GoodTextParsesWithDefaults) {
+    const Scenario s = parse_scenario(kGood, "x.toml");
+    EXPECT_EQ(s.name, "t");
+    EXPECT_EQ(s.design, "lee_yae_example");
+    EXPECT_DOUBLE_EQ(s.surface.stiffness_n_per_m, 1e5);
+    EXPECT_DOUBLE_EQ(s.control_step_s, 1e-3);
+    EXPECT_DOUBLE_EQ(s.physics_step_s, 1e-4);
+    ASSERT_EQ(s.setpoints.size(), 2u);
+    EXPECT_DOUBLE_EQ(s.setpoints[1].fz_n, -10.0);
+    EXPECT_DOUBLE_EQ(s.setpoints[1].ramp_s, 0.2);
+}
+
+TEST(Scenario, ShippedFilesLoadAndBaseOverlays) {
+    const Scenario p = hc::sim::load_scenario("hostsim/scenarios/paper_contact.toml");
+    EXPECT_EQ(p.name, "paper_contact");
+    EXPECT_DOUBLE_EQ(p.surface.stiffness_n_per_m, 1e5);
+    for (const char *k : {"1e4", "1e6"}) {
+        const Scenario s = hc::sim::load_scenario(std::string("hostsim/scenarios/stiffness_") + k + ".toml");
+        EXPECT_EQ(s.name, std::string("stiffness_") + k);
+        EXPECT_DOUBLE_EQ(s.surface.stiffness_n_per_m, std::stod(k));
+        EXPECT_DOUBLE_EQ(s.surface.z_m, p.surface.z_m);  // from the base
+        EXPECT_EQ(s.setpoints.size(), p.setpoints.size());
+        EXPECT_EQ(s.description.find("paper_contact on"), 0u);
+    }
+}
+
+TEST(Scenario, ErrorsNameFileLineAndCondition) {
+    expect_error(replace(kGood, "z_m = -0.01", "z_m = -0.01\nstifness_n_per_m = 1e5"),
+                 {"x.toml:7:", "unknown key 'stifness_n_per_m' in [surface]"});
+    expect_error(replace(kGood, "duration_s = 1.0\n", ""), {"x.toml", "missing key 'duration_s'"});
+    expect_error(replace(kGood, "duration_s = 1.0", "duration_s = \"long\""), {"x.toml:2:", "'duration_s' must be a number"});
+    expect_error(replace(kGood, "duration_s = 1.0", "duration_s = -1.0"), {"x.toml:2:", "out of range"});
+    expect_error(replace(kGood, "z_m = -0.01", "z_m = -0.01\nstiffness_n_per_m = 0"), {"x.toml:7:", "'stiffness_n_per_m'"});
+    expect_error(replace(kGood, "t_s = 0.5", "t_s = 0.0"), {"strictly increasing t_s"});
+    expect_error(replace(kGood, "t_s = 0.0", "t_s = 0.1"), {"first [[setpoint]] must be at t_s = 0"});
+    expect_error(replace(kGood, "z_m = 0.02", "z_m = 0.02\nfz_n = nan"), {"'fz_n' must be finite"});
+    expect_error(replace(kGood, "hold_s = [0.5, 1.0]", "hold_s = [0.5]"), {"'hold_s' must be an array of 2 numbers"});
+    expect_error(replace(kGood, "hold_s = [0.5, 1.0]", "hold_s = [0.9, 0.5]"), {"hold_s must be [begin, end]"});
+    expect_error(replace(kGood, "name = \"t\"", "name = \"a b\""), {"'name' may hold only"});
+    expect_error(replace(kGood, "[surface]\nz_m = -0.01", "[surface]\nz_m = 0.05"), {"start_m must put the tool above the surface"});
+    expect_error(std::string(kGood) + "[sim]\nphysics_step_s = 0.0003\n", {"whole multiple"});
+    expect_error(replace(kGood, "start_m = [2.0, 0.02]", "start_m = [5.0, 0.0]"), {"x.toml", "out of the arm's reach"});
+    expect_error("name = \"t\"\nduration_s = [", {"x.toml:2:", "TOML syntax error"});
+    expect_error(replace(kGood, "[figures]", "[figurs]"), {"unknown key 'figurs'"});
+    expect_error("base = \"does_not_exist.toml\"\n", {"does_not_exist.toml: cannot open scenario file"});
+}
