@@ -1,0 +1,71 @@
+# hostsim/telemetry.mk: LCM telemetry (issue 8). Owned by the telemetry engineer; hostsim.mk is
+# the hostsim engineer's. Everything lcm-gen writes goes to $(BUILD)/lcm/ (never committed).
+#
+# For other .mk files (hostsim links the publisher):
+#   TELEM_INC     include flags for hc_telem.h and the generated types (and LCM's own)
+#   TELEM_LIB     $(BUILD)/lib/libhc_telem.a: publisher + generated C types
+#   TELEM_LDLIBS  libraries to link after TELEM_LIB (pkg-config lcm)
+#   TELEM_GEN_H   generated headers: make them an order-only prerequisite (| $(TELEM_GEN_H)) of
+#                 every object that includes hc_telem.h, so a clean parallel build generates first
+#   TELEM_JAR     jar of the Java types for lcm-spy
+#   TELEM_TOOLS   lcm2csv, can2lcm, hc-telem-testpub in $(BIN)
+
+LCM_CFLAGS := $(shell pkg-config --cflags lcm 2>/dev/null)
+LCM_LIBS   := $(shell pkg-config --libs lcm 2>/dev/null)
+ifeq ($(strip $(LCM_LIBS)),)
+  $(warning telemetry: `pkg-config lcm` failed: install liblcm-dev and libglib2.0-dev (make deps))
+  LCM_LIBS := -llcm
+endif
+
+LCMTYPES      := $(sort $(wildcard hostsim/lcmtypes/*.lcm))
+LCMGEN        := hostsim/lcmtypes/lcmgen.sh
+LCMGEN_C      := $(BUILD)/lcm/c
+LCMGEN_C_SRCS := $(patsubst hostsim/lcmtypes/%.lcm,$(LCMGEN_C)/hinfcontact_%.c,$(LCMTYPES))
+LCMGEN_C_HDRS := $(LCMGEN_C_SRCS:.c=.h)
+LCMGEN_C_OBJS := $(patsubst $(LCMGEN_C)/%.c,$(BUILD)/lcmobj/%.o,$(LCMGEN_C_SRCS))
+
+TELEM_INC    := -Ihostsim/telemetry -I$(LCMGEN_C) $(LCM_CFLAGS)
+TELEM_LIB    := $(BUILD)/lib/libhc_telem.a
+TELEM_LDLIBS := $(LCM_LIBS)
+TELEM_GEN_H  := $(LCMGEN_C_HDRS)
+
+# lcm-gen (C). One stamp for all types: lcmgen.sh leaves unchanged files (and their mtimes) alone.
+$(BUILD)/lcm/c.stamp: $(LCMTYPES) $(LCMGEN)
+	$(call say,LCMGEN,$(BUILD)/lcm/c)
+	$(Q)$(LCMGEN) c $(LCMGEN_C) $(LCMTYPES)
+	@touch $@
+$(LCMGEN_C_SRCS) $(LCMGEN_C_HDRS): $(BUILD)/lcm/c.stamp ;
+
+# lcm-gen's C is third-party code: built with relaxed warnings (it compares function and object
+# pointers and has unused parameters), never with our -pedantic.
+$(BUILD)/lcmobj/%.o: $(LCMGEN_C)/%.c $(LCMGEN_C_HDRS)
+	$(call say,CC,$<)
+	@mkdir -p $(@D)
+	$(Q)$(CC) -std=gnu99 $(OPT) -Wall -Werror -Wno-unused-parameter -Wno-format $(LCM_CFLAGS) \
+	  -I$(LCMGEN_C) -c $< -o $@
+
+TELEM_LIB_SRCS := hostsim/telemetry/hc_telem.c
+TELEM_SRCS     := $(TELEM_LIB_SRCS)
+$(foreach f,$(TELEM_SRCS),$(eval EXTRA_CFLAGS_$(f) := $(TELEM_INC)))
+TELEM_OBJS     := $(patsubst %.c,$(BUILD)/obj/%.o,$(TELEM_SRCS))
+$(TELEM_OBJS): | $(LCMGEN_C_HDRS)
+
+$(TELEM_LIB): $(patsubst %.c,$(BUILD)/obj/%.o,$(TELEM_LIB_SRCS)) $(LCMGEN_C_OBJS)
+	$(call say,AR,$@)
+	@mkdir -p $(@D)
+	$(Q)rm -f $@ && ar rcs $@ $^
+
+ALL_TARGETS += $(TELEM_LIB)
+
+# ---- tests/telemetry -----------------------------------------------------------------------
+TELEM_TEST_BIN := $(BIN)/tests/telemetry
+TELEM_CTESTS   := test_lcmtypes test_telem
+$(foreach t,$(TELEM_CTESTS),$(eval EXTRA_CFLAGS_tests/telemetry/$(t).c := $(TELEM_INC)))
+$(patsubst %,$(BUILD)/obj/tests/telemetry/%.o,$(TELEM_CTESTS)): | $(LCMGEN_C_HDRS)
+
+$(TELEM_TEST_BIN)/%: $(BUILD)/obj/tests/telemetry/%.o $(TELEM_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) $^ -o $@ -lcmocka $(TELEM_LDLIBS) -lm
+
+TEST_SUITES += $(patsubst %,$(TELEM_TEST_BIN)/%,$(TELEM_CTESTS))
