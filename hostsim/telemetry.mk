@@ -44,8 +44,9 @@ $(BUILD)/lcmobj/%.o: $(LCMGEN_C)/%.c $(LCMGEN_C_HDRS)
 	$(Q)$(CC) -std=gnu99 $(OPT) -Wall -Werror -Wno-unused-parameter -Wno-format $(LCM_CFLAGS) \
 	  -I$(LCMGEN_C) -c $< -o $@
 
-TELEM_LIB_SRCS := hostsim/telemetry/hc_telem.c
-TELEM_SRCS     := $(TELEM_LIB_SRCS)
+TELEM_LIB_SRCS := hostsim/telemetry/hc_telem.c hostsim/telemetry/lcm_csv.c
+TELEM_TOOL_SRCS := hostsim/telemetry/lcm2csv.c
+TELEM_SRCS     := $(TELEM_LIB_SRCS) $(TELEM_TOOL_SRCS)
 $(foreach f,$(TELEM_SRCS),$(eval EXTRA_CFLAGS_$(f) := $(TELEM_INC)))
 TELEM_OBJS     := $(patsubst %.c,$(BUILD)/obj/%.o,$(TELEM_SRCS))
 $(TELEM_OBJS): | $(LCMGEN_C_HDRS)
@@ -55,11 +56,17 @@ $(TELEM_LIB): $(patsubst %.c,$(BUILD)/obj/%.o,$(TELEM_LIB_SRCS)) $(LCMGEN_C_OBJS
 	@mkdir -p $(@D)
 	$(Q)rm -f $@ && ar rcs $@ $^
 
-ALL_TARGETS += $(TELEM_LIB)
+$(BIN)/lcm2csv: $(BUILD)/obj/hostsim/telemetry/lcm2csv.o $(TELEM_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) $^ -o $@ $(TELEM_LDLIBS)
+
+TELEM_TOOLS := $(BIN)/lcm2csv
+ALL_TARGETS += $(TELEM_LIB) $(TELEM_TOOLS)
 
 # ---- tests/telemetry -----------------------------------------------------------------------
 TELEM_TEST_BIN := $(BIN)/tests/telemetry
-TELEM_CTESTS   := test_lcmtypes test_telem
+TELEM_CTESTS   := test_lcmtypes test_telem test_lcm_csv
 $(foreach t,$(TELEM_CTESTS),$(eval EXTRA_CFLAGS_tests/telemetry/$(t).c := $(TELEM_INC)))
 $(patsubst %,$(BUILD)/obj/tests/telemetry/%.o,$(TELEM_CTESTS)): | $(LCMGEN_C_HDRS)
 
@@ -69,3 +76,5 @@ $(TELEM_TEST_BIN)/%: $(BUILD)/obj/tests/telemetry/%.o $(TELEM_LIB)
 	$(Q)$(CC) $(LDFLAGS) $^ -o $@ -lcmocka $(TELEM_LDLIBS) -lm
 
 TEST_SUITES += $(patsubst %,$(TELEM_TEST_BIN)/%,$(TELEM_CTESTS))
+EXTRA_CFLAGS_tests/telemetry/test_lcm_csv.c += -DLCM2CSV='"$(BIN)/lcm2csv"'
+TEST_DEPS += $(BIN)/lcm2csv

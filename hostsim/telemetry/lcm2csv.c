@@ -1,0 +1,40 @@
+/* lcm2csv: LCM log -> CSV of the telemetry channels (see lcm_csv.h for the columns).
+ *
+ *   lcm2csv LOG OUTDIR        every known channel in LOG to OUTDIR/<CHANNEL>.csv
+ *   lcm2csv -c CHANNEL LOG    one channel to stdout
+ *
+ * Exit status 0 when every event of a known channel decoded, 1 otherwise (messages on stderr),
+ * 2 on usage errors. */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "lcm_csv.h"
+
+static int usage(void)
+{
+    fputs("usage: lcm2csv LOG OUTDIR | lcm2csv -c CHANNEL LOG\n"
+          "  channels: HC_TRUTH HC_CONTROLLER HC_BUS\n", stderr);
+    return 2;
+}
+
+int main(int argc, char **argv)
+{
+    int rc;
+    if (argc == 4 && strcmp(argv[1], "-c") == 0) {
+        rc = hc_lcm_csv_convert(argv[3], argv[2], stdout, NULL, stderr);
+        if (fflush(stdout) != 0) rc = -EIO;
+    } else if (argc == 3 && argv[1][0] != '-') {
+        if (mkdir(argv[2], 0777) != 0 && errno != EEXIST) {
+            fprintf(stderr, "lcm2csv: %s: cannot create: %s\n", argv[2], strerror(errno));
+            return 1;
+        }
+        rc = hc_lcm_csv_convert(argv[1], NULL, NULL, argv[2], stderr);
+    } else {
+        return usage();
+    }
+    if (rc == -EINVAL) return 2;
+    return rc == 0 ? 0 : 1;
+}
