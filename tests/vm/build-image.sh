@@ -14,6 +14,7 @@
 # Which kernel: $VM_KERNEL_PKG (e.g. linux-image-6.1.0-58-amd64) if set; else the newest one
 # already cached; else the package that `apt-cache depends linux-image-amd64` names, fetched with
 # `apt-get download` (one package, never the glob of all kernels).
+# WITH_VCAN_BUSYBOX overrides the static busybox put in the initramfs [/bin/busybox].
 # Fails loudly (exit 1, message starting "with-vcan:") when a tool, the package, or a module is
 # missing.
 set -euo pipefail
@@ -34,12 +35,6 @@ MOD_DIRS="drivers/virtio drivers/net/can net/can net/9p fs/9p fs/netfs fs/fscach
 for tool in dpkg-deb modinfo cpio gzip find flock; do
   command -v "$tool" >/dev/null || die "'$tool' not found (Debian packages: dpkg, kmod, cpio, gzip, findutils, util-linux)"
 done
-busybox=/bin/busybox
-[[ -x $busybox ]] || die "$busybox not found: install busybox-static (apt-get install busybox-static)"
-[[ $(head -c4 "$busybox" | tail -c3) == ELF ]] || die "$busybox is not an ELF binary"
-if LC_ALL=C ldd "$busybox" 2>&1 | grep -q '=>'; then
-  die "$busybox is dynamically linked; the initramfs needs busybox-static (apt-get install busybox-static)"
-fi
 [[ -f $init_src ]] || die "missing $init_src"
 
 mkdir -p "$vmdir"
@@ -145,6 +140,12 @@ initrd=$vmdir/initramfs-$kver.cpio.gz
 if [[ -f $initrd && $initrd -nt $init_src && $initrd -nt ${BASH_SOURCE[0]} && $initrd -nt $kdir/vmlinuz ]]; then
   printf 'KERNEL=%s\nINITRD=%s\n' "$boot" "$initrd"
   exit 0
+fi
+busybox=${WITH_VCAN_BUSYBOX:-/bin/busybox}
+[[ -x $busybox ]] || die "$busybox not found: install busybox-static (apt-get install busybox-static)"
+[[ $(head -c4 "$busybox" | tail -c3) == ELF ]] || die "$busybox is not an ELF binary"
+if LC_ALL=C ldd "$busybox" 2>&1 | grep -q '=>'; then
+  die "$busybox is dynamically linked; the initramfs needs busybox-static (apt-get install busybox-static)"
 fi
 say "building $initrd"
 stage=$(mktemp -d "$vmdir/.initramfs.XXXXXX")
