@@ -56,7 +56,13 @@ elif kver=$(pick_cached) && [[ -n $kver ]]; then
   pkg=linux-image-$kver
 else
   command -v apt-cache >/dev/null || die "no cached kernel in $vmdir/kernel and no apt-cache to find one"
-  pkg=$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/ {print $2; exit}')
+  kernel_dep() { apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/ {print $2; exit}'; }
+  pkg=$(kernel_dep)
+  if [[ -z $pkg && $(id -u) -eq 0 ]]; then
+    say "apt-cache knows no linux-image-amd64; running apt-get update once"
+    apt-get update -q >&2 || true
+    pkg=$(kernel_dep)
+  fi
   [[ -n $pkg ]] || die "apt-cache depends linux-image-amd64 names no linux-image-<version> package (run 'apt-get update' first, or set VM_KERNEL_PKG)"
   kver=${pkg#linux-image-}
 fi
