@@ -1,0 +1,191 @@
+// norms.cpp: see norms.hpp.
+#include "norms.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "ss_ops.hpp"
+
+namespace hc {
+
+FreqResp::FreqResp(const StateSpace& G) : ts_(G.ts) {
+    check_ss(G, "FreqResp");
+    D_ = G.D;
+    if (G.nx() == 0) {
+        H_ = Mat(0, 0);
+        Bt_ = Mat(0, G.nu());
+        Ct_ = Mat(G.ny(), 0);
+        return;
+    }
+    Eigen::HessenbergDecomposition<Mat> hd(G.A);
+    const Mat Q = hd.matrixQ();
+    H_ = hd.matrixH();
+    Bt_ = Q.transpose() * G.B;
+    Ct_ = G.C * Q;
+}
+
+CMat FreqResp::at_s(cplx s) const {
+    const auto n = H_.rows();
+    CMat M = -H_.cast<cplx>();
+    M.diagonal().array() += s;
+    CMat X = Bt_.cast<cplx>();
+    // Upper Hessenberg LU with partial pivoting between rows k and k+1.
+    for (Eigen::Index k = 0; k + 1 < n; ++k) {
+        if (std::abs(M(k + 1, k)) > std::abs(M(k, k))) {
+            M.row(k).swap(M.row(k + 1));
+            X.row(k).swap(X.row(k + 1));
+        }
+        if (M(k + 1, k) == 0.0) continue;
+        const cplx l = M(k + 1, k) / M(k, k);
+        M.row(k + 1).tail(n - k) -= l * M.row(k).tail(n - k);
+        X.row(k + 1) -= l * X.row(k);
+    }
+    for (Eigen::Index i = n - 1; i >= 0; --i) {
+        if (M(i, i) == 0.0) throw NumericsError("FreqResp: evaluation point is a pole of the system");
+        for (Eigen::Index j = i + 1; j < n; ++j) X.row(i) -= M(i, j) * X.row(j);
+        X.row(i) /= M(i, i);
+    }
+    return D_.cast<cplx>() + Ct_.cast<cplx>() * X;
+}
+
+CMat FreqResp::at_w(double w) const {
+    if (ts_ > 0.0) return at_s(std::polar(1.0, w * ts_));
+    return at_s(cplx(0.0, w));
+}
+
+double sigma_max(const CMat& M) {
+    if (M.size() == 0) return 0.0;
+    Eigen::JacobiSVD<CMat> svd(M);
+    return svd.singularValues()(0);
+}
+
+CVec poles(const StateSpace& G) {
+    if (G.nx() == 0) return CVec(0);
+    Eigen::EigenSolver<Mat> es(G.A, false);
+    if (es.info() != Eigen::Success) throw NumericsError("poles: eigenvalue iteration did not converge");
+    return es.eigenvalues();
+}
+
+bool is_stable(const StateSpace& G, double margin) {
+    const CVec p = poles(G);
+    for (Eigen::Index i = 0; i < p.size(); ++i) {
+        if (G.is_discrete() ? !(std::abs(p(i)) < 1.0 - margin) : !(p(i).real() < -margin)) return false;
+    }
+    return true;
+}
+
+NormResult hinf_norm(const StateSpace& Gin, double rel_tol) {
+    check_ss(Gin, "hinf_norm");
+    if (!is_stable(Gin)) throw NumericsError("hinf_norm: system is not stable (the H-infinity norm is infinite)");
+    const bool disc = Gin.is_discrete();
+    const StateSpace G = disc ? bilinear_d2c(Gin) : Gin;
+    const double alpha = disc ? 2.0 / Gin.ts : 0.0;
+    auto to_w = [&](double wc) {
+        if (!disc) return wc;
+        if (std::isinf(wc)) return M_PI / Gin.ts;
+        return 2.0 / Gin.ts * std::atan(wc / alpha);
+    };
+    NormResult r;
+    r.value = sigma_max(G.D.cast<cplx>());
+    r.peak_w = std::numeric_limits<double>::infinity();
+    const auto n = G.nx();
+    if (n == 0 || G.nu() == 0 || G.ny() == 0) {
+        r.peak_w = to_w(r.peak_w);
+        return r;
+    }
+    FreqResp fr(G);
+    auto try_w = [&](double w) {
+        const double s = sigma_max(fr.at_w(w));
+        if (s > r.value) {
+            r.value = s;
+            r.peak_w = w;
+        }
+        return s;
+    };
+    try_w(0.0);
+    const CVec p = poles(G);
+    for (Eigen::Index i = 0; i < p.size(); ++i) try_w(std::abs(p(i)));
+    const Mat& A = G.A;
+    const Mat& B = G.B;
+    const Mat& C = G.C;
+    const Mat& D = G.D;
+    const auto m = G.nu(), q = G.ny();
+    for (int it = 0; it < 60; ++it) {
+        if (r.value == 0.0) break;
+        const double g = (1.0 + 2.0 * rel_tol) * r.value;
+        // H = [A + B R^-1 D^T C, B R^-1 B^T; -C^T (I + D R^-1 D^T) C, -(A + B R^-1 D^T C)^T],
+        // R = g^2 I - D^T D: j w is an eigenvalue iff g is a singular value of G(j w).
+        const Mat R = g * g * Mat::Identity(m, m) - D.transpose() * D;
+        Eigen::LLT<Mat> llt(R);
+        const Mat F = A + B * llt.solve(D.transpose() * C);
+        Mat H(2 * n, 2 * n);
+        H << F, B * llt.solve(B.transpose()),
+            -C.transpose() * (Mat::Identity(q, q) + D * llt.solve(D.transpose())) * C, -F.transpose();
+        Eigen::EigenSolver<Mat> es(H, false);
+        if (es.info() != Eigen::Success) throw NumericsError("hinf_norm: Hamiltonian eigenvalues did not converge");
+        const CVec ev = es.eigenvalues();
+        std::vector<double> ws;
+        const double hscale = H.norm();
+        for (Eigen::Index i = 0; i < ev.size(); ++i) {
+            const double tol = 1e-8 * std::abs(ev(i)) + 1e-13 * hscale + 1e-300;
+            if (std::abs(ev(i).real()) <= tol && ev(i).imag() >= 0.0) ws.push_back(ev(i).imag());
+        }
+        if (ws.empty()) break;
+        std::sort(ws.begin(), ws.end());
+        const double before = r.value;
+        if (ws.size() == 1) {
+            try_w(ws[0]);
+        } else {
+            for (size_t i = 0; i + 1 < ws.size(); ++i) {
+                const double lo = ws[i], hi = ws[i + 1];
+                try_w(lo > 0.0 ? std::sqrt(lo * hi) : 0.5 * hi);
+            }
+        }
+        if (!(r.value > before)) break;
+    }
+    r.peak_w = to_w(r.peak_w);
+    return r;
+}
+
+double h2_norm(const StateSpace& G) {
+    check_ss(G, "h2_norm");
+    if (!is_stable(G)) throw NumericsError("h2_norm: system is not stable");
+    if (G.is_discrete()) {
+        const Mat P = dlyap(G.A, G.B * G.B.transpose());
+        return std::sqrt(std::max(0.0, (G.C * P * G.C.transpose() + G.D * G.D.transpose()).trace()));
+    }
+    if (G.D.norm() != 0.0) throw NumericsError("h2_norm: continuous system with D != 0 has infinite H2 norm");
+    const Mat P = lyap(G.A, G.B * G.B.transpose());
+    return std::sqrt(std::max(0.0, (G.C * P * G.C.transpose()).trace()));
+}
+
+namespace {
+// Square-root factor R with R R^T = P for symmetric P >= 0 (negative rounding clipped to 0).
+Mat sqrt_factor(const Mat& P) {
+    Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (P + P.transpose()));
+    Vec d = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+    return es.eigenvectors() * d.asDiagonal();
+}
+}  // namespace
+
+Vec hankel_sv(const StateSpace& G) {
+    check_ss(G, "hankel_sv");
+    if (!is_stable(G)) throw NumericsError("hankel_sv: system is not stable");
+    if (G.nx() == 0) return Vec(0);
+    Mat P, Q;
+    if (G.is_discrete()) {
+        P = dlyap(G.A, G.B * G.B.transpose());
+        Q = dlyap(G.A.transpose(), G.C.transpose() * G.C);
+    } else {
+        P = lyap(G.A, G.B * G.B.transpose());
+        Q = lyap(G.A.transpose(), G.C.transpose() * G.C);
+    }
+    const Mat M = sqrt_factor(Q).transpose() * sqrt_factor(P);
+    Eigen::JacobiSVD<Mat> svd(M);
+    return svd.singularValues();
+}
+
+}  // namespace hc

@@ -1,0 +1,284 @@
+// ss_ops.cpp: see ss_ops.hpp.
+#include "ss_ops.hpp"
+
+#include <Eigen/SVD>
+#include <cmath>
+#include <sstream>
+
+namespace hc {
+
+void check_ss(const StateSpace& G, const char* who) {
+    const auto n = G.A.rows();
+    if (G.A.cols() != n || G.B.rows() != n || G.C.cols() != n || G.D.rows() != G.C.rows() ||
+        G.D.cols() != G.B.cols()) {
+        std::ostringstream m;
+        m << who << ": inconsistent state-space sizes (A " << G.A.rows() << "x" << G.A.cols() << ", B "
+          << G.B.rows() << "x" << G.B.cols() << ", C " << G.C.rows() << "x" << G.C.cols() << ", D " << G.D.rows()
+          << "x" << G.D.cols() << ")";
+        throw NumericsError(m.str());
+    }
+    if (!(G.A.allFinite() && G.B.allFinite() && G.C.allFinite() && G.D.allFinite()))
+        throw NumericsError(std::string(who) + ": non-finite entries");
+    if (!(G.ts >= 0.0) || !std::isfinite(G.ts)) throw NumericsError(std::string(who) + ": ts must be >= 0");
+}
+
+static void check_ts(const StateSpace& a, const StateSpace& b, const char* who) {
+    if (a.ts != b.ts) throw NumericsError(std::string(who) + ": systems have different sample times");
+}
+
+StateSpace gain(const Mat& D, double ts) {
+    StateSpace G;
+    G.A = Mat(0, 0);
+    G.B = Mat(0, D.cols());
+    G.C = Mat(D.rows(), 0);
+    G.D = D;
+    G.ts = ts;
+    return G;
+}
+
+StateSpace series(const StateSpace& G1, const StateSpace& G2) {
+    check_ss(G1, "series");
+    check_ss(G2, "series");
+    check_ts(G1, G2, "series");
+    if (G1.ny() != G2.nu()) throw NumericsError("series: outputs of G1 do not match inputs of G2");
+    const auto n1 = G1.nx(), n2 = G2.nx();
+    StateSpace G;
+    G.ts = G1.ts;
+    G.A = Mat::Zero(n1 + n2, n1 + n2);
+    G.A.topLeftCorner(n1, n1) = G1.A;
+    G.A.bottomLeftCorner(n2, n1) = G2.B * G1.C;
+    G.A.bottomRightCorner(n2, n2) = G2.A;
+    G.B.resize(n1 + n2, G1.nu());
+    G.B << G1.B, G2.B * G1.D;
+    G.C.resize(G2.ny(), n1 + n2);
+    G.C << G2.D * G1.C, G2.C;
+    G.D = G2.D * G1.D;
+    return G;
+}
+
+StateSpace parallel(const StateSpace& G1, const StateSpace& G2) {
+    check_ss(G1, "parallel");
+    check_ss(G2, "parallel");
+    check_ts(G1, G2, "parallel");
+    if (G1.nu() != G2.nu() || G1.ny() != G2.ny()) throw NumericsError("parallel: systems have different sizes");
+    const auto n1 = G1.nx(), n2 = G2.nx();
+    StateSpace G;
+    G.ts = G1.ts;
+    G.A = Mat::Zero(n1 + n2, n1 + n2);
+    G.A.topLeftCorner(n1, n1) = G1.A;
+    G.A.bottomRightCorner(n2, n2) = G2.A;
+    G.B.resize(n1 + n2, G1.nu());
+    G.B << G1.B, G2.B;
+    G.C.resize(G1.ny(), n1 + n2);
+    G.C << G1.C, G2.C;
+    G.D = G1.D + G2.D;
+    return G;
+}
+
+StateSpace append(const StateSpace& G1, const StateSpace& G2) {
+    check_ss(G1, "append");
+    check_ss(G2, "append");
+    check_ts(G1, G2, "append");
+    const auto n1 = G1.nx(), n2 = G2.nx();
+    StateSpace G;
+    G.ts = G1.ts;
+    G.A = Mat::Zero(n1 + n2, n1 + n2);
+    G.A.topLeftCorner(n1, n1) = G1.A;
+    G.A.bottomRightCorner(n2, n2) = G2.A;
+    G.B = Mat::Zero(n1 + n2, G1.nu() + G2.nu());
+    G.B.topLeftCorner(n1, G1.nu()) = G1.B;
+    G.B.bottomRightCorner(n2, G2.nu()) = G2.B;
+    G.C = Mat::Zero(G1.ny() + G2.ny(), n1 + n2);
+    G.C.topLeftCorner(G1.ny(), n1) = G1.C;
+    G.C.bottomRightCorner(G2.ny(), n2) = G2.C;
+    G.D = Mat::Zero(G1.ny() + G2.ny(), G1.nu() + G2.nu());
+    G.D.topLeftCorner(G1.ny(), G1.nu()) = G1.D;
+    G.D.bottomRightCorner(G2.ny(), G2.nu()) = G2.D;
+    return G;
+}
+
+StateSpace lft(const StateSpace& P, const StateSpace& K, Eigen::Index ny, Eigen::Index nu) {
+    check_ss(P, "lft");
+    check_ss(K, "lft");
+    check_ts(P, K, "lft");
+    if (ny < 0 || nu < 0 || ny > P.ny() || nu > P.nu() || K.nu() != ny || K.ny() != nu)
+        throw NumericsError("lft: controller size does not match the measured outputs / control inputs");
+    const auto n = P.nx(), nk = K.nx(), m1 = P.nu() - nu, p1 = P.ny() - ny;
+    const Mat B1 = P.B.leftCols(m1), B2 = P.B.rightCols(nu);
+    const Mat C1 = P.C.topRows(p1), C2 = P.C.bottomRows(ny);
+    const Mat D11 = P.D.topLeftCorner(p1, m1), D12 = P.D.topRightCorner(p1, nu);
+    const Mat D21 = P.D.bottomLeftCorner(ny, m1), D22 = P.D.bottomRightCorner(ny, nu);
+    const Mat Rt = Mat::Identity(nu, nu) - K.D * D22;
+    Eigen::FullPivLU<Mat> lu(Rt);
+    if (!lu.isInvertible() || lu.rcond() < 1e-12) throw NumericsError("lft: loop is ill-posed (I - DK D22 singular)");
+    const Mat Mux = lu.solve(K.D * C2), Muk = lu.solve(K.C), Muw = lu.solve(K.D * D21);
+    const Mat Myx = C2 + D22 * Mux, Myk = D22 * Muk, Myw = D21 + D22 * Muw;
+    StateSpace G;
+    G.ts = P.ts;
+    G.A.resize(n + nk, n + nk);
+    G.A << P.A + B2 * Mux, B2 * Muk, K.B * Myx, K.A + K.B * Myk;
+    G.B.resize(n + nk, m1);
+    G.B << B1 + B2 * Muw, K.B * Myw;
+    G.C.resize(p1, n + nk);
+    G.C << C1 + D12 * Mux, D12 * Muk;
+    G.D = D11 + D12 * Muw;
+    return G;
+}
+
+StateSpace feedback(const StateSpace& G, const StateSpace& K, int sign) {
+    check_ss(G, "feedback");
+    check_ss(K, "feedback");
+    if (K.nu() != G.ny() || K.ny() != G.nu()) throw NumericsError("feedback: K does not fit G");
+    if (sign != 1 && sign != -1) throw NumericsError("feedback: sign must be +1 or -1");
+    // P: inputs [r; v], outputs [y; y], with u = r + sign v.
+    const auto m = G.nu(), p = G.ny();
+    StateSpace P;
+    P.ts = G.ts;
+    P.A = G.A;
+    P.B.resize(G.nx(), 2 * m);
+    P.B << G.B, sign * G.B;
+    P.C.resize(2 * p, G.nx());
+    P.C << G.C, G.C;
+    P.D.resize(2 * p, 2 * m);
+    P.D << G.D, sign * G.D, G.D, sign * G.D;
+    return lft(P, K, p, m);
+}
+
+StateSpace scale_io(const StateSpace& G, const Mat& left, const Mat& right) {
+    check_ss(G, "scale_io");
+    if (left.cols() != G.ny() || right.rows() != G.nu()) throw NumericsError("scale_io: sizes do not match");
+    StateSpace H = G;
+    H.B = G.B * right;
+    H.C = left * G.C;
+    H.D = left * G.D * right;
+    return H;
+}
+
+namespace {
+
+// Controllability staircase: returns (Ac, Bc, Cc) of the controllable part in an orthogonal basis.
+void cont_part(const Mat& A, const Mat& B, const Mat& C, double tol, Mat& Ar, Mat& Br, Mat& Cr) {
+    const auto n = A.rows();
+    Mat At = A, Bt = B, Ct = C;
+    const double scale = std::max(1.0, std::sqrt(A.squaredNorm() + B.squaredNorm()));
+    Eigen::Index done = 0;
+    Mat blk = Bt;  // the block whose range extends the controllable subspace (rows done..n-1)
+    while (done < n && blk.cols() > 0) {
+        Eigen::JacobiSVD<Mat> svd(blk, Eigen::ComputeFullU);
+        const Vec& sv = svd.singularValues();
+        Eigen::Index r = 0;
+        while (r < sv.size() && sv(r) > tol * scale) ++r;
+        if (r == 0) break;
+        Mat T = Mat::Identity(n, n);
+        T.bottomRightCorner(n - done, n - done) = svd.matrixU();
+        At = T.transpose() * At * T;
+        Bt = T.transpose() * Bt;
+        Ct = Ct * T;
+        const Eigen::Index prev = done;
+        done += r;
+        if (done >= n) break;
+        blk = At.block(done, prev, n - done, r);
+    }
+    Ar = At.topLeftCorner(done, done);
+    Br = Bt.topRows(done);
+    Cr = Ct.leftCols(done);
+}
+
+}  // namespace
+
+StateSpace minreal(const StateSpace& G, double tol) {
+    check_ss(G, "minreal");
+    const auto n = G.nx();
+    if (tol <= 0.0) tol = std::max<double>(1.0, static_cast<double>(n)) * 1e-12;
+    Mat A1, B1, C1;
+    cont_part(G.A, G.B, G.C, tol, A1, B1, C1);
+    // Observability by duality.
+    Mat A2, B2t, C2t;
+    cont_part(A1.transpose(), C1.transpose(), B1.transpose(), tol, A2, B2t, C2t);
+    StateSpace R;
+    R.ts = G.ts;
+    R.A = A2.transpose();
+    R.B = C2t.transpose();
+    R.C = B2t.transpose();
+    R.D = G.D;
+    return R;
+}
+
+StateSpace tf2ss(const std::vector<double>& num_in, const std::vector<double>& den_in, double ts) {
+    auto strip = [](std::vector<double> v) {
+        size_t i = 0;
+        while (i + 1 < v.size() && v[i] == 0.0) ++i;
+        return std::vector<double>(v.begin() + static_cast<long>(i), v.end());
+    };
+    for (double c : num_in)
+        if (!std::isfinite(c)) throw NumericsError("tf2ss: non-finite numerator coefficient");
+    for (double c : den_in)
+        if (!std::isfinite(c)) throw NumericsError("tf2ss: non-finite denominator coefficient");
+    if (den_in.empty()) throw NumericsError("tf2ss: empty denominator");
+    const std::vector<double> den = strip(den_in);
+    if (den[0] == 0.0) throw NumericsError("tf2ss: denominator is zero");
+    bool zero_num = true;
+    for (double c : num_in) zero_num = zero_num && c == 0.0;
+    if (num_in.empty() || zero_num) return gain(Mat::Zero(1, 1), ts);
+    const std::vector<double> num = strip(num_in);
+    const size_t n = den.size() - 1;
+    if (num.size() > den.size()) throw NumericsError("tf2ss: improper transfer function (numerator degree > denominator degree)");
+    // Normalize: den = s^n + a1 s^{n-1} + ... + an; num padded to length n+1.
+    std::vector<double> a(n + 1), b(n + 1, 0.0);
+    for (size_t i = 0; i <= n; ++i) a[i] = den[i] / den[0];
+    for (size_t i = 0; i < num.size(); ++i) b[n + 1 - num.size() + i] = num[i] / den[0];
+    const double d = b[0];
+    StateSpace G;
+    G.ts = ts;
+    G.A = Mat::Zero(n, n);
+    G.B = Mat::Zero(n, 1);
+    G.C = Mat::Zero(1, n);
+    G.D = Mat::Constant(1, 1, d);
+    // Observable companion form: A(i,0) = -a_{i+1}, A(i,i+1) = 1; B(i) = b_{i+1} - a_{i+1} d; C = e1.
+    for (size_t i = 0; i < n; ++i) {
+        G.A(static_cast<Eigen::Index>(i), 0) = -a[i + 1];
+        if (i + 1 < n) G.A(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(i + 1)) = 1.0;
+        G.B(static_cast<Eigen::Index>(i), 0) = b[i + 1] - a[i + 1] * d;
+    }
+    if (n > 0) G.C(0, 0) = 1.0;
+    return G;
+}
+
+StateSpace bilinear_c2d(const StateSpace& G, double ts) {
+    check_ss(G, "bilinear_c2d");
+    if (G.is_discrete()) throw NumericsError("bilinear_c2d: system is already discrete");
+    if (!(ts > 0.0)) throw NumericsError("bilinear_c2d: ts must be > 0");
+    const double al = 2.0 / ts;
+    const auto n = G.nx();
+    const Mat I = Mat::Identity(n, n);
+    Eigen::FullPivLU<Mat> lu(al * I - G.A);
+    if (n > 0 && !lu.isInvertible()) throw NumericsError("bilinear_c2d: A has an eigenvalue at 2/ts");
+    StateSpace D;
+    D.ts = ts;
+    D.A = n ? Mat(lu.solve(al * I + G.A)) : Mat(0, 0);
+    const Mat MB = n ? Mat(lu.solve(G.B)) : Mat(0, G.nu());
+    D.B = std::sqrt(2.0 * al) * MB;
+    D.C = std::sqrt(2.0 * al) * G.C * (n ? Mat(lu.solve(I)) : Mat(0, 0));
+    D.D = G.D + G.C * MB;
+    return D;
+}
+
+StateSpace bilinear_d2c(const StateSpace& G) {
+    check_ss(G, "bilinear_d2c");
+    if (!G.is_discrete()) throw NumericsError("bilinear_d2c: system is not discrete");
+    const double al = 2.0 / G.ts;
+    const auto n = G.nx();
+    const Mat I = Mat::Identity(n, n);
+    Eigen::FullPivLU<Mat> lu(I + G.A);
+    if (n > 0 && !lu.isInvertible()) throw NumericsError("bilinear_d2c: A has an eigenvalue at -1");
+    StateSpace C;
+    C.ts = 0.0;
+    C.A = n ? Mat(al * lu.solve(G.A - I)) : Mat(0, 0);
+    const Mat MB = n ? Mat(lu.solve(G.B)) : Mat(0, G.nu());
+    C.B = std::sqrt(2.0 * al) * MB;
+    C.C = std::sqrt(2.0 * al) * G.C * (n ? Mat(lu.solve(I)) : Mat(0, 0));
+    C.D = G.D - G.C * MB;
+    return C;
+}
+
+}  // namespace hc

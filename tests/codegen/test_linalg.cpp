@@ -1,0 +1,171 @@
+// Tests for codegen/lib/linalg: ordered Schur, Lyapunov/Stein, Riccati. Independent truths:
+// residuals, symmetry, definiteness, closed-loop eigenvalues, closed forms, exact messages.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "linalg.hpp"
+
+using namespace hc;
+
+namespace {
+Mat rand_mat(int r, int c, unsigned seed) {
+    std::mt19937 g(seed);
+    std::normal_distribution<double> d(0.0, 1.0);
+    Mat M(r, c);
+    for (int i = 0; i < r; ++i)
+        for (int j = 0; j < c; ++j) M(i, j) = d(g);
+    return M;
+}
+Mat stable_mat(int n, unsigned seed) {
+    Mat A = rand_mat(n, n, seed);
+    Eigen::EigenSolver<Mat> es(A);
+    const double shift = es.eigenvalues().real().maxCoeff() + 0.5;
+    return A - shift * Mat::Identity(n, n);
+}
+double rel(const Mat& R, const Mat& X) { return R.norm() / std::max(1.0, X.norm()); }
+}  // namespace
+
+TEST(OrderedSchur, ReconstructsAndOrders) {
+    const Mat A = rand_mat(9, 9, 1);
+    OrderedSchur s = ordered_schur(A, [](cplx l) { return l.real() < 0.0; });
+    const CMat R = s.U * s.T * s.U.adjoint() - A.cast<cplx>();
+    EXPECT_LT(R.norm(), 1e-12 * A.norm()) << "A = U T U^H violated";
+    EXPECT_LT((s.U.adjoint() * s.U - CMat::Identity(9, 9)).norm(), 1e-13);
+    for (int j = 0; j < 9; ++j)
+        for (int i = j + 1; i < 9; ++i) EXPECT_EQ(s.T(i, j), cplx(0.0)) << "T not triangular at " << i << "," << j;
+    Eigen::EigenSolver<Mat> es(A);
+    int nneg = 0;
+    for (int i = 0; i < 9; ++i) nneg += es.eigenvalues()(i).real() < 0.0;
+    EXPECT_EQ(s.nsel, nneg);
+    for (int i = 0; i < 9; ++i) EXPECT_EQ(s.T(i, i).real() < 0.0, i < nneg) << "entry " << i << " out of order";
+}
+
+TEST(OrderedSchur, SwapOfKnownTriangle) {
+    CMat T(2, 2), U = CMat::Identity(2, 2);
+    T << 1.0, 3.0, 0.0, -2.0;
+    const CMat T0 = T;
+    schur_swap(T, U, 0);
+    EXPECT_NEAR(std::abs(T(0, 0) - cplx(-2.0)), 0.0, 1e-15);
+    EXPECT_NEAR(std::abs(T(1, 1) - cplx(1.0)), 0.0, 1e-15);
+    EXPECT_LT((U * T * U.adjoint() - T0).norm(), 1e-14);
+}
+
+TEST(Lyapunov, ResidualSymmetryDefiniteness) {
+    for (int n : {1, 3, 8, 20}) {
+        const Mat A = stable_mat(n, 10 + n);
+        const Mat B = rand_mat(n, 2, 20 + n);
+        const Mat Q = B * B.transpose() + 1e-3 * Mat::Identity(n, n);
+        const Mat X = lyap(A, Q);
+        EXPECT_LT(rel(A * X + X * A.transpose() + Q, X), 1e-9) << "n = " << n;
+        EXPECT_LT((X - X.transpose()).norm(), 1e-14 * X.norm());
+        Eigen::SelfAdjointEigenSolver<Mat> es(X);
+        EXPECT_GT(es.eigenvalues().minCoeff(), 0.0) << "Q > 0 and A stable must give X > 0";
+    }
+}
+
+TEST(Lyapunov, ScalarClosedForm) {
+    // a x + x a + q = 0 -> x = -q / (2 a)
+    Mat A(1, 1), Q(1, 1);
+    A << -3.0;
+    Q << 4.0;
+    EXPECT_NEAR(lyap(A, Q)(0, 0), 4.0 / 6.0, 1e-15);
+    // a x a - x + q = 0 -> x = q / (1 - a^2)
+    A << 0.5;
+    EXPECT_NEAR(dlyap(A, Q)(0, 0), 4.0 / 0.75, 1e-14);
+}
+
+TEST(Lyapunov, SteinResidual) {
+    for (int n : {2, 7, 15}) {
+        Mat A = rand_mat(n, n, 40 + n);
+        Eigen::EigenSolver<Mat> es(A);
+        A /= 1.25 * es.eigenvalues().cwiseAbs().maxCoeff();
+        const Mat B = rand_mat(n, 3, 50 + n);
+        const Mat Q = B * B.transpose();
+        const Mat X = dlyap(A, Q);
+        EXPECT_LT(rel(A * X * A.transpose() - X + Q, X), 1e-9) << "n = " << n;
+    }
+}
+
+TEST(Lyapunov, SingularEquationThrows) {
+    Mat A(2, 2), Q = Mat::Identity(2, 2);
+    A << 1.0, 0.0, 0.0, -1.0;  // lambda_1 + lambda_2 = 0
+    try {
+        lyap(A, Q);
+        FAIL() << "expected NumericsError";
+    } catch (const NumericsError& e) {
+        EXPECT_NE(std::string(e.what()).find("lyap: singular equation"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Care, ScalarClosedForm) {
+    // 2 a x - x^2 b^2 / r + q = 0 -> x = r (a + sqrt(a^2 + b^2 q / r)) / b^2
+    Mat A(1, 1), B(1, 1), Q(1, 1), R(1, 1);
+    A << 1.0;
+    B << 2.0;
+    Q << 3.0;
+    R << 0.5;
+    const double x = 0.5 * (1.0 + std::sqrt(1.0 + 4.0 * 3.0 / 0.5)) / 4.0;
+    EXPECT_NEAR(care(A, B, Q, R).X(0, 0), x, 1e-14);
+}
+
+TEST(Care, RandomResidualAndStability) {
+    for (int n : {2, 6, 12}) {
+        const Mat A = rand_mat(n, n, 60 + n);  // unstable in general
+        const Mat B = rand_mat(n, 2, 70 + n);
+        const Mat Cq = rand_mat(3, n, 80 + n);
+        const Mat Q = Cq.transpose() * Cq;
+        const Mat R = Mat::Identity(2, 2) * 0.7;
+        const Mat S = 0.1 * rand_mat(n, 2, 90 + n);
+        RiccatiSolution s = care(A, B, Q, R, S);
+        const Mat& X = s.X;
+        const Mat K = R.llt().solve(B.transpose() * X + S.transpose());
+        const Mat Res = A.transpose() * X + X * A - (X * B + S) * K + Q;
+        EXPECT_LT(rel(Res, X), 1e-9) << "n = " << n;
+        EXPECT_LT((X - X.transpose()).norm(), 1e-13 * X.norm());
+        Eigen::EigenSolver<Mat> es(A - B * K);
+        EXPECT_LT(es.eigenvalues().real().maxCoeff(), 0.0) << "closed loop not stable, n = " << n;
+        Eigen::SelfAdjointEigenSolver<Mat> ex(X);
+        EXPECT_GT(ex.eigenvalues().minCoeff(), -1e-10 * X.norm()) << "X not positive semidefinite";
+    }
+}
+
+TEST(Care, ImaginaryAxisThrows) {
+    // Undamped oscillator, no control effect on it: Hamiltonian keeps +-j.
+    Mat A(2, 2), B(2, 1), Q = Mat::Zero(2, 2), R = Mat::Identity(1, 1);
+    A << 0.0, 1.0, -1.0, 0.0;
+    B << 0.0, 0.0;
+    try {
+        care(A, B, Q, R);
+        FAIL() << "expected RiccatiError";
+    } catch (const RiccatiError& e) {
+        EXPECT_EQ(e.kind(), RiccatiError::kImaginaryAxis);
+        EXPECT_NE(std::string(e.what()).find("eigenvalue on the imaginary axis"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Care, NotStabilizableThrows) {
+    // Unstable mode 1 not reachable from B, not weighted: eigenvalues +-1 off the axis but the
+    // stable subspace is not a graph (U11 singular).
+    Mat A(2, 2), B(2, 1), Q = Mat::Zero(2, 2), R = Mat::Identity(1, 1);
+    A << 1.0, 0.0, 0.0, -2.0;
+    B << 0.0, 1.0;
+    try {
+        care(A, B, Q, R);
+        FAIL() << "expected RiccatiError";
+    } catch (const RiccatiError& e) {
+        EXPECT_EQ(e.kind(), RiccatiError::kNotStabilizing) << e.what();
+        EXPECT_NE(std::string(e.what()).find("U11 is singular"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Care, BadRThrows) {
+    Mat A = Mat::Identity(1, 1), B = Mat::Identity(1, 1), Q = Mat::Identity(1, 1), R = -Mat::Identity(1, 1);
+    try {
+        care(A, B, Q, R);
+        FAIL();
+    } catch (const RiccatiError& e) {
+        EXPECT_STREQ(e.what(), "care: R is not symmetric positive definite");
+    }
+}
