@@ -1,0 +1,28 @@
+# codegen/implementation.mk: the implementation stages of hinfgen (issue 4): sampled-data
+# design (codegen/sampled), order reduction (codegen/reduce), C emission and golden vectors
+# (codegen/emit), and their tests (tests/codegen/{sampled,reduce,emit}*).
+#
+# HINFGEN_EXTRA_OBJS  objects hinfgen links for these stages (codegen.mk adds them to hinfgen)
+# DESIGNS             spec basenames under codegen/specs/ that `make gen` builds into
+#                     $(BUILD)/gen/<name>/ (the firmware build links every one of them)
+
+IMPL_SRCS := $(sort $(wildcard codegen/sampled/*.cpp codegen/reduce/*.cpp codegen/emit/*.cpp))
+IMPL_OBJS := $(IMPL_SRCS:%.cpp=$(BUILD)/obj/%.o)
+HINFGEN_EXTRA_OBJS += $(IMPL_OBJS)
+
+DESIGNS ?= lee_yae_example lee_yae_high_dc impedance_baseline
+
+CPPFLAGS_codegen += -I. -isystem /usr/include/eigen3
+CPPFLAGS_tests += -I. -isystem /usr/include/eigen3
+
+# One GoogleTest suite per stage.
+IMPL_TEST_NAMES := sampled reduce emit
+define impl_test
+IMPL_TEST_SRCS_$(1) := $$(sort $$(wildcard tests/codegen/$(1)*_test.cpp))
+$$(BIN)/test_codegen_$(1): $$(IMPL_TEST_SRCS_$(1):%.cpp=$$(BUILD)/obj/%.o) $$(IMPL_OBJS)
+	$$(call say,LD,$$@)
+	@mkdir -p $$(@D)
+	$$(Q)$$(CXX) $$(LDFLAGS) $$^ -o $$@ -lgtest -lgtest_main -pthread
+TEST_SUITES += $$(if $$(IMPL_TEST_SRCS_$(1)),$$(BIN)/test_codegen_$(1))
+endef
+$(foreach t,$(IMPL_TEST_NAMES),$(eval $(call impl_test,$(t))))

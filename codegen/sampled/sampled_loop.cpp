@@ -1,0 +1,200 @@
+// sampled_loop.cpp: see sampled_loop.hpp (the equations are there and in README.md).
+#include "codegen/sampled/sampled_loop.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "codegen/sampled/dsys.hpp"
+
+namespace hc::sd {
+
+namespace {
+[[noreturn]] void fail(const std::string& what) {
+    throw std::runtime_error("codegen/sampled/sampled_loop.cpp: " + what);
+}
+}  // namespace
+
+bool Tf::is_zero() const {
+    for (double v : num)
+        if (v != 0.0) return false;
+    return true;
+}
+
+LoopSpec paper_loop(double ts_s, int delay_steps) {
+    LoopSpec s;
+    s.ts_s = ts_s;
+    s.delay_steps = delay_steps;
+    s.jacobian << 0.0, 1.7321, 2.0, 1.0;
+    s.lambda << 0.6805, -0.5773, -0.5773, 1.0417;
+    s.w1x[0] = Tf{{1.0, 1.0}, {10.0, 1.0}};
+    s.w1x[1] = Tf{{0.0}, {1.0}};
+    s.w1f[0] = Tf{{0.0}, {1.0}};
+    s.w1f[1] = Tf{{0.01, 1.0}, {0.1, 1.0}};
+    return s;
+}
+
+StateSpace analysis_plant(const LoopSpec& s) {
+    if (!(s.ts_s > 0.0)) fail("ts_s must be > 0");
+    if (s.delay_steps < 0 || s.delay_steps > 20) fail("delay_steps must be in [0, 20]");
+    const int d = s.delay_steps, n = 4 + 2 * d;
+    const double T = s.ts_s;
+    using Eigen::Matrix2d;
+    const Matrix2d I2 = Matrix2d::Identity();
+    const Matrix2d E = s.stiffness;
+    MatrixXd Ka = MatrixXd::Zero(2, n);  // a_k = Ka x - y
+    Ka(0, 0) = s.kp[0];
+    Ka(1, 1) = s.kp[1];
+    Ka(0, 2) = s.kv[0];
+    Ka(1, 3) = s.kv[1];
+    StateSpace p;
+    p.ts = T;
+    p.A = MatrixXd::Zero(n, n);
+    p.B = MatrixXd::Zero(n, kNumAnalysisIn);
+    p.C = MatrixXd::Zero(kNumAnalysisOut, n);
+    p.D = MatrixXd::Zero(kNumAnalysisOut, kNumAnalysisIn);
+    // a_app as a map of [x; y]
+    MatrixXd app_x = MatrixXd::Zero(2, n), app_y = MatrixXd::Zero(2, 2);
+    if (d == 0) {
+        app_x = Ka;
+        app_y = -I2;
+    } else {
+        app_x.block(0, 4 + 2 * (d - 1), 2, 2) = I2;
+    }
+    p.A.block(0, 0, 2, 2) = I2;
+    p.A.block(0, 2, 2, 2) = T * I2;
+    p.A.block(2, 2, 2, 2) = I2;
+    p.A.topRows(2) -= 0.5 * T * T * app_x;
+    p.A.middleRows(2, 2) -= T * app_x;
+    p.B.block(0, kInY, 2, 2) = -0.5 * T * T * app_y;
+    p.B.block(2, kInY, 2, 2) = -T * app_y;
+    if (d >= 1) {
+        p.A.middleRows(4, 2) = Ka;
+        p.B.block(4, kInY, 2, 2) = -I2;
+        for (int i = 1; i < d; ++i) p.A.block(4 + 2 * i, 4 + 2 * (i - 1), 2, 2) = I2;
+    }
+    MatrixXd Cx = MatrixXd::Zero(2, n);
+    Cx.leftCols(2) = I2;
+    // x_e
+    p.C.middleRows(kOutXe, 2) = Cx;
+    // e = E (r - x_e) - fdo ; f_e = -e
+    p.C.middleRows(kOutE, 2) = -E * Cx;
+    p.D.block(kOutE, kInR, 2, 2) = E;
+    p.D.block(kOutE, kInFdo, 2, 2) = -I2;
+    p.C.middleRows(kOutFe, 2) = E * Cx;
+    p.D.block(kOutFe, kInR, 2, 2) = -E;
+    p.D.block(kOutFe, kInFdo, 2, 2) = I2;
+    // a = Ka x - y
+    p.C.middleRows(kOutA, 2) = Ka;
+    p.D.block(kOutA, kInY, 2, 2) = -I2;
+    // tau = J^T (Lambda a + E (r - x_e))
+    const Matrix2d JT = s.jacobian.transpose();
+    p.C.middleRows(kOutTau, 2) = JT * (s.lambda * Ka - E * Cx);
+    p.D.block(kOutTau, kInR, 2, 2) = JT * E;
+    p.D.block(kOutTau, kInY, 2, 2) = -JT * s.lambda;
+    return p;
+}
+
+StateSpace generalized_plant(const LoopSpec& s) {
+    const StateSpace pa = analysis_plant(s);
+    const double T = s.ts_s;
+    const bool has_f = !s.w2f.isZero(0.0);
+    const int nd = has_f ? 4 : 2;
+    // inputs [d; y] -> analysis inputs [r; fdo; y]
+    MatrixXd win = MatrixXd::Zero(kNumAnalysisIn, nd + 2);
+    win.block(kInR, 0, 2, 2) = s.w2x;
+    if (has_f) win.block(kInFdo, 2, 2, 2) = s.w2f;
+    win.block(kInY, nd, 2, 2) = Eigen::Matrix2d::Identity();
+    // outputs: selected x_e and f_e entries through their weights, rho tau, e
+    std::vector<int> rows;
+    StateSpace wblk = gain(MatrixXd::Zero(0, 0), T);
+    bool first = true;
+    auto add = [&](int row, const Tf& w) {
+        if (w.is_zero()) return;
+        rows.push_back(row);
+        StateSpace wd = tustin(tf_to_ss(w.num, w.den), T, s.prewarp_rad_s);
+        wblk = first ? wd : append(wblk, wd);
+        first = false;
+    };
+    for (int i = 0; i < 2; ++i) add(kOutXe + i, s.w1x[i]);
+    for (int i = 0; i < 2; ++i) add(kOutFe + i, s.w1f[i]);
+    const StateSpace rest = gain(MatrixXd::Identity(4, 4) * 1.0, T);
+    MatrixXd restd = MatrixXd::Identity(4, 4);
+    restd.topLeftCorner(2, 2) *= s.rho;
+    rows.push_back(kOutTau);
+    rows.push_back(kOutTau + 1);
+    rows.push_back(kOutE);
+    rows.push_back(kOutE + 1);
+    wblk = first ? gain(restd, T) : append(wblk, gain(restd, T));
+    (void)rest;
+    MatrixXd sel = MatrixXd::Zero(static_cast<int>(rows.size()), kNumAnalysisOut);
+    for (size_t i = 0; i < rows.size(); ++i) sel(static_cast<int>(i), rows[i]) = 1.0;
+    StateSpace p = series(series(gain(win, T), pa), series(gain(sel, T), wblk));
+    p.ts = T;
+    return p;
+}
+
+static void check_h(const LoopSpec& s, const StateSpace& h) {
+    if (h.nu() != 2 || h.ny() != 2) fail("compensator must have 2 inputs and 2 outputs");
+    if (!h.is_discrete() || std::abs(h.ts - s.ts_s) > 1e-12 * s.ts_s)
+        fail("compensator step does not match the loop step ts_s");
+}
+
+StateSpace closed_loop_analysis(const LoopSpec& s, const StateSpace& h) {
+    check_h(s, h);
+    return lft_lower(analysis_plant(s), h, 2, 2);
+}
+
+StateSpace closed_loop_weighted(const LoopSpec& s, const StateSpace& h) {
+    check_h(s, h);
+    return lft_lower(generalized_plant(s), h, 2, 2);
+}
+
+LoopFigures evaluate(const LoopSpec& s, const StateSpace& h, double step_duration_s) {
+    LoopFigures f;
+    const StateSpace cl = closed_loop_analysis(s, h);
+    f.max_abs_pole = max_abs_pole(cl.A);
+    f.stable = f.max_abs_pole < 1.0;
+    f.sff.setZero();
+    f.sfx.setZero();
+    f.sxx.setZero();
+    f.sxf.setZero();
+    if (!f.stable) {
+        f.gamma = std::numeric_limits<double>::infinity();
+        return f;
+    }
+    f.gamma = hinf_norm_unit_circle(closed_loop_weighted(s, h));
+    const MatrixXd dc = dc_gain(cl);
+    f.sxx = dc.block(kOutXe, kInR, 2, 2);
+    f.sxf = dc.block(kOutXe, kInFdo, 2, 2);
+    f.sfx = dc.block(kOutFe, kInR, 2, 2);
+    f.sff = dc.block(kOutFe, kInFdo, 2, 2);
+    const int steps = static_cast<int>(std::lround(step_duration_s / s.ts_s));
+    MatrixXd u = MatrixXd::Zero(4, steps);
+    u.row(kInFdo + 1).setConstant(f.step_force_n);
+    const MatrixXd y = simulate(cl, u);
+    f.step_log.resize(7, steps);
+    for (int k = 0; k < steps; ++k) {
+        const double fsx = u(kInFdo, k) - y(kOutFe, k), fsz = u(kInFdo + 1, k) - y(kOutFe + 1, k);
+        f.step_log.col(k) << k * s.ts_s, fsx, fsz, y(kOutTau, k), y(kOutTau + 1, k), y(kOutA, k),
+            y(kOutA + 1, k);
+        f.step_peak_torque_nm = std::max(f.step_peak_torque_nm,
+                                         std::max(std::abs(y(kOutTau, k)), std::abs(y(kOutTau + 1, k))));
+        if (k >= 2) {
+            for (int ax = 0; ax < 2; ++ax) {
+                const double ca = std::abs(y(kOutA + ax, k) - 2 * y(kOutA + ax, k - 1) + y(kOutA + ax, k - 2)) / 4;
+                f.nyquist_chatter = std::max(f.nyquist_chatter, ca);
+                const double ct = std::abs(y(kOutTau + ax, k) - 2 * y(kOutTau + ax, k - 1) + y(kOutTau + ax, k - 2)) / 4;
+                f.nyquist_chatter_torque_nm = std::max(f.nyquist_chatter_torque_nm, ct);
+            }
+        }
+    }
+    const double fin = f.step_log(2, steps - 1), band = 0.02 * std::abs(f.step_force_n);
+    int last = -1;
+    for (int k = 0; k < steps; ++k)
+        if (std::abs(f.step_log(2, k) - fin) > band) last = k;
+    f.step_settling_s = (last + 1) * s.ts_s;
+    return f;
+}
+
+}  // namespace hc::sd
