@@ -1,0 +1,280 @@
+// reduce.cpp: see reduce.hpp.
+#include "codegen/reduce/reduce.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+#include "codegen/sampled/dsys.hpp"
+
+namespace hc::red {
+
+namespace {
+
+[[noreturn]] void fail(const char* where, const std::string& what) {
+    throw std::runtime_error(std::string("codegen/reduce/reduce.cpp: ") + where + ": " + what);
+}
+
+bool is_stable(const StateSpace& g) {
+    if (g.nx() == 0) return true;
+    Eigen::EigenSolver<MatrixXd> es(g.A, false);
+    if (g.is_discrete()) return es.eigenvalues().cwiseAbs().maxCoeff() < 1.0;
+    return es.eigenvalues().real().maxCoeff() < 0.0;
+}
+
+std::pair<MatrixXd, MatrixXd> gramians(const StateSpace& g) {
+    if (!is_stable(g)) fail("gramians", "system is unstable; split it first");
+    const MatrixXd bb = g.B * g.B.transpose(), cc = g.C.transpose() * g.C;
+    if (g.is_discrete()) return {sd::dlyap(g.A, bb), sd::dlyap(g.A.transpose(), cc)};
+    return {sd::clyap(g.A, bb), sd::clyap(g.A.transpose(), cc)};
+}
+
+// Square-root factor L with X ~= L L' (negative eigenvalues from round-off clamped to 0).
+MatrixXd sqrt_factor(const MatrixXd& x) {
+    Eigen::SelfAdjointEigenSolver<MatrixXd> es(0.5 * (x + x.transpose()));
+    const VectorXd ev = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+    return es.eigenvectors() * ev.asDiagonal();
+}
+
+struct Projection {
+    MatrixXd T, Ti;
+    VectorXd sv;
+};
+
+Projection balancing_projection(const MatrixXd& p, const MatrixXd& q, int order) {
+    const MatrixXd lc = sqrt_factor(p), lo = sqrt_factor(q);
+    Eigen::JacobiSVD<MatrixXd> svd(lo.transpose() * lc, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Projection pr;
+    pr.sv = svd.singularValues();
+    const int n = static_cast<int>(pr.sv.size());
+    if (order < 0 || order > n) fail("balance", "order out of range");
+    for (int i = 0; i < order; ++i)
+        if (!(pr.sv(i) > 0.0)) fail("balance", "requested order exceeds the numerically minimal order");
+    const VectorXd is = pr.sv.head(order).cwiseSqrt().cwiseInverse();
+    pr.T = lc * svd.matrixV().leftCols(order) * is.asDiagonal();
+    pr.Ti = is.asDiagonal() * svd.matrixU().leftCols(order).transpose() * lo.transpose();
+    return pr;
+}
+
+StateSpace project(const StateSpace& g, const Projection& pr) {
+    StateSpace r;
+    r.ts = g.ts;
+    r.A = pr.Ti * g.A * pr.T;
+    r.B = pr.Ti * g.B;
+    r.C = g.C * pr.T;
+    r.D = g.D;
+    return r;
+}
+
+int minimal_order(const VectorXd& sv) {
+    if (sv.size() == 0) return 0;
+    const double tol = std::max(1e-13 * sv(0), 1e-300);
+    int n = 0;
+    while (n < sv.size() && sv(n) > tol) ++n;
+    return n;
+}
+
+StateSpace residualize(const StateSpace& b, int order) {
+    const int n = static_cast<int>(b.nx()), m = n - order;
+    if (m == 0) return b;
+    const MatrixXd A11 = b.A.topLeftCorner(order, order), A12 = b.A.topRightCorner(order, m);
+    const MatrixXd A21 = b.A.bottomLeftCorner(m, order), A22 = b.A.bottomRightCorner(m, m);
+    const MatrixXd B1 = b.B.topRows(order), B2 = b.B.bottomRows(m);
+    const MatrixXd C1 = b.C.leftCols(order), C2 = b.C.rightCols(m);
+    // discrete: x2 = (I - A22)^-1 (A21 x1 + B2 u); continuous: x2 = -A22^-1 (A21 x1 + B2 u)
+    const MatrixXd M = b.is_discrete() ? MatrixXd(MatrixXd::Identity(m, m) - A22) : MatrixXd(-A22);
+    Eigen::FullPivLU<MatrixXd> lu(M);
+    if (!lu.isInvertible()) fail("balanced_spa", "residualized block has a pole at DC");
+    const MatrixXd X21 = lu.solve(A21), X2u = lu.solve(B2);
+    StateSpace r;
+    r.ts = b.ts;
+    r.A = A11 + A12 * X21;
+    r.B = B1 + A12 * X2u;
+    r.C = C1 + C2 * X21;
+    r.D = b.D + C2 * X2u;
+    return r;
+}
+
+}  // namespace
+
+VectorXd hankel_sv(const StateSpace& g) {
+    if (g.nx() == 0) return VectorXd(0);
+    const auto [p, q] = gramians(g);
+    return balancing_projection(p, q, 0).sv;
+}
+
+StateSpace balanced_truncation(const StateSpace& g, int order) {
+    if (order == 0 || g.nx() == 0) return sd::gain(g.D, g.ts);
+    const auto [p, q] = gramians(g);
+    return project(g, balancing_projection(p, q, order));
+}
+
+StateSpace balance(const StateSpace& g) {
+    if (g.nx() == 0) return g;
+    const auto [p, q] = gramians(g);
+    const Projection full = balancing_projection(p, q, 0);
+    return project(g, balancing_projection(p, q, minimal_order(full.sv)));
+}
+
+StateSpace balanced_spa(const StateSpace& g, int order) {
+    const StateSpace b = balance(g);
+    if (order > b.nx()) fail("balanced_spa", "order exceeds the numerically minimal order");
+    return residualize(b, order);
+}
+
+std::pair<MatrixXd, MatrixXd> closed_loop_gramians(const StateSpace& k, const StateSpace& g22) {
+    const int nm = static_cast<int>(k.nu()), nc = static_cast<int>(k.ny());
+    if (g22.nu() != nc || g22.ny() != nm) fail("closed_loop_gramians", "g22 size does not match K");
+    // The loop u = K m, m = g22 u with exogenous w_m added to m and w_u added to u; outputs the
+    // loop signals m and u. Inputs of the open interconnection: [w_m; w_u; u], outputs
+    // [m_tot; u_tot; m_tot] with u_tot = u + w_u, m_tot = g22 u_tot + w_m.
+    const int ng = static_cast<int>(g22.nx());
+    StateSpace po;
+    po.ts = std::max(k.ts, g22.ts);
+    po.A = g22.A;
+    po.B = MatrixXd::Zero(ng, nm + 2 * nc);
+    po.B.middleCols(nm, nc) = g22.B;
+    po.B.rightCols(nc) = g22.B;
+    po.C = MatrixXd::Zero(2 * nm + nc, ng);
+    po.C.topRows(nm) = g22.C;
+    po.C.bottomRows(nm) = g22.C;
+    po.D = MatrixXd::Zero(2 * nm + nc, nm + 2 * nc);
+    for (int r : {0, nm + nc}) {
+        po.D.block(r, 0, nm, nm) = MatrixXd::Identity(nm, nm);
+        po.D.block(r, nm, nm, nc) = g22.D;
+        po.D.block(r, nm + nc, nm, nc) = g22.D;
+    }
+    po.D.block(nm, nm, nc, nc) = MatrixXd::Identity(nc, nc);
+    po.D.block(nm, nm + nc, nc, nc) = MatrixXd::Identity(nc, nc);
+    const StateSpace cl = sd::lft_lower(po, k, nm, nc);
+    if (!is_stable(cl)) fail("closed_loop_gramians", "the loop with K is unstable");
+    const auto nk = k.nx();
+    MatrixXd p, q;
+    if (cl.is_discrete()) {
+        p = sd::dlyap(cl.A, cl.B * cl.B.transpose());
+        q = sd::dlyap(cl.A.transpose(), cl.C.transpose() * cl.C);
+    } else {
+        p = sd::clyap(cl.A, cl.B * cl.B.transpose());
+        q = sd::clyap(cl.A.transpose(), cl.C.transpose() * cl.C);
+    }
+    return {p.bottomRightCorner(nk, nk), q.bottomRightCorner(nk, nk)};
+}
+
+VectorXd closed_loop_hsv(const StateSpace& k, const StateSpace& g22) {
+    if (k.nx() == 0) return VectorXd(0);
+    const auto [p, q] = closed_loop_gramians(k, g22);
+    return balancing_projection(p, q, 0).sv;
+}
+
+StateSpace closed_loop_reduction(const StateSpace& k, const StateSpace& g22, int order) {
+    if (order == 0 || k.nx() == 0) return sd::gain(k.D, k.ts);
+    const auto [p, q] = closed_loop_gramians(k, g22);
+    return project(k, balancing_projection(p, q, order));
+}
+
+StateSpace modal_form(const StateSpace& g) {
+    const int n = static_cast<int>(g.nx());
+    if (n == 0) return g;
+    Eigen::EigenSolver<MatrixXd> es(g.A);
+    const Eigen::VectorXcd ev = es.eigenvalues();
+    const Eigen::MatrixXcd V = es.eigenvectors();
+    std::vector<int> idx(n);
+    std::iota(idx.begin(), idx.end(), 0);
+    std::sort(idx.begin(), idx.end(), [&](int a, int b) {
+        if (std::abs(ev(a)) != std::abs(ev(b))) return std::abs(ev(a)) < std::abs(ev(b));
+        if (ev(a).real() != ev(b).real()) return ev(a).real() < ev(b).real();
+        return ev(a).imag() > ev(b).imag();
+    });
+    MatrixXd T(n, n);
+    int col = 0;
+    std::vector<int> block_of(n, 0);
+    int nblocks = 0;
+    std::vector<bool> used(n, false);
+    for (int i : idx) {
+        if (used[i]) continue;
+        used[i] = true;
+        if (std::abs(ev(i).imag()) <= 1e-12 * std::max(1.0, std::abs(ev(i)))) {
+            block_of[col] = nblocks++;
+            T.col(col++) = V.col(i).real().normalized();
+        } else {
+            // find the conjugate partner
+            int j = -1;
+            double bestd = 1e300;
+            for (int c = 0; c < n; ++c)
+                if (!used[c] && std::abs(ev(c) - std::conj(ev(i))) < bestd) { bestd = std::abs(ev(c) - std::conj(ev(i))); j = c; }
+            if (j < 0) fail("modal_form", "unpaired complex eigenvalue");
+            used[j] = true;
+            const int p = ev(i).imag() > 0 ? i : j;
+            Eigen::VectorXcd v = V.col(p);
+            const double s = v.norm();
+            block_of[col] = nblocks;
+            T.col(col++) = v.real() / s;
+            block_of[col] = nblocks++;
+            T.col(col++) = v.imag() / s;
+        }
+    }
+    Eigen::FullPivLU<MatrixXd> lu(T);
+    if (!lu.isInvertible() || lu.rcond() < 1e-12) fail("modal_form", "eigenvector basis is ill-conditioned (near-defective A)");
+    const MatrixXd Ti = lu.inverse();
+    StateSpace m;
+    m.ts = g.ts;
+    m.A = Ti * g.A * T;
+    m.B = Ti * g.B;
+    m.C = g.C * T;
+    m.D = g.D;
+    // entries outside the 1x1 / 2x2 blocks are round-off: make them exact zeros
+    for (int r = 0; r < n; ++r)
+        for (int c = 0; c < n; ++c)
+            if (block_of[r] != block_of[c]) m.A(r, c) = 0.0;
+    return m;
+}
+
+Split split_stable(const StateSpace& g) {
+    const StateSpace m = modal_form(g);
+    const int n = static_cast<int>(m.nx());
+    std::vector<int> st, un;
+    Eigen::EigenSolver<MatrixXd> es(g.A, false);
+    // modal_form keeps 1x1 / 2x2 blocks; walk them
+    int i = 0;
+    while (i < n) {
+        const int bs = (i + 1 < n && m.A(i + 1, i) != 0.0) ? 2 : 1;
+        const std::complex<double> lam = bs == 1 ? std::complex<double>(m.A(i, i), 0.0)
+                                                 : std::complex<double>(m.A(i, i), std::sqrt(std::abs(m.A(i, i + 1) * m.A(i + 1, i))));
+        const bool stable = g.is_discrete() ? std::abs(lam) < 1.0 : lam.real() < 0.0;
+        for (int b = 0; b < bs; ++b) (stable ? st : un).push_back(i + b);
+        i += bs;
+    }
+    auto pick = [&](const std::vector<int>& ix, bool with_d) {
+        StateSpace s;
+        s.ts = g.ts;
+        const int k = static_cast<int>(ix.size());
+        s.A.resize(k, k);
+        s.B.resize(k, m.nu());
+        s.C.resize(m.ny(), k);
+        for (int r = 0; r < k; ++r) {
+            for (int c = 0; c < k; ++c) s.A(r, c) = m.A(ix[r], ix[c]);
+            s.B.row(r) = m.B.row(ix[r]);
+            s.C.col(r) = m.C.col(ix[r]);
+        }
+        s.D = with_d ? m.D : MatrixXd::Zero(m.ny(), m.nu());
+        return s;
+    };
+    return {pick(st, true), pick(un, false)};
+}
+
+StateSpace add(const StateSpace& g1, const StateSpace& g2) {
+    StateSpace s = sd::append(g1, g2);
+    MatrixXd in(g1.nu() + g2.nu(), g1.nu());
+    in << MatrixXd::Identity(g1.nu(), g1.nu()), MatrixXd::Identity(g1.nu(), g1.nu());
+    MatrixXd out(g1.ny(), g1.ny() + g2.ny());
+    out << MatrixXd::Identity(g1.ny(), g1.ny()), MatrixXd::Identity(g1.ny(), g1.ny());
+    s.B = s.B * in;
+    s.C = out * s.C;
+    s.D = out * s.D * in;
+    return s;
+}
+
+}  // namespace hc::red
