@@ -33,3 +33,26 @@ $(BIN)/test_can_proto: $(BUILD)/obj/tests/can/test_proto.o $(CANPROTO_LIB)
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lcmocka -lm
 
 TEST_SUITES += $(BIN)/test_can_proto
+
+CANLINUX_SRC := can/linux/hc_can_link.c can/linux/hc_candump.c
+CANLINUX_OBJ := $(CANLINUX_SRC:%.c=$(BUILD)/obj/%.o)
+# can/linux sources define _GNU_SOURCE themselves (the generic rule is -std=c99 -pedantic)
+
+$(CANLINUX_LIB): $(CANLINUX_OBJ)
+	$(call say,AR,$@)
+	@mkdir -p $(@D)
+	$(Q)rm -f $@ && ar rcs $@ $^
+
+ALL_TARGETS += $(CANLINUX_LIB)
+
+$(BIN)/test_can_link: $(BUILD)/obj/tests/can/test_link.o $(CANLINUX_LIB) $(CANPROTO_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lcmocka -lm
+
+$(BIN)/test_can_candump: $(BUILD)/obj/tests/can/test_candump.o $(CANLINUX_LIB) $(CANPROTO_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lcmocka -lm
+
+TEST_SUITES += $(BIN)/test_can_link $(BIN)/test_can_candump
