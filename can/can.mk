@@ -56,3 +56,30 @@ $(BIN)/test_can_candump: $(BUILD)/obj/tests/can/test_candump.o $(CANLINUX_LIB) $
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lcmocka -lm
 
 TEST_SUITES += $(BIN)/test_can_link $(BIN)/test_can_candump
+
+# Host tools (C++17)
+CANTOOLS_CXXFLAGS :=
+$(BIN)/candbc: $(BUILD)/obj/can/tools/candbc.o $(BUILD)/obj/can/tools/dbc_writer.o $(CANPROTO_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CXX) $(LDFLAGS) -o $@ $^ -lm
+
+$(BIN)/candecode: $(BUILD)/obj/can/tools/candecode.o $(BUILD)/obj/can/tools/dbc_writer.o \
+		$(CANLINUX_LIB) $(CANPROTO_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CXX) $(LDFLAGS) -o $@ $^ -lm
+
+$(BIN)/canbudget: $(BUILD)/obj/can/tools/canbudget.o $(CANPROTO_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CXX) $(LDFLAGS) -o $@ $^ -lm
+
+# The DBC, derived from the table (generated; never committed)
+CAN_DBC := $(BUILD)/can/hinfcontact.dbc
+$(CAN_DBC): $(BIN)/candbc
+	$(call say,GEN,$@)
+	@mkdir -p $(@D)
+	$(Q)$(BIN)/candbc -o $@
+
+ALL_TARGETS += $(BIN)/candbc $(BIN)/candecode $(BIN)/canbudget $(CAN_DBC)

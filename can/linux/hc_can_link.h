@@ -27,6 +27,10 @@
 
 #include "hc_can_msgs.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct hc_can_link_stats {
     uint64_t rx_frames;
     uint64_t tx_frames;
@@ -53,5 +57,9 @@ int hc_can_link_fd(const hc_can_link *l);
 int hc_can_link_send(hc_can_link *l, const hc_can_frame *f);
 int hc_can_link_recv(hc_can_link *l, hc_can_frame *f, int64_t *t_ns, int timeout_ms);
 void hc_can_link_close(hc_can_link *l);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

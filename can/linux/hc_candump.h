@@ -18,6 +18,10 @@
 
 #include "hc_can_msgs.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define HC_CANDUMP_LINE_MAX 96u   /* longest line we write, with newline and NUL */
 
 /* Format one line (with '\n') into buf. Returns its length (> 0) or -EINVAL (NULL, bad frame:
@@ -63,5 +67,9 @@ void hc_candump_reader_init(hc_candump_reader *r, FILE *fp);
 /* Next frame: 1 = *rec filled, 0 = end of file, -EINVAL / -ENOTSUP = line r->line_no is bad
  * (the caller reports it and may go on), -EIO = read error. Blank lines are skipped. */
 int hc_candump_next(hc_candump_reader *r, hc_candump_rec *rec);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -12,6 +12,10 @@
 #include "hc_can_msgs.h"
 #include "hc_can_table.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* CRC-8/SAE-J1850: poly 0x1D, init 0xFF, no reflection, xorout 0xFF.
  * Worked example (catalogue check value): hc_can_crc8("123456789", 9) == 0x4B. */
 uint8_t hc_can_crc8(const uint8_t *bytes, size_t n);
@@ -50,5 +54,9 @@ const hc_can_e2e_counts *hc_can_e2e_counts_of(const hc_can_e2e_rx *rx, uint32_t 
 /* Frames dropped by the checker: unknown IDs plus every per-ID error counter (not ok, gaps or
  * lost), for telemetry's rx_errors. */
 uint32_t hc_can_e2e_total_errors(const hc_can_e2e_rx *rx);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

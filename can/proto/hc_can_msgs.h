@@ -46,6 +46,10 @@
 
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define HC_PROTOCOL_VERSION 1u
 
 typedef struct hc_can_frame {
@@ -213,5 +217,9 @@ int hc_can_unpack_telem_counters(const hc_can_frame *f, hc_msg_telem_counters *o
 /* Short text for an unpack/E2E error code ("CRC mismatch", ...); "ok" for 0, "unknown error"
  * otherwise. Never NULL. */
 const char *hc_can_unpack_error_name(int err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

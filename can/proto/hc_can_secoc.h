@@ -22,6 +22,10 @@
 
 #include "hc_can_msgs.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct hc_aes128 {
     uint8_t round_keys[176];
 } hc_aes128;
@@ -61,5 +65,9 @@ void hc_can_secoc_rx_init(hc_can_secoc_rx *rx);
  * -EINVAL. The frame is then unpacked with hc_can_unpack_cmd_*(). */
 int hc_can_secoc_verify(const hc_cmac_key *k, hc_can_secoc_rx *rx, const hc_can_frame *f,
                         uint32_t *fv_out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -18,6 +18,10 @@
 
 #include "hc_can_msgs.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Nodes (DBC BU_), as bits for receiver masks. Never renumber. */
 enum hc_can_node {
     HC_NODE_PLANT = 1u << 0,
@@ -95,5 +99,9 @@ uint64_t hc_can_used_bits(const hc_can_message *m);
  * Returns 0 and sets *msg_out (may be NULL) on success. Counter continuity is the E2E
  * checker's job (hc_can_e2e.h). */
 int hc_can_validate(const hc_can_frame *frame, const hc_can_message **msg_out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif
