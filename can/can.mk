@@ -83,3 +83,13 @@ $(CAN_DBC): $(BIN)/candbc
 	$(Q)$(BIN)/candbc -o $@
 
 ALL_TARGETS += $(BIN)/candbc $(BIN)/candecode $(BIN)/canbudget $(CAN_DBC)
+
+EXTRA_CXXFLAGS_tests/can/test_dbc.cpp := -DHC_DBC_PATH='"$(CAN_DBC)"'
+$(BUILD)/obj/tests/can/test_dbc.o: $(CAN_DBC)
+$(BIN)/test_can_dbc: $(BUILD)/obj/tests/can/test_dbc.o $(CANPROTO_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CXX) $(LDFLAGS) -o $@ $^ -lgtest -lgtest_main -pthread -lm
+
+TEST_SUITES += $(BIN)/test_can_dbc
+TEST_DEPS += $(CAN_DBC)
