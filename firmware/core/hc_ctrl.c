@@ -44,9 +44,8 @@ static void reset_state(hc_ctrl *c)
         c->qd_rad_s[i] = 0.0f;
         c->f_n[i] = 0.0f;
     }
-    const float zero[2] = {0.0f, 0.0f};
-    hc_ramp_hold(&c->x_ramp, zero);
-    hc_ramp_hold(&c->f_ramp, zero);
+    for (int i = 0; i < HC_SP_COUNT; ++i)
+        hc_ramp_hold(&c->sp[i], 0.0f);
 }
 
 int hc_ctrl_init(hc_ctrl *c, const hc_ctrl_config *cfg)
@@ -70,11 +69,10 @@ int hc_ctrl_init(hc_ctrl *c, const hc_ctrl_config *cfg)
     if (hc_comp_init(&c->comp, cfg->design) < 0)
         return -EINVAL;
     reset_state(c);
-    c->have_target = 0;
-    c->target_steps = 0;
-    for (int i = 0; i < 2; ++i) {
-        c->target_x_m[i] = 0.0f;
-        c->target_f_n[i] = 0.0f;
+    for (int i = 0; i < HC_SP_COUNT; ++i) {
+        c->target_set[i] = 0;
+        c->target[i] = 0.0f;
+        c->target_steps[i] = 0;
     }
     c->k = 0;
     c->count = (hc_ctrl_counters){0, 0, 0, 0, 0, 0};
@@ -206,8 +204,10 @@ static int law(hc_ctrl *c, hc_ctrl_output *out, int *sat)
     hc_arm_evaluate(&c->cfg.arm, c->q_rad, c->qd_rad_s, &ev);
 
     float x_d[2], xd_d[2], xdd_d[2], fd[2];   /* setpoint position, rate, acceleration */
-    hc_ramp_eval(&c->x_ramp, c->k, ts, x_d, xd_d, xdd_d);
-    hc_ramp_eval(&c->f_ramp, c->k, ts, fd, NULL, NULL);
+    for (int i = 0; i < 2; ++i) {
+        hc_ramp_eval(&c->sp[HC_SP_X + i], c->k, ts, &x_d[i], &xd_d[i], &xdd_d[i]);
+        hc_ramp_eval(&c->sp[HC_SP_FX + i], c->k, ts, &fd[i], NULL, NULL);
+    }
 
     float e[2], y[2], a[2];
     for (int i = 0; i < 2; ++i)
@@ -251,6 +251,7 @@ static int law(hc_ctrl *c, hc_ctrl_output *out, int *sat)
         out->x_d_m[i] = x_d[i];
         out->f_d_n[i] = fd[i];
         out->y[i] = y[i];
+        out->f_n[i] = c->f_n[i];
     }
     return 0;
 }
@@ -269,6 +270,7 @@ void hc_ctrl_step(hc_ctrl *c, const hc_ctrl_input *in, hc_ctrl_output *out)
     for (int i = 0; i < 2; ++i) {
         out->tau_nm[i] = 0.0f;
         out->x_m[i] = out->x_d_m[i] = out->f_d_n[i] = out->y[i] = 0.0f;
+        out->f_n[i] = c->f_n[i];
     }
     out->echo_seq = c->last_seq;
     out->held = (uint8_t)held;
@@ -315,13 +317,12 @@ int hc_ctrl_command(hc_ctrl *c, int cmd)
         }
         {
             float x[2];
-            const float zero[2] = {0.0f, 0.0f};
             hc_arm_fk(&c->cfg.arm, c->q_rad, x);
-            hc_ramp_hold(&c->x_ramp, x);
-            hc_ramp_hold(&c->f_ramp, zero);
-            if (c->have_target) {
-                hc_ramp_start(&c->x_ramp, c->k, c->cfg.period_s, c->target_x_m, c->target_steps);
-                hc_ramp_start(&c->f_ramp, c->k, c->cfg.period_s, c->target_f_n, c->target_steps);
+            for (int i = 0; i < HC_SP_COUNT; ++i) {
+                hc_ramp_hold(&c->sp[i], i < 2 ? x[i] : 0.0f);
+                if (c->target_set[i])
+                    hc_ramp_start(&c->sp[i], c->k, c->cfg.period_s, c->target[i],
+                                  c->target_steps[i]);
             }
             hc_comp_reset(&c->comp);
             c->mode = HC_CTRL_RUNNING;
@@ -348,34 +349,87 @@ int hc_ctrl_command(hc_ctrl *c, int cmd)
     return rc;
 }
 
-int hc_ctrl_set_target(hc_ctrl *c, const float x_m[2], const float f_n[2], float ramp_s)
+static int reachable(const hc_ctrl *c, float x, float z)
 {
+    /* reachable with |sin q2| >= s_min  <=>  |cos q2| <= sqrt(1 - s_min^2) */
     const hc_arm_params *p = &c->cfg.arm;
-    int ok = isfinite(x_m[0]) && isfinite(x_m[1]) && isfinite(f_n[0]) && isfinite(f_n[1]) &&
-             isfinite(ramp_s) && ramp_s >= 0.0f && ramp_s <= c->cfg.ramp_max_s;
-    if (ok) {
-        /* reachable with |sin q2| >= s_min  <=>  |cos q2| <= sqrt(1 - s_min^2) */
-        const float s = c->cfg.sin_q2_min;
-        const float cmax = sqrtf(1.0f - s * s);
-        const float l1 = p->l_m[0], l2 = p->l_m[1];
-        const float r2 = x_m[0] * x_m[0] + x_m[1] * x_m[1];
-        const float base = l1 * l1 + l2 * l2;
-        ok = r2 >= base - 2.0f * l1 * l2 * cmax && r2 <= base + 2.0f * l1 * l2 * cmax &&
-             fabsf(f_n[0]) <= c->cfg.f_max_n && fabsf(f_n[1]) <= c->cfg.f_max_n;
+    const float s = c->cfg.sin_q2_min;
+    const float cmax = sqrtf(1.0f - s * s);
+    const float l1 = p->l_m[0], l2 = p->l_m[1];
+    const float r2 = x * x + z * z;
+    const float base = l1 * l1 + l2 * l2;
+    return r2 >= base - 2.0f * l1 * l2 * cmax && r2 <= base + 2.0f * l1 * l2 * cmax;
+}
+
+static int ramp_ok(const hc_ctrl *c, float ramp_s)
+{
+    return isfinite(ramp_s) && ramp_s >= 0.0f && ramp_s <= c->cfg.ramp_max_s;
+}
+
+static void apply(hc_ctrl *c, int axis, float value, float ramp_s)
+{
+    c->target[axis] = value;
+    c->target_steps[axis] = (uint32_t)(ramp_s / c->cfg.period_s + 0.5f);
+    c->target_set[axis] = 1;
+    if (c->mode == HC_CTRL_RUNNING)
+        hc_ramp_start(&c->sp[axis], c->k, c->cfg.period_s, value, c->target_steps[axis]);
+}
+
+/* the final position target of a position axis: its target, else where the arm is */
+static float position_goal(const hc_ctrl *c, int axis)
+{
+    if (c->mode == HC_CTRL_RUNNING)
+        return c->sp[axis].p1;
+    if (c->target_set[axis])
+        return c->target[axis];
+    float x[2];
+    hc_arm_fk(&c->cfg.arm, c->q_rad, x);
+    return x[axis];
+}
+
+float hc_ctrl_setpoint(const hc_ctrl *c, int axis)
+{
+    if (axis < 0 || axis >= HC_SP_COUNT)
+        return 0.0f;
+    if (c->mode == HC_CTRL_RUNNING) {
+        float p;
+        hc_ramp_eval(&c->sp[axis], c->k, c->cfg.period_s, &p, NULL, NULL);
+        return p;
+    }
+    if (c->target_set[axis])
+        return c->target[axis];
+    return axis < 2 ? position_goal(c, axis) : 0.0f;
+}
+
+int hc_ctrl_set_setpoint(hc_ctrl *c, int axis, float value, float ramp_s)
+{
+    int ok = axis >= 0 && axis < HC_SP_COUNT && isfinite(value) && ramp_ok(c, ramp_s);
+    if (ok && axis < 2) {
+        const float other = position_goal(c, 1 - axis);
+        ok = axis == HC_SP_X ? reachable(c, value, other) : reachable(c, other, value);
+    } else if (ok) {
+        ok = fabsf(value) <= c->cfg.f_max_n;
     }
     if (!ok) {
         c->count.rejected++;
         return -EINVAL;
     }
-    for (int i = 0; i < 2; ++i) {
-        c->target_x_m[i] = x_m[i];
-        c->target_f_n[i] = f_n[i];
+    apply(c, axis, value, ramp_s);
+    return 0;
+}
+
+int hc_ctrl_set_target(hc_ctrl *c, const float x_m[2], const float f_n[2], float ramp_s)
+{
+    const int ok = isfinite(x_m[0]) && isfinite(x_m[1]) && isfinite(f_n[0]) && isfinite(f_n[1]) &&
+                   ramp_ok(c, ramp_s) && reachable(c, x_m[0], x_m[1]) &&
+                   fabsf(f_n[0]) <= c->cfg.f_max_n && fabsf(f_n[1]) <= c->cfg.f_max_n;
+    if (!ok) {
+        c->count.rejected++;
+        return -EINVAL;
     }
-    c->target_steps = (uint32_t)(ramp_s / c->cfg.period_s + 0.5f);
-    c->have_target = 1;
-    if (c->mode == HC_CTRL_RUNNING) {
-        hc_ramp_start(&c->x_ramp, c->k, c->cfg.period_s, c->target_x_m, c->target_steps);
-        hc_ramp_start(&c->f_ramp, c->k, c->cfg.period_s, c->target_f_n, c->target_steps);
+    for (int i = 0; i < 2; ++i) {
+        apply(c, HC_SP_X + i, x_m[i], ramp_s);
+        apply(c, HC_SP_FX + i, f_n[i], ramp_s);
     }
     return 0;
 }

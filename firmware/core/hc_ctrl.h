@@ -53,6 +53,15 @@ typedef enum hc_ctrl_cmd {
     HC_CTRL_CMD_CLEAR_FAULT = 3
 } hc_ctrl_cmd;
 
+/* Setpoint axes: x_d (x, z) and f_d (x, z). Each has its own ramp. */
+typedef enum hc_ctrl_axis {
+    HC_SP_X = 0,
+    HC_SP_Z = 1,
+    HC_SP_FX = 2,
+    HC_SP_FZ = 3
+} hc_ctrl_axis;
+#define HC_SP_COUNT 4
+
 #define HC_SEQ_MOD 16u
 
 typedef struct hc_ctrl_config {
@@ -87,6 +96,7 @@ typedef struct hc_ctrl_output {
     float x_m[2];           /* end-effector position used this step */
     float x_d_m[2];         /* position setpoint this step */
     float f_d_n[2];         /* force setpoint this step */
+    float f_n[2];           /* force sample used this step */
     float y[2];             /* compensator output H*(f_s - f_d), m/s^2 */
 } hc_ctrl_output;
 
@@ -108,13 +118,13 @@ typedef struct hc_ctrl {
     uint8_t have_sample;      /* a valid sample has been seen */
     uint8_t have_seq;
     uint8_t last_seq;
-    uint8_t have_target;
+    uint8_t target_set[HC_SP_COUNT];
     uint16_t missed_run;      /* consecutive missed steps */
     uint32_t k;               /* step index */
     float q_rad[2], qd_rad_s[2], f_n[2];   /* latest valid sample */
-    hc_ramp x_ramp, f_ramp;
-    float target_x_m[2], target_f_n[2];
-    uint32_t target_steps;
+    hc_ramp sp[HC_SP_COUNT];               /* x_d, z_d, f_d x, f_d z (used while RUNNING) */
+    float target[HC_SP_COUNT];
+    uint32_t target_steps[HC_SP_COUNT];
     hc_ctrl_counters count;
 } hc_ctrl;
 
@@ -134,11 +144,20 @@ void hc_ctrl_step(hc_ctrl *c, const hc_ctrl_input *in, hc_ctrl_output *out);
  * step, -EINVAL for an unknown command. Refusals count in count.rejected. */
 int hc_ctrl_command(hc_ctrl *c, int cmd);
 
-/* Setpoint: ramp x_d to x_m and f_d to f_n over ramp_s (quintic, hc_ramp.h) from their current
- * values; applied at once while RUNNING, else kept for the next RUN (which starts from the
- * measured position and f_d = 0). -EINVAL (nothing changed) when a value is non-finite, x_m is
- * outside the reachable annulus allowed by sin_q2_min, |f| > f_max or ramp_s not in [0, ramp_max_s]. */
+/* Setpoint of one axis: ramp it to value over ramp_s (quintic, hc_ramp.h) from its current value;
+ * applied at once while RUNNING, else kept for the next RUN (which starts x_d at the measured
+ * position and f_d at 0, then ramps every axis that has a target). -EINVAL (nothing changed)
+ * when value or ramp_s is non-finite, ramp_s is not in [0, ramp_max_s], |f| > f_max, or the
+ * position (value with the other position axis at its target, else at the measured position)
+ * is outside the annulus reachable with |sin q2| >= sin_q2_min. */
+int hc_ctrl_set_setpoint(hc_ctrl *c, int axis, float value, float ramp_s);
+
+/* All four axes with one ramp time; checked together, applied only if all pass. */
 int hc_ctrl_set_target(hc_ctrl *c, const float x_m[2], const float f_n[2], float ramp_s);
+
+/* Present value of a setpoint axis: the ramp while RUNNING; otherwise its pending target, or the
+ * measured position (f_d: 0) when it has none. */
+float hc_ctrl_setpoint(const hc_ctrl *c, int axis);
 
 /* A fault found by the platform (bus-off, overruns): latched like a guard violation. */
 void hc_ctrl_report_fault(hc_ctrl *c, hc_fault_code code);

@@ -293,6 +293,21 @@ static void test_setpoints(void **state)
         o = step(sample());
     EXPECT_NEAR(2.2, o.x_d_m[0], 1e-6);
     EXPECT_NEAR(1.0, o.x_d_m[1], 1e-6);
+    /* one axis at a time, each with its own ramp: z over 0.2 s, f_z over 0.05 s */
+    EXPECT_EQ(0, hc_ctrl_set_setpoint(&ctl, HC_SP_Z, 0.5f, 0.2f));
+    EXPECT_EQ(0, hc_ctrl_set_setpoint(&ctl, HC_SP_FZ, -20.0f, 0.05f));
+    EXPECT_EQ(-EINVAL, hc_ctrl_set_setpoint(&ctl, HC_SP_X, 5.0f, 0.1f));   /* out of reach */
+    EXPECT_EQ(-EINVAL, hc_ctrl_set_setpoint(&ctl, HC_SP_FX, 1500.0f, 0.1f));
+    EXPECT_EQ(-EINVAL, hc_ctrl_set_setpoint(&ctl, 4, 0.0f, 0.1f));
+    for (int k = 0; k < 100; ++k)
+        o = step(sample());
+    EXPECT_NEAR(-20.0, o.f_d_n[1], 1e-5);
+    EXPECT_NEAR(0.75, o.x_d_m[1], 0.01);      /* half way: (1.0 + 0.5) / 2 */
+    EXPECT_NEAR(2.2, o.x_d_m[0], 1e-6);       /* x untouched */
+    for (int k = 0; k < 100; ++k)
+        o = step(sample());
+    EXPECT_NEAR(0.5, o.x_d_m[1], 1e-6);
+    EXPECT_NEAR(0.5, hc_ctrl_setpoint(&ctl, HC_SP_Z), 1e-6);
 }
 
 /* Torque limits: the command is clipped, flagged, and the compensator sees y_applied =
