@@ -26,6 +26,20 @@ $(FWCORE_LIB): $(FWCORE_OBJS)
 
 ALL_TARGETS += $(FWCORE_LIB)
 
+# ---- glue (portable; sees core, port and can/proto) --------------------------------------
+FWGLUE_SRCS := $(sort $(wildcard firmware/glue/*.c))
+FWGLUE_INC  := $(FWCORE_INC) $(FWPORT_INC) -Ifirmware/glue $(CANPROTO_INC)
+FWGLUE_OBJS := $(FWGLUE_SRCS:%.c=$(BUILD)/obj/%.o)
+FWGLUE_LIB  := $(BUILD)/lib/libhc_fwglue.a
+$(foreach s,$(FWGLUE_SRCS),$(eval EXTRA_CFLAGS_$(s) := $(FWGLUE_INC)))
+
+$(FWGLUE_LIB): $(FWGLUE_OBJS)
+	$(call say,AR,$@)
+	@mkdir -p $(@D)
+	$(Q)rm -f $@ && ar rcs $@ $^
+
+ALL_TARGETS += $(FWGLUE_LIB)
+
 # ---- tests of the core (cmocka) ---------------------------------------------------------
 FWTEST_NAMES := test_arm test_comp test_ramp test_ctrl test_closed_loop
 FWTEST_INC   := $(FWCORE_INC) -Itests/firmware -Wno-double-promotion
@@ -39,6 +53,17 @@ $(BIN)/tests/firmware/%: $(BUILD)/obj/tests/firmware/%.o $(FWTEST_UTIL) $(FWCORE
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lcmocka -lm
 
 TEST_SUITES += $(FWTEST_NAMES:%=$(BIN)/tests/firmware/%)
+
+# glue tests link the glue and can/proto too
+FWGLUE_TEST_NAMES := test_app
+$(foreach t,$(FWGLUE_TEST_NAMES),$(eval EXTRA_CFLAGS_tests/firmware/$(t).c := $(FWTEST_INC) $(FWGLUE_INC)))
+$(FWGLUE_TEST_NAMES:%=$(BIN)/tests/firmware/%): $(BIN)/tests/firmware/%: \
+  $(BUILD)/obj/tests/firmware/%.o $(FWTEST_UTIL) $(FWGLUE_LIB) $(FWCORE_LIB) $(CANPROTO_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lcmocka -lm
+
+TEST_SUITES += $(FWGLUE_TEST_NAMES:%=$(BIN)/tests/firmware/%)
 
 # ---- layering: the core's objects reference only allowed symbols ------------------------
 FW_LAYERING_BAD := $(BUILD)/obj/tests/firmware/layering_bad.o

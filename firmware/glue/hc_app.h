@@ -1,0 +1,92 @@
+/* hc_app.h: the portable glue between the bus (can/proto messages) and the core (hc_ctrl).
+ * It owns everything a platform would otherwise duplicate: E2E checking of every received frame,
+ * pairing the two sensor frames of a step, operator commands and setpoints, the torque frame
+ * that answers each step (echoing the sensor counter), the heartbeat and divided-rate telemetry.
+ * C99, no allocation, no globals, no OS calls: the platform provides hc_port (firmware/port).
+ *
+ * Received frames (hc_app_rx), each first through hc_can_e2e_check (ID, length, CRC, ranges,
+ * counter not repeated); a frame that fails is dropped and counted, never half-applied:
+ *   SENSOR_1 + SENSOR_2 with the same counter -> one sample (hc_can_unpack_sensor); a frame
+ *     whose partner never comes is replaced by the next one of its ID (the core sees the lost
+ *     step as a counter gap: bridged up to max_missed_steps, then HC_FAULT_SENSOR_TIMEOUT)
+ *   CMD_MODE  -> hc_ctrl_command;  CMD_X_D, CMD_Z_D, CMD_FX_D, CMD_FZ_D -> hc_ctrl_set_setpoint
+ * Operator commands are accepted on CRC + counter; their SecOC MAC is not verified here yet.
+ *
+ * Sent: TORQUE once per step; HEARTBEAT every heartbeat_div steps (and from hc_app_idle when no
+ * step ran for a heartbeat period); TELEM_POS/FORCE/COMP/COUNTERS every telem_div steps.
+ */
+#ifndef HC_APP_H
+#define HC_APP_H
+
+#include <stdint.h>
+
+#include "hc_can_e2e.h"
+#include "hc_can_msgs.h"
+#include "hc_ctrl.h"
+#include "hc_port.h"
+
+typedef struct hc_app_config {
+    hc_ctrl_config ctrl;
+    uint16_t heartbeat_div;   /* steps per heartbeat; default 100 (10 Hz at 1 kHz) */
+    uint16_t telem_div;       /* steps per telemetry burst; default 20 (50 Hz at 1 kHz) */
+} hc_app_config;
+
+typedef struct hc_app_counters {
+    uint32_t rx_frames;       /* frames offered to hc_app_rx */
+    uint32_t rx_dropped;      /* failed E2E/unpack, or an ID the controller does not take */
+    uint32_t samples;         /* complete sensor steps assembled */
+    uint32_t cmds;            /* operator commands and setpoints accepted */
+    uint32_t cmds_rejected;   /* refused by the core (mode or range) */
+    uint32_t tx_frames;
+    uint32_t tx_drops;        /* port->can_send failed */
+    uint32_t overruns;        /* reported by the platform */
+    uint32_t late;            /* sensor samples that arrived after their step (platform) */
+} hc_app_counters;
+
+/* Index of each transmitted message in hc_app.tx_seq */
+enum { HC_APP_TX_TORQUE, HC_APP_TX_HEARTBEAT, HC_APP_TX_POS, HC_APP_TX_FORCE, HC_APP_TX_COMP,
+       HC_APP_TX_COUNTERS, HC_APP_TX_N };
+
+typedef struct hc_app {
+    hc_port port;
+    hc_ctrl ctrl;
+    hc_can_e2e_rx e2e;
+    uint16_t heartbeat_div, telem_div;
+    hc_can_frame s1, s2;
+    uint8_t have_s1, have_s2;
+    uint8_t sample_ready;
+    hc_ctrl_input sample;
+    uint8_t tx_seq[HC_APP_TX_N];
+    uint32_t since_heartbeat, since_telem;
+    uint64_t t_start_us, t_last_heartbeat_us;
+    uint16_t loop_time_us;
+    hc_ctrl_output out;       /* of the last step */
+    hc_app_counters count;
+} hc_app;
+
+/* Defaults for the given design (hc_ctrl_config_default), 100 and 20 step dividers. */
+void hc_app_config_default(hc_app_config *cfg, const hc_design *design);
+
+/* 0, or -EINVAL (bad config, design or port: every hook is required). */
+int hc_app_init(hc_app *app, const hc_app_config *cfg, const hc_port *port);
+
+/* One received frame. 1: a complete sensor sample is now ready (hc_app_sample_ready); 0: taken
+ * (command, setpoint, or half a sample); < 0: dropped (the E2E/unpack errno, -ENOMSG for an ID
+ * the controller does not receive, or the core's refusal of a command). */
+int hc_app_rx(hc_app *app, const hc_can_frame *f);
+
+int hc_app_sample_ready(const hc_app *app);
+
+/* One control step: uses the ready sample (then consumed) or none (a missed step), sends the
+ * torque frame echoing the sample's counter, and the heartbeat/telemetry when due. */
+void hc_app_step(hc_app *app);
+
+/* Call when no step has run for a while (lockstep waiting for the plant): sends a heartbeat if
+ * the last one is at least HC_CAN_HEARTBEAT_PERIOD_MS old. */
+void hc_app_idle(hc_app *app);
+
+/* Platform events: a step deadline missed / a sample that came after its step. */
+void hc_app_report_overrun(hc_app *app);
+void hc_app_report_late(hc_app *app);
+
+#endif

@@ -1,0 +1,300 @@
+/* test_app.c: the portable glue (firmware/glue/hc_app) over a fake port: sensor frames in,
+ * torque frames out echoing the counter; commands and setpoints through their frames; every
+ * corrupted frame dropped before it reaches the core; lost frames bridged then faulted;
+ * heartbeat and telemetry cadence and contents. Frames are built with can/proto's pack. */
+#include "fw_test_util.h"
+
+#include <errno.h>
+#include <math.h>
+#include <string.h>
+
+#include "hc_app.h"
+
+#define MAX_TX 4096
+
+typedef struct fake_port {
+    hc_can_frame tx[MAX_TX];
+    int n_tx;
+    uint64_t now_us;
+    int fail_send;
+} fake_port;
+
+static int fake_send(void *ctx, const hc_can_frame *f)
+{
+    fake_port *p = ctx;
+    if (p->fail_send)
+        return -ENOBUFS;
+    if (p->n_tx < MAX_TX)
+        p->tx[p->n_tx++] = *f;
+    return 0;
+}
+
+static uint64_t fake_time(void *ctx)
+{
+    return ((fake_port *)ctx)->now_us;
+}
+
+static void fake_panic(void *ctx, const char *why)
+{
+    (void)ctx;
+    fail_msg("panic: %s", why);
+}
+
+static fake_port fp;
+static fw_test_design td;
+static hc_app app;
+static uint8_t seq;
+static uint8_t cmd_seq[5];
+
+/* q = (0, 90 deg): gravity by hand (3 g, 0) */
+static void sensor_frames(hc_can_frame f[2], uint8_t s, float fz)
+{
+    hc_msg_sensor_a a = {s, {0.0f, 1.5707963f}, {0.0f, fz}};
+    hc_msg_sensor_b b = {s, {0.0f, 0.0f}};
+    assert_int_equal(2, hc_can_pack_sensor(&a, &b, f));
+}
+
+/* Both frames of the next step; returns hc_app_rx of the second. */
+static int feed(float fz)
+{
+    hc_can_frame f[2];
+    sensor_frames(f, seq, fz);
+    seq = (uint8_t)((seq + 1) & 15);
+    assert_int_equal(0, hc_app_rx(&app, &f[0]));
+    return hc_app_rx(&app, &f[1]);
+}
+
+static int mode_cmd(int cmd)
+{
+    hc_msg_cmd_mode m = {cmd_seq[0], (uint8_t)cmd};
+    cmd_seq[0] = (uint8_t)((cmd_seq[0] + 1) & 15);
+    hc_can_frame f;
+    assert_true(hc_can_pack_cmd_mode(&m, &f) > 0);
+    return hc_app_rx(&app, &f);
+}
+
+static const hc_can_frame *last_tx(uint32_t id)
+{
+    for (int i = fp.n_tx - 1; i >= 0; --i)
+        if (fp.tx[i].id == id)
+            return &fp.tx[i];
+    return NULL;
+}
+
+static int count_tx(uint32_t id)
+{
+    int n = 0;
+    for (int i = 0; i < fp.n_tx; ++i)
+        n += fp.tx[i].id == id;
+    return n;
+}
+
+static hc_msg_torque last_torque(void)
+{
+    const hc_can_frame *f = last_tx(HC_CAN_ID_TORQUE);
+    assert_non_null(f);
+    hc_msg_torque m;
+    assert_int_equal(0, hc_can_unpack_torque(f, &m));
+    return m;
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    memset(&fp, 0, sizeof fp);
+    memset(cmd_seq, 0, sizeof cmd_seq);
+    seq = 0;
+    fw_test_design_init(&td, 0);
+    td.d.a = td.d.b = td.d.c = td.d.l = NULL;
+    td.dd[0] = td.dd[3] = 0.01f;
+    hc_app_config cfg;
+    hc_app_config_default(&cfg, &td.d);
+    const hc_port port = {&fp, fake_send, fake_time, fake_panic};
+    return hc_app_init(&app, &cfg, &port) == 0 ? 0 : -1;
+}
+
+static void test_step_echo_and_modes(void **state)
+{
+    (void)state;
+    hc_app_step(&app);                            /* no sample yet: DISABLED, zero torque */
+    hc_msg_torque t = last_torque();
+    EXPECT_EQ(HC_MODE_DISABLED, t.mode);
+    EXPECT_NEAR(0, t.tau_nm[0], 0);
+    for (int k = 0; k < 5; ++k) {
+        EXPECT_EQ(1, feed(0));
+        assert_true(hc_app_sample_ready(&app));
+        hc_app_step(&app);
+        assert_false(hc_app_sample_ready(&app));
+        t = last_torque();
+        EXPECT_EQ((seq - 1) & 15, t.echo_seq);   /* answers the step it was computed from */
+        EXPECT_EQ((k + 1) & 15, t.seq);           /* its own counter */
+    }
+    EXPECT_EQ(0, mode_cmd(HC_CMD_ARM));
+    feed(0);
+    hc_app_step(&app);
+    t = last_torque();
+    EXPECT_EQ(HC_MODE_ARMED, t.mode);
+    EXPECT_NEAR(3 * 9.81, t.tau_nm[0], 0.01);    /* gravity hold, within the frame's 0.005 N m */
+    EXPECT_EQ(0, mode_cmd(HC_CMD_RUN));
+    feed(0);
+    hc_app_step(&app);
+    EXPECT_EQ(HC_MODE_RUNNING, last_torque().mode);
+    EXPECT_EQ(-EPERM, mode_cmd(HC_CMD_CLEAR_FAULT));
+    EXPECT_EQ(1, app.count.cmds_rejected);
+}
+
+static void test_setpoint_frames(void **state)
+{
+    (void)state;
+    feed(0);
+    hc_app_step(&app);
+    mode_cmd(HC_CMD_ARM);
+    mode_cmd(HC_CMD_RUN);
+    hc_msg_cmd_pos zp = {0, 1.5f, 0.0f};
+    hc_msg_cmd_force fz = {0, -12.5f, 0.0f};
+    hc_can_frame f;
+    assert_true(hc_can_pack_cmd_pos(HC_CAN_ID_CMD_Z_D, &zp, &f) > 0);
+    EXPECT_EQ(0, hc_app_rx(&app, &f));
+    assert_true(hc_can_pack_cmd_force(HC_CAN_ID_CMD_FZ_D, &fz, &f) > 0);
+    EXPECT_EQ(0, hc_app_rx(&app, &f));
+    feed(0);
+    hc_app_step(&app);
+    EXPECT_NEAR(1.5, app.out.x_d_m[1], 1e-5);
+    EXPECT_NEAR(-12.5, app.out.f_d_n[1], 1e-5);
+    EXPECT_NEAR(2.0, app.out.x_d_m[0], 1e-5);    /* x_d stays where RUN started */
+    hc_msg_cmd_pos xp = {0, 9.0f, 0.0f};           /* beyond reach: the core refuses */
+    assert_true(hc_can_pack_cmd_pos(HC_CAN_ID_CMD_X_D, &xp, &f) < 0 || hc_app_rx(&app, &f) < 0);
+}
+
+/* Corrupted frames are dropped by the E2E check and never reach the core. */
+static void test_bad_frames_dropped(void **state)
+{
+    (void)state;
+    hc_can_frame f[2];
+    sensor_frames(f, seq, 0);
+    f[1].data[3] ^= 0x10;                          /* payload bit flip: CRC fails */
+    EXPECT_EQ(0, hc_app_rx(&app, &f[0]));
+    EXPECT_EQ(-EBADMSG, hc_app_rx(&app, &f[1]));
+    assert_false(hc_app_sample_ready(&app));
+    sensor_frames(f, seq, 0);
+    f[0].len = 7;                                  /* wrong DLC */
+    assert_true(hc_app_rx(&app, &f[0]) < 0);
+    hc_can_frame other = {0x7ff, 2, {0}};
+    EXPECT_EQ(-ENOMSG, hc_app_rx(&app, &other));
+    seq = 5;
+    EXPECT_EQ(1, feed(0));
+    hc_can_frame dup[2];
+    sensor_frames(dup, 5, 0);                       /* the same step again: a repeat */
+    EXPECT_EQ(-EALREADY, hc_app_rx(&app, &dup[0]));
+    EXPECT_EQ(4, app.count.rx_dropped);
+    assert_true(hc_can_e2e_total_errors(&app.e2e) >= 3);
+}
+
+/* Lockstep: steps run only on complete samples; a step whose frames were lost shows as a
+ * counter gap. Two lost steps are bridged, three latch SENSOR_TIMEOUT (the heartbeat says so). */
+static void test_lost_steps(void **state)
+{
+    (void)state;
+    feed(0);
+    hc_app_step(&app);
+    mode_cmd(HC_CMD_ARM);
+    mode_cmd(HC_CMD_RUN);
+    feed(0);
+    hc_app_step(&app);
+    seq = (uint8_t)((seq + 2) & 15);               /* two steps lost */
+    feed(0);
+    hc_app_step(&app);
+    EXPECT_EQ(HC_MODE_RUNNING, last_torque().mode);
+    seq = (uint8_t)((seq + 3) & 15);               /* three steps lost */
+    feed(0);
+    hc_app_step(&app);
+    hc_msg_torque t = last_torque();
+    EXPECT_EQ(HC_MODE_FAULT, t.mode);
+    EXPECT_EQ(1, t.fault);
+    EXPECT_NEAR(3 * 9.81, t.tau_nm[0], 0.01);
+    for (int k = 0; k < 100; ++k) {
+        feed(0);
+        hc_app_step(&app);
+    }
+    const hc_can_frame *f = last_tx(HC_CAN_ID_HEARTBEAT);
+    assert_non_null(f);
+    hc_msg_heartbeat hb;
+    assert_int_equal(0, hc_can_unpack_heartbeat(f, &hb));
+    EXPECT_EQ(HC_MODE_FAULT, hb.mode);
+    EXPECT_EQ(HC_FAULT_SENSOR_TIMEOUT, hb.fault_code);
+    EXPECT_EQ(HC_PROTOCOL_VERSION, hb.protocol_version);
+}
+
+static void test_heartbeat_and_telemetry(void **state)
+{
+    (void)state;
+    for (int k = 0; k < 200; ++k) {
+        fp.now_us += 1000;
+        feed(0);
+        hc_app_step(&app);
+        if (k == 0) {
+            mode_cmd(HC_CMD_ARM);
+            mode_cmd(HC_CMD_RUN);
+        }
+        if (k == 19) {
+            hc_app_idle(&app);   /* a heartbeat was sent less than 100 ms ago: nothing */
+        }
+    }
+    /* 200 steps: 2 heartbeats (every 100), 10 bursts of 4 telemetry frames (every 20) */
+    EXPECT_EQ(200 + 2 + 40, app.count.tx_frames);
+    EXPECT_EQ(2, count_tx(HC_CAN_ID_HEARTBEAT));
+    EXPECT_EQ(10, count_tx(HC_CAN_ID_TELEM_POS));
+    EXPECT_EQ(10, count_tx(HC_CAN_ID_TELEM_COMP));
+    EXPECT_EQ(0, app.count.tx_drops);
+    const hc_can_frame *f = last_tx(HC_CAN_ID_TELEM_COUNTERS);
+    assert_non_null(f);
+    hc_msg_telem_counters c;
+    assert_int_equal(0, hc_can_unpack_telem_counters(f, &c));
+    EXPECT_EQ(9, c.seq);                           /* 10th burst, counter from 0 */
+    f = last_tx(HC_CAN_ID_TELEM_POS);
+    hc_msg_telem_pos p;
+    assert_int_equal(0, hc_can_unpack_telem_pos(f, &p));
+    EXPECT_NEAR(0, p.x_e_m[0], 1e-5);              /* at rest at the setpoint */
+    assert_true(count_tx(HC_CAN_ID_TELEM_FORCE) >= 1);
+    /* idle heartbeat: 100 ms with no step sends one */
+    const uint32_t before = app.count.tx_frames;
+    fp.now_us += 100000;
+    hc_app_idle(&app);
+    EXPECT_EQ(before + 1, app.count.tx_frames);
+    hc_msg_heartbeat hb;
+    assert_int_equal(0, hc_can_unpack_heartbeat(last_tx(HC_CAN_ID_HEARTBEAT), &hb));
+    EXPECT_EQ(300, hb.uptime_ms);
+    /* a full transmit queue drops and counts, the loop goes on */
+    fp.fail_send = 1;
+    feed(0);
+    hc_app_step(&app);
+    EXPECT_EQ(1, app.count.tx_drops);
+}
+
+static void test_init_rejects(void **state)
+{
+    (void)state;
+    hc_app a;
+    hc_app_config cfg;
+    hc_app_config_default(&cfg, &td.d);
+    const hc_port nosend = {&fp, NULL, fake_time, fake_panic};
+    EXPECT_EQ(-EINVAL, hc_app_init(&a, &cfg, &nosend));
+    const hc_port port = {&fp, fake_send, fake_time, fake_panic};
+    cfg.telem_div = 0;
+    EXPECT_EQ(-EINVAL, hc_app_init(&a, &cfg, &port));
+    hc_app_config_default(&cfg, NULL);
+    EXPECT_EQ(-EINVAL, hc_app_init(&a, &cfg, &port));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test_setup(test_step_echo_and_modes, setup),
+        cmocka_unit_test_setup(test_setpoint_frames, setup),
+        cmocka_unit_test_setup(test_bad_frames_dropped, setup),
+        cmocka_unit_test_setup(test_lost_steps, setup),
+        cmocka_unit_test_setup(test_heartbeat_and_telemetry, setup),
+        cmocka_unit_test_setup(test_init_rejects, setup),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
