@@ -45,7 +45,8 @@ FWTEST_NAMES := test_arm test_comp test_ramp test_ctrl test_closed_loop
 FWTEST_INC   := $(FWCORE_INC) -Itests/firmware -Wno-double-promotion
 $(foreach t,$(FWTEST_NAMES),$(eval EXTRA_CFLAGS_tests/firmware/$(t).c := $(FWTEST_INC)))
 EXTRA_CFLAGS_tests/firmware/fw_test_util.c := $(FWTEST_INC)
-FWTEST_UTIL := $(BUILD)/obj/tests/firmware/fw_test_util.o
+EXTRA_CFLAGS_tests/firmware/fw_test_plant.c := $(FWTEST_INC)
+FWTEST_UTIL := $(BUILD)/obj/tests/firmware/fw_test_util.o $(BUILD)/obj/tests/firmware/fw_test_plant.o
 
 $(BIN)/tests/firmware/%: $(BUILD)/obj/tests/firmware/%.o $(FWTEST_UTIL) $(FWCORE_LIB)
 	$(call say,LD,$@)
@@ -74,3 +75,63 @@ $(BIN)/tests/firmware/layering: $(FW_LAYERING) $(FW_LAYERING_BAD) $(FWCORE_OBJS)
 	  '$(abspath $(FW_LAYERING))' '$(abspath $(FW_LAYERING_BAD))' '$(abspath $(FWCORE_OBJS))' >$@ && chmod +x $@
 
 TEST_SUITES += $(BIN)/tests/firmware/layering
+
+# ---- Linux platform: fw-linux -------------------------------------------------------------
+# Needs can/linux (the SocketCAN link) and at least one generated design: `make gen` writes
+# $(BUILD)/gen/<name>/compensator.{h,c} for each name in DESIGNS; every one is linked in, and a
+# generated registry ($(BUILD)/gen/firmware/hc_design_registry.c) lets --design pick one.
+FWLINUX_DIR  := firmware/platform/linux
+FWLINUX_INC  := $(FWGLUE_INC) $(CANLINUX_INC) -I$(FWLINUX_DIR)
+FWLINUX_OBJ  := $(BUILD)/obj/$(FWLINUX_DIR)/fw_linux.o
+EXTRA_CFLAGS_$(FWLINUX_DIR)/fw_linux.c := $(FWLINUX_INC)
+FW_LINK_READY := $(wildcard can/linux/hc_can_link.c)
+FW_GEN_READY  := $(and $(DESIGNS),$(wildcard codegen/emit/*.cpp))
+FW_REGISTRY_C := $(BUILD)/gen/firmware/hc_design_registry.c
+FW_DESIGN_OBJS := $(DESIGNS:%=$(BUILD)/fwgen/%/compensator.o)
+
+$(FW_REGISTRY_C): $(FWLINUX_DIR)/gen-registry.sh firmware/firmware.mk
+	$(call say,GEN,$@)
+	@mkdir -p $(@D)
+	$(Q)$(FWLINUX_DIR)/gen-registry.sh $(DESIGNS) >$@
+
+$(BUILD)/fwgen/registry.o: $(FW_REGISTRY_C) $(DESIGNS:%=$(BUILD)/gen/%/compensator.h)
+	$(call say,CC,$<)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(CFLAGS) $(FWCORE_INC) -I$(FWLINUX_DIR) -I$(BUILD)/gen -c $< -o $@
+
+$(BUILD)/fwgen/%/compensator.o: $(BUILD)/gen/%/compensator.c
+	$(call say,CC,$<)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(CFLAGS) $(FWCORE_INC) -I$(<D) -c $< -o $@
+
+FWLINUX_LIBS := $(FWGLUE_LIB) $(FWCORE_LIB) $(CANLINUX_LIB) $(CANPROTO_LIB)
+
+ifneq ($(and $(FW_LINK_READY),$(FW_GEN_READY)),)
+$(BIN)/fw-linux: $(FWLINUX_OBJ) $(BUILD)/fwgen/registry.o $(FW_DESIGN_OBJS) $(FWLINUX_LIBS)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lm
+ALL_TARGETS += $(BIN)/fw-linux
+else
+$(BIN)/fw-linux:
+	@echo 'fw-linux: not built: it needs can/linux/hc_can_link.c [$(if $(FW_LINK_READY),present,missing)] and generated designs (DESIGNS = "$(DESIGNS)", emitter $(if $(wildcard codegen/emit/*.cpp),present,missing)).' >&2
+	@false
+endif
+
+# The same program over a registry with one test design (tests/firmware/fw_linux_test_design.c),
+# for the end-to-end test over a fake CAN socket; needs only can/linux.
+ifneq ($(FW_LINK_READY),)
+EXTRA_CFLAGS_tests/firmware/fw_linux_test_design.c := $(FWCORE_INC) -I$(FWLINUX_DIR)
+EXTRA_CFLAGS_tests/firmware/test_fw_linux.c := $(FWTEST_INC) $(FWGLUE_INC) $(CANLINUX_INC)
+$(BIN)/tests/firmware/fw-linux-testdesign: $(FWLINUX_OBJ) \
+  $(BUILD)/obj/tests/firmware/fw_linux_test_design.o $(FWLINUX_LIBS)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lm
+$(BIN)/tests/firmware/test_fw_linux: $(BUILD)/obj/tests/firmware/test_fw_linux.o $(FWTEST_UTIL) \
+  $(FWGLUE_LIB) $(FWCORE_LIB) $(CANPROTO_LIB) | $(BIN)/tests/firmware/fw-linux-testdesign
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lcmocka -lm
+TEST_SUITES += $(BIN)/tests/firmware/test_fw_linux
+endif

@@ -21,6 +21,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "fw_test_plant.h"
 #include "hc_ctrl.h"
 
 #define E_WALL 1e5
@@ -32,72 +33,6 @@
 #endif
 #define TS 0.001
 #define PI 3.14159265358979323846
-
-/* ---- the plant: the paper's arm in double (independent of the core's float model) ---------- */
-typedef struct plant { double q[2], qd[2]; } plant;
-
-static void fk(const double q[2], double x[2])
-{
-    x[0] = 2 * cos(q[0]) + 2 * cos(q[0] + q[1]);
-    x[1] = 2 * sin(q[0]) + 2 * sin(q[0] + q[1]);
-}
-
-static void jac(const double q[2], double j[2][2])
-{
-    const double s1 = sin(q[0]), c1 = cos(q[0]), s12 = sin(q[0] + q[1]), c12 = cos(q[0] + q[1]);
-    j[0][0] = -2 * s1 - 2 * s12;
-    j[0][1] = -2 * s12;
-    j[1][0] = 2 * c1 + 2 * c12;
-    j[1][1] = 2 * c12;
-}
-
-/* force by the end effector on the wall (frictionless: normal only) */
-static void wall_force(const double q[2], double f[2])
-{
-    double x[2];
-    fk(q, x);
-    f[0] = 0;
-    f[1] = x[1] < Z_WALL ? E_WALL * (x[1] - Z_WALL) : 0.0;
-}
-
-/* qdd from M qdd + v = tau - J^T f (f by the arm on the wall, so -f acts on the arm) */
-static void accel(const double q[2], const double qd[2], const double tau[2], double qdd[2])
-{
-    const double c2 = cos(q[1]), s2 = sin(q[1]), g = 9.81;
-    const double m11 = 1 + 1.0 / 12 + (4 + 1 + 4 * c2) + 1.0 / 12;
-    const double m12 = (1 + 2 * c2) + 1.0 / 12, m22 = 1 + 1.0 / 12;
-    const double h = 2 * s2;
-    const double v1 = -h * (2 * qd[0] * qd[1] + qd[1] * qd[1]) + 3 * g * cos(q[0]) + g * cos(q[0] + q[1]);
-    const double v2 = h * qd[0] * qd[0] + g * cos(q[0] + q[1]);
-    double f[2], j[2][2];
-    wall_force(q, f);
-    jac(q, j);
-    const double r1 = tau[0] - v1 - (j[0][0] * f[0] + j[1][0] * f[1]);
-    const double r2 = tau[1] - v2 - (j[0][1] * f[0] + j[1][1] * f[1]);
-    const double det = m11 * m22 - m12 * m12;
-    qdd[0] = (m22 * r1 - m12 * r2) / det;
-    qdd[1] = (m11 * r2 - m12 * r1) / det;
-}
-
-static void rk4(plant *p, const double tau[2], double dt)
-{
-    double k1q[2], k1v[2], k2q[2], k2v[2], k3q[2], k3v[2], k4q[2], k4v[2], q[2], v[2];
-    memcpy(k1q, p->qd, sizeof k1q);
-    accel(p->q, p->qd, tau, k1v);
-    for (int i = 0; i < 2; ++i) { q[i] = p->q[i] + dt / 2 * k1q[i]; v[i] = p->qd[i] + dt / 2 * k1v[i]; }
-    memcpy(k2q, v, sizeof k2q);
-    accel(q, v, tau, k2v);
-    for (int i = 0; i < 2; ++i) { q[i] = p->q[i] + dt / 2 * k2q[i]; v[i] = p->qd[i] + dt / 2 * k2v[i]; }
-    memcpy(k3q, v, sizeof k3q);
-    accel(q, v, tau, k3v);
-    for (int i = 0; i < 2; ++i) { q[i] = p->q[i] + dt * k3q[i]; v[i] = p->qd[i] + dt * k3v[i]; }
-    memcpy(k4q, v, sizeof k4q);
-    accel(q, v, tau, k4v);
-    for (int i = 0; i < 2; ++i) {
-        p->q[i] += dt / 6 * (k1q[i] + 2 * k2q[i] + 2 * k3q[i] + k4q[i]);
-        p->qd[i] += dt / 6 * (k1v[i] + 2 * k2v[i] + 2 * k3v[i] + k4v[i]);
-    }
-}
 
 /* ---- the sampled linear loop along z: spectral radius of its one-step map ------------------- */
 /* state [p, v, a_prev, p_prev], p = z - z_o in contact; over a step the plant obeys
@@ -144,28 +79,12 @@ static double spectral_radius(double a[4][4])
     return exp(logscale / pow(2, 40));
 }
 
-static double z_eff_mass(const double q[2])
-{
-    /* m_eff = 1 / (J M^-1 J^T)_zz */
-    const double c2 = cos(q[1]);
-    const double m11 = 1 + 1.0 / 12 + (4 + 1 + 4 * c2) + 1.0 / 12, m12 = (1 + 2 * c2) + 1.0 / 12, m22 = 1 + 1.0 / 12;
-    const double det = m11 * m22 - m12 * m12;
-    const double mi[2][2] = {{m22 / det, -m12 / det}, {-m12 / det, m11 / det}};
-    double j[2][2];
-    jac(q, j);
-    double s = 0;
-    for (int a = 0; a < 2; ++a)
-        for (int b = 0; b < 2; ++b)
-            s += j[1][a] * mi[a][b] * j[1][b];
-    return 1 / s;
-}
-
 static void test_sampled_margin(void **state)
 {
     (void)state;
     /* configuration in contact: x = (2.2, -0.1) */
     const double q[2] = {0.2995, -1.0614};   /* close to it; m_eff varies slowly */
-    const double m = z_eff_mass(q);
+    const double m = fw_plant_z_mass(q);
     double a[4][4];
     loop_map(H_GAIN, E_WALL, m, a);
     const double rho = spectral_radius(a);
@@ -200,8 +119,9 @@ static void test_free_motion_contact_force(void **state)
     hc_ctrl ctl;
     assert_int_equal(0, hc_ctrl_init(&ctl, &cfg));
 
-    plant p = {{60 * PI / 180, -120 * PI / 180}, {0, 0}};
-    double tau_applied[2] = {3 * 9.81 * 0.5 + 9.81 * 0.5, 9.81 * 0.5};   /* g(q0) by hand */
+    fw_plant p = {{60 * PI / 180, -120 * PI / 180}, {0, 0}, E_WALL, Z_WALL};
+    double tau_applied[2];
+    fw_plant_gravity(p.q, tau_applied);   /* held before the first command arrives */
     const float x1[2] = {2.2f, 0.0f}, f0[2] = {0, 0};
     const float x2[2] = {2.2f, (float)(Z_WALL - 0.001)}, f2[2] = {0, -10.0f};
     assert_int_equal(0, hc_ctrl_set_target(&ctl, x1, f0, 0.5f));
@@ -211,8 +131,8 @@ static void test_free_motion_contact_force(void **state)
     const int n = 4000;
     for (int k = 0; k < n; ++k) {
         double f[2], x[2];
-        wall_force(p.q, f);
-        fk(p.q, x);
+        fw_plant_force(&p, f);
+        fw_plant_fk(p.q, x);
         hc_ctrl_input in = {1, (uint8_t)(k & 15),
                             {(float)p.q[0], (float)p.q[1]}, {(float)p.qd[0], (float)p.qd[1]},
                             {(float)f[0], (float)f[1]}};
@@ -235,14 +155,13 @@ static void test_free_motion_contact_force(void **state)
         if (k == n - 1)
             x_err_contact = fabs(x[0] - 2.2);
         /* the plant runs this step on the previous command (one step of delay) */
-        for (int s = 0; s < 10; ++s)
-            rk4(&p, tau_applied, TS / 10);
+        fw_plant_advance(&p, tau_applied, TS, 10);
         tau_applied[0] = out.tau_nm[0];
         tau_applied[1] = out.tau_nm[1];
     }
     double f_end[2], x_end[2];
-    wall_force(p.q, f_end);
-    fk(p.q, x_end);
+    fw_plant_force(&p, f_end);
+    fw_plant_fk(p.q, x_end);
     const double zd = Z_WALL - 0.001, fd = -10;
     const double z_pred = (KP * zd + H_GAIN * E_WALL * Z_WALL + H_GAIN * fd) / (KP + H_GAIN * E_WALL);
     const double f_pred = E_WALL * (z_pred - Z_WALL);

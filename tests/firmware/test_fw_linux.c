@@ -1,0 +1,209 @@
+/* test_fw_linux.c: fw-linux end to end, without a CAN kernel: the real program (built over a
+ * registry with one test design) is given one end of an AF_UNIX SOCK_SEQPACKET pair carrying
+ * struct can_frame records (--fd, hc_can_link_adopt_fd); this test is the plant on the other
+ * end (RK4 arm + 1e5 N/m wall, fw_test_plant.h) in lockstep: sensor frames of step k, wait for
+ * the torque frame echoing k, apply it from step k + 1. Also: the CLI's errors (a missing
+ * interface is a clear message and exit 1, not a crash), and SIGTERM printing counters. */
+#define _GNU_SOURCE
+#include "fw_test_util.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <linux/can.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "fw_test_plant.h"
+#include "hc_can_msgs.h"
+
+static char prog[4096];
+
+/* Run fw-linux with args, stdout+stderr into *out; returns the exit status (or -1). */
+static int run_capture(char *const argv[], int keep_fd, char *out, size_t n, pid_t *pid_out,
+                       int *outfd_out)
+{
+    char path[] = "/tmp/fw_linux_test_XXXXXX";
+    const int ofd = mkstemp(path);
+    assert_true(ofd >= 0);
+    unlink(path);
+    const pid_t pid = fork();
+    assert_true(pid >= 0);
+    if (pid == 0) {
+        dup2(ofd, 1);
+        dup2(ofd, 2);
+        (void)keep_fd;
+        execv(prog, argv);
+        _exit(127);
+    }
+    if (pid_out != NULL) {   /* caller waits */
+        *pid_out = pid;
+        *outfd_out = ofd;
+        return 0;
+    }
+    int st;
+    waitpid(pid, &st, 0);
+    const ssize_t r = pread(ofd, out, n - 1, 0);
+    out[r > 0 ? r : 0] = '\0';
+    close(ofd);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static void test_missing_interface(void **state)
+{
+    (void)state;
+    char out[4096];
+    char *argv[] = {prog, "--if", "hcnosuch0", "--design", "test_gain", NULL};
+    const int rc = run_capture(argv, -1, out, sizeof out, NULL, NULL);
+    print_message("%s", out);
+    EXPECT_EQ(1, rc);
+    assert_non_null(strstr(out, "no CAN interface hcnosuch0"));
+}
+
+static void test_cli_errors(void **state)
+{
+    (void)state;
+    char out[4096];
+    char *a1[] = {prog, "--if", "vcan0", "--design", "nonesuch", NULL};
+    EXPECT_EQ(2, run_capture(a1, -1, out, sizeof out, NULL, NULL));
+    assert_non_null(strstr(out, "no design 'nonesuch'"));
+    assert_non_null(strstr(out, "test_gain"));
+    char *a2[] = {prog, "--if", "vcan0", "--design", "test_gain", "--period-us", "2000", NULL};
+    EXPECT_EQ(2, run_capture(a2, -1, out, sizeof out, NULL, NULL));
+    assert_non_null(strstr(out, "does not match"));
+    char *a3[] = {prog, "--lockstep", NULL};
+    EXPECT_EQ(2, run_capture(a3, -1, out, sizeof out, NULL, NULL));
+    assert_non_null(strstr(out, "--if IFNAME is required"));
+    char *a4[] = {prog, "--if", "x", "--period-us", "abc", NULL};
+    EXPECT_EQ(2, run_capture(a4, -1, out, sizeof out, NULL, NULL));
+    char *a5[] = {prog, "--if", "x", "--lockstep", "--realtime", NULL};
+    EXPECT_EQ(2, run_capture(a5, -1, out, sizeof out, NULL, NULL));
+}
+
+static void send_frame(int fd, const hc_can_frame *f)
+{
+    struct can_frame cf;
+    memset(&cf, 0, sizeof cf);
+    cf.can_id = f->id;
+    cf.can_dlc = f->len;
+    memcpy(cf.data, f->data, 8);
+    assert_int_equal((ssize_t)sizeof cf, send(fd, &cf, sizeof cf, 0));
+}
+
+/* Wait (2 s at most) for a frame with the given ID; 1 on success. */
+static int recv_id(int fd, uint32_t id, hc_can_frame *f)
+{
+    for (;;) {
+        struct pollfd p = {fd, POLLIN, 0};
+        if (poll(&p, 1, 2000) != 1)
+            return 0;
+        struct can_frame cf;
+        if (recv(fd, &cf, sizeof cf, 0) != (ssize_t)sizeof cf)
+            return 0;
+        if (cf.can_id != id)
+            continue;
+        f->id = cf.can_id;
+        f->len = cf.can_dlc;
+        memcpy(f->data, cf.data, 8);
+        return 1;
+    }
+}
+
+static void test_lockstep_closed_loop(void **state)
+{
+    (void)state;
+    int sv[2];
+    assert_int_equal(0, socketpair(AF_UNIX, SOCK_SEQPACKET, 0, sv));
+    char fdarg[16];
+    snprintf(fdarg, sizeof fdarg, "%d", sv[1]);
+    char *argv[] = {prog, "--fd", fdarg, "--lockstep", "--auto-run", "--design", "test_gain",
+                    "--target", "2.2,-0.101,0,-10", "--ramp-s", "1.0", NULL};
+    pid_t pid;
+    int ofd;
+    run_capture(argv, sv[1], NULL, 0, &pid, &ofd);
+    close(sv[1]);
+
+    const double e_wall = 1e5, z_wall = -0.1, kp = 400, h = 0.01;
+    fw_plant p = {{60 * 3.14159265358979 / 180, -120 * 3.14159265358979 / 180}, {0, 0},
+                  e_wall, z_wall};
+    double tau[2];
+    fw_plant_gravity(p.q, tau);
+    int lost_contact = 0, touched = 0, modes_running = 0;
+    const int n = 3000;
+    for (int k = 0; k < n; ++k) {
+        double f[2];
+        fw_plant_force(&p, f);
+        hc_msg_sensor_a a = {(uint8_t)(k & 15), {(float)p.q[0], (float)p.q[1]},
+                             {(float)f[0], (float)f[1]}};
+        hc_msg_sensor_b b = {(uint8_t)(k & 15), {(float)p.qd[0], (float)p.qd[1]}};
+        hc_can_frame fr[2];
+        assert_int_equal(2, hc_can_pack_sensor(&a, &b, fr));
+        send_frame(sv[0], &fr[0]);
+        send_frame(sv[0], &fr[1]);
+        hc_can_frame tf;
+        if (!recv_id(sv[0], HC_CAN_ID_TORQUE, &tf))
+            fail_msg("no torque frame for step %d", k);
+        hc_msg_torque t;
+        assert_int_equal(0, hc_can_unpack_torque(&tf, &t));
+        EXPECT_EQ(k & 15, t.echo_seq);
+        assert_int_equal(0, t.fault);
+        modes_running += t.mode == HC_MODE_RUNNING;
+        fw_plant_advance(&p, tau, 0.001, 10);   /* this step runs on the previous command */
+        tau[0] = t.tau_nm[0];
+        tau[1] = t.tau_nm[1];
+        if (f[1] < 0)
+            touched = 1;
+        else if (touched)
+            lost_contact++;
+    }
+    double f[2], x[2];
+    fw_plant_force(&p, f);
+    fw_plant_fk(p.q, x);
+    const double zd = -0.101, fd = -10;
+    const double z_pred = (kp * zd + h * e_wall * z_wall + h * fd) / (kp + h * e_wall);
+    const double f_pred = e_wall * (z_pred - z_wall);
+    print_message("fw-linux over a fake socket: force %.3f N (DC prediction %.3f N), x %.5f m, "
+                  "running steps %d, out of contact after touching %d\n",
+                  f[1], f_pred, x[0], modes_running, lost_contact);
+    /* torque frames carry 0.005 N m steps: allow 3 % */
+    EXPECT_NEAR(f_pred, f[1], 0.03 * fabs(f_pred));
+    EXPECT_NEAR(2.2, x[0], 1e-3);
+    EXPECT_EQ(0, lost_contact);
+    EXPECT_EQ(n - 2, modes_running);   /* ARM after step 0, RUN after step 1 */
+
+    kill(pid, SIGTERM);
+    int st;
+    waitpid(pid, &st, 0);
+    char out[8192];
+    const ssize_t r = pread(ofd, out, sizeof out - 1, 0);
+    out[r > 0 ? r : 0] = '\0';
+    close(ofd);
+    close(sv[0]);
+    print_message("%s", out);
+    assert_true(WIFEXITED(st));
+    EXPECT_EQ(0, WEXITSTATUS(st));
+    assert_non_null(strstr(out, "fw-linux: steps 3000 samples 3000 missed 0"));
+}
+
+int main(int argc, char **argv)
+{
+    (void)argc;
+    /* the program sits beside this test binary */
+    snprintf(prog, sizeof prog, "%s", argv[0]);
+    char *slash = strrchr(prog, '/');
+    snprintf(slash ? slash + 1 : prog, sizeof prog - (size_t)(slash ? slash + 1 - prog : 0),
+             "fw-linux-testdesign");
+    signal(SIGPIPE, SIG_IGN);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_missing_interface),
+        cmocka_unit_test(test_cli_errors),
+        cmocka_unit_test(test_lockstep_closed_loop),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
