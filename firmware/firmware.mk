@@ -129,7 +129,7 @@ $(BIN)/tests/firmware/fw-linux-testdesign: $(FWLINUX_OBJ) \
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lm
 $(BIN)/tests/firmware/test_fw_linux: $(BUILD)/obj/tests/firmware/test_fw_linux.o $(FWTEST_UTIL) \
-  $(FWGLUE_LIB) $(FWCORE_LIB) $(CANPROTO_LIB) | $(BIN)/tests/firmware/fw-linux-testdesign
+  $(CANLINUX_LIB) $(CANPROTO_LIB) | $(BIN)/tests/firmware/fw-linux-testdesign
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lcmocka -lm

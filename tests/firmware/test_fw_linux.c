@@ -9,18 +9,18 @@
 
 #include <errno.h>
 #include <fcntl.h>
-#include <linux/can.h>
 #include <math.h>
-#include <poll.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "fw_test_plant.h"
+#include "hc_can_link.h"
 #include "hc_can_msgs.h"
 
 static char prog[4096];
@@ -86,49 +86,54 @@ static void test_cli_errors(void **state)
     EXPECT_EQ(2, run_capture(a5, -1, out, sizeof out, NULL, NULL));
 }
 
-static void send_frame(int fd, const hc_can_frame *f)
-{
-    struct can_frame cf;
-    memset(&cf, 0, sizeof cf);
-    cf.can_id = f->id;
-    cf.can_dlc = f->len;
-    memcpy(cf.data, f->data, 8);
-    assert_int_equal((ssize_t)sizeof cf, send(fd, &cf, sizeof cf, 0));
-}
-
 /* Wait (2 s at most) for a frame with the given ID; 1 on success. */
-static int recv_id(int fd, uint32_t id, hc_can_frame *f)
+static int recv_id(hc_can_link *l, uint32_t id, hc_can_frame *f)
 {
     for (;;) {
-        struct pollfd p = {fd, POLLIN, 0};
-        if (poll(&p, 1, 2000) != 1)
+        int64_t t_ns;
+        const int rc = hc_can_link_recv(l, f, &t_ns, 2000);
+        if (rc != 1)
             return 0;
-        struct can_frame cf;
-        if (recv(fd, &cf, sizeof cf, 0) != (ssize_t)sizeof cf)
-            return 0;
-        if (cf.can_id != id)
-            continue;
-        f->id = cf.can_id;
-        f->len = cf.can_dlc;
-        memcpy(f->data, cf.data, 8);
-        return 1;
+        if (f->id == id)
+            return 1;
     }
 }
 
-static void test_lockstep_closed_loop(void **state)
+/* The plant against fw-linux: over a fake socket pair (ifname NULL) or a real interface. */
+static void closed_loop(const char *ifname)
 {
-    (void)state;
-    int sv[2];
-    assert_int_equal(0, socketpair(AF_UNIX, SOCK_SEQPACKET, 0, sv));
+    int sv[2] = {-1, -1};
+    hc_can_link plink;
     char fdarg[16];
-    snprintf(fdarg, sizeof fdarg, "%d", sv[1]);
-    char *argv[] = {prog, "--fd", fdarg, "--lockstep", "--auto-run", "--design", "test_gain",
+    char *argv[16];
+    int na = 0;
+    argv[na++] = prog;
+    if (ifname == NULL) {
+        assert_int_equal(0, socketpair(AF_UNIX, SOCK_SEQPACKET, 0, sv));
+        snprintf(fdarg, sizeof fdarg, "%d", sv[1]);
+        argv[na++] = "--fd";
+        argv[na++] = fdarg;
+        assert_int_equal(0, hc_can_link_adopt_fd(&plink, sv[0], "plant"));
+    } else {
+        const uint32_t ids[] = {HC_CAN_ID_TORQUE};
+        assert_int_equal(0, hc_can_link_open(&plink, ifname, ids, 1));
+        argv[na++] = "--if";
+        argv[na++] = (char *)ifname;
+    }
+    char *rest[] = {"--lockstep", "--auto-run", "--design", "test_gain",
                     "--target", "2.2,-0.101,0,-10", "--ramp-s", "1.0", NULL};
+    for (int i = 0; rest[i] != NULL; ++i)
+        argv[na++] = rest[i];
+    argv[na] = NULL;
     pid_t pid;
     int ofd;
     run_capture(argv, sv[1], NULL, 0, &pid, &ofd);
-    close(sv[1]);
-
+    if (sv[1] >= 0)
+        close(sv[1]);
+    if (ifname != NULL) {
+        struct timespec ts = {0, 300000000};   /* let fw-linux bind before the first frame */
+        nanosleep(&ts, NULL);
+    }
     const double e_wall = 1e5, z_wall = -0.1, kp = 400, h = 0.01;
     fw_plant p = {{60 * 3.14159265358979 / 180, -120 * 3.14159265358979 / 180}, {0, 0},
                   e_wall, z_wall};
@@ -144,10 +149,10 @@ static void test_lockstep_closed_loop(void **state)
         hc_msg_sensor_b b = {(uint8_t)(k & 15), {(float)p.qd[0], (float)p.qd[1]}};
         hc_can_frame fr[2];
         assert_int_equal(2, hc_can_pack_sensor(&a, &b, fr));
-        send_frame(sv[0], &fr[0]);
-        send_frame(sv[0], &fr[1]);
+        assert_int_equal(0, hc_can_link_send(&plink, &fr[0]));
+        assert_int_equal(0, hc_can_link_send(&plink, &fr[1]));
         hc_can_frame tf;
-        if (!recv_id(sv[0], HC_CAN_ID_TORQUE, &tf))
+        if (!recv_id(&plink, HC_CAN_ID_TORQUE, &tf))
             fail_msg("no torque frame for step %d", k);
         hc_msg_torque t;
         assert_int_equal(0, hc_can_unpack_torque(&tf, &t));
@@ -184,11 +189,29 @@ static void test_lockstep_closed_loop(void **state)
     const ssize_t r = pread(ofd, out, sizeof out - 1, 0);
     out[r > 0 ? r : 0] = '\0';
     close(ofd);
-    close(sv[0]);
+    hc_can_link_close(&plink);
     print_message("%s", out);
     assert_true(WIFEXITED(st));
     EXPECT_EQ(0, WEXITSTATUS(st));
     assert_non_null(strstr(out, "fw-linux: steps 3000 samples 3000 missed 0"));
+}
+
+static void test_lockstep_closed_loop(void **state)
+{
+    (void)state;
+    closed_loop(NULL);
+}
+
+/* Over a real interface when FW_LINUX_TEST_IF names one (run it under tests/vm/with-vcan). */
+static void test_lockstep_closed_loop_vcan(void **state)
+{
+    (void)state;
+    const char *ifname = getenv("FW_LINUX_TEST_IF");
+    if (ifname == NULL || *ifname == '\0') {
+        print_message("FW_LINUX_TEST_IF not set: the run over a real CAN interface is skipped\n");
+        skip();
+    }
+    closed_loop(ifname);
 }
 
 int main(int argc, char **argv)
@@ -204,6 +227,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_missing_interface),
         cmocka_unit_test(test_cli_errors),
         cmocka_unit_test(test_lockstep_closed_loop),
+        cmocka_unit_test(test_lockstep_closed_loop_vcan),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
