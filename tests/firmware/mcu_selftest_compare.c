@@ -3,11 +3,16 @@
  *
  *   mcu-selftest-compare HOST.txt MCU.txt RTOL ATOL
  *
- * Both files must carry the same keys and indices in the same order. Values match when their
- * bits are equal or |mcu - host| <= ATOL + RTOL * max(|host|, |mcu|) (both NaN also matches; a
- * NaN against a number does not). Prints, per key, the count, the largest absolute difference
- * and the largest difference in ulps, every mismatch as "expected (host) .. got (mcu) ..", and
- * a last line "compared N values, M mismatches". Exit status 0 only when M == 0 and N > 0.
+ * Both files must carry the same keys and indices in the same order. A key is one signal (e.g.
+ * step.tau0 over the replayed steps, arm.v0 over the grid); its scale is the peak |host value|
+ * over all its indices. Values match when their bits are equal or
+ *   |mcu - host| <= ATOL + RTOL * scale(key)
+ * (both NaN also matches; a NaN against a number does not): the error is judged relative to the
+ * signal's peak, as in CMSIS-DSP's tests, because a value that crosses zero has no relative
+ * error of its own. Prints, per key, the count, the scale, the largest absolute difference, the
+ * largest difference relative to the scale and in ulps, every mismatch as "expected (host) ..
+ * got (mcu) ..", and a last line "compared N values, M mismatches". Exit status 0 only when
+ * M == 0 and N > 0.
  */
 #include <math.h>
 #include <stdint.h>
@@ -87,9 +92,25 @@ int main(int argc, char **argv)
     }
     const size_t n = nh < nm ? nh : nm;
     size_t mismatches = nh != nm;
-    /* Per-key statistics, keys in order of first appearance. */
-    static struct { char key[KEY_CHARS]; size_t n; double abs, ulps; } keys[256];
+    /* Per-key statistics, keys in order of first appearance; scale = peak |host value|. */
+    static struct { char key[KEY_CHARS]; size_t n; double scale, abs, ulps; } keys[512];
     size_t nkeys = 0;
+    for (size_t i = 0; i < nh; ++i) {
+        size_t k = 0;
+        while (k < nkeys && strcmp(keys[k].key, g_host[i].key) != 0) ++k;
+        if (k == nkeys) {
+            if (nkeys == sizeof keys / sizeof keys[0]) {
+                fprintf(stderr, "mcu-selftest-compare: more than %zu keys\n", nkeys);
+                return 2;
+            }
+            memcpy(keys[nkeys].key, g_host[i].key, KEY_CHARS);
+            keys[nkeys].n = 0;
+            keys[nkeys].scale = keys[nkeys].abs = keys[nkeys].ulps = 0.0;
+            ++nkeys;
+        }
+        const double a = to_float(g_host[i].bits);
+        if (isfinite(a)) keys[k].scale = fmax(keys[k].scale, fabs(a));
+    }
     for (size_t i = 0; i < n; ++i) {
         const value *h = &g_host[i], *m = &g_mcu[i];
         if (strcmp(h->key, m->key) != 0 || h->index != m->index) {
@@ -99,6 +120,8 @@ int main(int argc, char **argv)
             break;
         }
         const double a = to_float(h->bits), b = to_float(m->bits);
+        size_t k = 0;
+        while (k < nkeys && strcmp(keys[k].key, h->key) != 0) ++k;
         int ok;
         double d = 0.0, u = 0.0;
         if (h->bits == m->bits) {
@@ -108,20 +131,12 @@ int main(int argc, char **argv)
         } else {
             d = fabs(a - b);
             u = ulps(h->bits, m->bits);
-            ok = d <= atol + rtol * fmax(fabs(a), fabs(b));
+            ok = d <= atol + rtol * keys[k].scale;
         }
         if (!ok) {
-            printf("%s[%u]: expected (host) %.9g, got (mcu) %.9g (diff %.3g, %.0f ulps)\n", h->key,
-                   h->index, a, b, d, u);
+            printf("%s[%u]: expected (host) %.9g, got (mcu) %.9g (diff %.3g = %.3g of the key's peak "
+                   "%.6g, %.0f ulps)\n", h->key, h->index, a, b, d, d / keys[k].scale, keys[k].scale, u);
             ++mismatches;
-        }
-        size_t k = 0;
-        while (k < nkeys && strcmp(keys[k].key, h->key) != 0) ++k;
-        if (k == nkeys && nkeys < sizeof keys / sizeof keys[0]) {
-            memcpy(keys[nkeys].key, h->key, KEY_CHARS);
-            keys[nkeys].n = 0;
-            keys[nkeys].abs = keys[nkeys].ulps = 0.0;
-            ++nkeys;
         }
         if (k < nkeys) {
             ++keys[k].n;
@@ -130,8 +145,9 @@ int main(int argc, char **argv)
         }
     }
     for (size_t k = 0; k < nkeys; ++k) {
-        printf("key %-28s n %5zu  max |diff| %.3g  max ulps %.0f\n", keys[k].key, keys[k].n,
-               keys[k].abs, keys[k].ulps);
+        printf("key %-26s n %5zu  peak %-10.4g max |diff| %-9.3g = %-9.3g of peak  max ulps %.0f\n",
+               keys[k].key, keys[k].n, keys[k].scale, keys[k].abs,
+               keys[k].scale > 0.0 ? keys[k].abs / keys[k].scale : 0.0, keys[k].ulps);
     }
     printf("compared %zu values (rtol %g, atol %g), %zu mismatches\n", n, rtol, atol, mismatches);
     return (mismatches == 0 && n > 0) ? 0 : 1;

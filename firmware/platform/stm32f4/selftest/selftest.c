@@ -1,5 +1,6 @@
 /* selftest.c: portable self-test body, see selftest.h. C99, no stdio, no allocation. */
 #include "selftest.h"
+#include "selftest_internal.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -81,7 +82,7 @@ void hc_st_region_name(unsigned region, const char *name)
 }
 
 /* "v key index 0xBITS": the float's exact bits, so the comparison sees every ulp. */
-static void st_value(const char *key, unsigned index, float x)
+void st_value(const char *key, unsigned index, float x)
 {
     uint32_t bits;
     memcpy(&bits, &x, sizeof bits);
@@ -95,7 +96,7 @@ static void st_value(const char *key, unsigned index, float x)
     lb_end(&b);
 }
 
-static void st_check(const char *name, int ok, const char *why)
+void st_check(const char *name, int ok, const char *why)
 {
     line_buf b = {{0}, 0};
     lb_str(&b, "c ");
@@ -146,6 +147,7 @@ int hc_selftest_run(void)
     g_failures = 0;
     hc_st_info("hinfcontact selftest v1");
     selftest_libm();
+    hc_selftest_core();
     hc_st_uint("selftest.failures", (unsigned long)g_failures);
     return g_failures;
 }

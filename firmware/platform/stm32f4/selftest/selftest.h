@@ -22,6 +22,12 @@ enum hc_selftest_region {
     HC_ST_REGION_LOOP_1000 = 1,   /* hc_probe_known_loop(1000): 3002 + overhead */
     HC_ST_REGION_LOOP_2000 = 2,   /* hc_probe_known_loop(2000): 6002 + overhead */
     HC_ST_REGION_LIBM = 3,        /* sinf + cosf of one angle */
+    HC_ST_REGION_STEP = 4,        /* hc_ctrl_step while RUNNING: guard + eqs 3-4 + limits */
+    HC_ST_REGION_ARM = 5,         /* hc_arm_evaluate: kinematics, J, Jdot qd, M, v (eq 1) */
+    HC_ST_REGION_COMP = 6,        /* hc_comp_output + hc_comp_update of the design */
+    HC_ST_REGION_STEP_DISABLED = 7, /* hc_ctrl_step while DISABLED: guard + zero output */
+    HC_ST_REGION_UNPACK = 8,      /* can/proto: the step's two sensor frames */
+    HC_ST_REGION_PACK = 9,        /* can/proto: the torque frame */
     HC_ST_REGION_COUNT = 16
 };
 

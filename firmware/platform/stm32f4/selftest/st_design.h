@@ -1,0 +1,16 @@
+/* st_design.h: the compensator design the self-test runs (record and replay alike). */
+#ifndef HC_ST_DESIGN_H
+#define HC_ST_DESIGN_H
+
+#include "hc_design.h"
+
+/* The design the self-test's control-step sequence uses (see st_design.c for which). */
+const hc_design *hc_st_design(void);
+
+/* A small hand-written design with a closed-form response, for the executor's own check:
+ * per axis i, x_i+ = x_i + ts e_i, y_i = hi_i x_i + hp_i e_i (PI: H(z) = hp + hi ts / (z - 1)). */
+extern const hc_design hc_st_pi_design;
+#define HC_ST_PI_HP 0.004f   /* m/s^2 per N */
+#define HC_ST_PI_HI 0.04f    /* m/s^2 per N s */
+
+#endif
