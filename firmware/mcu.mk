@@ -42,6 +42,7 @@ mcu_objs = $(patsubst %,$(MCU_OUT)/obj/%.o,$(basename $(1)))
 # The core's sources come from firmware/firmware.mk (FWCORE_SRCS), built here a second time
 # with the cross compiler.
 MCU_CORE_SRCS := $(if $(FWCORE_SRCS),$(FWCORE_SRCS),$(sort $(wildcard firmware/core/*.c)))
+MCU_PROTO_SRCS := $(CANPROTO_SRC)
 MCU_ST_DIR := $(MCU_DIR)/selftest
 MCU_ST_PORTABLE := $(MCU_ST_DIR)/selftest.c $(MCU_ST_DIR)/selftest_core.c $(MCU_ST_DIR)/scenario.c \
   $(MCU_ST_DIR)/st_design.c $(MCU_ST_DIR)/st_design_pi.c
@@ -49,7 +50,7 @@ MCU_ST_GEN := $(MCU_OUT)/gen/st_sequence.c
 MCU_EXTRA_CPPFLAGS := -I$(MCU_ST_DIR)
 MCU_ST_SRCS := $(MCU_DIR)/startup.S $(MCU_DIR)/clock.c $(MCU_DIR)/board_qemu.c \
   $(MCU_DIR)/semihost.c $(MCU_DIR)/qemu/probe.S $(MCU_ST_DIR)/selftest_mcu.c \
-  $(MCU_ST_PORTABLE) $(MCU_CORE_SRCS)
+  $(MCU_ST_PORTABLE) $(MCU_CORE_SRCS) $(MCU_PROTO_SRCS)
 MCU_ST_ELF := $(MCU_OUT)/selftest/hinfcontact-selftest.elf
 
 $(MCU_ST_ELF): $(call mcu_objs,$(MCU_ST_SRCS) $(MCU_ST_GEN)) $(MCU_DIR)/stm32f405.ld
@@ -67,7 +68,7 @@ host_objs = $(patsubst %.c,$(BUILD)/obj/%.o,$(1))
 # The recorder: the host core in closed loop with the plant writes the replayed sequence.
 MCU_ST_RECORD := $(MCU_OUT)/host/mcu-selftest-record
 $(MCU_ST_RECORD): $(call host_objs,$(MCU_ST_DIR)/record.c $(MCU_ST_DIR)/plant.c $(MCU_ST_DIR)/scenario.c \
-  $(MCU_ST_DIR)/st_design.c $(MCU_ST_DIR)/st_design_pi.c) $(MCU_HOST_CORE_OBJS)
+  $(MCU_ST_DIR)/st_design.c $(MCU_ST_DIR)/st_design_pi.c) $(MCU_HOST_CORE_OBJS) $(CANPROTO_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lm
@@ -80,12 +81,12 @@ $(MCU_ST_GEN): $(MCU_ST_RECORD)
 $(MCU_OUT)/host/obj/st_sequence.o: $(MCU_ST_GEN)
 	$(call say,CC,$<)
 	@mkdir -p $(@D)
-	$(Q)$(CC) $(CFLAGS) -I$(MCU_ST_DIR) -c $< -o $@
+	$(Q)$(CC) $(CFLAGS) -I$(MCU_ST_DIR) -Ican/proto -c $< -o $@
 
 # The host half: the same portable self-test source compiled by gcc for x86-64.
 MCU_ST_HOST := $(BIN)/mcu-selftest-host
 $(MCU_ST_HOST): $(call host_objs,$(MCU_ST_PORTABLE) $(MCU_ST_DIR)/selftest_host.c) \
-  $(MCU_OUT)/host/obj/st_sequence.o $(MCU_HOST_CORE_OBJS)
+  $(MCU_OUT)/host/obj/st_sequence.o $(MCU_HOST_CORE_OBJS) $(CANPROTO_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lm

@@ -52,24 +52,30 @@ int main(int argc, char **argv)
 
     float tau_applied[2] = {0.0f, 0.0f};
     int failed = 0;
-    float f_min = 0.0f;
+    float f_min = 0.0f, f_last[2] = {0.0f, 0.0f};
     hc_ctrl_output out;
     for (uint32_t k = 0; k < HC_ST_SCENARIO_STEPS; ++k) {
         hc_st_sample *s = &g_rec[k];
-        s->seq = (uint8_t)(k % 16u);
-        memcpy(s->q_rad, plant.q_rad, sizeof s->q_rad);
-        memcpy(s->qd_rad_s, plant.qd_rad_s, sizeof s->qd_rad_s);
-        hc_st_plant_force(&plant, s->f_n);
+        hc_msg_sensor_a a;
+        hc_msg_sensor_b b;
+        a.seq = b.seq = (uint8_t)(k % 16u);
+        memcpy(a.q_rad, plant.q_rad, sizeof a.q_rad);
+        memcpy(b.qd_rad_s, plant.qd_rad_s, sizeof b.qd_rad_s);
+        hc_st_plant_force(&plant, a.f_n);
+        if (hc_can_pack_sensor(&a, &b, s->sensor) != 2) {
+            fprintf(stderr, "%s:%d: hc_can_pack_sensor failed at step %u\n", __FILE__, __LINE__, k);
+            return 1;
+        }
         failed += hc_st_scenario_apply(&ctrl, k);
         hc_ctrl_input in;
-        in.fresh = 1u;
-        in.seq = s->seq;
-        memcpy(in.q_rad, s->q_rad, sizeof in.q_rad);
-        memcpy(in.qd_rad_s, s->qd_rad_s, sizeof in.qd_rad_s);
-        memcpy(in.f_n, s->f_n, sizeof in.f_n);
+        if (hc_st_input_from_frames(s->sensor, &in) != 0) {
+            fprintf(stderr, "%s:%d: hc_can_unpack_sensor failed at step %u\n", __FILE__, __LINE__, k);
+            return 1;
+        }
         hc_ctrl_step(&ctrl, &in, &out);
         memcpy(s->tau_nm, out.tau_nm, sizeof s->tau_nm);
-        f_min = s->f_n[1] < f_min ? s->f_n[1] : f_min;
+        f_min = a.f_n[1] < f_min ? a.f_n[1] : f_min;
+        memcpy(f_last, a.f_n, sizeof f_last);
         /* the torque computed from sample k acts from step k + 1 (delay_steps = 1) */
         hc_st_plant_advance(&plant, tau_applied, cfg.period_s, 20u);
         memcpy(tau_applied, out.tau_nm, sizeof tau_applied);
@@ -80,9 +86,9 @@ int main(int argc, char **argv)
         return 1;
     }
     const hc_st_sample *last = &g_rec[HC_ST_SCENARIO_STEPS - 1u];
-    fprintf(stderr, "mcu-selftest-record: %u steps, design %s: final f = (%.3f, %.3f) N (peak fz %.3f), "
-            "x = (%.5f, %.5f) m, tau = (%.3f, %.3f) N m\n", HC_ST_SCENARIO_STEPS, design->name,
-            (double)last->f_n[0], (double)last->f_n[1], (double)f_min, (double)out.x_m[0],
+    fprintf(stderr, "mcu-selftest-record: %u steps, design %s: final f_s = (%.3f, %.3f) N (peak fz "
+            "%.3f), x = (%.5f, %.5f) m, tau = (%.3f, %.3f) N m\n", HC_ST_SCENARIO_STEPS, design->name,
+            (double)f_last[0], (double)f_last[1], (double)f_min, (double)out.x_m[0],
             (double)out.x_m[1], (double)last->tau_nm[0], (double)last->tau_nm[1]);
 
     FILE *f = fopen(argv[1], "w");
@@ -100,10 +106,13 @@ int main(int argc, char **argv)
     fprintf(f, "const hc_st_sample hc_st_sequence[%u] = {\n", HC_ST_SCENARIO_STEPS);
     for (uint32_t k = 0; k < HC_ST_SCENARIO_STEPS; ++k) {
         const hc_st_sample *s = &g_rec[k];
-        fprintf(f, "    {%u, {", s->seq);
-        put_f(f, s->q_rad[0]); fputs(", ", f); put_f(f, s->q_rad[1]); fputs("}, {", f);
-        put_f(f, s->qd_rad_s[0]); fputs(", ", f); put_f(f, s->qd_rad_s[1]); fputs("}, {", f);
-        put_f(f, s->f_n[0]); fputs(", ", f); put_f(f, s->f_n[1]); fputs("}, {", f);
+        fputs("    {{", f);
+        for (int i = 0; i < 2; ++i) {
+            const hc_can_frame *fr = &s->sensor[i];
+            fprintf(f, "{0x%03" PRIx32 "u, %uu, {", fr->id, fr->len);
+            for (int j = 0; j < 8; ++j) fprintf(f, "0x%02x%s", fr->data[j], j < 7 ? ", " : "}}");
+            fputs(i == 0 ? ", " : "}, {", f);
+        }
         put_f(f, s->tau_nm[0]); fputs(", ", f); put_f(f, s->tau_nm[1]); fputs("}},\n", f);
     }
     fputs("};\n", f);

@@ -9,6 +9,7 @@
 
 #include <stdint.h>
 
+#include "hc_can_msgs.h"
 #include "hc_ctrl.h"
 
 #define HC_ST_SCENARIO_STEPS 1200u
@@ -18,5 +19,12 @@
 
 /* Applies the commands due before step k; returns how many failed (0 expected). */
 int hc_st_scenario_apply(hc_ctrl *c, uint32_t k);
+
+/* Controller side of the bus for one step: unpack the two sensor frames into a core input
+ * (fresh = 0 when unpack refuses them). Returns the unpack result (0 or a negative errno). */
+int hc_st_input_from_frames(const hc_can_frame f[2], hc_ctrl_input *in);
+
+/* The torque frame answering a step (controller's own counter tx_seq). Returns pack's result. */
+int hc_st_torque_frame(const hc_ctrl_output *out, uint8_t tx_seq, hc_can_frame *f);
 
 #endif

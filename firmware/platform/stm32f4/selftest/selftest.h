@@ -28,6 +28,7 @@ enum hc_selftest_region {
     HC_ST_REGION_STEP_DISABLED = 7, /* hc_ctrl_step while DISABLED: guard + zero output */
     HC_ST_REGION_UNPACK = 8,      /* can/proto: the step's two sensor frames */
     HC_ST_REGION_PACK = 9,        /* can/proto: the torque frame */
+    HC_ST_REGION_FULL = 10,       /* unpack + hc_ctrl_step + pack: the whole step */
     HC_ST_REGION_COUNT = 16
 };
 

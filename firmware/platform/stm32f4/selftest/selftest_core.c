@@ -300,29 +300,51 @@ static void selftest_replay(void)
     int refused = 0;
     float worst = 0.0f, peak = 0.0f;
     unsigned running_steps = 0;
+    hc_st_region_name(HC_ST_REGION_UNPACK, "can.unpack_sensor+map(2_frames)");
+    hc_st_region_name(HC_ST_REGION_PACK, "can.pack_torque");
+    hc_st_region_name(HC_ST_REGION_FULL, "full_step(unpack+ctrl.step+pack)");
+    unsigned bad_frames = 0;
     for (unsigned k = 0; k < hc_st_sequence_len; ++k) {
         const hc_st_sample *s = &hc_st_sequence[k];
         refused += hc_st_scenario_apply(&g_replay_ctrl, k);
-        hc_ctrl_input in;
-        in.fresh = 1u;
-        in.seq = s->seq;
-        memcpy(in.q_rad, s->q_rad, sizeof in.q_rad);
-        memcpy(in.qd_rad_s, s->qd_rad_s, sizeof in.qd_rad_s);
-        memcpy(in.f_n, s->f_n, sizeof in.f_n);
-        hc_ctrl_output out;
         const int running = g_replay_ctrl.mode == HC_CTRL_RUNNING;
-        if (running) {
+        hc_ctrl_input in;
+        hc_ctrl_output out;
+        hc_can_frame tx;
+        int urc, prc;
+        /* Even steps: the whole step as one region; odd steps: its parts, one region each. */
+        if (running && (k & 1u) == 0u) {
+            hc_probe(2u * HC_ST_REGION_FULL);
+            urc = hc_st_input_from_frames(s->sensor, &in);
+            hc_ctrl_step(&g_replay_ctrl, &in, &out);
+            prc = hc_st_torque_frame(&out, (uint8_t)k, &tx);
+            hc_probe(2u * HC_ST_REGION_FULL + 1u);
+        } else if (running) {
+            hc_probe(2u * HC_ST_REGION_UNPACK);
+            urc = hc_st_input_from_frames(s->sensor, &in);
+            hc_probe(2u * HC_ST_REGION_UNPACK + 1u);
             hc_probe(2u * HC_ST_REGION_STEP);
-        }
-        hc_ctrl_step(&g_replay_ctrl, &in, &out);
-        if (running) {
+            hc_ctrl_step(&g_replay_ctrl, &in, &out);
             hc_probe(2u * HC_ST_REGION_STEP + 1u);
-            ++running_steps;
+            hc_probe(2u * HC_ST_REGION_PACK);
+            prc = hc_st_torque_frame(&out, (uint8_t)k, &tx);
+            hc_probe(2u * HC_ST_REGION_PACK + 1u);
+        } else {
+            urc = hc_st_input_from_frames(s->sensor, &in);
+            hc_ctrl_step(&g_replay_ctrl, &in, &out);
+            prc = hc_st_torque_frame(&out, (uint8_t)k, &tx);
         }
+        running_steps += (unsigned)running;
+        bad_frames += (urc != 0) + (prc <= 0);
         hc_ctrl_output out_dis;
         hc_probe(2u * HC_ST_REGION_STEP_DISABLED);
         hc_ctrl_step(&g_disabled_ctrl, &in, &out_dis);
         hc_probe(2u * HC_ST_REGION_STEP_DISABLED + 1u);
+        if (k % 16u == 0u) {
+            for (unsigned j = 0; j < tx.len; ++j) {
+                st_value("step.tx_byte", 8u * k + j, (float)tx.data[j]);
+            }
+        }
         for (int i = 0; i < 2; ++i) {
             worst = fmaxf(worst, fabsf(out.tau_nm[i] - s->tau_nm[i]));
             peak = fmaxf(peak, fabsf(s->tau_nm[i]));
@@ -335,6 +357,7 @@ static void selftest_replay(void)
         }
     }
     st_check("replay.scenario_accepted", refused == 0, "a scenario command was refused");
+    st_check("replay.frames_ok", bad_frames == 0u, "a sensor frame was refused or a torque frame not packed");
     st_check("replay.ran", running_steps + 3u >= hc_st_sequence_len, "the replay left RUNNING");
     /* the recording is the host build of this core: the host must reproduce it exactly, the MCU
      * within the float tolerance of the comparison (stated in tests/firmware/mcu_selftest.sh) */
