@@ -29,3 +29,35 @@ $(BUILD)/tests/hostsim/%: $(BUILD)/obj/tests/hostsim/%.o $(HOSTSIM_LIB)
 ALL_TARGETS += $(HOSTSIM_LIB)
 TEST_SUITES += $(HOSTSIM_TESTS)
 .SECONDARY: $(HOSTSIM_TEST_SRC:%.cpp=$(BUILD)/obj/%.o)
+
+# --- CAN side: hostsim/io and the hostsim binary (needs can/proto and can/linux) -------------
+ifneq ($(and $(CANPROTO_LIB),$(CANLINUX_LIB),$(wildcard can/linux/hc_can_link.c)),)
+HOSTSIM_IO_SRC := $(wildcard hostsim/io/*.cpp)
+HOSTSIM_IO_OBJ := $(HOSTSIM_IO_SRC:%.cpp=$(BUILD)/obj/%.o)
+HOSTSIM_IO_LIB := $(BUILD)/lib/libhc_hostsim_io.a
+HOSTSIM_CAN_LIBS := $(HOSTSIM_IO_LIB) $(CANLINUX_LIB) $(CANPROTO_LIB)
+$(foreach f,$(HOSTSIM_IO_SRC) hostsim/main.cpp,$(eval EXTRA_CXXFLAGS_$(f) := -Ihostsim/io $(CANLINUX_INC)))
+$(foreach f,$(wildcard tests/hostsim/test_can_*.cpp),$(eval EXTRA_CXXFLAGS_$(f) += -Ihostsim/io $(CANLINUX_INC)))
+
+$(HOSTSIM_IO_LIB): $(HOSTSIM_IO_OBJ)
+	$(call say,AR,$@)
+	@mkdir -p $(@D)
+	$(Q)rm -f $@ && ar rcs $@ $^
+
+$(BIN)/hostsim: $(BUILD)/obj/hostsim/main.o $(HOSTSIM_CAN_LIBS) $(HOSTSIM_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CXX) $(LDFLAGS) $< $(HOSTSIM_CAN_LIBS) $(HOSTSIM_LIB) $(HOSTSIM_ODE_LIBS) $(HOSTSIM_TOML_LIBS) -lm -o $@
+
+# Tests over frames link the CAN libraries too.
+$(BUILD)/tests/hostsim/test_can_%: $(BUILD)/obj/tests/hostsim/test_can_%.o $(HOSTSIM_CAN_LIBS) $(HOSTSIM_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CXX) $(LDFLAGS) $< $(HOSTSIM_CAN_LIBS) $(HOSTSIM_LIB) $(HOSTSIM_ODE_LIBS) $(HOSTSIM_TOML_LIBS) -lgtest -lgtest_main -pthread -o $@
+
+ALL_TARGETS += $(BIN)/hostsim
+else
+HOSTSIM_TESTS := $(filter-out $(BUILD)/tests/hostsim/test_can_%,$(HOSTSIM_TESTS))
+TEST_SUITES := $(filter-out $(BUILD)/tests/hostsim/test_can_%,$(TEST_SUITES))
+$(info hostsim: can/linux not there yet: hostsim binary and frame-level tests skipped)
+endif

@@ -1,0 +1,195 @@
+// can_port.cpp: see can_port.hpp.
+#include "can_port.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <ctime>
+#include <sstream>
+#include <stdexcept>
+
+namespace hc::io {
+namespace {
+
+int64_t mono_ns() {
+    timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return static_cast<int64_t>(ts.tv_sec) * 1000000000 + ts.tv_nsec;
+}
+
+void check_pack(int rc, const char *what) {
+    if (rc < 0) {
+        std::ostringstream os;
+        os << "can_port: packing " << what << " failed (" << rc << ")";
+        throw std::runtime_error(os.str());
+    }
+}
+
+}  // namespace
+
+void CanPort::send(const hc_can_frame &f) {
+    const int rc = hc_can_link_send(link_, &f);
+    if (rc < 0) {
+        ++st_.send_errors;
+        if (rc == -ENETDOWN) throw std::runtime_error("can_port: CAN interface is down (ENETDOWN)");
+        return;  // queue full: counted by the link, the loop is never blocked
+    }
+    ++st_.frames_sent;
+}
+
+void CanPort::send_mode(uint8_t cmd) {
+    hc_msg_cmd_mode m{cmd_seq_[0], cmd};
+    cmd_seq_[0] = static_cast<uint8_t>((cmd_seq_[0] + 1) & 15);
+    hc_can_frame f;
+    check_pack(hc_can_pack_cmd_mode(&m, &f), "a mode command");
+    send(f);
+}
+
+void CanPort::send_command(const hc::sim::SetpointCmd &c) {
+    // The command frames carry ramp times in 0.1 s steps up to 25.5 s; anything else would be
+    // silently rounded on the wire, so it is refused here.
+    const double tenths = c.ramp_s * 10.0;
+    if (std::fabs(tenths - std::round(tenths)) > 1e-6 || c.ramp_s > 25.5) {
+        std::ostringstream os;
+        os << "can_port: setpoint at t = " << c.t_s << " s: ramp_s = " << c.ramp_s
+           << " is not a multiple of 0.1 s in [0, 25.5] (the command frames' resolution)";
+        throw std::runtime_error(os.str());
+    }
+    const float ramp = static_cast<float>(std::round(tenths) / 10.0);
+    hc_can_frame f;
+    const struct { uint32_t id; double v; int slot; bool pos; } items[] = {
+        {HC_CAN_ID_CMD_X_D, c.x_m, 1, true}, {HC_CAN_ID_CMD_Z_D, c.z_m, 2, true},
+        {HC_CAN_ID_CMD_FX_D, c.fx_n, 3, false}, {HC_CAN_ID_CMD_FZ_D, c.fz_n, 4, false}};
+    for (const auto &it : items) {
+        uint8_t &seq = cmd_seq_[it.slot];
+        if (it.pos) {
+            hc_msg_cmd_pos m{seq, static_cast<float>(it.v), ramp};
+            check_pack(hc_can_pack_cmd_pos(it.id, &m, &f), "a position command");
+        } else {
+            hc_msg_cmd_force m{seq, static_cast<float>(it.v), ramp};
+            check_pack(hc_can_pack_cmd_force(it.id, &m, &f), "a force command");
+        }
+        seq = static_cast<uint8_t>((seq + 1) & 15);
+        send(f);
+    }
+}
+
+void CanPort::send_sensors(uint8_t seq, const hc::sim::SensorSample &s) {
+    hc_msg_sensor_a a{};
+    hc_msg_sensor_b b{};
+    a.seq = b.seq = seq;
+    for (int i = 0; i < 2; ++i) {
+        a.q_rad[i] = static_cast<float>(s.q_rad[i]);
+        a.f_n[i] = static_cast<float>(s.f_n[i]);
+        b.qd_rad_s[i] = static_cast<float>(s.qd_rad_s[i]);
+    }
+    hc_can_frame f[2];
+    check_pack(hc_can_pack_sensor(&a, &b, f), "the sensor step");
+    send(f[0]);
+    send(f[1]);
+}
+
+bool CanPort::handle(const hc_can_frame &f, uint8_t seq, hc::sim::TorqueAnswer *out) {
+    ++st_.frames_received;
+    if (hc_can_e2e_check(&rx_, &f) < 0) {
+        ++st_.dropped;
+        return false;
+    }
+    switch (f.id) {
+    case HC_CAN_ID_TORQUE: {
+        hc_msg_torque m;
+        if (hc_can_unpack_torque(&f, &m) != 0) {
+            ++st_.dropped;
+            return false;
+        }
+        if (m.echo_seq != seq) {
+            ++st_.torque_stale;
+            return false;
+        }
+        out->tau_nm = {m.tau_nm[0], m.tau_nm[1]};
+        out->mode = m.mode;
+        out->saturated = m.saturated;
+        out->fault = m.fault;
+        ++st_.torque_ok;
+        return true;
+    }
+    case HC_CAN_ID_HEARTBEAT: {
+        hc_msg_heartbeat m;
+        if (hc_can_unpack_heartbeat(&f, &m) == 0) {
+            tm_.mode = m.mode;
+            tm_.fault_code = m.fault_code;
+        }
+        return false;
+    }
+    case HC_CAN_ID_TELEM_POS: {
+        hc_msg_telem_pos m;
+        if (hc_can_unpack_telem_pos(&f, &m) == 0) {
+            tm_.x_e_m[0] = m.x_e_m[0];
+            tm_.x_e_m[1] = m.x_e_m[1];
+            tm_.valid = true;
+        }
+        return false;
+    }
+    case HC_CAN_ID_TELEM_FORCE: {
+        hc_msg_telem_force m;
+        if (hc_can_unpack_telem_force(&f, &m) == 0) {
+            tm_.f_e_n[0] = m.f_e_n[0];
+            tm_.f_e_n[1] = m.f_e_n[1];
+            tm_.loop_time_us = m.loop_time_us;
+        }
+        return false;
+    }
+    case HC_CAN_ID_TELEM_COMP: {
+        hc_msg_telem_comp m;
+        if (hc_can_unpack_telem_comp(&f, &m) == 0) {
+            tm_.h_out_m_s2[0] = m.h_out_m_s2[0];
+            tm_.h_out_m_s2[1] = m.h_out_m_s2[1];
+        }
+        return false;
+    }
+    default:
+        return false;
+    }
+}
+
+hc::sim::TorqueWait CanPort::wait_torque(uint8_t seq, bool lockstep, double timeout_s,
+                                         int64_t deadline_ns, hc::sim::TorqueAnswer *out) {
+    const int64_t end = lockstep ? mono_ns() + static_cast<int64_t>(timeout_s * 1e9) : deadline_ns;
+    for (;;) {
+        const int64_t left = end - mono_ns();
+        if (left <= 0) return hc::sim::TorqueWait::kMissed;
+        hc_can_frame f;
+        int64_t t_ns = 0;
+        const int rc = hc_can_link_recv(link_, &f, &t_ns, static_cast<int>((left + 999999) / 1000000));
+        if (rc == 0) continue;  // timeout: loop re-checks the deadline
+        if (rc == -ENETDOWN) throw std::runtime_error("can_port: CAN interface is down (ENETDOWN)");
+        if (rc < 0) {
+            if (rc == -EINTR || rc == -EAGAIN) continue;
+            std::ostringstream os;
+            os << "can_port: receive failed (" << rc << ")";
+            throw std::runtime_error(os.str());
+        }
+        if (handle(f, seq, out)) return hc::sim::TorqueWait::kGot;
+    }
+}
+
+bool CanPort::wait_controller(double timeout_s) {
+    const int64_t end = mono_ns() + static_cast<int64_t>(timeout_s * 1e9);
+    hc::sim::TorqueAnswer dummy;
+    const uint64_t before = st_.frames_received - st_.dropped;
+    while (mono_ns() < end) {
+        hc_can_frame f;
+        int64_t t_ns = 0;
+        const int rc = hc_can_link_recv(link_, &f, &t_ns, 50);
+        if (rc == 1) {
+            handle(f, 0xff, &dummy);
+            if (st_.frames_received - st_.dropped > before) return true;
+        } else if (rc < 0 && rc != -EINTR && rc != -EAGAIN) {
+            std::ostringstream os;
+            os << "can_port: receive failed while waiting for the controller (" << rc << ")";
+            throw std::runtime_error(os.str());
+        }
+    }
+    return false;
+}
+
+}  // namespace hc::io

@@ -1,0 +1,66 @@
+// can_port.hpp: the plant loop's ControllerPort over CAN: packs sensors and operator commands
+// with can/proto, sends and receives through can/linux's SocketCAN link, checks every received
+// frame with the E2E checker (counter gaps = lost frames, CRC failures) and keeps the latest
+// controller telemetry for the time series.
+#pragma once
+
+#include <cstdint>
+
+extern "C" {
+#include "hc_can_e2e.h"
+#include "hc_can_link.h"
+#include "hc_can_msgs.h"
+}
+
+#include "plant_loop.hpp"
+
+namespace hc::io {
+
+struct PortStats {
+    uint64_t frames_sent = 0;       // every frame hostsim put on the bus
+    uint64_t send_errors = 0;       // link refused (queue full, interface down)
+    uint64_t frames_received = 0;   // every frame that reached hostsim
+    uint64_t torque_ok = 0;         // torque frames that answered their step in time
+    uint64_t torque_stale = 0;      // valid torque frames echoing another step (late)
+    uint64_t dropped = 0;           // frames the E2E checker refused
+};
+
+// Latest controller telemetry (CAN telemetry frames, divided rate).
+struct ControllerTelemetry {
+    bool valid = false;
+    double x_e_m[2] = {0, 0};
+    double f_e_n[2] = {0, 0};
+    double h_out_m_s2[2] = {0, 0};
+    uint16_t loop_time_us = 0;
+    uint8_t mode = 0, fault_code = 0;
+};
+
+class CanPort : public hc::sim::ControllerPort {
+  public:
+    explicit CanPort(hc_can_link *link) : link_(link) { hc_can_e2e_init(&rx_); }
+    void send_command(const hc::sim::SetpointCmd &cmd) override;
+    void send_sensors(uint8_t seq, const hc::sim::SensorSample &s) override;
+    hc::sim::TorqueWait wait_torque(uint8_t seq, bool lockstep, double timeout_s,
+                                    int64_t deadline_ns, hc::sim::TorqueAnswer *out) override;
+    // Waits up to timeout_s for any valid frame from the controller (its heartbeat shows it is
+    // listening). Returns true when one came.
+    bool wait_controller(double timeout_s);
+    // Sends a mode command (hc_mode_cmd).
+    void send_mode(uint8_t cmd);
+
+    const PortStats &stats() const { return st_; }
+    const hc_can_e2e_rx &e2e() const { return rx_; }
+    const ControllerTelemetry &telemetry() const { return tm_; }
+
+  private:
+    hc_can_link *link_;
+    hc_can_e2e_rx rx_;
+    PortStats st_;
+    ControllerTelemetry tm_;
+    uint8_t cmd_seq_[5] = {0, 0, 0, 0, 0};  // mode, x, z, fx, fz
+    void send(const hc_can_frame &f);
+    // Handles one received frame; returns true (and fills out) for the torque answering seq.
+    bool handle(const hc_can_frame &f, uint8_t seq, hc::sim::TorqueAnswer *out);
+};
+
+}  // namespace hc::io

@@ -1,0 +1,173 @@
+// hostsim: the plant of the HIL loop. Simulates the paper's arm against a stiff surface (ODE)
+// for one scenario, exchanging sensor and torque frames with the controller over SocketCAN,
+// and writes <out>/timeseries.csv and <out>/summary.json. See hostsim/README.md.
+//
+//   hostsim --scenario hostsim/scenarios/paper_contact.toml --if vcan0 --lockstep --out DIR
+//           [--design NAME] [--sampled-dc build/gen/NAME/sampled_dc.toml] [--realtime]
+#include <CLI/CLI.hpp>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+#include <sys/stat.h>
+
+#include "can_port.hpp"
+#include "figures.hpp"
+#include "plant_loop.hpp"
+#include "scenario.hpp"
+#include "summary.hpp"
+
+namespace {
+
+struct Args {
+    std::string scenario, ifname = "vcan0", out, design, sampled_dc, mode = "lockstep";
+    double timeout_s = 2.0, watchdog_s = 0.02, wait_controller_s = 30.0;
+    bool progress = false;
+};
+
+void write_csv(const std::string &path, const std::vector<hc::sim::StepRecord> &rec) {
+    std::FILE *f = std::fopen(path.c_str(), "w");
+    if (!f) throw std::runtime_error(path + ": cannot write: " + std::strerror(errno));
+    std::fprintf(f, "t_s,q1_rad,q2_rad,qd1_rad_s,qd2_rad_s,x_m,z_m,xd_m,zd_m,fx_n,fz_n,fs_x_n,fs_z_n,"
+                    "fd_x_n,fd_z_n,tau1_nm,tau2_nm,penetration_m,contact,fz_peak_n,answered,mode\n");
+    for (const auto &r : rec) {
+        std::fprintf(f, "%.4f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,"
+                        "%.9g,%.9g,%.9g,%d,%.9g,%d,%d\n",
+                     r.t_s, r.truth.q_rad[0], r.truth.q_rad[1], r.truth.qd_rad_s[0], r.truth.qd_rad_s[1],
+                     r.truth.tip_m[0], r.truth.tip_m[1], r.targets.x_m[0], r.targets.x_m[1],
+                     r.truth.f_n[0], r.truth.f_n[1], r.sensed.f_n[0], r.sensed.f_n[1],
+                     r.targets.f_n[0], r.targets.f_n[1], r.tau_applied_nm[0], r.tau_applied_nm[1],
+                     r.truth.penetration_m, r.truth.in_contact ? 1 : 0, r.fz_peak_n, r.answered ? 1 : 0,
+                     r.mode);
+    }
+    if (std::fclose(f) != 0) throw std::runtime_error(path + ": write failed");
+}
+
+int run(const Args &a) {
+    const hc::sim::Scenario sc = hc::sim::load_scenario(a.scenario);
+    const std::string design = a.design.empty() ? sc.design : a.design;
+    if (mkdir(a.out.c_str(), 0777) != 0 && errno != EEXIST)
+        throw std::runtime_error(a.out + ": cannot create output folder: " + std::strerror(errno));
+
+    hc_can_link link;
+    const uint32_t ids[] = {HC_CAN_ID_TORQUE, HC_CAN_ID_HEARTBEAT, HC_CAN_ID_TELEM_POS,
+                            HC_CAN_ID_TELEM_FORCE, HC_CAN_ID_TELEM_COMP, HC_CAN_ID_TELEM_COUNTERS};
+    const int rc = hc_can_link_open(&link, a.ifname.c_str(), ids, sizeof ids / sizeof ids[0]);
+    if (rc == -ENODEV) throw std::runtime_error("no CAN interface " + a.ifname);
+    if (rc == -EAFNOSUPPORT) throw std::runtime_error("this kernel has no CAN support (run inside tests/vm/with-vcan)");
+    if (rc < 0) throw std::runtime_error("opening CAN interface " + a.ifname + ": " + std::strerror(-rc));
+    hc::io::CanPort port(&link);
+
+    if (a.wait_controller_s > 0.0 && !port.wait_controller(a.wait_controller_s))
+        std::fprintf(stderr, "hostsim: no frame from the controller within %.1f s; starting anyway\n",
+                     a.wait_controller_s);
+
+    hc::sim::LoopOptions opt;
+    opt.lockstep = a.mode == "lockstep";
+    opt.lockstep_timeout_s = a.timeout_s;
+    opt.watchdog_s = a.watchdog_s;
+    opt.progress = a.progress;
+    std::vector<hc::sim::StepRecord> rec;
+    rec.reserve(static_cast<size_t>(sc.duration_s / sc.control_step_s) + 1);
+    const auto t0 = std::chrono::steady_clock::now();
+    const hc::sim::LoopResult res = hc::sim::run_plant(sc, port, opt, [&](const hc::sim::StepRecord &r) { rec.push_back(r); });
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    hc_can_link_stats ls = link.stats;
+    hc_can_link_close(&link);
+
+    write_csv(a.out + "/timeseries.csv", rec);
+    const hc::sim::Figures f = hc::sim::compute_figures(sc, rec);
+    const hc::sim::Targets hold = [&] {
+        hc::sim::Timeline tl(sc.setpoints, sc.control_step_s, sc.start_tip_m);
+        return tl.at(std::lround(sc.figures.hold_end_s / sc.control_step_s) - 1);
+    }();
+    double predicted = NAN;
+    std::string dc_path = a.sampled_dc.empty() ? "build/gen/" + design + "/sampled_dc.toml" : a.sampled_dc;
+    struct stat st;
+    if (stat(dc_path.c_str(), &st) == 0) {
+        predicted = hc::sim::predict_force_ss_error_z(hc::sim::load_sampled_dc(dc_path), hold, res.contact_tip_z_m);
+    } else {
+        std::fprintf(stderr, "hostsim: %s not found: no eq 8 prediction (run `make gen`)\n", dc_path.c_str());
+        dc_path.clear();
+    }
+    const hc_can_e2e_counts *tq = hc_can_e2e_counts_of(&port.e2e(), HC_CAN_ID_TORQUE);
+    uint64_t lost = 0, crc = 0;
+    for (size_t i = 0; i < HC_CAN_N_MESSAGES; ++i) {
+        lost += port.e2e().msg[i].lost;
+        crc += port.e2e().msg[i].crc_errors;
+    }
+    hc::io::FlatJson j;
+    j.str("scenario", sc.name);
+    j.str("design", design);
+    j.str("mode", a.mode);
+    j.num("stiffness_n_per_m", sc.surface.stiffness_n_per_m);
+    j.num("contact_time_s", f.contact_time_s);
+    j.num("bounces_after_first_contact", static_cast<double>(f.bounces_after_first_contact));
+    j.num("impact_peak_force_n", f.impact_peak_force_n);
+    j.num("force_final_n", f.force_final_n);
+    j.num("force_overshoot_rel", f.force_overshoot_rel);
+    j.num("force_settling_time_s", f.force_settling_time_s);
+    j.num("force_ss_error_n", f.force_ss_error_n);
+    j.num("predicted_force_ss_error_n", predicted);
+    j.str("prediction_source", dc_path);
+    j.num("hold_fd_z_n", hold.f_n[1]);
+    j.num("hold_zd_m", hold.x_m[1]);
+    j.num("contact_tip_z_m", res.contact_tip_z_m);
+    j.num("x_tracking_rms_m", f.x_tracking_rms_m);
+    j.num("max_penetration_m", f.max_penetration_m);
+    j.num("frames_sent", static_cast<double>(port.stats().frames_sent));
+    j.num("frames_received", static_cast<double>(port.stats().frames_received));
+    j.num("frames_lost", static_cast<double>(lost + ls.rx_kernel_drops + ls.tx_full));
+    j.num("crc_errors", static_cast<double>(crc));
+    j.num("deadline_misses", static_cast<double>(res.deadline_misses));
+    j.num("torque_frames_ok", static_cast<double>(port.stats().torque_ok));
+    j.num("torque_frames_late", static_cast<double>(port.stats().torque_stale));
+    j.num("torque_frames_lost", tq ? static_cast<double>(tq->lost) : 0.0);
+    j.num("watchdog_zeroed_steps", static_cast<double>(res.watchdog_zeroed_steps));
+    j.num("steps", static_cast<double>(res.steps));
+    j.num("duration_s", sc.duration_s);
+    j.num("wall_time_s", wall_s);
+    j.write(a.out + "/summary.json");
+
+    std::printf("hostsim %s (%s, %s, k = %g N/m): contact %.3f s, bounces %ld, peak %.2f N, "
+                "overshoot %.1f %%, settling %.3f s, ss error %.4f N (predicted %.4f N), x rms %.2e m, "
+                "frames sent %llu lost %llu crc %llu, misses %ld, %.1f s wall\n",
+                sc.name.c_str(), design.c_str(), a.mode.c_str(), sc.surface.stiffness_n_per_m,
+                f.contact_time_s, f.bounces_after_first_contact, f.impact_peak_force_n,
+                100.0 * f.force_overshoot_rel, f.force_settling_time_s, f.force_ss_error_n, predicted,
+                f.x_tracking_rms_m, static_cast<unsigned long long>(port.stats().frames_sent),
+                static_cast<unsigned long long>(lost), static_cast<unsigned long long>(crc),
+                res.deadline_misses, wall_s);
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    CLI::App app{"hostsim: ODE arm against a stiff surface, the plant of the HIL loop over CAN"};
+    Args a;
+    app.add_option("--scenario", a.scenario, "scenario TOML file")->required();
+    app.add_option("--if", a.ifname, "CAN interface")->capture_default_str();
+    app.add_option("--out", a.out, "output folder (timeseries.csv, summary.json)")->required();
+    app.add_option("--design", a.design, "design name (default: the scenario's)");
+    app.add_option("--sampled-dc", a.sampled_dc, "sampled_dc.toml of the design (default build/gen/<design>/)");
+    auto *ls = app.add_flag("--lockstep", "wait for the torque answering each step (default)");
+    auto *rt = app.add_flag("--realtime", "fixed-rate steps; late/missing torques counted, held, zeroed");
+    ls->excludes(rt);
+    app.add_option("--timeout-s", a.timeout_s, "lockstep: wait per step before counting a miss")->capture_default_str();
+    app.add_option("--watchdog-s", a.watchdog_s, "zero the torque after this long without an answer")->capture_default_str();
+    app.add_option("--wait-controller-s", a.wait_controller_s, "wait for the controller's first frame (0: don't)")->capture_default_str();
+    app.add_flag("--progress", a.progress, "print progress on stderr");
+    CLI11_PARSE(app, argc, argv);
+    if (rt->count()) a.mode = "realtime";
+    try {
+        return run(a);
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "hostsim: error: %s\n", e.what());
+        return 1;
+    }
+}
