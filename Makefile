@@ -20,8 +20,10 @@ CAN_IF   ?= vcan0
 SPEC     ?= codegen/specs/lee_yae_example.toml
 SCENARIO ?= paper_contact
 VM_ACCEL ?= tcg
-CC       := gcc
-CXX      := g++
+# ccache is used when installed (not required; CI builds without it).
+CCACHE   := $(shell command -v ccache 2>/dev/null)
+CC       := $(CCACHE) gcc
+CXX      := $(CCACHE) g++
 
 # Debian packages this project needs, one list in one place. `make deps` installs the missing
 # ones (as root) or prints the exact apt-get line (as non-root). Grow it here, nowhere else.
