@@ -116,7 +116,14 @@ if [[ ! -f $kdir/vmlinux && ! -f $kdir/vmlinux.none ]] && grep -q '^CONFIG_PVH=y
 fi
 [[ -f $kdir/vmlinux ]] && boot=$kdir/vmlinux
 
-# --- 2. module load order ----------------------------------------------------------------------
+# --- 2. cached? -----------------------------------------------------------------------------
+initrd=$vmdir/initramfs-$kver.cpio.gz
+if [[ -f $initrd && $initrd -nt $init_src && $initrd -nt ${BASH_SOURCE[0]} && $initrd -nt $kdir/vmlinuz ]]; then
+  printf 'KERNEL=%s\nINITRD=%s\n' "$boot" "$initrd"
+  exit 0
+fi
+
+# --- 3. module load order ----------------------------------------------------------------------
 moddir=$kdir/modules
 declare -A seen=()
 order=()
@@ -141,12 +148,7 @@ resolve() {  # depth-first: dependencies before the module
 }
 for m in $ROOT_MODULES; do resolve "$m"; done
 
-# --- 3. the initramfs ----------------------------------------------------------------------------
-initrd=$vmdir/initramfs-$kver.cpio.gz
-if [[ -f $initrd && $initrd -nt $init_src && $initrd -nt ${BASH_SOURCE[0]} && $initrd -nt $kdir/vmlinuz ]]; then
-  printf 'KERNEL=%s\nINITRD=%s\n' "$boot" "$initrd"
-  exit 0
-fi
+# --- 4. the initramfs ----------------------------------------------------------------------------
 busybox=${WITH_VCAN_BUSYBOX:-/bin/busybox}
 [[ -x $busybox ]] || die "$busybox not found: install busybox-static (apt-get install busybox-static)"
 [[ $(head -c4 "$busybox" | tail -c3) == ELF ]] || die "$busybox is not an ELF binary"
