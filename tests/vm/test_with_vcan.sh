@@ -4,7 +4,7 @@
 #
 # What is checked, against facts that do not come from the runner itself:
 #   - a cansend/candump round trip on vcan0 inside (candump prints the frame cansend sent);
-#   - exit status: `false` gives 1, `exit 7` gives 7, a passing script gives 0;
+#   - exit status: `false` gives 1, `exit 7` gives 7;
 #   - stdout and stderr arrive separated and complete (20000 lines), with no kernel console;
 #   - stdout streams while the command runs (the command waits for a file the test creates only
 #     after it has seen the command's first line);
@@ -14,8 +14,8 @@
 #     239.255.76.67 (LCM's group) comes back to a socket that joined the group;
 #   - failures are loud: no command/bad option (2), missing QEMU, busybox, kernel package or
 #     module (125 and the reason), the overall timeout (124 and "TIMEOUT"), native mode on a
-#     host without vcan (125 and the exact commands), concurrent runs do not collide (the four
-#     VM runs above run at the same time).
+#     host without vcan (125 and the exact commands), concurrent runs do not collide (the three
+#     VM runs run at the same time).
 # Nothing inside the VM depends on a wall-clock deadline: waits are bounded by loop counts.
 set -uo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/../.." || exit 1
@@ -114,22 +114,22 @@ else
   ip route get 239.255.76.67 >"$out/mcast"
 fi
 echo to-stderr >&2
+seq 1 20000
+exit 7
 EOF
 
 # Build (or find cached) the kernel and initramfs first, so the runs below only boot.
 tests/vm/build-image.sh "$WITH_VCAN_DIR" >/dev/null 2>"$work/e"
 expect_eq "kernel and initramfs are ready" 0 $?
 
-# Four VM runs at once: they must not collide.
+# Three VM runs at once: they must not collide. (Each boot costs 6-10 CPU-seconds, so the script
+# run checks many things in one boot.)
 (cd "$cwd" && HC_VM_TEST_VAR=$var "$wv" --mode vm --smp 2 --timeout 900 bash "$work/a.sh" "$flag" "$work" \
   >"$work/a.out" 2>"$work/a.err"; echo $? >"$work/a.rc") &
 pa=$!
-"$wv" --mode vm --smp 1 --timeout 900 sh -c 'seq 1 20000; echo err-line >&2; exit 7' \
-  >"$work/b.out" 2>"$work/b.err" &
-pb=$!
 "$wv" --mode vm --smp 1 --timeout 900 false >"$work/c.out" 2>"$work/c.err" &
 pc=$!
-"$wv" --mode vm --smp 1 --timeout 3 sleep 100000 >"$work/d.out" 2>"$work/d.err" &
+"$wv" --mode vm --smp 1 --timeout 2 sleep 100000 >"$work/d.out" 2>"$work/d.err" &
 pd=$!
 
 # Streaming: the command waits for $flag, which is created only once its first line is here.
@@ -141,7 +141,6 @@ if contains "$work/a.out" STREAM-MARK; then pass "stdout streams while the comma
 else fail "stdout streams while the command runs" "no STREAM-MARK in stdout while the command waited"; fi
 touch "$flag"
 
-wait "$pb"; expect_eq "exit 7 gives 7" 7 $?
 wait "$pc"; expect_eq "false gives 1" 1 $?
 wait "$pd"; expect_eq "the overall timeout gives 124" 124 $?
 check "the timeout says TIMEOUT" contains "$work/d.err" "TIMEOUT"
@@ -149,15 +148,14 @@ kept=$(sed -n 's/^with-vcan: run folder kept: //p' "$work/d.err" | tail -n1)
 check "the timed-out run keeps its folder with the console log" test -f "$kept/console.log"
 [[ $kept == "$WITH_VCAN_DIR"/run/* ]] && rm -rf "$kept"
 wait "$pa"
-expect_eq "a passing script gives 0" 0 "$(cat "$work/a.rc")"
-
-expect_eq "stdout complete (20000 lines)" "20000 20000" "$(wc -l <"$work/b.out") $(tail -n1 "$work/b.out")"
-expect_eq "stderr is exactly the command's" "err-line" "$(cat "$work/b.err")"
+expect_eq "exit 7 gives 7" 7 "$(cat "$work/a.rc")"
 expect_eq "false prints nothing" "" "$(cat "$work/c.out" "$work/c.err")"
 expect_eq "stdout lines of the script" \
   "STREAM-MARK|flag-seen|cwd=$cwd|nproc=2|mroute=224.0.0.0/4 dev lo scope link " \
-  "$(paste -sd'|' "$work/a.out")"
-expect_eq "stderr of the script" "to-stderr" "$(cat "$work/a.err")"
+  "$(head -n5 "$work/a.out" | paste -sd'|')"
+expect_eq "stdout complete (5 + 20000 lines, last 20000)" "20005 20000" \
+  "$(wc -l <"$work/a.out") $(tail -n1 "$work/a.out")"
+expect_eq "stderr is exactly the command's" "to-stderr" "$(cat "$work/a.err")"
 expect_eq "environment variable arrives unchanged" "$var" "$(cat "$work/var" 2>/dev/null)"
 expect_eq "candump shows the frame cansend sent" "  vcan0  123   [4]  11 22 33 44" \
   "$(cat "$work/candump" 2>/dev/null)"
@@ -171,11 +169,11 @@ fi
 if ip link show dev vcan0 >/dev/null 2>&1 || { [[ $(id -u) -eq 0 ]] && modprobe -n -q vcan 2>/dev/null; }; then
   touch "$flag"; rm -f "$work/candump" "$work/var"
   (cd "$cwd" && HC_VM_TEST_VAR=$var "$wv" --mode native bash "$work/a.sh" "$flag" "$work" >"$work/n.out" 2>"$work/n.err")
-  expect_eq "native: a passing script gives 0" 0 $?
+  expect_eq "native: the script's exit 7 gives 7" 7 $?
   expect_eq "native: candump shows the frame cansend sent" "  vcan0  123   [4]  11 22 33 44" \
     "$(cat "$work/candump" 2>/dev/null)"
   check "native: multicast route on lo" contains "$work/n.out" "mroute=224.0.0.0/4 dev lo"
-  "$wv" --mode native sh -c 'exit 7'; expect_eq "native: exit 7 gives 7" 7 $?
+  "$wv" --mode native true; expect_eq "native: true gives 0" 0 $?
 else
   "$wv" --mode native true >/dev/null 2>"$work/e"
   expect_eq "native mode without vcan gives 125" 125 $?
