@@ -1,0 +1,75 @@
+// emit.hpp: the C data of a compensator (build/gen/<name>/compensator.{h,c}), its golden
+// vectors (compensator_golden.{h,c}), the sampled-loop DC sensitivities for the HIL
+// (sampled_dc.toml), and the re-reading of the emitted numbers for verification.
+//
+// The generated C matches firmware/core/hc_design.h (HC_DESIGN_ABI 1): one
+// `const hc_design <name>_design`, row-major float arrays a, b, c, d, l, macros <NAME>_NX,
+// <NAME>_NU, <NAME>_NY, <NAME>_TS_S, <NAME>_DELAY_STEPS, an #error if the ABI differs, and a
+// banner (tool, version, spec path and sha256, figures) with no timestamp: same input, same bytes.
+// Coefficients are printed with %.9g, which round-trips every float32 exactly.
+#pragma once
+
+#include <array>
+#include <string>
+#include <vector>
+
+#include "codegen/lib/state_space.hpp"
+
+namespace hc::emit {
+
+using Eigen::MatrixXd;
+
+constexpr int kAbi = 1;  // HC_DESIGN_ABI this emitter writes
+
+struct Coeffs {  // float32 values held exactly in doubles
+    StateSpace h;
+    MatrixXd l;  // nx x 2 anti-windup gain
+};
+
+struct DesignData {
+    std::string name;         // C identifier: [a-z_][a-z0-9_]*
+    std::string tool = "hinfgen";
+    std::string version;
+    std::string spec_path, spec_sha256;
+    Coeffs coeffs;            // what is emitted (already float-rounded, see round_to_float)
+    std::array<double, 2> kp{}, kv{}, tau_max_nm{};
+    int delay_steps = 1;
+    std::vector<std::string> banner;  // further banner lines (figures), no timestamps
+};
+
+// Round every coefficient to float32 (nx == 0 becomes one inert state: the ABI wants arrays).
+Coeffs round_to_float(const StateSpace& h, const MatrixXd& l);
+// "%.9g" of a float, made a valid C float literal ("1" -> "1.0f", "1e-05" -> "1e-05f").
+std::string c_float(float v);
+// Throws unless name is a C identifier of lower-case letters, digits and '_'.
+void check_name(const std::string& name);
+
+void write_compensator(const std::string& dir, const DesignData& d);
+// Re-read the arrays of DIR/compensator.c for `name` (the numbers exactly as emitted).
+Coeffs read_compensator(const std::string& c_path, const std::string& name);
+
+// Golden vectors: a step then a chirp on both inputs (N), outputs of the emitted realization
+// computed in double precision by impulse-response convolution (not by the recursion).
+MatrixXd golden_input(double ts, int n_step = 1000, int n_chirp = 2000);
+MatrixXd convolution_response(const StateSpace& h, const MatrixXd& u);
+MatrixXd float32_recursion(const Coeffs& c, const MatrixXd& u);  // the executor, in float
+struct GoldenStats {
+    int n = 0;
+    double rel_err = 0, snr_db = 0;       // measured float32 recursion vs golden
+    double tol_rel = 0, tol_snr_db = 0;   // recommended tolerance for the firmware tests
+};
+GoldenStats golden_stats(const Coeffs& c, const MatrixXd& u, const MatrixXd& y);
+GoldenStats write_golden(const std::string& dir, const DesignData& d);
+
+struct DcSens {
+    Eigen::Matrix2d sff, sfx, sxx, sxf;
+    double ts_s = 0;
+    int delay_steps = 0;
+};
+void write_sampled_dc(const std::string& dir, const std::string& name, const DcSens& s);
+
+std::string sha256_hex(const std::string& bytes);
+std::string read_file(const std::string& path);
+void write_file(const std::string& path, const std::string& text);
+
+}  // namespace hc::emit
