@@ -14,7 +14,9 @@
  *  - hc_can_link_recv(): waits up to timeout_ms (0: poll once, < 0: forever) for one frame.
  *    1 = got one (id, len, data, kernel receive time in ns since the epoch), 0 = timeout,
  *    -ENETDOWN = interface down, other -errno. Frames the kernel dropped because our receive
- *    queue was full are added to stats.rx_kernel_drops (from SO_RXQ_OVFL). Error frames, RTR,
+ *    queue was full are added to stats.rx_kernel_drops (from SO_RXQ_OVFL; the kernel reports its
+ *    running total with each frame it queues, so drops show up with the first frame received
+ *    after them). Error frames, RTR,
  *    extended and CAN FD frames are counted in stats.rx_ignored and skipped.
  *  - hc_can_link_fd() gives the descriptor for the caller's poll() loop (POLLIN).
  * The struct is caller-owned; no allocation.

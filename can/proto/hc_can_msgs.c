@@ -390,6 +390,43 @@ int hc_can_unpack_telem_counters(const hc_can_frame *f, hc_msg_telem_counters *o
     return 0;
 }
 
+void hc_can_sensor_rx_init(hc_can_sensor_rx *rx)
+{
+    memset(rx, 0, sizeof *rx);
+}
+
+int hc_can_sensor_rx_push(hc_can_sensor_rx *rx, const hc_can_frame *f, hc_msg_sensor_a *a,
+                          hc_msg_sensor_b *b)
+{
+    int k, other, err;
+    if (!rx || !f || !a || !b) {
+        return -EINVAL;
+    }
+    if (f->id == HC_CAN_ID_SENSOR_1) {
+        k = 0;
+    } else if (f->id == HC_CAN_ID_SENSOR_2) {
+        k = 1;
+    } else {
+        return -ENOMSG;
+    }
+    other = 1 - k;
+    if (f->len != HC_CAN_LEN_SENSOR) {
+        return -EMSGSIZE;
+    }
+    if (rx->have[other] && (rx->held[other].data[1] & 0x0Fu) == (f->data[1] & 0x0Fu)) {
+        err = k == 0 ? hc_can_unpack_sensor(f, &rx->held[1], a, b)
+                     : hc_can_unpack_sensor(&rx->held[0], f, a, b);
+        if (err == 0) {
+            rx->have[0] = rx->have[1] = 0;
+            return 1;
+        }
+        return err;
+    }
+    rx->held[k] = *f;
+    rx->have[k] = 1;
+    return 0;
+}
+
 const char *hc_can_unpack_error_name(int err)
 {
     switch (err) {

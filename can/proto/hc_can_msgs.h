@@ -214,6 +214,20 @@ int hc_can_unpack_telem_force(const hc_can_frame *f, hc_msg_telem_force *out);
 int hc_can_unpack_telem_comp(const hc_can_frame *f, hc_msg_telem_comp *out);
 int hc_can_unpack_telem_counters(const hc_can_frame *f, hc_msg_telem_counters *out);
 
+/* Pairing the two sensor frames of a step as they arrive one by one (caller-owned state).
+ * push: offer a received frame (after hc_can_e2e_check() accepted it). Returns 1 when it
+ * completes a step (the other frame with the same counter is held): *a and *b are written and
+ * the pair is consumed; 0 when it is held waiting for its partner (a newer frame of the same ID
+ * replaces the held one); -ENOMSG when it is not a sensor frame; other unpack errors as
+ * hc_can_unpack_sensor(). */
+typedef struct hc_can_sensor_rx {
+    hc_can_frame held[2]; /* [0] SENSOR_1, [1] SENSOR_2 */
+    uint8_t have[2];
+} hc_can_sensor_rx;
+void hc_can_sensor_rx_init(hc_can_sensor_rx *rx);
+int hc_can_sensor_rx_push(hc_can_sensor_rx *rx, const hc_can_frame *f, hc_msg_sensor_a *a,
+                          hc_msg_sensor_b *b);
+
 /* Short text for an unpack/E2E error code ("CRC mismatch", ...); "ok" for 0, "unknown error"
  * otherwise. Never NULL. */
 const char *hc_can_unpack_error_name(int err);

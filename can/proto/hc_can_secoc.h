@@ -12,7 +12,9 @@
  * Receiver: the FV is rebuilt from the last accepted FV of that ID and the 4 received bits as
  * the smallest value > last with those low bits (at most 16 ahead); the MAC is checked with
  * it. A frame whose MAC matches an FV not newer than the last accepted one is a replay
- * (-ESTALE); any other mismatch is -EACCES. Only a verified frame advances the FV.
+ * (-ESTALE, recognised up to 16 values back); any other mismatch is -EACCES, including a sender
+ * more than 16 values ahead (lost sync: the operator re-sends after reading the heartbeat).
+ * Only a verified frame advances the FV.
  */
 #ifndef HC_CAN_SECOC_H
 #define HC_CAN_SECOC_H
@@ -48,8 +50,10 @@ void hc_cmac_wipe(hc_cmac_key *k);
 
 #define HC_SECOC_N_IDS 5u   /* HC_CAN_ID_CMD_MODE .. HC_CAN_ID_CMD_FZ_D */
 
-/* Sign a packed command frame: requires f->id to be a command ID and (f->data[1] & 15) ==
- * (fv & 15); writes the MAC and the CRC. Returns the frame length or -EINVAL. */
+/* Sign a packed command frame: requires f->id to be a command ID, fv >= 1 (the sender's
+ * freshness counter of that ID starts at 1 and grows by 1 per command) and
+ * (f->data[1] & 15) == (fv & 15); writes the MAC and the CRC. Returns the frame length or
+ * -EINVAL. */
 int hc_can_secoc_sign(const hc_cmac_key *k, uint32_t fv, hc_can_frame *f);
 
 typedef struct hc_can_secoc_rx {

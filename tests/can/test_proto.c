@@ -583,6 +583,41 @@ static void test_e2e_counts(void **st)
     assert_int_equal(c->ok, 0);
 }
 
+static void test_sensor_pairing(void **st)
+{
+    hc_can_frame w1 = F("010#19056A180CFED204"), w2 = F("011#5205DECCFA0018FC"), f;
+    hc_can_sensor_rx rx;
+    hc_msg_sensor_a a;
+    hc_msg_sensor_b b;
+    (void)st;
+    hc_can_sensor_rx_init(&rx);
+    assert_int_equal(hc_can_sensor_rx_push(&rx, &w2, &a, &b), 0); /* either order */
+    assert_int_equal(hc_can_sensor_rx_push(&rx, &w1, &a, &b), 1);
+    assert_int_equal(a.seq, 5);
+    assert_near(1.0, a.q_rad[0], 1e-7);
+    assert_near(-10.0, a.f_n[1], 1e-6);
+    assert_near(0.25, b.qd_rad_s[1], 1e-7);
+    assert_int_equal(hc_can_sensor_rx_push(&rx, &w2, &a, &b), 0);  /* pair consumed */
+    f = w1; /* SENSOR_1 of step 6 does not pair with SENSOR_2 of step 5 */
+    f.data[1] = (uint8_t)((f.data[1] & 0xF0) | 6);
+    fix_crc(&f);
+    assert_int_equal(hc_can_sensor_rx_push(&rx, &f, &a, &b), 0);
+    assert_int_equal(a.seq, 5);
+    f = w2; /* its own SENSOR_2 does */
+    f.data[1] = (uint8_t)((f.data[1] & 0xF0) | 6);
+    fix_crc(&f);
+    assert_int_equal(hc_can_sensor_rx_push(&rx, &f, &a, &b), 1);
+    assert_int_equal(a.seq, 6);
+    assert_int_equal(b.seq, 6);
+    assert_int_equal(hc_can_sensor_rx_push(&rx, &w1, &a, &b), 0);
+    f = w2;
+    f.data[7] ^= 1; /* a corrupted partner is reported, not applied */
+    assert_int_equal(hc_can_sensor_rx_push(&rx, &f, &a, &b), -EBADMSG);
+    assert_int_equal(a.seq, 6);
+    f = F("020#93532C0160F012");
+    assert_int_equal(hc_can_sensor_rx_push(&rx, &f, &a, &b), -ENOMSG);
+}
+
 /* ---- the table itself: properties every entry must have ---- */
 static void test_table_invariants(void **st)
 {
@@ -646,6 +681,7 @@ int main(void)
         cmocka_unit_test(test_pack_rejects),
         cmocka_unit_test(test_round_trips),
         cmocka_unit_test(test_e2e_counts),
+        cmocka_unit_test(test_sensor_pairing),
         cmocka_unit_test(test_table_invariants),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
