@@ -173,9 +173,9 @@ static void closed_loop(const char *ifname)
     const double zd = -0.101, fd = -10;
     const double z_pred = (kp * zd + h * e_wall * z_wall + h * fd) / (kp + h * e_wall);
     const double f_pred = e_wall * (z_pred - z_wall);
-    print_message("fw-linux over a fake socket: force %.3f N (DC prediction %.3f N), x %.5f m, "
+    print_message("fw-linux over %s: force %.3f N (DC prediction %.3f N), x %.5f m, "
                   "running steps %d, out of contact after touching %d\n",
-                  f[1], f_pred, x[0], modes_running, lost_contact);
+                  ifname ? ifname : "a fake socket", f[1], f_pred, x[0], modes_running, lost_contact);
     /* torque frames carry 0.005 N m steps: allow 3 % */
     EXPECT_NEAR(f_pred, f[1], 0.03 * fabs(f_pred));
     EXPECT_NEAR(2.2, x[0], 1e-3);
