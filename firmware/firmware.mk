@@ -89,10 +89,12 @@ FW_GEN_READY  := $(and $(DESIGNS),$(wildcard codegen/emit/*.cpp))
 FW_REGISTRY_C := $(BUILD)/gen/firmware/hc_design_registry.c
 FW_DESIGN_OBJS := $(DESIGNS:%=$(BUILD)/fwgen/%/compensator.o)
 
-$(FW_REGISTRY_C): $(FWLINUX_DIR)/gen-registry.sh firmware/firmware.mk
-	$(call say,GEN,$@)
+# Regenerated when DESIGNS changes: written to a temporary, replaced only if different.
+.PHONY: fw-registry-check
+$(FW_REGISTRY_C): $(FWLINUX_DIR)/gen-registry.sh fw-registry-check
 	@mkdir -p $(@D)
-	$(Q)$(FWLINUX_DIR)/gen-registry.sh $(DESIGNS) >$@
+	$(Q)$(FWLINUX_DIR)/gen-registry.sh $(DESIGNS) >$@.tmp && \
+	  if cmp -s $@.tmp $@; then rm -f $@.tmp; else mv $@.tmp $@ && echo '  GEN     $@'; fi
 
 $(BUILD)/fwgen/registry.o: $(FW_REGISTRY_C) $(DESIGNS:%=$(BUILD)/gen/%/compensator.h)
 	$(call say,CC,$<)
@@ -134,4 +136,27 @@ $(BIN)/tests/firmware/test_fw_linux: $(BUILD)/obj/tests/firmware/test_fw_linux.o
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lcmocka -lm
 TEST_SUITES += $(BIN)/tests/firmware/test_fw_linux
+endif
+
+# ---- generated designs: golden vectors and closed loop, one suite per design --------------
+ifneq ($(FW_GEN_READY),)
+define fw_golden_suite
+$(BUILD)/fwgen/$(1)/compensator_golden.o: $(BUILD)/gen/$(1)/compensator_golden.c
+	$$(call say,CC,$$<)
+	@mkdir -p $$(@D)
+	$$(Q)$$(CC) $$(CFLAGS) $$(FWCORE_INC) -I$$(<D) -c $$< -o $$@
+$(BUILD)/fwgen/$(1)/test_golden.o: tests/firmware/test_golden.c $(BUILD)/gen/$(1)/compensator.h \
+  $(BUILD)/gen/$(1)/compensator_golden.h
+	$$(call say,CC,$$<)
+	@mkdir -p $$(@D)
+	$$(Q)$$(CC) $$(CFLAGS) $$(FWTEST_INC) -I$(BUILD)/gen -DHC_GD_NAME=$(1) \
+	  -DHC_GD_UC=$(shell echo $(1) | tr a-z A-Z) -c $$< -o $$@
+$(BIN)/tests/firmware/test_golden_$(1): $(BUILD)/fwgen/$(1)/test_golden.o \
+  $(BUILD)/fwgen/$(1)/compensator.o $(BUILD)/fwgen/$(1)/compensator_golden.o $(FWTEST_UTIL) $(FWCORE_LIB)
+	$$(call say,LD,$$@)
+	@mkdir -p $$(@D)
+	$$(Q)$$(CC) $$(LDFLAGS) -o $$@ $$^ -lcmocka -lm
+TEST_SUITES += $(BIN)/tests/firmware/test_golden_$(1)
+endef
+$(foreach d,$(DESIGNS),$(eval $(call fw_golden_suite,$(d))))
 endif
