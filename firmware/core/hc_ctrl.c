@@ -294,6 +294,8 @@ void hc_ctrl_step(hc_ctrl *c, const hc_ctrl_input *in, hc_ctrl_output *out)
     c->k++;
 }
 
+static int reachable(const hc_ctrl *c, float x, float z);
+
 int hc_ctrl_command(hc_ctrl *c, int cmd)
 {
     int rc = 0;
@@ -318,6 +320,12 @@ int hc_ctrl_command(hc_ctrl *c, int cmd)
         {
             float x[2];
             hc_arm_fk(&c->cfg.arm, c->q_rad, x);
+            const float gx = c->target_set[HC_SP_X] ? c->target[HC_SP_X] : x[0];
+            const float gz = c->target_set[HC_SP_Z] ? c->target[HC_SP_Z] : x[1];
+            if (!reachable(c, gx, gz)) {   /* a pending pair set before any sample */
+                rc = -EINVAL;
+                break;
+            }
             for (int i = 0; i < HC_SP_COUNT; ++i) {
                 hc_ramp_hold(&c->sp[i], i < 2 ? x[i] : 0.0f);
                 if (c->target_set[i])
@@ -375,16 +383,24 @@ static void apply(hc_ctrl *c, int axis, float value, float ramp_s)
         hc_ramp_start(&c->sp[axis], c->k, c->cfg.period_s, value, c->target_steps[axis]);
 }
 
-/* the final position target of a position axis: its target, else where the arm is */
-static float position_goal(const hc_ctrl *c, int axis)
+/* The final position target of a position axis: its target, else where the arm is. Returns 0
+ * when neither is known yet (no target and no valid sample). */
+static int position_goal(const hc_ctrl *c, int axis, float *goal)
 {
-    if (c->mode == HC_CTRL_RUNNING)
-        return c->sp[axis].p1;
-    if (c->target_set[axis])
-        return c->target[axis];
+    if (c->mode == HC_CTRL_RUNNING) {
+        *goal = c->sp[axis].p1;
+        return 1;
+    }
+    if (c->target_set[axis]) {
+        *goal = c->target[axis];
+        return 1;
+    }
+    if (!c->have_sample)
+        return 0;
     float x[2];
     hc_arm_fk(&c->cfg.arm, c->q_rad, x);
-    return x[axis];
+    *goal = x[axis];
+    return 1;
 }
 
 float hc_ctrl_setpoint(const hc_ctrl *c, int axis)
@@ -398,15 +414,21 @@ float hc_ctrl_setpoint(const hc_ctrl *c, int axis)
     }
     if (c->target_set[axis])
         return c->target[axis];
-    return axis < 2 ? position_goal(c, axis) : 0.0f;
+    float g = 0.0f;
+    if (axis < 2)
+        (void)position_goal(c, axis, &g);
+    return g;
 }
 
 int hc_ctrl_set_setpoint(hc_ctrl *c, int axis, float value, float ramp_s)
 {
     int ok = axis >= 0 && axis < HC_SP_COUNT && isfinite(value) && ramp_ok(c, ramp_s);
     if (ok && axis < 2) {
-        const float other = position_goal(c, 1 - axis);
-        ok = axis == HC_SP_X ? reachable(c, value, other) : reachable(c, other, value);
+        float other;
+        if (position_goal(c, 1 - axis, &other))
+            ok = axis == HC_SP_X ? reachable(c, value, other) : reachable(c, other, value);
+        else   /* the other axis is not known yet: RUN checks the pair */
+            ok = fabsf(value) <= c->cfg.arm.l_m[0] + c->cfg.arm.l_m[1];
     } else if (ok) {
         ok = fabsf(value) <= c->cfg.f_max_n;
     }

@@ -141,7 +141,8 @@ void hc_ctrl_step(hc_ctrl *c, const hc_ctrl_input *in, hc_ctrl_output *out);
 
 /* Mode command. 0 on success (a command to the current mode is a no-op returning 0), -EPERM when
  * not allowed in the current mode, -EAGAIN for ARM without a valid, fresh sample on the latest
- * step, -EINVAL for an unknown command. Refusals count in count.rejected. */
+ * step, -EINVAL for an unknown command or a RUN whose pending position target is unreachable.
+ * Refusals count in count.rejected. */
 int hc_ctrl_command(hc_ctrl *c, int cmd);
 
 /* Setpoint of one axis: ramp it to value over ramp_s (quintic, hc_ramp.h) from its current value;
@@ -149,7 +150,8 @@ int hc_ctrl_command(hc_ctrl *c, int cmd);
  * position and f_d at 0, then ramps every axis that has a target). -EINVAL (nothing changed)
  * when value or ramp_s is non-finite, ramp_s is not in [0, ramp_max_s], |f| > f_max, or the
  * position (value with the other position axis at its target, else at the measured position)
- * is outside the annulus reachable with |sin q2| >= sin_q2_min. */
+ * is outside the annulus reachable with |sin q2| >= sin_q2_min. With neither known (no target,
+ * no sample yet) only |value| <= l1 + l2 is checked here and RUN checks the pair. */
 int hc_ctrl_set_setpoint(hc_ctrl *c, int axis, float value, float ramp_s);
 
 /* All four axes with one ramp time; checked together, applied only if all pass. */

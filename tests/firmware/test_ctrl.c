@@ -274,6 +274,23 @@ static void test_disabled_does_not_latch(void **state)
     assert_string_equal("UNKNOWN", hc_fault_name(200));
 }
 
+/* Setpoints before any sample: one axis is checked alone, RUN checks the pair. */
+static void test_setpoint_before_sample(void **state)
+{
+    (void)state;
+    EXPECT_EQ(0, hc_ctrl_set_setpoint(&ctl, HC_SP_Z, 3.9f, 0.0f));
+    EXPECT_EQ(-EINVAL, hc_ctrl_set_setpoint(&ctl, HC_SP_Z, 4.1f, 0.0f));
+    step(sample());                                  /* x = (2, 2): pair (2, 3.9) out of reach */
+    EXPECT_EQ(0, hc_ctrl_command(&ctl, HC_CTRL_CMD_ARM));
+    EXPECT_EQ(-EINVAL, hc_ctrl_command(&ctl, HC_CTRL_CMD_RUN));
+    EXPECT_EQ(HC_CTRL_ARMED, ctl.mode);
+    EXPECT_EQ(0, hc_ctrl_set_setpoint(&ctl, HC_SP_Z, 1.0f, 0.0f));
+    EXPECT_EQ(0, hc_ctrl_command(&ctl, HC_CTRL_CMD_RUN));
+    hc_ctrl_output o = step(sample());
+    EXPECT_NEAR(1.0, o.x_d_m[1], 1e-6);
+    EXPECT_NEAR(1.0, hc_ctrl_setpoint(&ctl, HC_SP_Z), 1e-6);
+}
+
 static void test_setpoints(void **state)
 {
     (void)state;
@@ -369,6 +386,7 @@ int main(void)
         cmocka_unit_test_setup(test_platform_faults_and_clear, setup),
         cmocka_unit_test_setup(test_disabled_does_not_latch, setup),
         cmocka_unit_test_setup(test_setpoints, setup),
+        cmocka_unit_test_setup(test_setpoint_before_sample, setup),
         cmocka_unit_test_setup(test_saturation_antiwindup, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
