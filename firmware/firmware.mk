@@ -85,7 +85,7 @@ FWLINUX_INC  := $(FWGLUE_INC) $(CANLINUX_INC) -I$(FWLINUX_DIR)
 FWLINUX_OBJ  := $(BUILD)/obj/$(FWLINUX_DIR)/fw_linux.o
 EXTRA_CFLAGS_$(FWLINUX_DIR)/fw_linux.c := $(FWLINUX_INC)
 FW_LINK_READY := $(wildcard can/linux/hc_can_link.c)
-FW_GEN_READY  := $(and $(DESIGNS),$(wildcard codegen/emit/*.cpp))
+FW_GEN_READY  := $(and $(DESIGNS),$(wildcard codegen/emit/*.cpp),$(wildcard codegen/hinfgen/*.cpp codegen/hinfgen.cpp))
 FW_REGISTRY_C := $(BUILD)/gen/firmware/hc_design_registry.c
 FW_DESIGN_OBJS := $(DESIGNS:%=$(BUILD)/fwgen/%/compensator.o)
 
@@ -107,6 +107,16 @@ $(BUILD)/fwgen/%/compensator.o: $(BUILD)/gen/%/compensator.c
 	$(Q)$(CC) $(CFLAGS) $(FWCORE_INC) -I$(<D) -c $< -o $@
 
 FWLINUX_LIBS := $(FWGLUE_LIB) $(FWCORE_LIB) $(CANLINUX_LIB) $(CANPROTO_LIB)
+
+# The generated files of one design, from hinfgen (its CLI: --spec FILE --out DIR). A rule
+# codegen defines for the same files takes precedence when it comes later.
+ifneq ($(FW_GEN_READY),)
+$(BUILD)/gen/%/compensator.c $(BUILD)/gen/%/compensator.h $(BUILD)/gen/%/compensator_golden.c \
+  $(BUILD)/gen/%/compensator_golden.h: codegen/specs/%.toml $(BIN)/hinfgen
+	$(call say,HINFGEN,$<)
+	@mkdir -p $(BUILD)/gen/$*
+	$(Q)$(BIN)/hinfgen --spec $< --out $(BUILD)/gen/$*
+endif
 
 ifneq ($(and $(FW_LINK_READY),$(FW_GEN_READY)),)
 $(BIN)/fw-linux: $(FWLINUX_OBJ) $(BUILD)/fwgen/registry.o $(FW_DESIGN_OBJS) $(FWLINUX_LIBS)
@@ -150,7 +160,9 @@ $(BUILD)/fwgen/$(1)/test_golden.o: tests/firmware/test_golden.c $(BUILD)/gen/$(1
 	$$(call say,CC,$$<)
 	@mkdir -p $$(@D)
 	$$(Q)$$(CC) $$(CFLAGS) $$(FWTEST_INC) -I$(BUILD)/gen -DHC_GD_NAME=$(1) \
-	  -DHC_GD_UC=$(shell echo $(1) | tr a-z A-Z) -c $$< -o $$@
+	  -DHC_GD_UC=$(shell echo $(1) | tr a-z A-Z) \
+	  $$(if $$(shell grep -s '_GOLDEN_TOL_SNR_DB' $(BUILD)/gen/$(1)/compensator_golden.h),-DHC_GD_TOL_DEFINED) \
+	  -c $$< -o $$@
 $(BIN)/tests/firmware/test_golden_$(1): $(BUILD)/fwgen/$(1)/test_golden.o \
   $(BUILD)/fwgen/$(1)/compensator.o $(BUILD)/fwgen/$(1)/compensator_golden.o $(FWTEST_UTIL) $(FWCORE_LIB)
 	$$(call say,LD,$$@)

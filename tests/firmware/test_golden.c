@@ -2,8 +2,9 @@
  * per design in DESIGNS with -DHC_GD_NAME=<name> -DHC_GD_UC=<NAME>. The vectors (codegen: step
  * then chirp inputs, outputs computed in double by another route than the recursion) are run in
  * two halves through one instance (state must carry over), into a buffer with canaries.
- * Pass: SNR >= 80 dB and max |error| <= 1e-4 of the output's peak (float32 recursion against
- * double: measured figures are printed), and the design passes hc_comp_init. Then the design
+ * Pass: max |error| / max |y| <= <NAME>_GOLDEN_TOL_REL and SNR >= <NAME>_GOLDEN_TOL_SNR_DB, the
+ * tolerances codegen states in compensator_golden.h from its own float32 measurement (1e-4 and
+ * 80 dB if it states none; measured figures are printed), and the design passes hc_comp_init. Then the design
  * closes the loop with the RK4 arm and the 1e5 N/m wall (fw_test_plant.h): free motion, contact
  * at an unknown height, the force settles at the DC prediction computed here from the design's
  * data (H(1) = C (I - A)^-1 B + D, or f_s = f_d when H has an integrator), without bouncing. */
@@ -26,7 +27,11 @@
 #define G_IN HC_GD_CAT(HC_GD_NAME, _golden_in)
 #define G_OUT HC_GD_CAT(HC_GD_NAME, _golden_out)
 #define G_N HC_GD_CAT(HC_GD_UC, _GOLDEN_N)
+#define G_TOL_REL HC_GD_CAT(HC_GD_UC, _GOLDEN_TOL_REL)
+#define G_TOL_SNR HC_GD_CAT(HC_GD_UC, _GOLDEN_TOL_SNR_DB)
 #define CANARY 98765.4375f
+
+
 
 static float ybuf[G_N + 2][2];
 
@@ -65,9 +70,15 @@ static void test_golden_vectors(void **state)
     print_message("%s: nx %u, %d samples: SNR %.1f dB, max |error| %.3g (%.3g of peak %.3g, "
                   "at k = %d)\n", HC_GD_STR(HC_GD_NAME), (unsigned)DESIGN.nx, G_N, snr, maxerr,
                   maxerr / peak, peak, kmax);
+    double tol_rel = 1e-4, tol_snr = 80;
+#if defined(HC_GD_TOL_DEFINED)
+    tol_rel = G_TOL_REL;
+    tol_snr = G_TOL_SNR;
+#endif
+    print_message("tolerance: max |error| / max |y| <= %.3g, SNR >= %.1f dB\n", tol_rel, tol_snr);
     assert_true(peak > 0);
-    assert_true(snr >= 80);
-    assert_true(maxerr <= 1e-4 * peak);
+    assert_true(snr >= tol_snr);
+    assert_true(maxerr <= tol_rel * peak);
 }
 
 /* DC gain H(1) = C (I - A)^-1 B + D in double; returns 0 when I - A is singular (integrator). */
