@@ -36,7 +36,7 @@ HOSTSIM_IO_SRC := $(wildcard hostsim/io/*.cpp)
 HOSTSIM_IO_OBJ := $(HOSTSIM_IO_SRC:%.cpp=$(BUILD)/obj/%.o)
 HOSTSIM_IO_LIB := $(BUILD)/lib/libhc_hostsim_io.a
 HOSTSIM_CAN_LIBS := $(HOSTSIM_IO_LIB) $(CANLINUX_LIB) $(CANPROTO_LIB)
-$(foreach f,$(HOSTSIM_IO_SRC) hostsim/main.cpp,$(eval EXTRA_CXXFLAGS_$(f) := -Ihostsim/io $(CANLINUX_INC)))
+$(foreach f,$(HOSTSIM_IO_SRC),$(eval EXTRA_CXXFLAGS_$(f) := -Ihostsim/io $(CANLINUX_INC)))
 $(foreach f,$(wildcard tests/hostsim/test_can_*.cpp),$(eval EXTRA_CXXFLAGS_$(f) += -Ihostsim/io $(CANLINUX_INC)))
 
 $(HOSTSIM_IO_LIB): $(HOSTSIM_IO_OBJ)
@@ -44,18 +44,29 @@ $(HOSTSIM_IO_LIB): $(HOSTSIM_IO_OBJ)
 	@mkdir -p $(@D)
 	$(Q)rm -f $@ && ar rcs $@ $^
 
-$(BIN)/hostsim: $(BUILD)/obj/hostsim/main.o $(HOSTSIM_CAN_LIBS) $(HOSTSIM_LIB)
-	$(call say,LD,$@)
-	@mkdir -p $(@D)
-	$(Q)$(CXX) $(LDFLAGS) $< $(HOSTSIM_CAN_LIBS) $(HOSTSIM_LIB) $(HOSTSIM_ODE_LIBS) $(HOSTSIM_TOML_LIBS) -lm -o $@
-
 # Tests over frames link the CAN libraries too.
 $(BUILD)/tests/hostsim/test_can_%: $(BUILD)/obj/tests/hostsim/test_can_%.o $(HOSTSIM_CAN_LIBS) $(HOSTSIM_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CXX) $(LDFLAGS) $< $(HOSTSIM_CAN_LIBS) $(HOSTSIM_LIB) $(HOSTSIM_ODE_LIBS) $(HOSTSIM_TOML_LIBS) -lgtest -lgtest_main -pthread -o $@
 
-ALL_TARGETS += $(BIN)/hostsim
+# hiltable: side-by-side table and acceptance checks of HIL runs (summary.json).
+EXTRA_CXXFLAGS_hostsim/tools/hiltable.cpp := -Ihostsim/io
+$(BIN)/hiltable: $(BUILD)/obj/hostsim/tools/hiltable.o $(HOSTSIM_IO_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CXX) $(LDFLAGS) $^ -o $@
+ALL_TARGETS += $(BIN)/hiltable
+
+# TEST DOUBLE controller on a real CAN interface (for the HIL scripts' own checks).
+HOSTSIM_CTL_DOUBLE := $(BUILD)/tests/hostsim/ctl_double
+EXTRA_CXXFLAGS_tests/hostsim/ctl_double_main.cpp := -Ihostsim/sim -Ihostsim/io $(CANLINUX_INC) $(HOSTSIM_ODE_CFLAGS) $(HOSTSIM_TOML_CFLAGS)
+$(HOSTSIM_CTL_DOUBLE): $(BUILD)/obj/tests/hostsim/ctl_double_main.o $(HOSTSIM_CAN_LIBS) $(HOSTSIM_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CXX) $(LDFLAGS) $< $(HOSTSIM_CAN_LIBS) $(HOSTSIM_LIB) $(HOSTSIM_ODE_LIBS) $(HOSTSIM_TOML_LIBS) -pthread -o $@
+
+TEST_DEPS += $(HOSTSIM_CTL_DOUBLE)
 else
 HOSTSIM_TESTS := $(filter-out $(BUILD)/tests/hostsim/test_can_%,$(HOSTSIM_TESTS))
 TEST_SUITES := $(filter-out $(BUILD)/tests/hostsim/test_can_%,$(TEST_SUITES))

@@ -15,6 +15,13 @@
 #include <stdexcept>
 #include <sys/stat.h>
 
+extern "C" {
+#include "hc_candump.h"
+}
+#if HOSTSIM_WITH_LCM
+#include "hc_telem.h"
+#endif
+
 #include "can_port.hpp"
 #include "figures.hpp"
 #include "plant_loop.hpp"
@@ -24,7 +31,7 @@
 namespace {
 
 struct Args {
-    std::string scenario, ifname = "vcan0", out, design, sampled_dc, mode = "lockstep";
+    std::string scenario, ifname = "vcan0", out, design, sampled_dc, mode = "lockstep", bus_log, lcm_url;
     double timeout_s = 2.0, watchdog_s = 0.02, wait_controller_s = 30.0;
     bool progress = false;
 };
@@ -47,6 +54,62 @@ void write_csv(const std::string &path, const std::vector<hc::sim::StepRecord> &
     if (std::fclose(f) != 0) throw std::runtime_error(path + ": write failed");
 }
 
+#if HOSTSIM_WITH_LCM
+// Telemetry every control step (hostsim/telemetry/README.md): simulation truth, the
+// controller's latest answer and telemetry, the bus counters.
+void publish(hc_telem *tm, const hc::sim::Scenario &sc, const hc::sim::StepRecord &r, const hc::io::CanPort &port) {
+    hinfcontact_truth_t t{};
+    t.step = r.k;
+    t.t_s = r.t_s;
+    for (int i = 0; i < 2; ++i) {
+        t.q_rad[i] = r.truth.q_rad[i];
+        t.qd_rad_s[i] = r.truth.qd_rad_s[i];
+        t.tau_nm[i] = r.tau_applied_nm[i];
+        t.f_contact_n[i] = r.truth.f_n[i];
+        t.f_sensor_n[i] = r.sensed.f_n[i];
+        t.f_d_n[i] = r.targets.f_n[i];
+    }
+    t.x_m = r.truth.tip_m[0];
+    t.z_m = r.truth.tip_m[1];
+    t.penetration_m = r.truth.penetration_m;
+    t.in_contact = r.truth.in_contact;
+    t.z_surface_m = sc.surface.z_m;
+    t.x_d_m = r.targets.x_m[0];
+    t.z_d_m = r.targets.x_m[1];
+    hc_telem_publish_truth(tm, &t);
+    const hc::io::ControllerTelemetry &ct = port.telemetry();
+    hinfcontact_controller_t c{};
+    c.torque_frames = static_cast<int64_t>(port.stats().torque_ok);
+    c.echo_seq = static_cast<int8_t>(r.k & 15);
+    c.mode = static_cast<int8_t>(r.mode);
+    c.saturated = r.saturated;
+    for (int i = 0; i < 2; ++i) {
+        c.tau_nm[i] = r.tau_applied_nm[i];
+        c.x_e_m[i] = ct.x_e_m[i];
+        c.f_e_n[i] = ct.f_e_n[i];
+        c.comp_y_m_s2[i] = ct.h_out_m_s2[i];
+    }
+    c.loop_time_us = ct.loop_time_us;
+    c.fault_code = ct.fault_code;
+    c.protocol_version = HC_PROTOCOL_VERSION;
+    hc_telem_publish_controller(tm, &c);
+    hinfcontact_bus_t b{};
+    int n = 0;
+    for (size_t i = 0; i < HC_CAN_N_MESSAGES && n < HC_TELEM_BUS_MAX_IDS; ++i) {
+        const hc_can_e2e_counts &m = port.e2e().msg[i];
+        b.id[n] = static_cast<int32_t>(hc_can_message_at(i)->id);
+        b.frames[n] = m.ok;
+        b.lost[n] = m.lost;
+        b.crc_errors[n] = m.crc_errors;
+        ++n;
+    }
+    b.n_ids = n;
+    b.late = static_cast<int64_t>(port.stats().torque_stale);
+    b.bitrate_bps = 1000000;
+    hc_telem_publish_bus(tm, &b);
+}
+#endif
+
 int run(const Args &a) {
     const hc::sim::Scenario sc = hc::sim::load_scenario(a.scenario);
     const std::string design = a.design.empty() ? sc.design : a.design;
@@ -62,19 +125,62 @@ int run(const Args &a) {
     if (rc < 0) throw std::runtime_error("opening CAN interface " + a.ifname + ": " + std::strerror(-rc));
     hc::io::CanPort port(&link);
 
-    if (a.wait_controller_s > 0.0 && !port.wait_controller(a.wait_controller_s))
-        std::fprintf(stderr, "hostsim: no frame from the controller within %.1f s; starting anyway\n",
-                     a.wait_controller_s);
+    // Bus log: a second socket on the interface receives every frame on the bus (ours too:
+    // SocketCAN loops sent frames back to the host's other sockets) in bus order, written in
+    // candump format by can/linux's logger; drained every step and at the end.
+    hc_can_link logl;
+    hc_candump_log blog;
+    const bool logging = !a.bus_log.empty();
+    if (logging) {
+        int r = hc_can_link_open(&logl, a.ifname.c_str(), nullptr, 0);
+        if (r < 0) throw std::runtime_error("opening the bus logger on " + a.ifname + ": " + std::strerror(-r));
+        r = hc_candump_open(&blog, a.bus_log.c_str(), a.ifname.c_str());
+        if (r < 0) throw std::runtime_error(a.bus_log + ": cannot write the bus log: " + std::strerror(-r));
+    }
+    uint64_t logged = 0;
+    auto drain = [&](int timeout_ms) {
+        if (!logging) return;
+        hc_can_frame f;
+        int64_t t_ns;
+        while (hc_can_link_recv(&logl, &f, &t_ns, timeout_ms) == 1) {
+            hc_candump_write(&blog, t_ns, &f);
+            ++logged;
+        }
+    };
+#if HOSTSIM_WITH_LCM
+    hc_telem *tm = nullptr;
+    if (!a.lcm_url.empty() && hc_telem_open(&tm, a.lcm_url.c_str()) < 0)
+        throw std::runtime_error("cannot open LCM at " + a.lcm_url);
+#else
+    if (!a.lcm_url.empty()) throw std::runtime_error("this hostsim was built without LCM telemetry");
+#endif
 
     hc::sim::LoopOptions opt;
     opt.lockstep = a.mode == "lockstep";
     opt.lockstep_timeout_s = a.timeout_s;
     opt.watchdog_s = a.watchdog_s;
     opt.progress = a.progress;
+    opt.startup_wait_s = a.wait_controller_s;
     std::vector<hc::sim::StepRecord> rec;
     rec.reserve(static_cast<size_t>(sc.duration_s / sc.control_step_s) + 1);
     const auto t0 = std::chrono::steady_clock::now();
-    const hc::sim::LoopResult res = hc::sim::run_plant(sc, port, opt, [&](const hc::sim::StepRecord &r) { rec.push_back(r); });
+    const hc::sim::LoopResult res = hc::sim::run_plant(sc, port, opt, [&](const hc::sim::StepRecord &r) {
+        rec.push_back(r);
+        drain(0);
+#if HOSTSIM_WITH_LCM
+        if (tm) publish(tm, sc, r, port);
+#endif
+    });
+    drain(200);  // the last answers and anything still queued
+    if (logging) {
+        hc_can_link_close(&logl);
+        hc_candump_close(&blog);
+    }
+#if HOSTSIM_WITH_LCM
+    const uint64_t lcm_failed = tm ? hc_telem_close(tm, stderr) : 0;
+#else
+    const uint64_t lcm_failed = 0;
+#endif
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     hc_can_link_stats ls = link.stats;
     hc_can_link_close(&link);
@@ -129,6 +235,9 @@ int run(const Args &a) {
     j.num("torque_frames_lost", tq ? static_cast<double>(tq->lost) : 0.0);
     j.num("watchdog_zeroed_steps", static_cast<double>(res.watchdog_zeroed_steps));
     j.num("steps", static_cast<double>(res.steps));
+    j.num("startup_resends", static_cast<double>(res.startup_resends));
+    j.num("bus_log_frames", static_cast<double>(logged));
+    j.num("lcm_publish_failures", static_cast<double>(lcm_failed));
     j.num("duration_s", sc.duration_s);
     j.num("wall_time_s", wall_s);
     j.write(a.out + "/summary.json");
@@ -160,7 +269,9 @@ int main(int argc, char **argv) {
     ls->excludes(rt);
     app.add_option("--timeout-s", a.timeout_s, "lockstep: wait per step before counting a miss")->capture_default_str();
     app.add_option("--watchdog-s", a.watchdog_s, "zero the torque after this long without an answer")->capture_default_str();
-    app.add_option("--wait-controller-s", a.wait_controller_s, "wait for the controller's first frame (0: don't)")->capture_default_str();
+    app.add_option("--wait-controller-s", a.wait_controller_s, "re-send step 0 until the controller answers, up to this long")->capture_default_str();
+    app.add_option("--bus-log", a.bus_log, "write every frame on the bus to this candump log");
+    app.add_option("--lcm", a.lcm_url, "publish truth, controller and bus telemetry to this LCM URL");
     app.add_flag("--progress", a.progress, "print progress on stderr");
     CLI11_PARSE(app, argc, argv);
     if (rt->count()) a.mode = "realtime";

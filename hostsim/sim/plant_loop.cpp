@@ -32,8 +32,31 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
     const long watchdog_steps = std::max(1L, std::lround(opt.watchdog_s / ts));
     size_t next_cmd = 0;
     const int64_t period_ns = std::llround(ts * 1e9);
-    const int64_t t0_ns = now_ns();
     int last_pct = -1;
+
+    // Start-up handshake: step 0 until the controller answers it (see LoopOptions).
+    StepRecord first;
+    first.truth = world.state();
+    first.sensed = sensors.sample(first.truth);
+    first.targets = timeline.at(0);
+    TorqueAnswer first_ans;
+    TorqueWait first_wait = TorqueWait::kMissed;
+    {
+        const int64_t end = now_ns() + static_cast<int64_t>(opt.startup_wait_s * 1e9);
+        for (;;) {
+            for (size_t i = 0; i < sc.setpoints.size() && timeline.step_of(i) <= 0; ++i)
+                port.send_command(sc.setpoints[i]);
+            port.send_sensors(0, first.sensed);
+            const double left = static_cast<double>(end - now_ns()) * 1e-9;
+            const double wait = opt.startup_wait_s > 0.0 ? std::min(0.25, std::max(left, 0.0))
+                                                         : opt.lockstep_timeout_s;
+            first_wait = port.wait_torque(0, true, opt.lockstep ? wait : std::min(wait, ts), 0, &first_ans);
+            if (first_wait == TorqueWait::kGot || opt.startup_wait_s <= 0.0 || now_ns() >= end) break;
+            ++res.startup_resends;
+        }
+        while (next_cmd < sc.setpoints.size() && timeline.step_of(next_cmd) <= 0) ++next_cmd;
+    }
+    const int64_t t0_ns = now_ns();
 
     for (long k = 0; k < n_steps; ++k) {
         if (!opt.lockstep) {
@@ -43,19 +66,26 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
             while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &dl, nullptr) != 0) {
             }
         }
-        while (next_cmd < sc.setpoints.size() && timeline.step_of(next_cmd) <= k)
-            port.send_command(sc.setpoints[next_cmd++]);
         StepRecord r;
+        TorqueAnswer ans;
+        TorqueWait w;
+        if (k == 0) {
+            r = first;  // sent by the start-up handshake
+            ans = first_ans;
+            w = first_wait;
+        } else {
+            while (next_cmd < sc.setpoints.size() && timeline.step_of(next_cmd) <= k)
+                port.send_command(sc.setpoints[next_cmd++]);
+            r.truth = world.state();
+            r.sensed = sensors.sample(r.truth);
+            r.targets = timeline.at(k);
+            const uint8_t seq = static_cast<uint8_t>(k & 15);
+            port.send_sensors(seq, r.sensed);
+            w = port.wait_torque(seq, opt.lockstep, opt.lockstep_timeout_s,
+                                 t0_ns + (k + 1) * period_ns, &ans);
+        }
         r.k = k;
         r.t_s = static_cast<double>(k) * ts;
-        r.truth = world.state();
-        r.sensed = sensors.sample(r.truth);
-        r.targets = timeline.at(k);
-        const uint8_t seq = static_cast<uint8_t>(k & 15);
-        port.send_sensors(seq, r.sensed);
-        TorqueAnswer ans;
-        const TorqueWait w = port.wait_torque(seq, opt.lockstep, opt.lockstep_timeout_s,
-                                              t0_ns + (k + 1) * period_ns, &ans);
         r.tau_applied_nm = tau_apply;
         r.answered = w == TorqueWait::kGot;
         double fz_peak = std::fabs(r.truth.f_n[1]);

@@ -49,6 +49,10 @@ struct LoopOptions {
     double lockstep_timeout_s = 2.0;  // per step; generous for the VM
     double watchdog_s = 0.02;         // zero the torque after this long without an answer
     bool progress = false;            // print progress to stderr on long runs
+    // Start-up: step 0 (its commands and sensor frames) is re-sent every 0.25 s until the
+    // controller answers it, for up to this long, so a controller still starting is not a
+    // deadline miss. 0: send once.
+    double startup_wait_s = 0.0;
 };
 
 // One control step's record (t_k sample and what happened over [t_k, t_k+1)).
@@ -72,6 +76,7 @@ struct LoopResult {
     long steps = 0;
     long deadline_misses = 0;
     long watchdog_zeroed_steps = 0;
+    long startup_resends = 0;      // times step 0 was re-sent while the controller started
     double contact_tip_z_m = 0.0;  // x_o in z
 };
 

@@ -18,7 +18,8 @@ struct Ctx {
     std::string path;
     [[noreturn]] void fail(const toml::source_region &where, const std::string &what) const {
         std::ostringstream os;
-        os << path << ":" << where.begin.line << ": " << what;
+        // A key read from a `base` file names that file.
+        os << (where.path && !where.path->empty() ? *where.path : path) << ":" << where.begin.line << ": " << what;
         throw std::runtime_error(os.str());
     }
     [[noreturn]] void fail(const std::string &what) const {

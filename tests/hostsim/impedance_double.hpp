@@ -10,6 +10,7 @@
 #include <cmath>
 
 #include "sensors.hpp"
+#include "plant_loop.hpp"
 #include "timeline.hpp"
 
 namespace hc::test {

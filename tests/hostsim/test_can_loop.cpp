@@ -15,78 +15,11 @@
 
 #include "can_port.hpp"
 #include "figures.hpp"
-#include "impedance_double.hpp"
+#include "double_node.hpp"
 
 using namespace hc::sim;
 
 namespace {
-
-// The double's side: unpack commands and sensor steps, answer each complete step with a torque
-// frame echoing its seq. Records every frame it receives and sends.
-struct DoubleNode {
-    hc_can_link link{};
-    hc::test::ImpedanceDouble ctl;
-    std::atomic<bool> stop{false};
-    std::vector<hc_can_frame> seen;
-    long commands = 0, bad = 0;
-    void run() {
-        hc_can_frame s1{};
-        bool have1 = false;
-        uint8_t tseq = 0;
-        hc::sim::SetpointCmd cmd;
-        int parts = 0;
-        while (!stop) {
-            hc_can_frame f;
-            int64_t t;
-            if (hc_can_link_recv(&link, &f, &t, 20) != 1) continue;
-            seen.push_back(f);
-            uint32_t id;
-            if (f.id == HC_CAN_ID_CMD_X_D || f.id == HC_CAN_ID_CMD_Z_D) {
-                hc_msg_cmd_pos m;
-                if (hc_can_unpack_cmd_pos(&f, &id, &m) != 0) { ++bad; continue; }
-                (id == HC_CAN_ID_CMD_X_D ? cmd.x_m : cmd.z_m) = m.pos_m;
-                cmd.ramp_s = m.ramp_s;
-                ++parts;
-            } else if (f.id == HC_CAN_ID_CMD_FX_D || f.id == HC_CAN_ID_CMD_FZ_D) {
-                hc_msg_cmd_force m;
-                if (hc_can_unpack_cmd_force(&f, &id, &m) != 0) { ++bad; continue; }
-                (id == HC_CAN_ID_CMD_FX_D ? cmd.fx_n : cmd.fz_n) = m.f_n;
-                ++parts;
-            } else if (f.id == HC_CAN_ID_SENSOR_1) {
-                s1 = f;
-                have1 = true;
-            } else if (f.id == HC_CAN_ID_SENSOR_2 && have1) {
-                hc_msg_sensor_a a;
-                hc_msg_sensor_b b;
-                have1 = false;
-                if (hc_can_unpack_sensor(&s1, &f, &a, &b) != 0) { ++bad; continue; }
-                SensorSample s;
-                for (int i = 0; i < 2; ++i) {
-                    s.q_rad[i] = a.q_rad[i];
-                    s.f_n[i] = a.f_n[i];
-                    s.qd_rad_s[i] = b.qd_rad_s[i];
-                }
-                if (parts == 4) {
-                    const Vec2 x{2 * std::cos(s.q_rad[0]) + 2 * std::cos(s.q_rad[0] + s.q_rad[1]),
-                                 2 * std::sin(s.q_rad[0]) + 2 * std::sin(s.q_rad[0] + s.q_rad[1])};
-                    ctl.command(cmd, x);
-                    ++commands;
-                    parts = 0;
-                }
-                const Vec2 tau = ctl.step(s);
-                hc_msg_torque m{};
-                m.seq = tseq;
-                tseq = static_cast<uint8_t>((tseq + 1) & 15);
-                m.echo_seq = a.seq;
-                m.mode = HC_MODE_RUNNING;
-                m.tau_nm[0] = static_cast<float>(tau[0]);
-                m.tau_nm[1] = static_cast<float>(tau[1]);
-                hc_can_frame out;
-                if (hc_can_pack_torque(&m, &out) > 0) hc_can_link_send(&link, &out);
-            }
-        }
-    }
-};
 
 struct FrameRun {
     std::vector<StepRecord> rec;
@@ -102,7 +35,7 @@ FrameRun run_over_frames(const Scenario &sc) {
     EXPECT_EQ(socketpair(AF_UNIX, SOCK_SEQPACKET, 0, sv), 0);
     hc_can_link plant{};
     EXPECT_EQ(hc_can_link_adopt_fd(&plant, sv[0], "fake0"), 0);
-    DoubleNode node;
+    hc::test::DoubleNode node;
     EXPECT_EQ(hc_can_link_adopt_fd(&node.link, sv[1], "fake1"), 0);
     std::thread th([&] { node.run(); });
     hc::io::CanPort port(&plant);
