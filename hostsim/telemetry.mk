@@ -45,7 +45,8 @@ $(BUILD)/lcmobj/%.o: $(LCMGEN_C)/%.c $(LCMGEN_C_HDRS)
 	  -I$(LCMGEN_C) -c $< -o $@
 
 TELEM_LIB_SRCS := hostsim/telemetry/hc_telem.c hostsim/telemetry/lcm_csv.c
-TELEM_TOOL_SRCS := hostsim/telemetry/lcm2csv.c
+TELEM_TOOL_SRCS := hostsim/telemetry/lcm2csv.c hostsim/telemetry/hc_telem_testpub.c \
+  hostsim/telemetry/lcm_record.c
 TELEM_SRCS     := $(TELEM_LIB_SRCS) $(TELEM_TOOL_SRCS)
 $(foreach f,$(TELEM_SRCS),$(eval EXTRA_CFLAGS_$(f) := $(TELEM_INC)))
 TELEM_OBJS     := $(patsubst %.c,$(BUILD)/obj/%.o,$(TELEM_SRCS))
@@ -61,7 +62,17 @@ $(BIN)/lcm2csv: $(BUILD)/obj/hostsim/telemetry/lcm2csv.o $(TELEM_LIB)
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) $^ -o $@ $(TELEM_LDLIBS)
 
-TELEM_TOOLS := $(BIN)/lcm2csv
+$(BIN)/hc-telem-testpub: $(BUILD)/obj/hostsim/telemetry/hc_telem_testpub.o $(TELEM_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) $^ -o $@ $(TELEM_LDLIBS) -lm
+
+$(BIN)/hc-lcm-record: $(BUILD)/obj/hostsim/telemetry/lcm_record.o
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) $^ -o $@ $(TELEM_LDLIBS)
+
+TELEM_TOOLS := $(BIN)/lcm2csv $(BIN)/hc-telem-testpub $(BIN)/hc-lcm-record
 ALL_TARGETS += $(TELEM_LIB) $(TELEM_TOOLS)
 
 # ---- tests/telemetry -----------------------------------------------------------------------
@@ -77,4 +88,26 @@ $(TELEM_TEST_BIN)/%: $(BUILD)/obj/tests/telemetry/%.o $(TELEM_LIB)
 
 TEST_SUITES += $(patsubst %,$(TELEM_TEST_BIN)/%,$(TELEM_CTESTS))
 EXTRA_CFLAGS_tests/telemetry/test_lcm_csv.c += -DLCM2CSV='"$(BIN)/lcm2csv"'
-TEST_DEPS += $(BIN)/lcm2csv
+TEST_DEPS += $(TELEM_TOOLS) $(TELEM_JAR)
+
+# ---- Java types for lcm-spy -----------------------------------------------------------------
+LCM_JAR      := /usr/share/java/lcm.jar
+JCHART2D_JAR := /usr/share/java/jchart2d.jar
+TELEM_JAR    := $(BUILD)/lcm/hinfcontact_types.jar
+JAVAC        ?= javac
+
+$(TELEM_JAR): $(LCMTYPES) $(LCMGEN)
+	$(call say,JAR,$@)
+	@command -v $(JAVAC) >/dev/null || { echo 'telemetry: javac not found: install default-jdk-headless' >&2; exit 1; }
+	$(Q)rm -rf $(BUILD)/lcm/java && $(LCMGEN) java $(BUILD)/lcm/java/src $(LCMTYPES)
+	$(Q)$(JAVAC) -nowarn -encoding UTF-8 -cp $(LCM_JAR) -d $(BUILD)/lcm/java/classes \
+	  $$(find $(BUILD)/lcm/java/src -name '*.java' | sort)
+	$(Q)jar cf $@ -C $(BUILD)/lcm/java/classes .
+
+ALL_TARGETS += $(TELEM_JAR)
+
+# `make spy`: lcm-spy with the project types, on the multicast URL (LCM_DEFAULT_URL if set).
+.PHONY: spy
+spy: $(TELEM_JAR)
+	$(Q)TELEM_JAR=$(TELEM_JAR) hostsim/telemetry/spy.sh
+TEST_SUITES += tests/telemetry/spy_headless.sh

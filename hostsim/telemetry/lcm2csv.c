@@ -2,9 +2,10 @@
  *
  *   lcm2csv LOG OUTDIR        every known channel in LOG to OUTDIR/<CHANNEL>.csv
  *   lcm2csv -c CHANNEL LOG    one channel to stdout
+ *   lcm2csv --stats LOG       per-channel events, missing seq numbers, restarts, rate
  *
- * Exit status 0 when every event of a known channel decoded, 1 otherwise (messages on stderr),
- * 2 on usage errors. */
+ * Exit status 0 when every event of a known channel decoded (--stats: and none is missing),
+ * 1 otherwise (messages on stderr), 2 on usage errors. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <stdio.h>
@@ -15,7 +16,7 @@
 
 static int usage(void)
 {
-    fputs("usage: lcm2csv LOG OUTDIR | lcm2csv -c CHANNEL LOG\n"
+    fputs("usage: lcm2csv LOG OUTDIR | lcm2csv -c CHANNEL LOG | lcm2csv --stats LOG\n"
           "  channels: HC_TRUTH HC_CONTROLLER HC_BUS\n", stderr);
     return 2;
 }
@@ -23,6 +24,10 @@ static int usage(void)
 int main(int argc, char **argv)
 {
     int rc;
+    if (argc == 3 && strcmp(argv[1], "--stats") == 0) {
+        long long missing = hc_lcm_csv_stats(argv[2], stdout, stderr);
+        return missing == 0 ? 0 : 1;
+    }
     if (argc == 4 && strcmp(argv[1], "-c") == 0) {
         rc = hc_lcm_csv_convert(argv[3], argv[2], stdout, NULL, stderr);
         if (fflush(stdout) != 0) rc = -EIO;

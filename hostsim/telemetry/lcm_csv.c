@@ -250,3 +250,78 @@ int hc_lcm_csv_convert(const char *log_path, const char *channel, FILE *out, con
     if (errors) fprintf(err, "lcm2csv: %s: %d events did not decode\n", log_path, errors);
     return rc < 0 ? rc : errors;
 }
+
+long long hc_lcm_csv_stats(const char *log_path, FILE *out, FILE *err)
+{
+    if (log_path == NULL || out == NULL || err == NULL) return -EINVAL;
+    lcm_eventlog_t *log = lcm_eventlog_create(log_path, "r");
+    if (log == NULL) {
+        int e = errno ? errno : EIO;
+        fprintf(err, "lcm2csv: %s: cannot open as an LCM log: %s\n", log_path, strerror(e));
+        return -e;
+    }
+    enum { MAXCH = 32 };
+    struct {
+        char name[64];
+        int known;
+        int64_t events, missing, restarts, last_seq, first_t, last_t;
+    } ch[MAXCH];
+    size_t n = 0;
+    int64_t other = 0;
+    union {
+        hinfcontact_truth_t truth;
+        hinfcontact_controller_t controller;
+        hinfcontact_bus_t bus;
+    } msg;
+    lcm_eventlog_event_t *ev;
+    while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
+        size_t i = 0;
+        while (i < n && strcmp(ch[i].name, ev->channel) != 0) i++;
+        if (i == n) {
+            if (n == MAXCH) {
+                other++;
+                lcm_eventlog_free_event(ev);
+                continue;
+            }
+            memset(&ch[i], 0, sizeof ch[i]);
+            snprintf(ch[i].name, sizeof ch[i].name, "%s", ev->channel);
+            ch[i].first_t = ev->timestamp;
+            n++;
+        }
+        const chan_type *ct = find_channel(ev->channel);
+        /* seq is the second field of every known type: decode and read it there */
+        if (ct != NULL && ct->decode(ev->data, ev->datalen, &msg) == ev->datalen) {
+            int64_t seq;
+            memcpy(&seq, (const unsigned char *)&msg + ct->cols[1].offset, sizeof seq);
+            if (!ch[i].known) {
+                if (seq > 0) ch[i].missing += seq; /* seq starts at 0: these came before */
+            } else if (seq > ch[i].last_seq) {
+                ch[i].missing += seq - ch[i].last_seq - 1;
+            } else {
+                ch[i].restarts++;
+            }
+            ch[i].known = 1;
+            ch[i].last_seq = seq;
+        }
+        ch[i].events++;
+        ch[i].last_t = ev->timestamp;
+        lcm_eventlog_free_event(ev);
+    }
+    lcm_eventlog_destroy(log);
+    long long missing = 0;
+    fprintf(out, "%-16s %8s %8s %9s %8s\n", "channel", "events", "missing", "restarts", "rate_hz");
+    for (size_t i = 0; i < n; i++) {
+        double span = (double)(ch[i].last_t - ch[i].first_t) * 1e-6;
+        double rate = (ch[i].events > 1 && span > 0.0) ? (double)(ch[i].events - 1) / span : 0.0;
+        if (ch[i].known) {
+            fprintf(out, "%-16s %8" PRId64 " %8" PRId64 " %9" PRId64 " %8.1f\n", ch[i].name,
+                    ch[i].events, ch[i].missing, ch[i].restarts, rate);
+            missing += ch[i].missing;
+        } else {
+            fprintf(out, "%-16s %8" PRId64 " %8s %9s %8.1f\n", ch[i].name, ch[i].events, "-", "-",
+                    rate);
+        }
+    }
+    if (other) fprintf(out, "(%" PRId64 " events on further channels not listed)\n", other);
+    return missing;
+}

@@ -29,6 +29,18 @@ extern "C" {
 int hc_lcm_csv_convert(const char *log_path, const char *channel, FILE *out, const char *outdir,
                        FILE *err);
 
+/* Per-channel receive statistics of a log, one line per channel (all channels, known or not):
+ *
+ *   channel          events  missing  restarts  rate_hz
+ *   HC_TRUTH           3000        0         0   1000.0
+ *
+ * missing counts the sequence numbers absent before the first event (every publisher's seq
+ * starts at 0) and between consecutive events: messages the publisher counted but the logger
+ * never got; restarts counts seq going backwards (another
+ * publisher, or a restart). rate_hz is (events - 1) / (last - first log time). Only channels
+ * of a known type have a seq (others show "-"). Returns the total missing (>= 0) or -errno. */
+long long hc_lcm_csv_stats(const char *log_path, FILE *out, FILE *err);
+
 /* Writes the CSV header line of a channel's type; -EINVAL for an unknown channel. */
 int hc_lcm_csv_header(const char *channel, FILE *out);
 

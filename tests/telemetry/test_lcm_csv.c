@@ -280,6 +280,57 @@ static void tool_exit_codes(void **state)
     unlink(log_path);
 }
 
+/* --stats: seq numbers absent before the first event (seq starts at 0) and between events are
+ * counted as missing; seq going backwards is a restart; unknown channels have no seq. */
+static void stats_count_missing_messages(void **state)
+{
+    (void)state;
+    strcpy(log_path, "/tmp/hc_lcm_csv_XXXXXX");
+    int fd = mkstemp(log_path);
+    assert_true(fd >= 0);
+    close(fd);
+    lcm_eventlog_t *log = lcm_eventlog_create(log_path, "w");
+    assert_non_null(log);
+    uint8_t buf[1024];
+    /* HC_TRUTH seq 2, 3, 7, 8, then 0, 1 (a restart): missing 2 (0, 1) + 3 (4, 5, 6) = 5 */
+    const int64_t seqs[] = {2, 3, 7, 8, 0, 1};
+    for (int i = 0; i < 6; i++) {
+        hinfcontact_truth_t m;
+        memset(&m, 0, sizeof m);
+        m.seq = seqs[i];
+        int n = hinfcontact_truth_t_encode(buf, 0, sizeof buf, &m);
+        write_event(log, 1000000 + 1000 * i, HC_TELEM_CHANNEL_TRUTH, buf, n);
+    }
+    hinfcontact_bus_t b;
+    memset(&b, 0, sizeof b);
+    int n = hinfcontact_bus_t_encode(buf, 0, sizeof buf, &b);
+    write_event(log, 1000000, HC_TELEM_CHANNEL_BUS, buf, n);
+    char junk[] = "x";
+    write_event(log, 1000000, "OTHER", junk, 1);
+    write_event(log, 1500000, "OTHER", junk, 1);
+    lcm_eventlog_destroy(log);
+
+    char *text = NULL, *etext = NULL;
+    size_t len = 0, elen = 0;
+    FILE *out = open_memstream(&text, &len);
+    FILE *err = open_memstream(&etext, &elen);
+    assert_int_equal(hc_lcm_csv_stats(log_path, out, err), 5);
+    fclose(out);
+    fclose(err);
+    /* 6 events over 5 ms: (6 - 1) / 0.005 s = 1000 Hz; OTHER: 1 / 0.5 s = 2 Hz */
+    const char *want[] = {
+        "channel            events  missing  restarts  rate_hz\n",
+        "HC_TRUTH                6        5         1   1000.0\n",
+        "HC_BUS                  1        0         0      0.0\n",
+        "OTHER                   2        -         -      2.0\n",
+    };
+    for (int i = 0; i < 4; i++)
+        if (strstr(text, want[i]) == NULL) fail_msg("expected line\n%sin\n%s", want[i], text);
+    free(text);
+    free(etext);
+    unlink(log_path);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -288,6 +339,7 @@ int main(void)
         cmocka_unit_test(wrong_type_is_an_error),
         cmocka_unit_test(bad_arguments),
         cmocka_unit_test(tool_exit_codes),
+        cmocka_unit_test(stats_count_missing_messages),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

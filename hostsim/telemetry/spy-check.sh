@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# spy-check.sh OUTDIR CMD [ARGS...]: the headless check of the viewer. While CMD publishes
+# telemetry (a HIL run, or hc-telem-testpub), run lcm-spy with the types jar under Xvfb, record
+# the traffic with lcm-log.sh, open the decoded views of some channels, and save a screenshot.
+# Writes OUTDIR/lcm-spy.png, OUTDIR/lcm-spy.log (lcm-spy's output: "Found N LCM types"),
+# OUTDIR/spy-check.lcm (+ the logger's stats on stderr). Exits with CMD's status, or 1 when the
+# viewer could not be started.
+#
+# As root it runs in a private network namespace (unshare -n, lo up with a multicast route), so
+# the check neither needs nor changes the host's routes and no other LCM traffic on the machine
+# gets in. SPY_ISOLATE=0 runs in the current namespace (the route must be there: lcm-route.sh).
+# Environment: TELEM_JAR, SPY_SHOT_AFTER (seconds after CMD starts, default 2),
+# SPY_OPEN (channels whose decoded view is opened, default "HC_CONTROLLER HC_TRUTH"),
+# SPY_CHANNELS (every channel CMD publishes, default "HC_BUS HC_CONTROLLER HC_TRUTH": lcm-spy
+# lists them sorted, which is how a row is found on the screen).
+set -uo pipefail
+(($# >= 2)) || { echo "usage: spy-check.sh OUTDIR CMD [ARGS...]" >&2; exit 2; }
+here=$(cd "$(dirname "$0")" && pwd)
+if [[ ${SPY_ISOLATE:-1} == 1 && $(id -u) -eq 0 && -z ${SPY_CHECK_INNER:-} ]]; then
+  exec env SPY_CHECK_INNER=1 unshare -n "$here/spy-check.sh" "$@"
+fi
+out=$1; shift
+mkdir -p "$out"
+for t in Xvfb xdotool import java lcm-logger; do
+  command -v $t >/dev/null || { echo "spy-check: $t not found (xvfb xdotool imagemagick default-jre liblcm-bin)" >&2; exit 1; }
+done
+"$here/lcm-route.sh" ensure || exit 1
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill "$p" 2>/dev/null; done; wait 2>/dev/null; }
+trap cleanup EXIT
+
+: >"$out/.display"
+Xvfb -displayfd 4 -screen 0 1280x800x24 -nolisten tcp 4>"$out/.display" >"$out/xvfb.log" 2>&1 &
+pids+=($!)
+for _ in $(seq 50); do [[ -s $out/.display ]] && break; sleep 0.1; done
+[[ -s $out/.display ]] || { echo "spy-check: Xvfb did not start (see $out/xvfb.log)" >&2; exit 1; }
+export DISPLAY=:$(head -n1 "$out/.display")
+
+url=${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}
+# The viewer runs niced: on a loaded machine it must not starve the logger, whose log is the
+# record of the run (lcm-spy only displays).
+LCM_DEFAULT_URL="$url&recv_buf_size=2097152" nice -n 10 "$here/spy.sh" >"$out/lcm-spy.log" 2>&1 &
+pids+=($!)
+# Java start-up: lcm-spy scans the class path, then opens its window.
+for _ in $(seq 300); do
+  grep -qs 'Found [0-9]* LCM types' "$out/lcm-spy.log" && xdotool search --name '^LCM Spy$' >/dev/null 2>&1 && break
+  sleep 0.1
+done
+found=$(grep -o 'Found [0-9]* LCM types' "$out/lcm-spy.log" | head -n1)
+[[ -n $found ]] || { echo "spy-check: lcm-spy did not start (see $out/lcm-spy.log)" >&2; exit 1; }
+main=$(xdotool search --name '^LCM Spy$' | head -n1)
+xdotool windowmove "$main" 0 0 windowsize "$main" 1280 160
+
+LCM_DEFAULT_URL=$url "$here/lcm-log.sh" "$out/spy-check.lcm" "$@" &
+lg=$!
+sleep "${SPY_SHOT_AFTER:-2}"
+read -r -a all <<<"$(echo ${SPY_CHANNELS:-HC_BUS HC_CONTROLLER HC_TRUTH} | tr ' ' '\n' | sort | tr '\n' ' ')"
+x=0
+for ch in ${SPY_OPEN:-HC_CONTROLLER HC_TRUTH}; do
+  row=-1
+  for i in "${!all[@]}"; do [[ ${all[$i]} == "$ch" ]] && row=$i; done
+  ((row >= 0)) || { echo "spy-check: $ch is not in SPY_CHANNELS" >&2; continue; }
+  # lcm-spy's table: header 19 px, rows 16 px (Xvfb's default fonts), window at (0, 0).
+  xdotool mousemove --window "$main" 60 $((27 + 16 * row)) click --repeat 2 --delay 60 1
+  w=""
+  for _ in $(seq 30); do w=$(xdotool search --name "^$ch\$" 2>/dev/null | head -n1); [[ -n $w ]] && break; sleep 0.1; done
+  if [[ -n $w ]]; then
+    xdotool windowmove "$w" "$x" 170 windowsize "$w" 640 630
+    x=$((x + 640))
+  else
+    echo "spy-check: the decoded view of $ch did not open" >&2
+  fi
+done
+sleep 1
+nice -n 10 import -window root "$out/lcm-spy.png"
+echo "spy-check: lcm-spy: $found; screenshot $out/lcm-spy.png" >&2
+wait "$lg"
+exit $?

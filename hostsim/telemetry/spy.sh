@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# spy.sh [SPY_ARGS...]: start lcm-spy with the hinfcontact types, so every channel shows decoded.
+# Run through `make spy` (which builds the jar first), or directly with TELEM_JAR set.
+#
+# We call `java ... lcm.spy.Spy` ourselves instead of Debian's /usr/bin/lcm-spy, whose -Xincgc
+# Java 17 rejects; JAVA_TOOL_OPTIONS=-XX:+IgnoreUnrecognizedVMOptions keeps any such option
+# harmless anyway. The decoded-message view needs jchart2d (libjchart2d-java). The types jar is
+# on both -cp and CLASSPATH: lcm-spy's type scan reads CLASSPATH and java.class.path.
+# Environment: TELEM_JAR (the types jar), LCM_DEFAULT_URL (LCM's URL; default multicast),
+# DISPLAY (an X server: a desktop, `ssh -X`, or Xvfb for headless checks).
+set -euo pipefail
+here=$(dirname "$0")
+jar=${TELEM_JAR:-build/lcm/hinfcontact_types.jar}
+lcm_jar=/usr/share/java/lcm.jar
+jchart=/usr/share/java/jchart2d.jar
+for f in "$jar" "$lcm_jar" "$jchart"; do
+  [[ -f $f ]] || { echo "spy: $f not found (make $jar; apt-get install liblcm-java libjchart2d-java)" >&2; exit 1; }
+done
+[[ -n ${DISPLAY:-} ]] || { echo "spy: DISPLAY is not set: lcm-spy needs an X display (or Xvfb)" >&2; exit 1; }
+url=${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}
+if [[ $url == udpm://* ]]; then "$here/lcm-route.sh" ensure || exit 1; fi
+export CLASSPATH="$jar${CLASSPATH:+:$CLASSPATH}"
+export JAVA_TOOL_OPTIONS="${JAVA_TOOL_OPTIONS:+$JAVA_TOOL_OPTIONS }-XX:+IgnoreUnrecognizedVMOptions"
+echo "spy: lcm-spy on $url with $jar" >&2
+exec java -server -Djava.net.preferIPv4Stack=true -Xmx256m -ea \
+  -cp "$lcm_jar:$jchart:$jar" lcm.spy.Spy --lcm-url="$url" "$@"
