@@ -530,6 +530,80 @@ static void test_round_trips(void **st)
     }
 }
 
+static void test_round_trips_slow_messages(void **st)
+{
+    int i, j;
+    (void)st;
+    for (i = 0; i < 5000; ++i) {
+        hc_msg_cmd_pos cp, rcp;
+        hc_msg_cmd_force cf, rcf;
+        hc_msg_cmd_mode cm, rcm;
+        hc_msg_heartbeat hb, rhb;
+        hc_msg_telem_force tf, rtf;
+        hc_msg_telem_comp tc, rtc;
+        hc_msg_telem_counters tn, rtn;
+        hc_can_frame f;
+        uint32_t id, want_id;
+        uint8_t seq = (uint8_t)(i & 15);
+        cp.seq = cf.seq = cm.seq = hb.seq = tf.seq = tc.seq = tn.seq = seq;
+        cp.pos_m = urand(-5.0f, 5.0f);
+        cp.ramp_s = urand(0.0f, 25.5f);
+        cf.f_n = urand(-320.0f, 320.0f);
+        cf.ramp_s = urand(0.0f, 25.5f);
+        cm.cmd = (uint8_t)(i & 3);
+        hb.mode = (uint8_t)((i >> 2) & 3);
+        hb.fault_code = (uint8_t)(i * 37);
+        hb.protocol_version = (uint8_t)(i * 11);
+        hb.uptime_ms = (uint32_t)i * 2654435761u;
+        for (j = 0; j < 2; ++j) {
+            tf.f_e_n[j] = urand(-327.0f, 327.0f);
+            tc.h_out_m_s2[j] = urand(-327.0f, 327.0f);
+        }
+        tf.loop_time_us = (uint16_t)(i * 13);
+        tn.rx_errors = (uint16_t)(i * 7);
+        tn.overruns = (uint16_t)(i * 5);
+        tn.tx_drops = (uint16_t)(i * 3);
+        want_id = (i & 1) ? HC_CAN_ID_CMD_Z_D : HC_CAN_ID_CMD_X_D;
+        assert_int_equal(hc_can_pack_cmd_pos(want_id, &cp, &f), 8);
+        assert_int_equal(hc_can_unpack_cmd_pos(&f, &id, &rcp), 0);
+        assert_int_equal(id, want_id);
+        assert_int_equal(rcp.seq, seq);
+        assert_near(cp.pos_m, rcp.pos_m, 0.5e-5 + 1e-6);
+        assert_near(cp.ramp_s, rcp.ramp_s, 0.05 + 1e-6);
+        want_id = (i & 1) ? HC_CAN_ID_CMD_FZ_D : HC_CAN_ID_CMD_FX_D;
+        assert_int_equal(hc_can_pack_cmd_force(want_id, &cf, &f), 8);
+        assert_int_equal(hc_can_unpack_cmd_force(&f, &id, &rcf), 0);
+        assert_int_equal(id, want_id);
+        assert_near(cf.f_n, rcf.f_n, 0.005 + 1e-4);
+        assert_near(cf.ramp_s, rcf.ramp_s, 0.05 + 1e-6);
+        assert_int_equal(hc_can_pack_cmd_mode(&cm, &f), 8);
+        assert_int_equal(hc_can_unpack_cmd_mode(&f, &rcm), 0);
+        assert_int_equal(rcm.cmd, cm.cmd);
+        assert_int_equal(hc_can_pack_heartbeat(&hb, &f), 8);
+        assert_int_equal(hc_can_unpack_heartbeat(&f, &rhb), 0);
+        assert_int_equal(rhb.seq, hb.seq);
+        assert_int_equal(rhb.mode, hb.mode);
+        assert_int_equal(rhb.fault_code, hb.fault_code);
+        assert_int_equal(rhb.protocol_version, hb.protocol_version);
+        assert_int_equal(rhb.uptime_ms, hb.uptime_ms);
+        assert_int_equal(hc_can_pack_telem_force(&tf, &f), 8);
+        assert_int_equal(hc_can_unpack_telem_force(&f, &rtf), 0);
+        assert_int_equal(rtf.loop_time_us, tf.loop_time_us);
+        assert_int_equal(hc_can_pack_telem_comp(&tc, &f), 6);
+        assert_int_equal(hc_can_unpack_telem_comp(&f, &rtc), 0);
+        for (j = 0; j < 2; ++j) {
+            assert_near(tf.f_e_n[j], rtf.f_e_n[j], 0.005 + 1e-4);
+            assert_near(tc.h_out_m_s2[j], rtc.h_out_m_s2[j], 0.005 + 1e-4);
+        }
+        assert_int_equal(hc_can_pack_telem_counters(&tn, &f), 8);
+        assert_int_equal(hc_can_unpack_telem_counters(&f, &rtn), 0);
+        assert_int_equal(rtn.seq, tn.seq);
+        assert_int_equal(rtn.rx_errors, tn.rx_errors);
+        assert_int_equal(rtn.overruns, tn.overruns);
+        assert_int_equal(rtn.tx_drops, tn.tx_drops);
+    }
+}
+
 /* ---- the E2E checker ---- */
 static void test_e2e_counts(void **st)
 {
@@ -680,6 +754,7 @@ int main(void)
         cmocka_unit_test(test_pack_saturation),
         cmocka_unit_test(test_pack_rejects),
         cmocka_unit_test(test_round_trips),
+        cmocka_unit_test(test_round_trips_slow_messages),
         cmocka_unit_test(test_e2e_counts),
         cmocka_unit_test(test_sensor_pairing),
         cmocka_unit_test(test_table_invariants),

@@ -88,6 +88,14 @@ out=$("$P" send $ifc 010#00)
 ip link set $ifc up
 expect_eq "send on a down interface is -ENETDOWN" "send -100" "$(grep '^send' <<<"$out")"
 check "tx_down counted" grep -q 'tx_down=1' <<<"$out"
+$T "$P" recv $ifc 30000 1 > "$tmp/down" &
+pid=$!
+wait_ready "$tmp/down"
+sleep 0.3
+ip link set $ifc down
+wait $pid
+ip link set $ifc up
+expect_eq "a receiver sees the interface go down as -ENETDOWN" "recv -100" "$(grep '^recv' "$tmp/down")"
 out=$("$P" send vcan9 010#00)
 expect_eq "missing interface is -ENODEV" "open -19 (No such device)" "$out"
 finish
