@@ -28,7 +28,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 init_src=$here/init
 
 # The modules the guest needs, as roots: their dependencies are resolved with modinfo.
-ROOT_MODULES="virtio_pci 9pnet_virtio 9p can-raw vcan"
+ROOT_MODULES="virtio_pci 9pnet_virtio 9p can-raw can-bcm vcan"
 # Where those modules and their dependencies live inside lib/modules/<kver>/kernel/.
 MOD_DIRS="drivers/virtio drivers/net/can net/can net/9p fs/9p fs/netfs fs/fscache"
 
