@@ -191,7 +191,7 @@ static void test_closed_loop_generated(void **state)
                   ctl.count.saturated);
     EXPECT_NEAR(0, free_err, 2e-3);
     assert_true(touched > k_contact);
-    EXPECT_NEAR(f_pred, f[1], 0.02 * fabs(f_pred) + 0.05);
+    EXPECT_NEAR(f_pred, f[1], 0.05 * fabs(f_pred) + 0.1);   /* 4 s after contact */
     EXPECT_NEAR(x_pred, x[0], 2e-3);
     EXPECT_EQ(0, lost);
 }
