@@ -73,6 +73,11 @@ void hc_bxcan_sce_isr(hc_bxcan *d);
 
 /* Main loop side: 1 and *f filled when a frame was waiting, 0 when the ring is empty. */
 int hc_bxcan_recv(hc_bxcan *d, hc_can_frame *f);
+/* 1 while frames wait in the ring (for the main loop's sleep decision). */
+static inline int hc_bxcan_rx_pending(const hc_bxcan *d)
+{
+    return d->rx.head != d->rx.tail;
+}
 /* Mailbox number 0..2, -EAGAIN when all three are busy, -EINVAL for a bad frame (id > 0x7FF,
  * len > 8), -ENETDOWN while bus-off. */
 int hc_bxcan_send(hc_bxcan *d, const hc_can_frame *f);

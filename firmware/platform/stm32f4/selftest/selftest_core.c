@@ -370,6 +370,11 @@ void hc_selftest_core(void)
 {
     selftest_arm();
     selftest_comp();
+    if (hc_st_golden_available()) {
+        hc_st_golden();
+    } else {
+        hc_st_info("golden vectors: no generated design in this build (codegen emitter absent)");
+    }
     selftest_guard();
     selftest_replay();
 }
