@@ -106,12 +106,8 @@ MCU_SIZE_REPORT = $(MCU_DIR)/size-report.sh $(MCU_SIZE)
 mcu: $(MCU_ELF) $(MCU_ELF:.elf=.bin) $(MCU_ELF:.elf=.hex)
 	$(Q)$(MCU_SIZE_REPORT) $(MCU_ELF)
 
-OPENOCD ?= openocd
-OPENOCD_ARGS ?= -f interface/stlink.cfg -f target/stm32f4x.cfg
 flash: $(MCU_ELF)
-	$(Q)command -v $(OPENOCD) >/dev/null 2>&1 || { echo 'make flash: $(OPENOCD) not found; install it (apt-get install openocd) or set OPENOCD=/path/to/openocd.' >&2; exit 1; }
-	$(Q)$(OPENOCD) $(OPENOCD_ARGS) -c "program $(MCU_ELF) verify reset exit" || { \
-	  echo 'make flash: OpenOCD could not program the board. Is an ST-Link probe attached (lsusb shows 0483:3748/374b) and the board powered? Interface/target: $(OPENOCD_ARGS)' >&2; exit 1; }
+	$(Q)$(MCU_DIR)/flash.sh $(MCU_ELF)
 
 # The same image with the self-test's hand-written PI design instead of a generated one: built
 # and checked by tests/firmware/mcu_image.sh so the image path is tested without codegen.

@@ -72,6 +72,14 @@ else
   cat "$tmp/stack.txt"; fail "step stack depth computed" "stack-depth.sh failed"
 fi
 
+# make flash's script fails clearly: without openocd, and (here) without a probe.
+out=$(OPENOCD=/nonexistent/openocd "$dir/flash.sh" "$1" 2>&1); rc=$?
+check "flash: clear error without openocd" test "$rc" -ne 0 -a -n "$(grep 'not found; install it' <<<"$out")"
+if command -v openocd >/dev/null 2>&1 && ! lsusb 2>/dev/null | grep -qiE '0483:37(48|4b)'; then
+  out=$("$dir/flash.sh" "$1" 2>&1); rc=$?
+  check "flash: clear error without a probe" test "$rc" -ne 0 -a -n "$(grep 'no ST-Link probe answered' <<<"$out")"
+fi
+
 # The heap guard: an object that calls malloc must not link.
 printf '#include <stdlib.h>\nint main(void) { return malloc(4) != 0; }\nvoid hc_stm32_fault(void) {}\nvoid hc_stm32_halt(void) {}\n' >"$tmp/uses_malloc.c"
 "${cross}gcc" -mcpu=cortex-m4 -mthumb -mfloat-abi=hard -mfpu=fpv4-sp-d16 --specs=nano.specs -O2 \
