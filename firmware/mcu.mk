@@ -80,7 +80,10 @@ $(MCU_OUT)/obj/gen/mcu_design_$(MCU_DESIGN).o: $(MCU_OUT)/gen/mcu_design_$(MCU_D
 
 MCU_LINK = $(MCU_CC) $(MCU_LDFLAGS) -Wl,-Map=$(@:.elf=.map) -o $@ $(filter %.o,$^) $(MCU_LDLIBS)
 
-MCU_GEN_READY := $(and $(wildcard codegen/emit/*.cpp),$(MCU_GLUE_SRCS))
+# Generated designs exist once codegen can run (firmware.mk's FW_GEN_READY: emitter and hinfgen
+# present) and MCU_DESIGN has a spec.
+MCU_DESIGN_READY := $(and $(FW_GEN_READY),$(wildcard codegen/specs/$(MCU_DESIGN).toml))
+MCU_GEN_READY := $(and $(MCU_DESIGN_READY),$(MCU_GLUE_SRCS))
 ifneq ($(MCU_GEN_READY),)
 $(MCU_ELF): $(call mcu_objs,$(MCU_APP_SRCS)) $(MCU_OUT)/obj/gen/$(MCU_DESIGN)/compensator.o \
   $(MCU_OUT)/obj/gen/mcu_design_$(MCU_DESIGN).o $(MCU_DIR)/stm32f405.ld
@@ -89,7 +92,7 @@ $(MCU_ELF): $(call mcu_objs,$(MCU_APP_SRCS)) $(MCU_OUT)/obj/gen/$(MCU_DESIGN)/co
 	$(Q)$(MCU_LINK)
 else
 $(MCU_ELF):
-	@echo 'make mcu: the flash image needs the glue (firmware/glue: $(if $(MCU_GLUE_SRCS),present,missing)) and the generated design $(MCU_DESIGN) (codegen emitter: $(if $(wildcard codegen/emit/*.cpp),present,missing)); see firmware/platform/stm32f4/README.md.' >&2
+	@echo 'make mcu: the flash image needs the glue (firmware/glue: $(if $(MCU_GLUE_SRCS),present,missing)) and the generated design $(MCU_DESIGN) (codegen emitter + hinfgen: $(if $(FW_GEN_READY),present,missing); spec codegen/specs/$(MCU_DESIGN).toml: $(if $(wildcard codegen/specs/$(MCU_DESIGN).toml),present,missing)); see firmware/platform/stm32f4/README.md.' >&2
 	@false
 endif
 
@@ -129,7 +132,7 @@ $(MCU_PI_ELF): $(call mcu_objs,$(MCU_APP_SRCS) $(MCU_DIR)/selftest/st_design.c) 
 MCU_ST_DIR := $(MCU_DIR)/selftest
 # The design the self-test runs: the generated MCU_DESIGN with its golden vectors when codegen's
 # emitter is present (st_generated.c), else the hand-written PI design (st_design_pi.c).
-MCU_EMIT_READY := $(wildcard codegen/emit/emit.cpp)
+MCU_EMIT_READY := $(MCU_DESIGN_READY)
 ifneq ($(MCU_EMIT_READY),)
 MCU_ST_DESIGN_SRCS := $(MCU_ST_DIR)/st_generated.c
 MCU_ST_GEN_FLAGS := -DHC_ST_GEN=$(MCU_DESIGN) -DHC_ST_GEN_UPPER=$(shell echo $(MCU_DESIGN) | tr a-z A-Z) \

@@ -303,7 +303,7 @@ static void selftest_replay(void)
     hc_st_region_name(HC_ST_REGION_UNPACK, "can.unpack_sensor+map(2_frames)");
     hc_st_region_name(HC_ST_REGION_PACK, "can.pack_torque");
     hc_st_region_name(HC_ST_REGION_FULL, "full_step(unpack+ctrl.step+pack)");
-    unsigned bad_frames = 0;
+    unsigned bad_frames = 0, bad_torque_frames = 0;
     for (unsigned k = 0; k < hc_st_sequence_len; ++k) {
         const hc_st_sample *s = &hc_st_sequence[k];
         refused += hc_st_scenario_apply(&g_replay_ctrl, k);
@@ -340,10 +340,17 @@ static void selftest_replay(void)
         hc_probe(2u * HC_ST_REGION_STEP_DISABLED);
         hc_ctrl_step(&g_disabled_ctrl, &in, &out_dis);
         hc_probe(2u * HC_ST_REGION_STEP_DISABLED + 1u);
-        if (k % 16u == 0u) {
-            for (unsigned j = 0; j < tx.len; ++j) {
-                st_value("step.tx_byte", 8u * k + j, (float)tx.data[j]);
-            }
+        /* The torque frame as the plant reads it (can/proto's table: 0.005 N m per LSB,
+         * rounded): it must unpack, echo the sample's counter, carry the mode, and hold the
+         * torque to half an LSB. (Its bytes are not compared host vs MCU: a 1e-5 difference in
+         * tau can round to the next LSB and change the CRC.) */
+        hc_msg_torque back;
+        if (prc > 0 && hc_can_unpack_torque(&tx, &back) == 0) {
+            bad_torque_frames += back.echo_seq != in.seq || back.mode != out.mode ||
+                                 !(fabsf(back.tau_nm[0] - out.tau_nm[0]) <= 0.0025f + 1e-5f) ||
+                                 !(fabsf(back.tau_nm[1] - out.tau_nm[1]) <= 0.0025f + 1e-5f);
+        } else {
+            ++bad_torque_frames;
         }
         for (int i = 0; i < 2; ++i) {
             worst = fmaxf(worst, fabsf(out.tau_nm[i] - s->tau_nm[i]));
@@ -358,6 +365,8 @@ static void selftest_replay(void)
     }
     st_check("replay.scenario_accepted", refused == 0, "a scenario command was refused");
     st_check("replay.frames_ok", bad_frames == 0u, "a sensor frame was refused or a torque frame not packed");
+    st_check("replay.torque_frames_decode", bad_torque_frames == 0u,
+             "a torque frame did not unpack to the step's echo, mode and torque (+-half LSB)");
     st_check("replay.ran", running_steps + 3u >= hc_st_sequence_len, "the replay left RUNNING");
     /* the recording is the host build of this core: the host must reproduce it exactly, the MCU
      * within the float tolerance of the comparison (stated in tests/firmware/mcu_selftest.sh) */
