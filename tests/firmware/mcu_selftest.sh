@@ -5,7 +5,8 @@
 #  2. both must pass their internal checks and exit 0;
 #  3. every value must match host vs MCU within RTOL/ATOL (mcu-selftest-compare);
 #  4. the instruction counter must be exact on known loops: (loop 2000) - (loop 1000) = 3000;
-#  5. prints instructions per region, net of the marker overhead (the empty region).
+#  5. prints instructions per region, net of the marker overhead (the empty region);
+#  6. a failure injected through the image's command line must come back as exit status 1.
 set -uo pipefail
 build=${1:-build} cross=${2:-arm-none-eabi-}
 source tests/tools/tap.sh
@@ -24,6 +25,12 @@ if ((rc != 0)); then
   echo "--- mcu output (tail):"; tail -n 20 "$out/mcu.txt"
   echo "--- qemu stderr:"; tail -n 20 "$out/qemu-stderr.txt"
 fi
+# The status path can fail: one injected failure (qemu -append) must exit 1 with that FAIL only.
+HC_QEMU_APPEND=hc-inject-failure firmware/platform/stm32f4/qemu/run-selftest.sh \
+  "$build/mcu/selftest/hinfcontact-selftest.elf" "$build/mcu/qemu/libinsncount.so" "$out/injected" "$cross"
+irc=$?
+expect_eq "injected failure: exit status 1 and one FAIL line" "1 c injected.failure" \
+  "$irc $(grep ' FAIL ' "$out/injected/mcu.txt" | cut -d' ' -f1-2 | tr '\n' ' ' | sed 's/ $//')"
 "$build/bin/mcu-selftest-host" >"$out/host.txt"
 expect_eq "host self-test exit status" 0 "$?"
 

@@ -14,6 +14,21 @@ void hc_semihost_write0(const char *s)
     (void)semihost_call(HC_SEMIHOST_SYS_WRITE0, s);
 }
 
+int hc_semihost_cmdline(char *buf, unsigned len)
+{
+    if (len == 0u) {
+        return -1;
+    }
+    buf[0] = '\0';
+    uint32_t block[2] = {(uint32_t)(uintptr_t)buf, len - 1u};
+    if (semihost_call(HC_SEMIHOST_SYS_GET_CMDLINE, block) != 0u) {
+        buf[0] = '\0';
+        return -1;
+    }
+    buf[block[1] < len ? block[1] : len - 1u] = '\0';
+    return 0;
+}
+
 void hc_semihost_exit(int code)
 {
     const uint32_t block[2] = {HC_SEMIHOST_ADP_STOPPED_APPLICATION_EXIT, (uint32_t)code};

@@ -12,12 +12,17 @@
 #include <stdint.h>
 
 #define HC_SEMIHOST_SYS_WRITE0 0x04u
+#define HC_SEMIHOST_SYS_GET_CMDLINE 0x15u
 #define HC_SEMIHOST_SYS_EXIT 0x18u
 #define HC_SEMIHOST_SYS_EXIT_EXTENDED 0x20u
 #define HC_SEMIHOST_ADP_STOPPED_APPLICATION_EXIT 0x20026u
 
 /* Writes a NUL-terminated string to the host console. */
 void hc_semihost_write0(const char *s);
+
+/* The host's command line for the program (QEMU: the kernel name and -append text) into buf,
+ * NUL-terminated. 0, or -1 when the host refuses (buf then holds ""). */
+int hc_semihost_cmdline(char *buf, unsigned len);
 
 /* Ends the emulation with exit status `code` (SYS_EXIT_EXTENDED); does not return. */
 void hc_semihost_exit(int code) __attribute__((noreturn));

@@ -3,7 +3,8 @@
 # (STM32F405) with semihosting and the insncount plugin, under a timeout so a hung image fails.
 # Writes OUTDIR/mcu.txt (the semihosting output), OUTDIR/insn.txt (plugin counts) and
 # OUTDIR/qemu-stderr.txt (everything else QEMU said); exits with the image's status
-# (SYS_EXIT_EXTENDED), 124 on timeout.
+# (SYS_EXIT_EXTENDED), 124 on timeout. HC_QEMU_APPEND, if set, becomes the program's command
+# line (-append; the image reads it with SYS_GET_CMDLINE).
 set -uo pipefail
 elf=$1 plugin=$2 out=$3 cross=${4:-arm-none-eabi-}
 timeout_s=${HC_QEMU_TIMEOUT_S:-60}
@@ -19,7 +20,7 @@ fi
 timeout "$timeout_s" qemu-system-arm -M netduinoplus2 -nographic -monitor none -serial none \
   -semihosting-config enable=on,target=native \
   -plugin "$plugin,table=$table,entries=32,out=$out/insn.txt" \
-  -kernel "$elf" 2>"$out/stderr-all.txt" >/dev/null
+  -kernel "$elf" ${HC_QEMU_APPEND:+-append "$HC_QEMU_APPEND"} 2>"$out/stderr-all.txt" >/dev/null
 rc=$?
 grep -aE '^[vcri] ' "$out/stderr-all.txt" >"$out/mcu.txt"
 grep -avE '^[vcri] ' "$out/stderr-all.txt" >"$out/qemu-stderr.txt"

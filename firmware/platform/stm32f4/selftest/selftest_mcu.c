@@ -3,11 +3,13 @@
  * the instruction counter against loops of known length, runs the portable self-test, reports
  * the stack high-water mark, and exits through semihosting with the number of failures. */
 #include <stdint.h>
+#include <string.h>
 
 #include "../qemu/probe.h"
 #include "../semihost.h"
 #include "../stm32f4_platform.h"
 #include "selftest.h"
+#include "selftest_internal.h"
 
 #define HC_STACK_PAINT 0x5AA5C33Cu   /* startup.S */
 
@@ -62,6 +64,14 @@ int main(void)
     hc_probe(2u * HC_ST_REGION_LOOP_2000 + 1u);
 
     failures += hc_selftest_run();
+
+    /* The exit-status path must be able to report a failure: with the word hc-inject-failure
+     * on the command line (qemu -append) one check fails on purpose. */
+    static char cmdline[128];
+    if (hc_semihost_cmdline(cmdline, sizeof cmdline) == 0 && strstr(cmdline, "hc-inject-failure")) {
+        st_check("injected.failure", 0, "injected by the command line hc-inject-failure");
+        ++failures;
+    }
     hc_st_uint("stack.used_bytes", stack_used_bytes());
     hc_st_uint("stack.size_bytes", (unsigned long)((uintptr_t)&_estack - (uintptr_t)&_sstack));
     hc_semihost_exit(failures);
