@@ -72,3 +72,22 @@ HOSTSIM_TESTS := $(filter-out $(BUILD)/tests/hostsim/test_can_%,$(HOSTSIM_TESTS)
 TEST_SUITES := $(filter-out $(BUILD)/tests/hostsim/test_can_%,$(TEST_SUITES))
 $(info hostsim: can/linux not there yet: hostsim binary and frame-level tests skipped)
 endif
+
+# --- The HIL run (hostsim/hil/hil.sh through tests/vm/with-vcan) ----------------------------
+# make hil SCENARIO=paper_contact [DESIGN=...]: builds everything, one run, plots and table.
+# make hil-demo: the paper's scenario for the three designs and the stiffness sweep, one table,
+# checked against the issue's figures (the integrator hooks it to `make demo`).
+HIL_FW    := $(filter $(BIN)/fw-linux,$(ALL_TARGETS))
+HIL_DEPS   = $(BIN)/hostsim $(BIN)/hiltable $(HIL_FW) $(if $(DESIGNS),gen)
+.PHONY: hil hil-demo
+hil: $(HIL_DEPS)
+	$(Q)BIN=$(BIN) hostsim/hil/hil.sh $(SCENARIO)$(if $(DESIGN),:$(DESIGN))
+hil-demo: $(HIL_DEPS)
+	$(Q)BIN=$(BIN) hostsim/hil/hil.sh --demo --check
+
+# The lockstep HIL assertions run in `make test` once the firmware (fw-linux) and the
+# generated designs exist.
+ifneq ($(and $(HIL_FW),$(DESIGNS)),)
+TEST_SUITES += tests/hostsim/test_hil.sh
+TEST_DEPS += $(HIL_DEPS)
+endif

@@ -4,9 +4,10 @@
 # then plots (gnuplot) and one side-by-side summary table. `make hil` and `make hil-demo` call
 # it after building everything.
 #
-#   hil.sh [options] SCENARIO[:DESIGN]...
+#   hil.sh [options] SCENARIO[:DESIGN[:TAG]]...
 #     SCENARIO   a name in hostsim/scenarios/ (paper_contact, stiffness_1e4, ...)
 #     DESIGN     a design name (default: the scenario's `design`)
+#     TAG        appended to the output folder (repeated runs of one scenario)
 #   --demo              the paper's scenario for lee_yae_example, lee_yae_high_dc and
 #                       impedance_baseline, and the stiffness sweep (1e4, 1e6) for lee_yae_example
 #   --check             also check the issue's figures (hiltable --check); exit 1 on a failure
@@ -47,8 +48,7 @@ done
 
 runs=() outs=()
 for s in "${specs[@]}"; do
-  scen=${s%%:*} design=${s#*:}
-  [[ $s == *:* ]] || design=""
+  IFS=: read -r scen design tag <<<"$s"
   file=hostsim/scenarios/$scen.toml
   [[ -f $file ]] || { echo "hil.sh: no scenario $file" >&2; exit 1; }
   own=$(sed -n 's/^design *= *"\(.*\)".*/\1/p' "$file" | head -n 1)
@@ -62,6 +62,7 @@ for s in "${specs[@]}"; do
   fi
   out=$root/$scen
   [[ $design == "$own" || ( -z $own && $design == lee_yae_example ) ]] || out=$root/$scen-$design
+  [[ -z ${tag:-} ]] || out=$out-$tag
   runs+=("$out:$file:$design")
   outs+=("$out")
 done

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# The lockstep HIL of the paper's contact task inside the vcan runner (natively where the kernel
+# has CAN, otherwise the QEMU VM): build/bin/fw-linux against hostsim over a real vcan0, for
+# lee_yae_example and lee_yae_high_dc on the default 1e5 N/m surface, asserting the issue's
+# figures (hiltable --check: no bounce, overshoot <= 25 %, settling <= 0.5 s, ss force error
+# within max(5 %, 0.05 N) of the eq 8 prediction from the codegen's sampled_dc.toml, no deadline
+# miss, lost frame or CRC error), and determinism: two lockstep runs of contact_short give the
+# same loop frames (sensor, torque, commands) byte for byte in the same order in their candump
+# logs, apart from timestamps. Takes 1-3 minutes in the VM.
+set -uo pipefail
+cd "$(dirname "$0")/../.."
+source tests/tools/tap.sh
+root=${BUILD:-build}/hil-test
+rm -rf "$root"
+log=$root.log
+mkdir -p "$(dirname "$log")"
+BIN=${BIN:-build/bin} hostsim/hil/hil.sh --out-root "$root" --check \
+  paper_contact:lee_yae_example paper_contact:lee_yae_high_dc \
+  contact_short:lee_yae_example:a contact_short:lee_yae_example:b >"$log" 2>&1
+rc=$?
+sed -n '/^run /,$p' "$log"
+check "hil.sh ran every run (exit $rc, log $log)" test -f "$root/contact_short-b/summary.json"
+# The figures, one check per line hiltable printed for the paper_contact runs.
+n=0
+while IFS= read -r line; do
+  n=$((n + 1))
+  name=${line#* }
+  case $line in
+    PASS*) pass "$name" ;;
+    FAIL*) fail "$name" "outside the issue's bound" ;;
+  esac
+done < <(grep -E '^(PASS|FAIL) paper_contact/' "$log")
+((n >= 18)) && pass "figures checked for both designs ($n checks)" || fail "figures checked" "expected >= 18 checks, got $n"
+for d in paper_contact paper_contact-lee_yae_high_dc; do
+  for f in summary.json timeseries.csv bus.log force.png position.png contact_zoom.png; do
+    check "$d/$f written" test -s "$root/$d/$f"
+  done
+done
+# Determinism: the loop frames of two runs, timestamps stripped.
+loop_frames() { sed -n 's/^([0-9.]*) [^ ]* \(01[01]#\|020#\|08[0-4]#\)/\1/p' "$1"; }
+a=$root/contact_short-a/bus.log b=$root/contact_short-b/bus.log
+if [[ -s $a && -s $b ]]; then
+  na=$(loop_frames "$a" | wc -l)
+  expect_eq "loop frames of two identical lockstep runs: same count" "$na" "$(loop_frames "$b" | wc -l)"
+  d=$(diff <(loop_frames "$a") <(loop_frames "$b") | grep -c '^[<>]')
+  expect_eq "loop frames of two identical lockstep runs: identical bytes and order ($na frames)" 0 "$d"
+  ((na >= 3000)) && pass "determinism compared a full run ($na loop frames)" || fail "determinism run length" "only $na loop frames"
+  # Controller-to-operator frames carry wall-clock fields (heartbeat uptime, telemetry loop
+  # time): compared by ID sequence only.
+  ids() { sed -n 's/^([0-9.]*) [^ ]* \(1[0-9a-fA-F][0-9a-fA-F]\)#.*/\1/p' "$1"; }
+  expect_eq "heartbeat/telemetry frames: same IDs in the same order" "$(ids "$a" | md5sum)" "$(ids "$b" | md5sum)"
+else
+  fail "determinism" "bus logs missing"
+fi
+finish
