@@ -31,7 +31,7 @@ extern "C" {
 namespace {
 
 struct Args {
-    std::string scenario, ifname = "vcan0", out, design, sampled_dc, mode = "lockstep", bus_log, lcm_url;
+    std::string scenario, ifname = "vcan0", out, design, sampled_dc, mode = "lockstep", bus_log, lcm_url, controller = "unnamed";
     double timeout_s = 2.0, watchdog_s = 0.02, wait_controller_s = 30.0;
     bool progress = false;
 };
@@ -210,6 +210,7 @@ int run(const Args &a) {
     j.str("scenario", sc.name);
     j.str("design", design);
     j.str("mode", a.mode);
+    j.str("controller", a.controller);
     j.num("stiffness_n_per_m", sc.surface.stiffness_n_per_m);
     j.num("contact_time_s", f.contact_time_s);
     j.num("bounces_after_first_contact", static_cast<double>(f.bounces_after_first_contact));
@@ -270,6 +271,7 @@ int main(int argc, char **argv) {
     app.add_option("--timeout-s", a.timeout_s, "lockstep: wait per step before counting a miss")->capture_default_str();
     app.add_option("--watchdog-s", a.watchdog_s, "zero the torque after this long without an answer")->capture_default_str();
     app.add_option("--wait-controller-s", a.wait_controller_s, "re-send step 0 until the controller answers, up to this long")->capture_default_str();
+    app.add_option("--controller-label", a.controller, "what answers on the bus (recorded in summary.json)");
     app.add_option("--bus-log", a.bus_log, "write every frame on the bus to this candump log");
     app.add_option("--lcm", a.lcm_url, "publish truth, controller and bus telemetry to this LCM URL");
     app.add_flag("--progress", a.progress, "print progress on stderr");

@@ -22,8 +22,8 @@ for run in "$@"; do
   absout=$(cd "$out" && pwd -P)
   rm -f "$out"/{bus.log,run.lcm,summary.json,timeseries.csv,controller.log}
   case $kind in
-    fw) ctl=("$bin/fw-linux" --if vcan0 "--$mode" --design "$design" --auto-run) ;;
-    double) ctl=("${CTL_DOUBLE:-build/tests/hostsim/ctl_double}" --if vcan0) ;;
+    fw) ctl=("$bin/fw-linux" --if vcan0 "--$mode" --design "$design" --auto-run) label=fw-linux ;;
+    double) ctl=("${CTL_DOUBLE:-build/tests/hostsim/ctl_double}" --if vcan0) label="ctl_double (TEST DOUBLE)" ;;
     *) echo "hil-inner: unknown controller '$kind'" >&2; exit 2 ;;
   esac
   echo "hil: [$i/$n] $(basename "$scen" .toml) with $design ($kind, $mode) -> $out" >&2
@@ -37,7 +37,7 @@ for run in "$@"; do
   # generous per-step timeout (counted as a miss, never a hang) and up to 60 s for the
   # controller to come up (step 0 is re-sent until it answers).
   "$hostsim" --scenario "$scen" --if vcan0 "--$mode" --design "$design" --out "$out" \
-    --bus-log "$out/bus.log" "${lcm_args[@]}" --wait-controller-s 60 --timeout-s 2 --progress
+    --controller-label "$label" --bus-log "$out/bus.log" "${lcm_args[@]}" --wait-controller-s 60 --timeout-s 2 --progress
   rc=$?
   kill -TERM "$pid" 2>/dev/null
   wait "$pid" 2>/dev/null

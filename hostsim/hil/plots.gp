@@ -3,7 +3,7 @@
 set datafile separator ","
 set key top right
 set grid
-if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) { set terminal pngcairo size 1000,600 font ",10" } else { set terminal png size 1000,600 }
+if (strstrt(GPVAL_TERMINALS, "pngcairo") > 0) { set terminal pngcairo noenhanced size 1000,600 font ",10" } else { set terminal png noenhanced size 1000,600 }
 
 # f_z is the force applied by the tool to the surface (pressing down is negative): plot -f_z.
 set output outdir."/force.png"
@@ -15,6 +15,7 @@ plot csv using 1:(-$11) skip 1 with lines lw 2 title "-f_z true", \
      csv using 1:10 skip 1 with lines title "f_x"
 
 set output outdir."/position.png"
+unset title
 set multiplot layout 2,1 title title.": end-effector position"
 set ylabel "x [m]"; unset xlabel
 plot csv using 1:6 skip 1 with lines lw 2 title "x", csv using 1:8 skip 1 with lines lc rgb "black" title "x_d"
@@ -24,6 +25,7 @@ unset multiplot
 
 # The contact transition zoomed: 50 ms before to 250 ms after the first touch.
 set output outdir."/contact_zoom.png"
+unset title
 set multiplot layout 2,1 title title.sprintf(": contact transition at t = %.4f s", tc)
 set xrange [tc-0.05:tc+0.25]
 set ylabel "force [N]"; unset xlabel

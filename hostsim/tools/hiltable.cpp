@@ -73,6 +73,8 @@ int table(const std::vector<std::string> &files) {
     for (const auto &x : s) std::printf(" %*s", w, str(x, "scenario").c_str());
     std::printf("\n%-*s", w0, "design");
     for (const auto &x : s) std::printf(" %*s", w, str(x, "design").c_str());
+    std::printf("\n%-*s", w0, "controller");
+    for (const auto &x : s) std::printf(" %*s", w, str(x, "controller").c_str());
     std::printf("\n");
     for (const Row &r : rows) {
         std::printf("%-*s", w0, r.label);
