@@ -48,7 +48,7 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
                 port.send_command(sc.setpoints[i]);
             port.send_sensors(0, first.sensed);
             const double left = static_cast<double>(end - now_ns()) * 1e-9;
-            const double wait = opt.startup_wait_s > 0.0 ? std::min(0.25, std::max(left, 0.0))
+            const double wait = opt.startup_wait_s > 0.0 ? std::min(1.0, std::max(left, 0.0))
                                                          : opt.lockstep_timeout_s;
             first_wait = port.wait_torque(0, true, opt.lockstep ? wait : std::min(wait, ts), 0, &first_ans);
             if (first_wait == TorqueWait::kGot || opt.startup_wait_s <= 0.0 || now_ns() >= end) break;

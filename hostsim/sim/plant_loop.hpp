@@ -49,7 +49,7 @@ struct LoopOptions {
     double lockstep_timeout_s = 2.0;  // per step; generous for the VM
     double watchdog_s = 0.02;         // zero the torque after this long without an answer
     bool progress = false;            // print progress to stderr on long runs
-    // Start-up: step 0 (its commands and sensor frames) is re-sent every 0.25 s until the
+    // Start-up: step 0 (its commands and sensor frames) is re-sent every 1 s until the
     // controller answers it, for up to this long, so a controller still starting is not a
     // deadline miss. 0: send once.
     double startup_wait_s = 0.0;

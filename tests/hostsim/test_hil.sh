@@ -6,7 +6,8 @@
 # within max(5 %, 0.05 N) of the eq 8 prediction from the codegen's sampled_dc.toml, no deadline
 # miss, lost frame or CRC error), and determinism: two lockstep runs of contact_short give the
 # same loop frames (sensor, torque, commands) byte for byte in the same order in their candump
-# logs, apart from timestamps. Takes 1-3 minutes in the VM.
+# logs, apart from timestamps (the controller's heartbeat and telemetry frames carry wall-clock
+# fields, uptime and loop time, and are excluded or compared by ID). Takes 2-5 minutes in the VM.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
 source tests/tools/tap.sh
@@ -14,7 +15,7 @@ root=${BUILD:-build}/hil-test
 rm -rf "$root"
 log=$root.log
 mkdir -p "$(dirname "$log")"
-BIN=${BIN:-build/bin} hostsim/hil/hil.sh --out-root "$root" --check \
+BIN=${BIN:-build/bin} hostsim/hil/hil.sh --controller "${HIL_CONTROLLER:-fw}" --out-root "$root" --check \
   paper_contact:lee_yae_example paper_contact:lee_yae_high_dc \
   contact_short:lee_yae_example:a contact_short:lee_yae_example:b >"$log" 2>&1
 rc=$?
@@ -45,10 +46,11 @@ if [[ -s $a && -s $b ]]; then
   d=$(diff <(loop_frames "$a") <(loop_frames "$b") | grep -c '^[<>]')
   expect_eq "loop frames of two identical lockstep runs: identical bytes and order ($na frames)" 0 "$d"
   ((na >= 3000)) && pass "determinism compared a full run ($na loop frames)" || fail "determinism run length" "only $na loop frames"
-  # Controller-to-operator frames carry wall-clock fields (heartbeat uptime, telemetry loop
-  # time): compared by ID sequence only.
-  ids() { sed -n 's/^([0-9.]*) [^ ]* \(1[0-9a-fA-F][0-9a-fA-F]\)#.*/\1/p' "$1"; }
-  expect_eq "heartbeat/telemetry frames: same IDs in the same order" "$(ids "$a" | md5sum)" "$(ids "$b" | md5sum)"
+  # Telemetry frames (0x110-0x113, every 20 steps) carry the controller's measured loop time, so
+  # they are compared by ID sequence only; heartbeats (0x100) also come from the controller's
+  # idle path on wall time and carry its uptime: not compared.
+  ids() { sed -n 's/^([0-9.]*) [^ ]* \(11[0-9a-fA-F]\)#.*/\1/p' "$1"; }
+  expect_eq "telemetry frames: same IDs in the same order ($(ids "$a" | wc -l) frames)" "$(ids "$a" | md5sum)" "$(ids "$b" | md5sum)"
 else
   fail "determinism" "bus logs missing"
 fi

@@ -3,6 +3,7 @@
 // the DC force error of eq 8/9 for a constant H, no bounce, timing of the one-step delay.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "figures.hpp"
@@ -98,4 +99,20 @@ TEST(PlantLoop, TorqueActsOneControlStepAfterTheSamplesItAnswers) {
     EXPECT_GT(b[7].truth.qd_rad_s[0] - a[7].truth.qd_rad_s[0], 0.0);
     EXPECT_EQ(b[6].tau_applied_nm[0], 50.0);
     EXPECT_EQ(b[5].tau_applied_nm[0], 0.0);
+}
+
+// Realtime mode paces the steps on the wall clock: 50 steps of 1 ms take at least 49 ms.
+TEST(PlantLoop, RealtimeStepsAtTheControlPeriod) {
+    Scenario sc = paper();
+    sc.duration_s = 0.05;
+    hc::test::InProcessPort port;
+    LoopOptions opt;
+    opt.lockstep = false;
+    long n = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    const LoopResult res = run_plant(sc, port, opt, [&](const StepRecord &) { ++n; });
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(n, 50);
+    EXPECT_EQ(res.deadline_misses, 0);
+    EXPECT_GE(wall, 0.049) << "realtime steps ran faster than the control period";
 }
