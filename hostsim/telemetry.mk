@@ -25,6 +25,8 @@ LCMGEN_C_HDRS := $(LCMGEN_C_SRCS:.c=.h)
 LCMGEN_C_OBJS := $(patsubst $(LCMGEN_C)/%.c,$(BUILD)/lcmobj/%.o,$(LCMGEN_C_SRCS))
 
 TELEM_INC    := -Ihostsim/telemetry -I$(LCMGEN_C) $(LCM_CFLAGS)
+# hc_bridge (frames -> telemetry) needs can/proto; can2lcm also can/linux.
+TELEM_BRIDGE_LIB := $(BUILD)/lib/libhc_telem_bridge.a
 TELEM_LIB    := $(BUILD)/lib/libhc_telem.a
 TELEM_LDLIBS := $(LCM_LIBS)
 TELEM_GEN_H  := $(LCMGEN_C_HDRS)
@@ -72,8 +74,23 @@ $(BIN)/hc-lcm-record: $(BUILD)/obj/hostsim/telemetry/lcm_record.o
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) $^ -o $@ $(TELEM_LDLIBS)
 
-TELEM_TOOLS := $(BIN)/lcm2csv $(BIN)/hc-telem-testpub $(BIN)/hc-lcm-record
-ALL_TARGETS += $(TELEM_LIB) $(TELEM_TOOLS)
+TELEM_TOOLS := $(BIN)/lcm2csv $(BIN)/hc-telem-testpub $(BIN)/hc-lcm-record $(BIN)/can2lcm
+# The bridge is its own library so that the publisher alone needs no can/.
+EXTRA_CFLAGS_hostsim/telemetry/hc_bridge.c := $(TELEM_INC) $(CANPROTO_INC)
+EXTRA_CFLAGS_hostsim/telemetry/can2lcm.c := $(TELEM_INC) $(CANLINUX_INC)
+$(BUILD)/obj/hostsim/telemetry/hc_bridge.o $(BUILD)/obj/hostsim/telemetry/can2lcm.o: | $(LCMGEN_C_HDRS)
+$(TELEM_BRIDGE_LIB): $(BUILD)/obj/hostsim/telemetry/hc_bridge.o
+	$(call say,AR,$@)
+	@mkdir -p $(@D)
+	$(Q)rm -f $@ && ar rcs $@ $^
+
+$(BIN)/can2lcm: $(BUILD)/obj/hostsim/telemetry/can2lcm.o $(TELEM_BRIDGE_LIB) $(TELEM_LIB) \
+    $(CANLINUX_LIB) $(CANPROTO_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) $^ -o $@ $(TELEM_LDLIBS) -lm
+
+ALL_TARGETS += $(TELEM_LIB) $(TELEM_BRIDGE_LIB) $(TELEM_TOOLS)
 
 # ---- tests/telemetry -----------------------------------------------------------------------
 TELEM_TEST_BIN := $(BIN)/tests/telemetry
@@ -111,3 +128,23 @@ ALL_TARGETS += $(TELEM_JAR)
 spy: $(TELEM_JAR)
 	$(Q)TELEM_JAR=$(TELEM_JAR) hostsim/telemetry/spy.sh
 TEST_SUITES += tests/telemetry/spy_headless.sh
+
+# hc_bridge test: links can/proto
+EXTRA_CFLAGS_tests/telemetry/test_bridge.c := $(TELEM_INC) $(CANPROTO_INC)
+$(BUILD)/obj/tests/telemetry/test_bridge.o: | $(LCMGEN_C_HDRS)
+$(TELEM_TEST_BIN)/test_bridge: $(BUILD)/obj/tests/telemetry/test_bridge.o $(TELEM_BRIDGE_LIB) \
+    $(TELEM_LIB) $(CANPROTO_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) $^ -o $@ -lcmocka $(TELEM_LDLIBS) -lm
+TEST_SUITES += $(TELEM_TEST_BIN)/test_bridge
+
+# can2lcm tool test: writes candump logs with can/linux, runs $(BIN)/can2lcm
+EXTRA_CFLAGS_tests/telemetry/test_can2lcm.c := $(TELEM_INC) $(CANLINUX_INC) -DCAN2LCM='"$(BIN)/can2lcm"'
+$(BUILD)/obj/tests/telemetry/test_can2lcm.o: | $(LCMGEN_C_HDRS)
+$(TELEM_TEST_BIN)/test_can2lcm: $(BUILD)/obj/tests/telemetry/test_can2lcm.o $(TELEM_LIB) \
+    $(CANLINUX_LIB) $(CANPROTO_LIB) | $(BIN)/can2lcm
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) $(filter %.o %.a,$^) -o $@ -lcmocka $(TELEM_LDLIBS) -lm
+TEST_SUITES += $(TELEM_TEST_BIN)/test_can2lcm
