@@ -124,9 +124,10 @@ $(TELEM_JAR): $(LCMTYPES) $(LCMGEN)
 ALL_TARGETS += $(TELEM_JAR)
 
 # `make spy`: lcm-spy with the project types, on the multicast URL (LCM_DEFAULT_URL if set).
+# `make spy LOG=build/hil/<scenario>/run.lcm` also replays that log into it.
 .PHONY: spy
 spy: $(TELEM_JAR)
-	$(Q)TELEM_JAR=$(TELEM_JAR) hostsim/telemetry/spy.sh
+	$(Q)TELEM_JAR=$(TELEM_JAR) SPY_LOG=$(LOG) hostsim/telemetry/spy.sh
 TEST_SUITES += tests/telemetry/spy_headless.sh
 
 # hc_bridge test: links can/proto
@@ -148,3 +149,12 @@ $(TELEM_TEST_BIN)/test_can2lcm: $(BUILD)/obj/tests/telemetry/test_can2lcm.o $(TE
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) $(filter %.o %.a,$^) -o $@ -lcmocka $(TELEM_LDLIBS) -lm
 TEST_SUITES += $(TELEM_TEST_BIN)/test_can2lcm
+
+# can2lcm live on vcan0 (tests/vm/with-vcan) against canplayer
+EXTRA_CFLAGS_tests/telemetry/make_candump.c := $(CANLINUX_INC)
+$(TELEM_TEST_BIN)/make_candump: $(BUILD)/obj/tests/telemetry/make_candump.o $(CANLINUX_LIB) $(CANPROTO_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) $^ -o $@ -lm
+TEST_DEPS += $(TELEM_TEST_BIN)/make_candump
+TEST_SUITES += tests/telemetry/can2lcm_vcan.sh

@@ -8,7 +8,8 @@
 # The recorder is hc-lcm-record, which writes the same log format as lcm-logger: lcm-logger
 # 1.3.1 keeps LCM's default 30-message subscription queue and missed 5-40% of 3 x 1 kHz
 # telemetry on this loaded 2-core machine, hc-lcm-record none (see lcm_record.c). Its receive
-# buffer is raised to 2 MiB (recv_buf_size; the kernel caps it at net.core.rmem_max).
+# buffer is raised to 4 MiB (recv_buf_size; the kernel caps it at net.core.rmem_max), and as
+# root it runs at nice -5: the record of a run matters more than anything else on the machine.
 #
 # Exits with CMD's status; with LCM_LOG_STRICT=1 also non-zero when the recording missed
 # messages. Environment: LCM_DEFAULT_URL (the URL CMD publishes on; default LCM's multicast),
@@ -22,11 +23,12 @@ url=${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}
 rurl=$url
 if [[ $url == udpm://* ]]; then
   "$here/lcm-route.sh" ensure || exit 1
-  [[ $url == *recv_buf_size=* ]] || rurl="$url$([[ $url == *\?* ]] && echo '&' || echo '?')recv_buf_size=2097152"
+  [[ $url == *recv_buf_size=* ]] || rurl="$url$([[ $url == *\?* ]] && echo '&' || echo '?')recv_buf_size=4194304"
 fi
 mkdir -p "$(dirname "$log")"
 rm -f "$log" "$log.recorder.txt"
-"$bin/hc-lcm-record" --url "$rurl" "$log" 2>"$log.recorder.txt" &
+prio=(); [[ $(id -u) -eq 0 ]] && prio=(nice -n -5)
+"${prio[@]}" "$bin/hc-lcm-record" --url "$rurl" "$log" 2>"$log.recorder.txt" &
 rp=$!
 for _ in $(seq 100); do grep -q 'recording to' "$log.recorder.txt" 2>/dev/null && break; sleep 0.05; done
 grep -q 'recording to' "$log.recorder.txt" ||

@@ -48,8 +48,21 @@ for _ in $(seq 300); do
 done
 found=$(grep -o 'Found [0-9]* LCM types' "$out/lcm-spy.log" | head -n1)
 [[ -n $found ]] || { echo "spy-check: lcm-spy did not start (see $out/lcm-spy.log)" >&2; exit 1; }
+# place WIN X Y W H: move and resize a window, retrying until the X server reports it there
+# (Java lays its frames out asynchronously; on a loaded machine a first move can be undone).
+place() {
+  local g
+  for _ in $(seq 25); do
+    xdotool windowmove "$1" "$2" "$3" windowsize "$1" "$4" "$5" 2>/dev/null
+    sleep 0.2
+    g=$(xdotool getwindowgeometry "$1" 2>/dev/null | tr -s ' \n' ' ')
+    [[ $g == *"Position: $2,$3 "* && $g == *"Geometry: $4x$5"* ]] && return 0
+  done
+  echo "spy-check: could not place window $1 ($g)" >&2
+  return 1
+}
 main=$(xdotool search --name '^LCM Spy$' | head -n1)
-xdotool windowmove "$main" 0 0 windowsize "$main" 1280 160
+place "$main" 0 0 1280 160
 
 LCM_DEFAULT_URL=$url "$here/lcm-log.sh" "$out/spy-check.lcm" "$@" &
 lg=$!
@@ -63,9 +76,9 @@ for ch in ${SPY_OPEN:-HC_CONTROLLER HC_TRUTH}; do
   # lcm-spy's table: header 19 px, rows 16 px (Xvfb's default fonts), window at (0, 0).
   xdotool mousemove --window "$main" 60 $((27 + 16 * row)) click --repeat 2 --delay 60 1
   w=""
-  for _ in $(seq 30); do w=$(xdotool search --name "^$ch\$" 2>/dev/null | head -n1); [[ -n $w ]] && break; sleep 0.1; done
+  for _ in $(seq 100); do w=$(xdotool search --name "^$ch\$" 2>/dev/null | head -n1); [[ -n $w ]] && break; sleep 0.1; done
   if [[ -n $w ]]; then
-    xdotool windowmove "$w" "$x" 170 windowsize "$w" 640 630
+    place "$w" "$x" 170 640 630
     x=$((x + 640))
   else
     echo "spy-check: the decoded view of $ch did not open" >&2

@@ -7,7 +7,8 @@
 # harmless anyway. The decoded-message view needs jchart2d (libjchart2d-java). The types jar is
 # on both -cp and CLASSPATH: lcm-spy's type scan reads CLASSPATH and java.class.path.
 # Environment: TELEM_JAR (the types jar), LCM_DEFAULT_URL (LCM's URL; default multicast),
-# DISPLAY (an X server: a desktop, `ssh -X`, or Xvfb for headless checks).
+# DISPLAY (an X server: a desktop, `ssh -X`, or Xvfb for headless checks), SPY_LOG (an LCM
+# log to replay into the viewer once it is up: `make spy LOG=build/hil/paper_contact/run.lcm`).
 set -euo pipefail
 here=$(dirname "$0")
 jar=${TELEM_JAR:-build/lcm/hinfcontact_types.jar}
@@ -16,11 +17,21 @@ jchart=/usr/share/java/jchart2d.jar
 for f in "$jar" "$lcm_jar" "$jchart"; do
   [[ -f $f ]] || { echo "spy: $f not found (make $jar; apt-get install liblcm-java libjchart2d-java)" >&2; exit 1; }
 done
+# Swing needs the full JRE (default-jre): default-jre-headless has no libawt_xawt.
+java_home=$(dirname "$(dirname "$(readlink -f "$(command -v java)")")")
+[[ -e $java_home/lib/libawt_xawt.so ]] ||
+  { echo "spy: $java_home/lib/libawt_xawt.so missing: lcm-spy's window needs default-jre (not only -headless)" >&2; exit 1; }
 [[ -n ${DISPLAY:-} ]] || { echo "spy: DISPLAY is not set: lcm-spy needs an X display (or Xvfb)" >&2; exit 1; }
 url=${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}
 if [[ $url == udpm://* ]]; then "$here/lcm-route.sh" ensure || exit 1; fi
 export CLASSPATH="$jar${CLASSPATH:+:$CLASSPATH}"
 export JAVA_TOOL_OPTIONS="${JAVA_TOOL_OPTIONS:+$JAVA_TOOL_OPTIONS }-XX:+IgnoreUnrecognizedVMOptions"
 echo "spy: lcm-spy on $url with $jar" >&2
+if [[ -n ${SPY_LOG:-} ]]; then
+  [[ -f $SPY_LOG ]] || { echo "spy: $SPY_LOG not found" >&2; exit 1; }
+  # Replay once the viewer has had time to start (Java start-up takes 2-5 s here).
+  (sleep "${SPY_LOG_DELAY:-5}"; echo "spy: replaying $SPY_LOG" >&2
+   lcm-logplayer --lcm-url="$url" "$SPY_LOG" >/dev/null) &
+fi
 exec java -server -Djava.net.preferIPv4Stack=true -Xmx256m -ea \
   -cp "$lcm_jar:$jchart:$jar" lcm.spy.Spy --lcm-url="$url" "$@"

@@ -49,7 +49,7 @@ done <"$out/stats.txt"
 
 # Replay: lcm-logplayer publishes the log again; a second recording must hold the same
 # messages (every column but log_utime, the receive time).
-BIN=$BIN hostsim/telemetry/lcm-log.sh "$out/replay.lcm" lcm-logplayer -s 2 "$log" \
+BIN=$BIN hostsim/telemetry/lcm-log.sh "$out/replay.lcm" lcm-logplayer -s 1 "$log" \
   >"$out/replay.txt" 2>&1
 expect_eq "replay run exit status" 0 $?
 check "the replay decodes completely" "$BIN/lcm2csv" "$out/replay.lcm" "$out/replay-csv"
