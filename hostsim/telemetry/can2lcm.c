@@ -26,6 +26,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/socket.h>
 #include <time.h>
 
 #include "hc_bridge.h"
@@ -147,6 +148,12 @@ static int from_if(run *r, const char *ifname)
             fprintf(stderr, "can2lcm: %s: cannot open: %s\n", ifname, strerror(-rc));
         return rc;
     }
+    /* A deeper receive queue than the default ~200 KiB: a busy host (or a VM) must not drop
+     * frames the kernel already has; drops still show as rx_overflow (SO_RXQ_OVFL). */
+    int rcvbuf = 4 << 20;
+    if (setsockopt(hc_can_link_fd(&link), SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf) != 0)
+        fprintf(stderr, "can2lcm: %s: SO_RCVBUF: %s (keeping the default)\n", ifname,
+                strerror(errno));
     fprintf(stderr, "can2lcm: reading %s\n", ifname);
     while (!stop) {
         hc_can_frame f;

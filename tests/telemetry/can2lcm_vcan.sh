@@ -18,7 +18,8 @@ tests/vm/with-vcan -- bash -c '
   d=$1; BIN=$2
   "$BIN/can2lcm" --if vcan0 --url "file://$PWD/$d/live.lcm?mode=w" 2>"$d/live.err" & p=$!
   for i in $(seq 100); do grep -q "reading vcan0" "$d/live.err" 2>/dev/null && break; sleep 0.1; done
-  canplayer -I "$d/in.log" vcan0=vcan0
+  # -g 1: one frame per ms; the VM (TCG) runs 10-30x slower than the log'"'"'s 3 kHz of frames
+  canplayer -g 1 -I "$d/in.log" vcan0=vcan0
   sleep 1
   kill -INT $p; wait $p' _ "$d" "$BIN" >"$d/vm.txt" 2>&1
 expect_eq "can2lcm --if vcan0 with canplayer (runner exit status)" 0 $?
@@ -37,6 +38,9 @@ else
   fail "live and log conversions give the same controller messages" \
     "$(diff <(cut -d, -f3- "$d/live.csv") <(cut -d, -f3- "$d/file.csv") | head -n 4)"
 fi
-grep -q "0x020 TORQUE                300      300      0      0      0" "$d/live.err"
-expect_eq "every torque frame received, none lost or bad" 0 $?
+# "can2lcm: 0x020 TORQUE  frames ok lost crc other"
+tq=$(awk '$2 == "0x020" { print $4, $5, $6, $7, $8 }' "$d/live.err")
+expect_eq "every torque frame received, none lost or bad" "300 300 0 0 0" "$tq"
+drops=$(grep -o '[0-9]* dropped by the kernel' "$d/live.err")
+expect_eq "no kernel drops" "0 dropped by the kernel" "$drops"
 finish
