@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# check-run.sh RUN_DIR [--spy]: check the telemetry a HIL run left in RUN_DIR (run.lcm from
+# hostsim, bus.log from the candump logger) and convert it:
+#   1. run.lcm decodes completely, no sequence number missing (lcm2csv --stats), and it is
+#      written out as CSV per channel to RUN_DIR/lcm/ (the numbers the plots can be drawn from);
+#   2. can2lcm on bus.log (the same decoder as on a real board) gives HC_CONTROLLER and HC_BUS
+#      in RUN_DIR/can2lcm.lcm and RUN_DIR/can2lcm/, with no bad line, lost or corrupted frame;
+#   3. cross-check of two independent decoders and of the timing convention: the torque hostsim
+#      applied during step k+1 (HC_TRUTH tau_nm, hostsim's own CAN decode) equals the torque
+#      frame can2lcm decoded from the bus for step k (one step of delay), for every step;
+#   4. with --spy, lcm-spy under Xvfb while lcm-logplayer replays run.lcm (spy-check.sh):
+#      RUN_DIR/spy/lcm-spy.png.
+# Prints one line per check; exits 1 if any failed. Environment: BIN (default build/bin),
+# SPY_SPEED (replay speed for --spy; default so the run replays at about 1 kHz).
+set -uo pipefail
+(($# >= 1)) || { echo "usage: check-run.sh RUN_DIR [--spy]" >&2; exit 2; }
+dir=$1 spy=${2:-}
+here=$(dirname "$0")
+bin=${BIN:-build/bin}
+bad=0
+ok() { echo "check-run: ok    $*"; }
+no() { echo "check-run: FAIL  $*"; bad=1; }
+[[ -f $dir/run.lcm && -f $dir/bus.log ]] || { echo "check-run: $dir has no run.lcm and bus.log" >&2; exit 1; }
+
+"$bin/lcm2csv" --stats "$dir/run.lcm" >"$dir/lcm-stats.txt" 2>&1 && ok "run.lcm complete: $(awk '$1 ~ /^HC_/ {printf "%s %s ", $1, $2}' "$dir/lcm-stats.txt")" \
+  || no "run.lcm: messages missing or undecodable (see $dir/lcm-stats.txt)"
+"$bin/lcm2csv" "$dir/run.lcm" "$dir/lcm" 2>/dev/null && ok "run.lcm -> $dir/lcm/*.csv" || no "lcm2csv $dir/run.lcm"
+
+rm -f "$dir/can2lcm.lcm"
+if "$bin/can2lcm" --log "$dir/bus.log" --url "file://$(cd "$dir" && pwd)/can2lcm.lcm?mode=w" 2>"$dir/can2lcm.txt"; then
+  ok "can2lcm on bus.log: no bad line"
+else
+  no "can2lcm on bus.log (see $dir/can2lcm.txt)"
+fi
+errs=$(awk '$2 ~ /^0x/ { l += $6; c += $7; o += $8 } END { print l + 0, c + 0, o + 0 }' "$dir/can2lcm.txt")
+[[ $errs == "0 0 0" ]] && ok "bus.log: no frame lost, corrupted or bad" || no "bus.log: lost/crc/other = $errs"
+"$bin/lcm2csv" "$dir/can2lcm.lcm" "$dir/can2lcm" 2>/dev/null || no "lcm2csv $dir/can2lcm.lcm"
+
+# 3: columns by name from the headers
+col() { head -n1 "$1" | tr ',' '\n' | grep -nx "$2" | cut -d: -f1; }
+t=$dir/lcm/HC_TRUTH.csv c=$dir/can2lcm/HC_CONTROLLER.csv
+if [[ -f $t && -f $c ]]; then
+  res=$(awk -F, -v t0="$(col "$t" tau_nm_0)" -v t1="$(col "$t" tau_nm_1)" \
+            -v c0="$(col "$c" tau_nm_0)" -v c1="$(col "$c" tau_nm_1)" '
+    FNR == 1 { next }
+    FILENAME == ARGV[1] { ta[FNR - 2] = $t0 "," $t1; nt = FNR - 1; next }
+    { ca[FNR - 2] = $c0 "," $c1; nc = FNR - 1 }
+    END { m = 0; n = 0
+          for (k = 0; k + 1 < nt && k < nc; k++) { n++; if (ta[k + 1] == ca[k]) m++ }
+          print m, n }' "$t" "$c")
+  read -r m n <<<"$res"
+  if [[ $n -gt 0 && $m == "$n" ]]; then
+    ok "applied torque at step k+1 == torque frame of step k, $m of $n steps"
+  else
+    no "applied torque vs torque frames: $m of $n steps agree"
+  fi
+else
+  no "no HC_TRUTH or HC_CONTROLLER CSV to cross-check"
+fi
+
+if [[ $spy == --spy ]]; then
+  # replay at about 1 kHz: speed = 1000 Hz / the log's rate
+  rate=$(awk '$1 == "HC_TRUTH" { print $5 }' "$dir/lcm-stats.txt")
+  speed=${SPY_SPEED:-$(awk -v r="${rate:-1000}" 'BEGIN { s = 1000 / r; if (s < 1) s = 1; printf "%.2f", s }')}
+  SPY_SHOT_AFTER=${SPY_SHOT_AFTER:-2} "$here/spy-check.sh" "$dir/spy" lcm-logplayer -s "$speed" "$dir/run.lcm" \
+    >"$dir/spy/check.txt" 2>&1 || true
+  mkdir -p "$dir/spy"
+  found=$(grep -o 'Found [0-9]* LCM types' "$dir/spy/lcm-spy.log" 2>/dev/null | head -n1)
+  [[ $found == "Found 3 LCM types" && -s $dir/spy/lcm-spy.png ]] \
+    && ok "lcm-spy on the replayed run: $found, $dir/spy/lcm-spy.png" || no "lcm-spy check (see $dir/spy/)"
+fi
+exit $bad
