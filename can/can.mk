@@ -14,7 +14,8 @@ CPPFLAGS_can := -Ican/proto -Ican/linux
 CANPROTO_LIB := $(BUILD)/lib/libhc_canproto.a
 CANLINUX_LIB := $(BUILD)/lib/libhc_canlinux.a
 
-CANPROTO_SRC := can/proto/hc_can_table.c can/proto/hc_can_msgs.c can/proto/hc_can_e2e.c \
+CANPROTO_SRC := can/proto/hc_can_table.c can/proto/hc_can_msgs.c can/proto/hc_can_fast.c \
+  can/proto/hc_can_e2e.c \
   can/proto/hc_can_secoc.c
 CANPROTO_OBJ := $(CANPROTO_SRC:%.c=$(BUILD)/obj/%.o)
 

@@ -5,32 +5,36 @@
 #include <errno.h>
 #include <string.h>
 
-/* Bitwise, MSB first: poly x^8 + x^4 + x^3 + x^2 + 1 (0x1D), init 0xFF, xorout 0xFF. Eight
- * shifts per byte is ~70 cycles/byte on a Cortex-M4: 8 bytes per frame, 3 frames per step. */
+/* CRC-8/SAE-J1850 (poly 0x1D, init 0xFF, xorout 0xFF), one table look-up per byte (the table
+ * is described in hc_can_e2e.h). The bitwise form it replaces took eight shift/xor steps per
+ * byte; see can/README.md for the measured instruction counts. */
+#define E4(i) HC_CRC8_ENTRY(i), HC_CRC8_ENTRY((i) + 1u), HC_CRC8_ENTRY((i) + 2u), HC_CRC8_ENTRY((i) + 3u)
+#define E16(i) E4(i), E4((i) + 4u), E4((i) + 8u), E4((i) + 12u)
+#define E64(i) E16(i), E16((i) + 16u), E16((i) + 32u), E16((i) + 48u)
+const uint8_t hc_can_crc8_table[256] = { E64(0u), E64(64u), E64(128u), E64(192u) };
+#undef E4
+#undef E16
+#undef E64
+
 uint8_t hc_can_crc8(const uint8_t *bytes, size_t n)
 {
-    uint8_t crc = 0xFFu;
+    unsigned crc = 0xFFu;
     size_t i;
     for (i = 0; i < n; ++i) {
-        int b;
-        crc ^= bytes[i];
-        for (b = 0; b < 8; ++b) {
-            crc = (uint8_t)((crc & 0x80u) ? (((unsigned)crc << 1) ^ 0x1Du) : ((unsigned)crc << 1));
-        }
+        crc = hc_can_crc8_table[crc ^ bytes[i]];
     }
     return (uint8_t)(crc ^ 0xFFu);
 }
 
 uint8_t hc_can_frame_crc(const hc_can_frame *f)
 {
-    uint8_t buf[2 + 7];
-    size_t n = 0, i;
-    buf[n++] = (uint8_t)(f->id & 0xFFu);
-    buf[n++] = (uint8_t)((f->id >> 8) & 0xFFu);
+    unsigned crc = hc_can_crc8_table[0xFFu ^ (f->id & 0xFFu)];
+    size_t i;
+    crc = hc_can_crc8_table[crc ^ ((f->id >> 8) & 0xFFu)];
     for (i = 1; i < f->len && i < 8u; ++i) {
-        buf[n++] = f->data[i];
+        crc = hc_can_crc8_table[crc ^ f->data[i]];
     }
-    return hc_can_crc8(buf, n);
+    return (uint8_t)(crc ^ 0xFFu);
 }
 
 int hc_can_validate(const hc_can_frame *f, const hc_can_message **msg_out)

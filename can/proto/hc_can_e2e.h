@@ -19,6 +19,35 @@ extern "C" {
 /* CRC-8/SAE-J1850: poly 0x1D, init 0xFF, no reflection, xorout 0xFF.
  * Worked example (catalogue check value): hc_can_crc8("123456789", 9) == 0x4B. */
 uint8_t hc_can_crc8(const uint8_t *bytes, size_t n);
+
+/* The byte-wise table of the same CRC: hc_can_crc8_table[b] is the register after shifting the
+ * byte b through the polynomial eight times (no init, no xorout), so one step is
+ * crc = hc_can_crc8_table[crc ^ byte]. 256 bytes of flash (.rodata). The entries are computed
+ * by the compiler from the polynomial, not typed in: the table is linear over GF(2)
+ * (T[a ^ b] = T[a] ^ T[b]), so T[i] is the XOR of T[1 << k] over the bits k set in i, and
+ * T[1 << (k + 1)] = x * T[1 << k] mod the polynomial (HC_CRC8_XTIME). tests/can/test_proto.c
+ * checks all 256 against a bitwise reference. */
+#define HC_CRC8_POLY 0x1Du
+#define HC_CRC8_XTIME(v) ((((unsigned)(v) << 1) ^ (((unsigned)(v) & 0x80u) ? HC_CRC8_POLY : 0u)) & 0xFFu)
+enum hc_crc8_basis {
+    HC_CRC8_T01 = HC_CRC8_POLY,
+    HC_CRC8_T02 = HC_CRC8_XTIME(HC_CRC8_T01),
+    HC_CRC8_T04 = HC_CRC8_XTIME(HC_CRC8_T02),
+    HC_CRC8_T08 = HC_CRC8_XTIME(HC_CRC8_T04),
+    HC_CRC8_T10 = HC_CRC8_XTIME(HC_CRC8_T08),
+    HC_CRC8_T20 = HC_CRC8_XTIME(HC_CRC8_T10),
+    HC_CRC8_T40 = HC_CRC8_XTIME(HC_CRC8_T20),
+    HC_CRC8_T80 = HC_CRC8_XTIME(HC_CRC8_T40)
+};
+/* T[i] as an integer constant expression (i in 0..255). */
+#define HC_CRC8_ENTRY(i)                                                                     \
+    ((((i) & 0x01u) ? (unsigned)HC_CRC8_T01 : 0u) ^ (((i) & 0x02u) ? (unsigned)HC_CRC8_T02 : 0u) ^ \
+     (((i) & 0x04u) ? (unsigned)HC_CRC8_T04 : 0u) ^ (((i) & 0x08u) ? (unsigned)HC_CRC8_T08 : 0u) ^ \
+     (((i) & 0x10u) ? (unsigned)HC_CRC8_T10 : 0u) ^ (((i) & 0x20u) ? (unsigned)HC_CRC8_T20 : 0u) ^ \
+     (((i) & 0x40u) ? (unsigned)HC_CRC8_T40 : 0u) ^ (((i) & 0x80u) ? (unsigned)HC_CRC8_T80 : 0u))
+/* The register after the two ID bytes of a frame (init 0xFF), a constant for a fixed ID. */
+#define HC_CRC8_AFTER_ID(id) HC_CRC8_ENTRY(HC_CRC8_ENTRY(0xFFu ^ ((id) & 0xFFu)) ^ (((id) >> 8) & 0xFFu))
+extern const uint8_t hc_can_crc8_table[256];
 /* The frame CRC: CRC-8/SAE-J1850 over [id & 0xff, (id >> 8) & 0xff, data[1], ..., data[len-1]]
  * (byte 0 holds the CRC itself). */
 uint8_t hc_can_frame_crc(const hc_can_frame *f);

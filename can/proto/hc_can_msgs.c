@@ -77,7 +77,8 @@ static int check(const hc_can_frame *f, uint32_t id, const hc_can_message **m)
     return hc_can_validate(f, m);
 }
 
-int hc_can_pack_sensor(const hc_msg_sensor_a *a, const hc_msg_sensor_b *b, hc_can_frame out[2])
+int hc_can_pack_sensor_table(const hc_msg_sensor_a *a, const hc_msg_sensor_b *b,
+                             hc_can_frame out[2])
 {
     const hc_can_message *m1 = msg_of(HC_CAN_ID_SENSOR_1), *m2 = msg_of(HC_CAN_ID_SENSOR_2);
     int j;
@@ -100,8 +101,8 @@ int hc_can_pack_sensor(const hc_msg_sensor_a *a, const hc_msg_sensor_b *b, hc_ca
     return 2;
 }
 
-int hc_can_unpack_sensor(const hc_can_frame *f1, const hc_can_frame *f2, hc_msg_sensor_a *a,
-                         hc_msg_sensor_b *b)
+int hc_can_unpack_sensor_table(const hc_can_frame *f1, const hc_can_frame *f2,
+                               hc_msg_sensor_a *a, hc_msg_sensor_b *b)
 {
     const hc_can_message *m1, *m2;
     int err;
@@ -129,7 +130,7 @@ int hc_can_unpack_sensor(const hc_can_frame *f1, const hc_can_frame *f2, hc_msg_
     return 0;
 }
 
-int hc_can_pack_torque(const hc_msg_torque *t, hc_can_frame *out)
+int hc_can_pack_torque_table(const hc_msg_torque *t, hc_can_frame *out)
 {
     const hc_can_message *m = msg_of(HC_CAN_ID_TORQUE);
     if (!t || !out || t->seq > 15u || t->echo_seq > 15u || t->mode > HC_MODE_FAULT ||
@@ -146,7 +147,7 @@ int hc_can_pack_torque(const hc_msg_torque *t, hc_can_frame *out)
     return frame_end(out);
 }
 
-int hc_can_unpack_torque(const hc_can_frame *f, hc_msg_torque *out)
+int hc_can_unpack_torque_table(const hc_can_frame *f, hc_msg_torque *out)
 {
     const hc_can_message *m;
     int err = out ? check(f, HC_CAN_ID_TORQUE, &m) : -EINVAL;

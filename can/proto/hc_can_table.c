@@ -34,20 +34,20 @@ static const hc_can_value_name bool_values[] = { { 0, "NO" }, { 1, "YES" } };
 /* Sensor frames: one per joint, {q_i, qdot_i, f_i} = 20 + 16 + 16 bits (see hc_can_msgs.h). */
 static const hc_can_signal sig_sensor_1[] = {
     SIG_CRC, SIG_SEQ,
-    { "q1", 12, 20, 1, HC_SIG_DATA, 1, 100000, 0, -500000, 500000, "rad",
+    { "q1", 12, 20, 1, HC_SIG_DATA, 1, HC_CAN_Q_DEN, 0, -HC_CAN_Q_LIM, HC_CAN_Q_LIM, "rad",
       "Joint 1 angle", NULL, 0 },
-    { "q1dot", 32, 16, 1, HC_SIG_DATA, 1, 1000, 0, -30000, 30000, "rad/s",
+    { "q1dot", 32, 16, 1, HC_SIG_DATA, 1, HC_CAN_QD_DEN, 0, -HC_CAN_QD_LIM, HC_CAN_QD_LIM, "rad/s",
       "Joint 1 rate", NULL, 0 },
-    { "fx", 48, 16, 1, HC_SIG_DATA, 1, 100, 0, -32000, 32000, "N",
+    { "fx", 48, 16, 1, HC_SIG_DATA, 1, HC_CAN_F_DEN, 0, -HC_CAN_F_LIM, HC_CAN_F_LIM, "N",
       "Force applied by the end effector to the environment, x (eq 5)", NULL, 0 },
 };
 static const hc_can_signal sig_sensor_2[] = {
     SIG_CRC, SIG_SEQ,
-    { "q2", 12, 20, 1, HC_SIG_DATA, 1, 100000, 0, -500000, 500000, "rad",
+    { "q2", 12, 20, 1, HC_SIG_DATA, 1, HC_CAN_Q_DEN, 0, -HC_CAN_Q_LIM, HC_CAN_Q_LIM, "rad",
       "Joint 2 angle (relative to link 1)", NULL, 0 },
-    { "q2dot", 32, 16, 1, HC_SIG_DATA, 1, 1000, 0, -30000, 30000, "rad/s",
+    { "q2dot", 32, 16, 1, HC_SIG_DATA, 1, HC_CAN_QD_DEN, 0, -HC_CAN_QD_LIM, HC_CAN_QD_LIM, "rad/s",
       "Joint 2 rate", NULL, 0 },
-    { "fz", 48, 16, 1, HC_SIG_DATA, 1, 100, 0, -32000, 32000, "N",
+    { "fz", 48, 16, 1, HC_SIG_DATA, 1, HC_CAN_F_DEN, 0, -HC_CAN_F_LIM, HC_CAN_F_LIM, "N",
       "Force applied by the end effector to the environment, z up (pressing down < 0)", NULL,
       0 },
 };
@@ -55,9 +55,9 @@ static const hc_can_signal sig_torque[] = {
     SIG_CRC, SIG_SEQ,
     { "echo_seq", 12, 4, 0, HC_SIG_DATA, 1, 1, 0, 0, 15, "",
       "seq of the sensor step this torque answers", NULL, 0 },
-    { "tau1", 16, 16, 1, HC_SIG_DATA, 1, 200, 0, -32000, 32000, "N.m",
+    { "tau1", 16, 16, 1, HC_SIG_DATA, 1, HC_CAN_TAU_DEN, 0, -HC_CAN_TAU_LIM, HC_CAN_TAU_LIM, "N.m",
       "Joint 1 torque command (eq 3)", NULL, 0 },
-    { "tau2", 32, 16, 1, HC_SIG_DATA, 1, 200, 0, -32000, 32000, "N.m",
+    { "tau2", 32, 16, 1, HC_SIG_DATA, 1, HC_CAN_TAU_DEN, 0, -HC_CAN_TAU_LIM, HC_CAN_TAU_LIM, "N.m",
       "Joint 2 torque command (eq 3)", NULL, 0 },
     { "mode", 48, 4, 0, HC_SIG_DATA, 1, 1, 0, 0, 3, "", "Controller mode", mode_values, 4 },
     { "saturated", 52, 1, 0, HC_SIG_DATA, 1, 1, 0, 0, 1, "",

@@ -74,6 +74,19 @@ typedef struct hc_can_message {
 
 #define HC_CAN_N_MESSAGES 13u
 
+/* Scales (scale_den, with scale_num = 1 and offset 0) and symmetric raw limits of the fast-loop
+ * signals. The table entries of SENSOR_1/2 and TORQUE are written with these macros, and the
+ * specialised pack/unpack of those messages (hc_can_msgs.c) uses the same macros, so the numbers
+ * are stated once; their bit positions are checked against the table by tests/can/test_fast.c. */
+#define HC_CAN_Q_DEN    100000  /* q1, q2: 1e-5 rad */
+#define HC_CAN_Q_LIM    500000  /* +-5 rad */
+#define HC_CAN_QD_DEN   1000    /* q1dot, q2dot: 1e-3 rad/s */
+#define HC_CAN_QD_LIM   30000   /* +-30 rad/s */
+#define HC_CAN_F_DEN    100     /* fx, fz: 0.01 N */
+#define HC_CAN_F_LIM    32000   /* +-320 N */
+#define HC_CAN_TAU_DEN  200     /* tau1, tau2: 0.005 N m */
+#define HC_CAN_TAU_LIM  32000   /* +-160 N m */
+
 /* The table, sorted by ID. hc_can_message_at(i) for i < HC_CAN_N_MESSAGES, NULL beyond. */
 const hc_can_message *hc_can_message_at(size_t i);
 /* Message by ID, or NULL when the ID is not ours. *index_out (may be NULL) gets its index. */
@@ -99,6 +112,18 @@ uint64_t hc_can_used_bits(const hc_can_message *m);
  * Returns 0 and sets *msg_out (may be NULL) on success. Counter continuity is the E2E
  * checker's job (hc_can_e2e.h). */
 int hc_can_validate(const hc_can_frame *frame, const hc_can_message **msg_out);
+
+/* The table-driven (generic) pack/unpack of the fast-loop messages: same contract as
+ * hc_can_pack_sensor() etc. in hc_can_msgs.h, computed by walking the table signal by signal
+ * (64-bit raw helpers, hc_can_validate). The public functions are specialised, hand-unrolled
+ * versions; these stay as the reference they are tested against (tests/can/test_fast.c) and
+ * are dropped from the firmware image by --gc-sections. */
+int hc_can_pack_sensor_table(const hc_msg_sensor_a *a, const hc_msg_sensor_b *b,
+                             hc_can_frame out[2]);
+int hc_can_unpack_sensor_table(const hc_can_frame *f1, const hc_can_frame *f2,
+                               hc_msg_sensor_a *a, hc_msg_sensor_b *b);
+int hc_can_pack_torque_table(const hc_msg_torque *m, hc_can_frame *out);
+int hc_can_unpack_torque_table(const hc_can_frame *f, hc_msg_torque *out);
 
 #ifdef __cplusplus
 }
