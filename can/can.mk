@@ -36,6 +36,14 @@ $(BIN)/test_can_proto: $(BUILD)/obj/tests/can/test_proto.o $(CANPROTO_LIB)
 
 TEST_SUITES += $(BIN)/test_can_proto
 
+# The specialised fast-loop pack/unpack (hc_can_fast.c) against the table-driven reference
+$(BIN)/test_can_fast: $(BUILD)/obj/tests/can/test_fast.o $(CANPROTO_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lcmocka -lm
+
+TEST_SUITES += $(BIN)/test_can_fast
+
 CANLINUX_SRC := can/linux/hc_can_link.c can/linux/hc_candump.c
 CANLINUX_OBJ := $(CANLINUX_SRC:%.c=$(BUILD)/obj/%.o)
 # can/linux sources define _GNU_SOURCE themselves (the generic rule is -std=c99 -pedantic)

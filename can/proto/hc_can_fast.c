@@ -30,7 +30,7 @@
 #define T hc_can_crc8_table
 
 /* CRC of bytes 1..7 (sensor) or 1..6 (torque) after the constant ID prefix. */
-static unsigned crc_sensor(unsigned crc, const uint8_t d[8])
+static inline unsigned crc_sensor(unsigned crc, const uint8_t d[8])
 {
     crc = T[crc ^ d[1]];
     crc = T[crc ^ d[2]];
@@ -42,7 +42,7 @@ static unsigned crc_sensor(unsigned crc, const uint8_t d[8])
     return crc ^ 0xFFu;
 }
 
-static unsigned crc_torque(const uint8_t d[8])
+static inline unsigned crc_torque(const uint8_t d[8])
 {
     unsigned crc = HC_CRC8_AFTER_ID(HC_CAN_ID_TORQUE);
     crc = T[crc ^ d[1]];
@@ -59,35 +59,29 @@ static unsigned crc_torque(const uint8_t d[8])
 /* Raw field u of n bits, two's complement, lies in [-lim, lim]. */
 #define IN_RANGE(u, n, lim) ((((u) + (uint32_t)(lim)) & ((1u << (n)) - 1u)) <= 2u * (uint32_t)(lim))
 
-/* roundf(x) (half away from zero) for |x| < 2^23, exactly: t = trunc(x) and x - t are exact. */
-static int32_t round_half_away(float x)
-{
-    int32_t t = (int32_t)x;
-    float d = x - (float)t;
-    if (d >= 0.5f) {
-        ++t;
-    } else if (d <= -0.5f) {
-        --t;
-    }
-    return t;
-}
-
-/* hc_can_signal_to_raw() for scale 1/den, offset 0, range [-lim, lim]: saturating, NaN -> -lim. */
-static int32_t raw_of(float phys, float den, int32_t lim)
+/* hc_can_signal_to_raw() for scale 1/den, offset 0, range [-lim, lim]: x = phys * den, then
+ * roundf(x) (half away from zero) saturated to [-lim, lim], NaN -> -lim (callers reject NaN
+ * before). The rounding is done in integers, exactly: 2x = x + x is exact, t = trunc(2x), and
+ * for x >= 0 roundf(x) = floor(x + 1/2) = floor((floor(2x) + 1) / 2) = (t + 1) / 2; for x < 0
+ * by symmetry (t - 1) / 2, with C's division truncating toward zero. |2x| < 2 lim < 2^31. */
+static inline int32_t raw_of(float phys, float den, int32_t lim)
 {
     float x = phys * den;
+    float x2 = x + x;
+    int32_t t;
     if (!(x > (float)-lim)) {
         return -lim;
     }
     if (x >= (float)lim) {
         return lim;
     }
-    return round_half_away(x);
+    t = (int32_t)x2;
+    return (t + (t < 0 ? -1 : 1)) / 2;
 }
 
 /* Validate one sensor frame (ID, length, CRC, ranges; all 64 bits are used, so no reserved bits)
  * and extract its raw fields. Same checks in the same order as hc_can_validate(). */
-static int sensor_frame(const hc_can_frame *f, uint32_t id, unsigned crc0, int32_t raw[3])
+static inline int sensor_frame(const hc_can_frame *f, uint32_t id, unsigned crc0, int32_t raw[3])
 {
     const uint8_t *d;
     uint32_t uq, uqd, uf;
@@ -146,7 +140,7 @@ int hc_can_unpack_sensor(const hc_can_frame *f1, const hc_can_frame *f2, hc_msg_
     return 0;
 }
 
-static void sensor_put(hc_can_frame *out, uint32_t id, unsigned crc0, unsigned seq, float q,
+static inline void sensor_put(hc_can_frame *out, uint32_t id, unsigned crc0, unsigned seq, float q,
                        float qd, float fn)
 {
     uint32_t uq = (uint32_t)raw_of(q, (float)HC_CAN_Q_DEN, HC_CAN_Q_LIM);
