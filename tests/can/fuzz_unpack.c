@@ -5,7 +5,10 @@
  *  - a frame that unpacks (0) is a valid frame: hc_can_validate() accepts it, and packing the
  *    unpacked values gives back the very same bytes (no half-applied or lossy decode);
  *  - the E2E checker's verdict on a first frame equals hc_can_validate()'s;
- *  - SecOC verification answers only 0, -ENOMSG, -EMSGSIZE, -EACCES or -ESTALE. */
+ *  - SecOC verification answers only 0, -ENOMSG, -EMSGSIZE, -EACCES or -ESTALE;
+ *  - the specialised fast-loop codecs (hc_can_fast.c) give the same code, the same fields and
+ *    the same bytes as the table-driven reference (hc_can_*_table()), for unpack and, on the
+ *    values unpacked, for pack. */
 #include <errno.h>
 #include <stddef.h>
 #include <stdint.h>
@@ -20,6 +23,46 @@
 static void same(const hc_can_frame *a, const hc_can_frame *b)
 {
     if (a->id != b->id || a->len != b->len || memcmp(a->data, b->data, a->len) != 0) {
+        abort();
+    }
+}
+
+/* Fields are compared by value bits; outputs are pre-filled alike so untouched ones match. */
+static void fast_vs_table(const hc_can_frame *f1, const hc_can_frame *f2)
+{
+    hc_msg_sensor_a aw, ag;
+    hc_msg_sensor_b bw, bg;
+    hc_msg_torque tw, tg;
+    hc_can_frame pw[2], pg[2];
+    int rw, rg;
+    memset(&aw, 0x5A, sizeof aw);
+    memset(&ag, 0x5A, sizeof ag);
+    memset(&bw, 0x5A, sizeof bw);
+    memset(&bg, 0x5A, sizeof bg);
+    rw = hc_can_unpack_sensor_table(f1, f2, &aw, &bw);
+    rg = hc_can_unpack_sensor(f1, f2, &ag, &bg);
+    if (rw != rg || memcmp(&aw, &ag, sizeof aw) != 0 || memcmp(&bw, &bg, sizeof bw) != 0) {
+        abort();
+    }
+    memset(pw, 0, sizeof pw);
+    memset(pg, 0, sizeof pg);
+    aw.seq = (uint8_t)(aw.seq & 0x1Fu);
+    bw.seq = aw.seq;
+    if (hc_can_pack_sensor_table(&aw, &bw, pw) != hc_can_pack_sensor(&aw, &bw, pg) ||
+        memcmp(pw, pg, sizeof pw) != 0) {
+        abort();
+    }
+    memset(&tw, 0x5A, sizeof tw);
+    memset(&tg, 0x5A, sizeof tg);
+    rw = hc_can_unpack_torque_table(f1, &tw);
+    rg = hc_can_unpack_torque(f1, &tg);
+    if (rw != rg || memcmp(&tw, &tg, sizeof tw) != 0) {
+        abort();
+    }
+    memset(pw, 0, sizeof pw);
+    memset(pg, 0, sizeof pg);
+    if (hc_can_pack_torque_table(&tw, pw) != hc_can_pack_torque(&tw, pg) ||
+        memcmp(pw, pg, sizeof pw[0]) != 0) {
         abort();
     }
 }
@@ -49,6 +92,12 @@ int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n)
     }
     hc_can_e2e_init(&rx);
     e = hc_can_e2e_check(&rx, &f);
+    fast_vs_table(&f, &g);
+    {
+        hc_can_frame f1 = f;
+        f1.id = HC_CAN_ID_SENSOR_1;
+        fast_vs_table(&f1, &g);
+    }
     {
         hc_msg_torque m;
         r = hc_can_unpack_torque(&f, &m);
