@@ -29,7 +29,7 @@
 
 #define T hc_can_crc8_table
 
-/* CRC of bytes 1..7 (sensor) or 1..6 (torque) after the constant ID prefix. */
+/* CRC register after bytes 1..7 (sensor) or 1..6 (torque), from the constant ID prefix. */
 static inline unsigned crc_sensor(unsigned crc, const uint8_t d[8])
 {
     crc = T[crc ^ d[1]];
@@ -38,8 +38,7 @@ static inline unsigned crc_sensor(unsigned crc, const uint8_t d[8])
     crc = T[crc ^ d[4]];
     crc = T[crc ^ d[5]];
     crc = T[crc ^ d[6]];
-    crc = T[crc ^ d[7]];
-    return crc ^ 0xFFu;
+    return T[crc ^ d[7]]; /* the CRC is this ^ 0xFF (xorout) */
 }
 
 static inline unsigned crc_torque(const uint8_t d[8])
@@ -50,33 +49,39 @@ static inline unsigned crc_torque(const uint8_t d[8])
     crc = T[crc ^ d[3]];
     crc = T[crc ^ d[4]];
     crc = T[crc ^ d[5]];
-    crc = T[crc ^ d[6]];
-    return crc ^ 0xFFu;
+    return T[crc ^ d[6]]; /* the CRC is this ^ 0xFF (xorout) */
 }
 
 /* Sign-extend the low n bits of u (portable: no right shift of a negative value). */
 #define SEXT(u, n) ((int32_t)((u) ^ (1u << ((n) - 1))) - (int32_t)(1u << ((n) - 1)))
-/* Raw field u of n bits, two's complement, lies in [-lim, lim]. */
-#define IN_RANGE(u, n, lim) ((((u) + (uint32_t)(lim)) & ((1u << (n)) - 1u)) <= 2u * (uint32_t)(lim))
+/* Raw field u of n bits, two's complement, in [-lim, lim] <=> ((u + lim) mod 2^n) <= 2 lim.
+ * OUT_OF_RANGE is 2 lim - that, which has its top bit set exactly when u is out of range, so
+ * several fields are checked with one test of (a | b | c) & 0x80000000. */
+#define OUT_OF_RANGE(u, n, lim) \
+    (2u * (uint32_t)(lim) - (((u) + (uint32_t)(lim)) & ((1u << (n)) - 1u)))
+#define SIGN_BIT 0x80000000u
 
 /* hc_can_signal_to_raw() for scale 1/den, offset 0, range [-lim, lim]: x = phys * den, then
- * roundf(x) (half away from zero) saturated to [-lim, lim], NaN -> -lim (callers reject NaN
- * before). The rounding is done in integers, exactly: 2x = x + x is exact, t = trunc(2x), and
- * for x >= 0 roundf(x) = floor(x + 1/2) = floor((floor(2x) + 1) / 2) = (t + 1) / 2; for x < 0
- * by symmetry (t - 1) / 2, with C's division truncating toward zero. |2x| < 2 lim < 2^31. */
-static inline int32_t raw_of(float phys, float den, int32_t lim)
+ * roundf(x) (half away from zero) saturated to [-lim, lim]. Returns 0, or -1 for NaN (which the
+ * reference rejects before it packs anything; the test for it sits on the saturating path, so
+ * in-range values pay nothing for it). The rounding is done in integers, exactly: 2x = x + x is
+ * exact, t = trunc(2x), and for x >= 0 roundf(x) = floor(x + 1/2) = floor((floor(2x) + 1) / 2)
+ * = (t + 1) / 2; for x < 0 by symmetry (t - 1) / 2, with C's division truncating toward zero.
+ * |2x| < 2 lim < 2^31. */
+static inline int raw_of(float phys, float den, int32_t lim, int32_t *raw)
 {
     float x = phys * den;
-    float x2 = x + x;
-    int32_t t;
-    if (!(x > (float)-lim)) {
-        return -lim;
+    if (fabsf(x) < (float)lim) { /* -lim < x < lim; false for NaN */
+        int32_t t = (int32_t)(x + x);
+        *raw = (t + (t < 0 ? -1 : 1)) / 2;
+        return 0;
     }
     if (x >= (float)lim) {
-        return lim;
+        *raw = lim;
+        return 0;
     }
-    t = (int32_t)x2;
-    return (t + (t < 0 ? -1 : 1)) / 2;
+    *raw = -lim; /* x <= -lim, or NaN (as hc_can_signal_to_raw()) */
+    return x <= (float)-lim ? 0 : -1;
 }
 
 /* Validate one sensor frame (ID, length, CRC, ranges; all 64 bits are used, so no reserved bits)
@@ -95,14 +100,14 @@ static inline int sensor_frame(const hc_can_frame *f, uint32_t id, unsigned crc0
         return -EMSGSIZE;
     }
     d = f->data;
-    if (d[0] != crc_sensor(crc0, d)) {
+    if ((crc_sensor(crc0, d) ^ d[0]) != 0xFFu) {
         return -EBADMSG;
     }
     uq = ((uint32_t)d[1] >> 4) | ((uint32_t)d[2] << 4) | ((uint32_t)d[3] << 12);
     uqd = (uint32_t)d[4] | ((uint32_t)d[5] << 8);
     uf = (uint32_t)d[6] | ((uint32_t)d[7] << 8);
-    if (!IN_RANGE(uq, 20, HC_CAN_Q_LIM) || !IN_RANGE(uqd, 16, HC_CAN_QD_LIM) ||
-        !IN_RANGE(uf, 16, HC_CAN_F_LIM)) {
+    if ((OUT_OF_RANGE(uq, 20, HC_CAN_Q_LIM) | OUT_OF_RANGE(uqd, 16, HC_CAN_QD_LIM) |
+         OUT_OF_RANGE(uf, 16, HC_CAN_F_LIM)) & SIGN_BIT) {
         return -ERANGE;
     }
     raw[0] = SEXT(uq, 20);
@@ -140,12 +145,18 @@ int hc_can_unpack_sensor(const hc_can_frame *f1, const hc_can_frame *f2, hc_msg_
     return 0;
 }
 
-static inline void sensor_put(hc_can_frame *out, uint32_t id, unsigned crc0, unsigned seq, float q,
-                       float qd, float fn)
+/* The raw fields of one sensor frame, or -1 when a value is NaN. */
+static inline int sensor_raws(float q, float qd, float fn, int32_t raw[3])
 {
-    uint32_t uq = (uint32_t)raw_of(q, (float)HC_CAN_Q_DEN, HC_CAN_Q_LIM);
-    uint32_t uqd = (uint32_t)raw_of(qd, (float)HC_CAN_QD_DEN, HC_CAN_QD_LIM);
-    uint32_t uf = (uint32_t)raw_of(fn, (float)HC_CAN_F_DEN, HC_CAN_F_LIM);
+    return raw_of(q, (float)HC_CAN_Q_DEN, HC_CAN_Q_LIM, &raw[0]) |
+           raw_of(qd, (float)HC_CAN_QD_DEN, HC_CAN_QD_LIM, &raw[1]) |
+           raw_of(fn, (float)HC_CAN_F_DEN, HC_CAN_F_LIM, &raw[2]);
+}
+
+static inline void sensor_put(hc_can_frame *out, uint32_t id, unsigned crc0, unsigned seq,
+                              const int32_t raw[3])
+{
+    uint32_t uq = (uint32_t)raw[0], uqd = (uint32_t)raw[1], uf = (uint32_t)raw[2];
     uint8_t *d = out->data;
     out->id = id;
     out->len = HC_CAN_LEN_SENSOR;
@@ -156,33 +167,34 @@ static inline void sensor_put(hc_can_frame *out, uint32_t id, unsigned crc0, uns
     d[5] = (uint8_t)(uqd >> 8);
     d[6] = (uint8_t)uf;
     d[7] = (uint8_t)(uf >> 8);
-    d[0] = (uint8_t)crc_sensor(crc0, d);
+    d[0] = (uint8_t)(crc_sensor(crc0, d) ^ 0xFFu);
 }
 
 int hc_can_pack_sensor(const hc_msg_sensor_a *a, const hc_msg_sensor_b *b, hc_can_frame out[2])
 {
-    if (!a || !b || !out || a->seq > 15u || a->seq != b->seq || isnan(a->q_rad[0]) ||
-        isnan(a->f_n[0]) || isnan(b->qd_rad_s[0]) || isnan(a->q_rad[1]) || isnan(a->f_n[1]) ||
-        isnan(b->qd_rad_s[1])) {
+    int32_t r1[3], r2[3];
+    if (!a || !b || !out || a->seq > 15u || a->seq != b->seq ||
+        (sensor_raws(a->q_rad[0], b->qd_rad_s[0], a->f_n[0], r1) |
+         sensor_raws(a->q_rad[1], b->qd_rad_s[1], a->f_n[1], r2)) != 0) {
         return -EINVAL;
     }
-    sensor_put(&out[0], HC_CAN_ID_SENSOR_1, HC_CRC8_AFTER_ID(HC_CAN_ID_SENSOR_1), a->seq,
-               a->q_rad[0], b->qd_rad_s[0], a->f_n[0]);
-    sensor_put(&out[1], HC_CAN_ID_SENSOR_2, HC_CRC8_AFTER_ID(HC_CAN_ID_SENSOR_2), a->seq,
-               a->q_rad[1], b->qd_rad_s[1], a->f_n[1]);
+    sensor_put(&out[0], HC_CAN_ID_SENSOR_1, HC_CRC8_AFTER_ID(HC_CAN_ID_SENSOR_1), a->seq, r1);
+    sensor_put(&out[1], HC_CAN_ID_SENSOR_2, HC_CRC8_AFTER_ID(HC_CAN_ID_SENSOR_2), a->seq, r2);
     return 2;
 }
 
 int hc_can_pack_torque(const hc_msg_torque *t, hc_can_frame *out)
 {
+    int32_t r1, r2;
     uint32_t u1, u2;
     uint8_t *d;
     if (!t || !out || t->seq > 15u || t->echo_seq > 15u || t->mode > HC_MODE_FAULT ||
-        isnan(t->tau_nm[0]) || isnan(t->tau_nm[1])) {
+        (raw_of(t->tau_nm[0], (float)HC_CAN_TAU_DEN, HC_CAN_TAU_LIM, &r1) |
+         raw_of(t->tau_nm[1], (float)HC_CAN_TAU_DEN, HC_CAN_TAU_LIM, &r2)) != 0) {
         return -EINVAL;
     }
-    u1 = (uint32_t)raw_of(t->tau_nm[0], (float)HC_CAN_TAU_DEN, HC_CAN_TAU_LIM);
-    u2 = (uint32_t)raw_of(t->tau_nm[1], (float)HC_CAN_TAU_DEN, HC_CAN_TAU_LIM);
+    u1 = (uint32_t)r1;
+    u2 = (uint32_t)r2;
     d = out->data;
     out->id = HC_CAN_ID_TORQUE;
     out->len = HC_CAN_LEN_TORQUE;
@@ -193,7 +205,7 @@ int hc_can_pack_torque(const hc_msg_torque *t, hc_can_frame *out)
     d[5] = (uint8_t)(u2 >> 8);
     d[6] = (uint8_t)(t->mode | (t->saturated ? 0x10u : 0u) | (t->fault ? 0x20u : 0u));
     d[7] = 0u;
-    d[0] = (uint8_t)crc_torque(d);
+    d[0] = (uint8_t)(crc_torque(d) ^ 0xFFu);
     return HC_CAN_LEN_TORQUE;
 }
 
@@ -211,7 +223,7 @@ int hc_can_unpack_torque(const hc_can_frame *f, hc_msg_torque *out)
         return -EMSGSIZE;
     }
     d = f->data;
-    if (d[0] != crc_torque(d)) {
+    if ((crc_torque(d) ^ d[0]) != 0xFFu) {
         return -EBADMSG;
     }
     if (d[6] & 0xC0u) { /* bits 54..55; byte 7 lies beyond the DLC and is not looked at */
@@ -219,7 +231,7 @@ int hc_can_unpack_torque(const hc_can_frame *f, hc_msg_torque *out)
     }
     u1 = (uint32_t)d[2] | ((uint32_t)d[3] << 8);
     u2 = (uint32_t)d[4] | ((uint32_t)d[5] << 8);
-    if (!IN_RANGE(u1, 16, HC_CAN_TAU_LIM) || !IN_RANGE(u2, 16, HC_CAN_TAU_LIM) ||
+    if (((OUT_OF_RANGE(u1, 16, HC_CAN_TAU_LIM) | OUT_OF_RANGE(u2, 16, HC_CAN_TAU_LIM)) & SIGN_BIT) ||
         (d[6] & 0x0Fu) > HC_MODE_FAULT) {
         return -ERANGE;
     }
