@@ -37,7 +37,27 @@ uint8_t hc_can_frame_crc(const hc_can_frame *f)
     return (uint8_t)(crc ^ 0xFFu);
 }
 
+/* The fast-loop IDs take the specialised checks (hc_can_fast.c), every other ID the table walk;
+ * tests/can/test_fast.c checks the two agree. Table indices: SENSOR_1 0, SENSOR_2 1, TORQUE 2. */
 int hc_can_validate(const hc_can_frame *f, const hc_can_message **msg_out)
+{
+    int err;
+    if (!f) {
+        return -EINVAL;
+    }
+    err = hc_can_validate_fast(f);
+    if (err == 1) {
+        return hc_can_validate_table(f, msg_out);
+    }
+    if (err == 0 && msg_out) {
+        *msg_out = hc_can_message_at(f->id == HC_CAN_ID_SENSOR_1   ? 0u
+                                     : f->id == HC_CAN_ID_SENSOR_2 ? 1u
+                                                                   : 2u);
+    }
+    return err;
+}
+
+int hc_can_validate_table(const hc_can_frame *f, const hc_can_message **msg_out)
 {
     const hc_can_message *m;
     uint64_t payload = 0, used;

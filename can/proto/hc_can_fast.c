@@ -209,38 +209,65 @@ int hc_can_pack_torque(const hc_msg_torque *t, hc_can_frame *out)
     return HC_CAN_LEN_TORQUE;
 }
 
-int hc_can_unpack_torque(const hc_can_frame *f, hc_msg_torque *out)
+/* Validate a torque frame (ID already known to be TORQUE) and give its raw tau fields. */
+static inline int torque_frame(const hc_can_frame *f, uint32_t *u1, uint32_t *u2)
 {
-    const uint8_t *d;
-    uint32_t u1, u2;
-    if (!out || !f) {
-        return -EINVAL;
-    }
-    if (f->id != HC_CAN_ID_TORQUE) {
-        return -ENOMSG;
-    }
+    const uint8_t *d = f->data;
     if (f->len != HC_CAN_LEN_TORQUE) {
         return -EMSGSIZE;
     }
-    d = f->data;
     if ((crc_torque(d) ^ d[0]) != 0xFFu) {
         return -EBADMSG;
     }
     if (d[6] & 0xC0u) { /* bits 54..55; byte 7 lies beyond the DLC and is not looked at */
         return -EILSEQ;
     }
-    u1 = (uint32_t)d[2] | ((uint32_t)d[3] << 8);
-    u2 = (uint32_t)d[4] | ((uint32_t)d[5] << 8);
-    if (((OUT_OF_RANGE(u1, 16, HC_CAN_TAU_LIM) | OUT_OF_RANGE(u2, 16, HC_CAN_TAU_LIM)) & SIGN_BIT) ||
+    *u1 = (uint32_t)d[2] | ((uint32_t)d[3] << 8);
+    *u2 = (uint32_t)d[4] | ((uint32_t)d[5] << 8);
+    if (((OUT_OF_RANGE(*u1, 16, HC_CAN_TAU_LIM) | OUT_OF_RANGE(*u2, 16, HC_CAN_TAU_LIM)) &
+         SIGN_BIT) ||
         (d[6] & 0x0Fu) > HC_MODE_FAULT) {
         return -ERANGE;
     }
-    out->seq = (uint8_t)(d[1] & 0x0Fu);
-    out->echo_seq = (uint8_t)(d[1] >> 4);
+    return 0;
+}
+
+int hc_can_unpack_torque(const hc_can_frame *f, hc_msg_torque *out)
+{
+    uint32_t u1, u2;
+    int err;
+    if (!out || !f) {
+        return -EINVAL;
+    }
+    if (f->id != HC_CAN_ID_TORQUE) {
+        return -ENOMSG;
+    }
+    err = torque_frame(f, &u1, &u2);
+    if (err) {
+        return err;
+    }
+    out->seq = (uint8_t)(f->data[1] & 0x0Fu);
+    out->echo_seq = (uint8_t)(f->data[1] >> 4);
     out->tau_nm[0] = (float)SEXT(u1, 16) / (float)HC_CAN_TAU_DEN;
     out->tau_nm[1] = (float)SEXT(u2, 16) / (float)HC_CAN_TAU_DEN;
-    out->mode = (uint8_t)(d[6] & 0x0Fu);
-    out->saturated = (uint8_t)((d[6] >> 4) & 1u);
-    out->fault = (uint8_t)((d[6] >> 5) & 1u);
+    out->mode = (uint8_t)(f->data[6] & 0x0Fu);
+    out->saturated = (uint8_t)((f->data[6] >> 4) & 1u);
+    out->fault = (uint8_t)((f->data[6] >> 5) & 1u);
     return 0;
+}
+
+int hc_can_validate_fast(const hc_can_frame *f)
+{
+    int32_t raw[3];
+    uint32_t u1, u2;
+    switch (f->id) {
+    case HC_CAN_ID_SENSOR_1:
+        return sensor_frame(f, HC_CAN_ID_SENSOR_1, HC_CRC8_AFTER_ID(HC_CAN_ID_SENSOR_1), raw);
+    case HC_CAN_ID_SENSOR_2:
+        return sensor_frame(f, HC_CAN_ID_SENSOR_2, HC_CRC8_AFTER_ID(HC_CAN_ID_SENSOR_2), raw);
+    case HC_CAN_ID_TORQUE:
+        return torque_frame(f, &u1, &u2);
+    default:
+        return 1;
+    }
 }

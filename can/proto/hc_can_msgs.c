@@ -74,7 +74,7 @@ static int check(const hc_can_frame *f, uint32_t id, const hc_can_message **m)
     if (f->id != id) {
         return -ENOMSG;
     }
-    return hc_can_validate(f, m);
+    return hc_can_validate_table(f, m); /* the reference path: the table walk for every ID */
 }
 
 int hc_can_pack_sensor_table(const hc_msg_sensor_a *a, const hc_msg_sensor_b *b,

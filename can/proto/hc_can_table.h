@@ -112,6 +112,12 @@ uint64_t hc_can_used_bits(const hc_can_message *m);
  * Returns 0 and sets *msg_out (may be NULL) on success. Counter continuity is the E2E
  * checker's job (hc_can_e2e.h). */
 int hc_can_validate(const hc_can_frame *frame, const hc_can_message **msg_out);
+/* The same, walking the table for every ID (hc_can_validate() takes the specialised checks of
+ * hc_can_validate_fast() for SENSOR_1/2 and TORQUE); the reference it is tested against. */
+int hc_can_validate_table(const hc_can_frame *frame, const hc_can_message **msg_out);
+/* Specialised validation of a non-NULL frame with a fast-loop ID (SENSOR_1/2, TORQUE): 0 or the
+ * error hc_can_validate_table() gives; 1 when the ID is not one of those three. */
+int hc_can_validate_fast(const hc_can_frame *frame);
 
 /* The table-driven (generic) pack/unpack of the fast-loop messages: same contract as
  * hc_can_pack_sensor() etc. in hc_can_msgs.h, computed by walking the table signal by signal

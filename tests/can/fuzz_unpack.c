@@ -52,6 +52,13 @@ static void fast_vs_table(const hc_can_frame *f1, const hc_can_frame *f2)
         memcmp(pw, pg, sizeof pw) != 0) {
         abort();
     }
+    {
+        const hc_can_message *mw = NULL, *mg = NULL;
+        if (hc_can_validate_table(f1, &mw) != hc_can_validate(f1, &mg) || mw != mg ||
+            hc_can_validate_table(f2, &mw) != hc_can_validate(f2, &mg) || mw != mg) {
+            abort();
+        }
+    }
     memset(&tw, 0x5A, sizeof tw);
     memset(&tg, 0x5A, sizeof tg);
     rw = hc_can_unpack_torque_table(f1, &tw);

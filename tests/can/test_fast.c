@@ -432,6 +432,45 @@ static void test_unpack_every_raw(void **st)
     }
 }
 
+/* hc_can_validate() (specialised for the fast-loop IDs) against the table walk, every ID. */
+static void test_validate_same(void **st)
+{
+    unsigned it;
+    (void)st;
+    assert_int_equal(hc_can_message_at(0)->id, HC_CAN_ID_SENSOR_1);
+    assert_int_equal(hc_can_message_at(1)->id, HC_CAN_ID_SENSOR_2);
+    assert_int_equal(hc_can_message_at(2)->id, HC_CAN_ID_TORQUE);
+    for (it = 0; it < N_CASES; ++it) {
+        hc_can_frame f;
+        const hc_can_message *mw = NULL, *mg = NULL;
+        int rw, rg;
+        uint32_t pick = rnd() % 8u;
+        if (pick < 3u) {
+            random_frame(&f, pick == 0u ? HC_CAN_ID_SENSOR_1
+                             : pick == 1u ? HC_CAN_ID_SENSOR_2 : HC_CAN_ID_TORQUE);
+        } else { /* any table ID or none, random payload, mostly with a right CRC */
+            const hc_can_message *m = hc_can_message_at(rnd() % (HC_CAN_N_MESSAGES + 1u));
+            unsigned k;
+            f.id = m ? m->id : (rnd() & 0x7FFu);
+            f.len = m && rnd() % 4u ? m->dlc : (uint8_t)(rnd() % 9u);
+            for (k = 0; k < 8; ++k) {
+                f.data[k] = (uint8_t)((rnd() % 3u) ? 0u : rnd());
+            }
+            if (rnd() % 4u) {
+                f.data[0] = hc_can_frame_crc(&f);
+            }
+        }
+        rw = hc_can_validate_table(&f, &mw);
+        rg = hc_can_validate(&f, &mg);
+        if (rw != rg || mw != mg) {
+            fail_msg("validate #%u id 0x%03X: expected rc %d (%s) msg %p, got %d (%s) msg %p", it,
+                     (unsigned)f.id, rw, hc_can_unpack_error_name(rw), (const void *)mw, rg,
+                     hc_can_unpack_error_name(rg), (const void *)mg);
+        }
+    }
+    assert_int_equal(hc_can_validate(NULL, NULL), -EINVAL);
+}
+
 static void test_null_args_same(void **st)
 {
     hc_can_frame f[2];
@@ -469,6 +508,7 @@ int main(void)
         cmocka_unit_test(test_unpack_sensor_same),
         cmocka_unit_test(test_unpack_torque_same),
         cmocka_unit_test(test_unpack_every_raw),
+        cmocka_unit_test(test_validate_same),
         cmocka_unit_test(test_null_args_same),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
