@@ -1,6 +1,8 @@
 /* hc_can_msgs.c: typed pack/unpack of every message, driven by the table (hc_can_table.c):
  * the bit positions and scales come only from there. Pack validates all arguments before it
- * writes; unpack validates the whole frame (hc_can_validate) before it writes anything. */
+ * writes; unpack validates the whole frame (hc_can_validate_table) before it writes anything.
+ * The fast-loop messages (SENSOR_1/2, TORQUE) are here as hc_can_*_table(), the reference for
+ * their specialised public versions in hc_can_fast.c. */
 #include "hc_can_msgs.h"
 
 #include <errno.h>
