@@ -77,6 +77,7 @@ help:
 	@echo '  make demo     the main job: HIL run of the paper design over vcan, summary + plots'
 	@echo '  make hil      one HIL run of SCENARIO over vcan (natively or in the QEMU VM)'
 	@echo '  make mcu      Cortex-M4F flash image (.elf .bin .hex .map) and its size'
+	@echo '  make mcu-selftest  the core on QEMU netduinoplus2 vs the host build; instructions per step'
 	@echo '  make flash    program a board through OpenOCD'
 	@echo '  make spy      lcm-spy with the project types on the CLASSPATH'
 	@echo '  make bench    benchmarks; prints one table, writes $(BUILD)/bench/results.json'
