@@ -122,6 +122,7 @@ $(TELEM_JAR): $(LCMTYPES) $(LCMGEN)
 	$(Q)jar cf $@ -C $(BUILD)/lcm/java/classes .
 
 ALL_TARGETS += $(TELEM_JAR)
+TEST_DEPS += $(TELEM_JAR)  # defined above; line 108 ran before TELEM_JAR existed
 
 # `make spy`: lcm-spy with the project types, on the multicast URL (LCM_DEFAULT_URL if set).
 # `make spy LOG=build/hil/<scenario>/run.lcm` also replays that log into it.
