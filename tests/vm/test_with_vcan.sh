@@ -28,7 +28,7 @@ work=$(mktemp -d "$WITH_VCAN_DIR/test.XXXXXX")
 trap 'rm -rf "$work"' EXIT
 unset WITH_VCAN_MODE WITH_VCAN_KEEP WITH_VCAN_VERBOSE WITH_VCAN_IFS WITH_VCAN_TMP WITH_VCAN_SMP
 
-contains() { grep -qF -- "$2" "$1"; }   # contains FILE TEXT
+contains() { grep -qF -- "$2" "$1" 2>/dev/null; }   # contains FILE TEXT
 
 # --- usage and loud failures, no VM needed -----------------------------------------------------
 "$wv" >/dev/null 2>"$work/e"; expect_eq "no command is a usage error" 2 $?
