@@ -18,11 +18,37 @@ CPPFLAGS_tests += -I. -isystem /usr/include/eigen3
 # One GoogleTest suite per stage.
 IMPL_TEST_NAMES := sampled reduce emit
 define impl_test
-IMPL_TEST_SRCS_$(1) := $$(sort $$(wildcard tests/codegen/$(1)*_test.cpp))
-$$(BIN)/test_codegen_$(1): $$(IMPL_TEST_SRCS_$(1):%.cpp=$$(BUILD)/obj/%.o) $$(IMPL_OBJS)
+IMPL_TEST_SRCS_$(1) := $$(filter-out tests/codegen/emit_pipeline_test.cpp,$$(sort $$(wildcard tests/codegen/$(1)*_test.cpp)))
+$$(BIN)/test_codegen_$(1): $$(IMPL_TEST_SRCS_$(1):%.cpp=$$(BUILD)/obj/%.o) $$(IMPL_OBJS) $$(HC_SYNTH_LIB) $$(HC_NUMERICS_LIB)
 	$$(call say,LD,$$@)
 	@mkdir -p $$(@D)
 	$$(Q)$$(CXX) $$(LDFLAGS) $$^ -o $$@ -lgtest -lgtest_main -pthread
 TEST_SUITES += $$(if $$(IMPL_TEST_SRCS_$(1)),$$(BIN)/test_codegen_$(1))
 endef
 $(foreach t,$(IMPL_TEST_NAMES),$(eval $(call impl_test,$(t))))
+
+# End-to-end suite: the implementation stages with the synthesis library (codegen/synth).
+$(BIN)/test_codegen_emit_pipeline: $(BUILD)/obj/tests/codegen/emit_pipeline_test.o $(IMPL_OBJS) $(HC_SYNTH_LIB) $(HC_NUMERICS_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CXX) $(LDFLAGS) $^ -o $@ -lgtest -lgtest_main -pthread
+TEST_SUITES += $(BIN)/test_codegen_emit_pipeline
+
+# hinfimpl: the implementation stages as a tool; `make gen` runs it for every spec in DESIGNS
+# that exists, into $(BUILD)/gen/<name>/ (compensator.{h,c}, golden, sampled_dc.toml,
+# implementation.{json,md}, plots).
+$(BIN)/hinfimpl: $(BUILD)/obj/codegen/emit/cli/hinfimpl.o $(IMPL_OBJS) $(HC_SYNTH_LIB) $(HC_NUMERICS_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CXX) $(LDFLAGS) $^ -o $@
+ALL_TARGETS += $(BIN)/hinfimpl
+
+IMPL_GEN_SPECS := $(wildcard $(DESIGNS:%=codegen/specs/%.toml))
+IMPL_GEN_OUT := $(IMPL_GEN_SPECS:codegen/specs/%.toml=$(BUILD)/gen/%/compensator.c)
+$(BUILD)/gen/%/compensator.c: codegen/specs/%.toml $(BIN)/hinfimpl
+	$(call say,GEN,$(@D))
+	@mkdir -p $(@D)
+	$(Q)$(BIN)/hinfimpl --spec $< --out $(@D)
+.PHONY: impl-gen
+impl-gen: $(IMPL_GEN_OUT)
+gen: impl-gen

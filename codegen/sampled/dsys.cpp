@@ -151,9 +151,12 @@ MatrixXd dc_gain(const StateSpace& g) {
     if (n == 0) return g.D;
     const MatrixXd I = MatrixXd::Identity(n, n);
     const MatrixXd m = g.is_discrete() ? MatrixXd(I - g.A) : MatrixXd(-g.A);
-    Eigen::FullPivLU<MatrixXd> lu(m);
-    if (!lu.isInvertible()) fail("dc_gain", "pole at DC");
-    return g.D + g.C * lu.solve(g.B);
+    // slow poles (z ~ 1 - 1e-5) make I - A badly scaled but regular: solve, then check the residual
+    Eigen::PartialPivLU<MatrixXd> lu(m);
+    const MatrixXd x = lu.solve(g.B);
+    if (!x.allFinite() || (m * x - g.B).norm() > 1e-9 * (m.norm() * x.norm() + g.B.norm()))
+        fail("dc_gain", "pole at DC");
+    return g.D + g.C * x;
 }
 
 double max_abs_pole(const MatrixXd& a) {

@@ -136,7 +136,7 @@ StateSpace generalized_plant(const LoopSpec& s) {
 
 static void check_h(const LoopSpec& s, const StateSpace& h) {
     if (h.nu() != 2 || h.ny() != 2) fail("compensator must have 2 inputs and 2 outputs");
-    if (!h.is_discrete() || std::abs(h.ts - s.ts_s) > 1e-12 * s.ts_s)
+    if (!h.is_discrete() || std::abs(h.ts - s.ts_s) > 1e-6 * s.ts_s)  // float32 ts allowed
         fail("compensator step does not match the loop step ts_s");
 }
 
@@ -180,14 +180,12 @@ LoopFigures evaluate(const LoopSpec& s, const StateSpace& h, double step_duratio
             y(kOutA + 1, k);
         f.step_peak_torque_nm = std::max(f.step_peak_torque_nm,
                                          std::max(std::abs(y(kOutTau, k)), std::abs(y(kOutTau + 1, k))));
-        if (k >= 2) {
-            for (int ax = 0; ax < 2; ++ax) {
-                const double ca = std::abs(y(kOutA + ax, k) - 2 * y(kOutA + ax, k - 1) + y(kOutA + ax, k - 2)) / 4;
-                f.nyquist_chatter = std::max(f.nyquist_chatter, ca);
-                const double ct = std::abs(y(kOutTau + ax, k) - 2 * y(kOutTau + ax, k - 1) + y(kOutTau + ax, k - 2)) / 4;
-                f.nyquist_chatter_torque_nm = std::max(f.nyquist_chatter_torque_nm, ct);
-            }
-        }
+    }
+    // Nyquist component over 20 ms windows (at least 16 samples)
+    const int M = std::max(16, static_cast<int>(std::lround(0.02 / s.ts_s)));
+    for (int ax = 0; ax < 2; ++ax) {
+        f.nyquist_chatter = std::max(f.nyquist_chatter, nyquist_amplitude(y.row(kOutA + ax).transpose(), M));
+        f.nyquist_chatter_torque_nm = std::max(f.nyquist_chatter_torque_nm, nyquist_amplitude(y.row(kOutTau + ax).transpose(), M));
     }
     const double fin = f.step_log(2, steps - 1), band = 0.02 * std::abs(f.step_force_n);
     int last = -1;
@@ -195,6 +193,86 @@ LoopFigures evaluate(const LoopSpec& s, const StateSpace& h, double step_duratio
         if (std::abs(f.step_log(2, k) - fin) > band) last = k;
     f.step_settling_s = (last + 1) * s.ts_s;
     return f;
+}
+
+double nyquist_amplitude(const Eigen::VectorXd& sig, int m) {
+    if (m < 2) fail("nyquist_amplitude: window must have >= 2 samples");
+    std::vector<double> w(m);
+    double wsum = 0;
+    for (int j = 0; j < m; ++j) wsum += (w[j] = 0.5 - 0.5 * std::cos(2 * M_PI * (j + 0.5) / m));
+    double best = 0;
+    for (Eigen::Index k = m - 1; k < sig.size(); ++k) {
+        double acc = 0;
+        for (int j = 0; j < m; ++j) acc += (((k - j) % 2 == 0) ? w[j] : -w[j]) * sig(k - j);
+        best = std::max(best, std::abs(acc) / wsum);
+    }
+    return best;
+}
+
+}  // namespace hc::sd
+
+namespace hc::sd {
+
+StateSpace continuous_generalized_plant(const LoopSpec& s) {
+    using Eigen::Matrix2d;
+    const Matrix2d I2 = Matrix2d::Identity(), E = s.stiffness;
+    StateSpace p;  // analysis plant, inputs [r; fdo; y], outputs as analysis_plant
+    p.ts = 0.0;
+    MatrixXd Ka = MatrixXd::Zero(2, 4);
+    Ka(0, 0) = s.kp[0];
+    Ka(1, 1) = s.kp[1];
+    Ka(0, 2) = s.kv[0];
+    Ka(1, 3) = s.kv[1];
+    p.A = MatrixXd::Zero(4, 4);
+    p.A.block(0, 2, 2, 2) = I2;
+    p.A.bottomRows(2) = -Ka;
+    p.B = MatrixXd::Zero(4, kNumAnalysisIn);
+    p.B.block(2, kInY, 2, 2) = I2;
+    MatrixXd Cx = MatrixXd::Zero(2, 4);
+    Cx.leftCols(2) = I2;
+    p.C = MatrixXd::Zero(kNumAnalysisOut, 4);
+    p.D = MatrixXd::Zero(kNumAnalysisOut, kNumAnalysisIn);
+    p.C.middleRows(kOutXe, 2) = Cx;
+    p.C.middleRows(kOutE, 2) = -E * Cx;
+    p.D.block(kOutE, kInR, 2, 2) = E;
+    p.D.block(kOutE, kInFdo, 2, 2) = -I2;
+    p.C.middleRows(kOutFe, 2) = E * Cx;
+    p.D.block(kOutFe, kInR, 2, 2) = -E;
+    p.D.block(kOutFe, kInFdo, 2, 2) = I2;
+    p.C.middleRows(kOutA, 2) = Ka;
+    p.D.block(kOutA, kInY, 2, 2) = -I2;
+    const Matrix2d JT = s.jacobian.transpose();
+    p.C.middleRows(kOutTau, 2) = JT * (s.lambda * Ka - E * Cx);
+    p.D.block(kOutTau, kInR, 2, 2) = JT * E;
+    p.D.block(kOutTau, kInY, 2, 2) = -JT * s.lambda;
+    // weights, continuous
+    const bool has_f = !s.w2f.isZero(0.0);
+    const int nd = has_f ? 4 : 2;
+    MatrixXd win = MatrixXd::Zero(kNumAnalysisIn, nd + 2);
+    win.block(kInR, 0, 2, 2) = s.w2x;
+    if (has_f) win.block(kInFdo, 2, 2, 2) = s.w2f;
+    win.block(kInY, nd, 2, 2) = I2;
+    std::vector<int> rows;
+    StateSpace wblk;
+    bool first = true;
+    auto add = [&](int row, const Tf& w) {
+        if (w.is_zero()) return;
+        rows.push_back(row);
+        StateSpace wc = tf_to_ss(w.num, w.den);
+        wblk = first ? wc : append(wblk, wc);
+        first = false;
+    };
+    for (int i = 0; i < 2; ++i) add(kOutXe + i, s.w1x[i]);
+    for (int i = 0; i < 2; ++i) add(kOutFe + i, s.w1f[i]);
+    MatrixXd restd = MatrixXd::Identity(4, 4);
+    restd.topLeftCorner(2, 2) *= s.rho;
+    for (int r : {int(kOutTau), kOutTau + 1, int(kOutE), kOutE + 1}) rows.push_back(r);
+    wblk = first ? gain(restd, 0.0) : append(wblk, gain(restd, 0.0));
+    MatrixXd sel = MatrixXd::Zero(static_cast<int>(rows.size()), kNumAnalysisOut);
+    for (size_t i = 0; i < rows.size(); ++i) sel(static_cast<int>(i), rows[i]) = 1.0;
+    StateSpace g = series(series(gain(win, 0.0), p), series(gain(sel, 0.0), wblk));
+    g.ts = 0.0;
+    return g;
 }
 
 }  // namespace hc::sd

@@ -66,7 +66,7 @@ struct LoopFigures {
     double step_force_n = -10.0;
     double step_peak_torque_nm = 0.0;  // max over joints and time of |tau|
     double step_settling_s = 0.0;      // last time f_s,z is outside 2% of the step from its end value
-    double nyquist_chatter = 0.0;      // max |a_k - 2 a_k-1 + a_k-2| / 4 over the step, m/s^2
+    double nyquist_chatter = 0.0;      // amplitude of the (-1)^k component of a (Hann window 20 ms), m/s^2
     double nyquist_chatter_torque_nm = 0.0;  // same on the torque
     Eigen::MatrixXd step_log;          // rows: t, f_s,x, f_s,z, tau1, tau2, a_x, a_z
 };
@@ -76,4 +76,16 @@ StateSpace closed_loop_analysis(const LoopSpec& s, const StateSpace& h);
 StateSpace closed_loop_weighted(const LoopSpec& s, const StateSpace& h);
 LoopFigures evaluate(const LoopSpec& s, const StateSpace& h, double step_duration_s = 3.0);
 
+// Largest amplitude of the Nyquist component (-1)^k of sig over Hann windows of m samples:
+// A (-1)^k reads A, a constant reads 0, a step of size D reads about D / m at most.
+double nyquist_amplitude(const Eigen::VectorXd& sig, int m);
+
+}  // namespace hc::sd
+
+namespace hc::sd {
+// The same loop in continuous time without hold or delay (eq 2 with E stiffness-only): states
+// x_e, xd_e per axis, a = Kp x_e + Kv xd_e - y, xdd_e = -a, continuous weights. Inputs [d; y],
+// outputs [z; e]. A continuous H for the paper's path when synthesis hands none over, and a
+// check of the sampled plant (they agree as ts -> 0 with no delay).
+StateSpace continuous_generalized_plant(const LoopSpec& s);
 }  // namespace hc::sd

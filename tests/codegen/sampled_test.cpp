@@ -165,3 +165,25 @@ TEST(SampledLoop, ForceRowAtNyquistIsFixedByWeight) {
         EXPECT_GE(evaluate(s, const_h(h, s.ts_s), 0.2).gamma, 0.1 - 1e-12);
     }
 }
+
+TEST(SampledLoop, NyquistAmplitudeReadsAlternationNotSteps) {
+    const int n = 400, m = 20;
+    Eigen::VectorXd alt(n), step(n), cst = Eigen::VectorXd::Constant(n, 3.0);
+    for (int k = 0; k < n; ++k) {
+        alt(k) = 2.5 * ((k % 2) ? -1.0 : 1.0) + 1.0;  // offset does not count
+        step(k) = k < 200 ? 0.0 : 24.0;
+    }
+    EXPECT_NEAR(sd::nyquist_amplitude(alt, m), 2.5, 1e-12);
+    EXPECT_NEAR(sd::nyquist_amplitude(cst, m), 0.0, 1e-12);
+    EXPECT_LT(sd::nyquist_amplitude(step, m), 24.0 / m * 1.1);
+}
+
+TEST(SampledLoop, DcGainOfSlowPoleIsNotMistakenForIntegrator) {
+    StateSpace g;
+    g.ts = 0.001;
+    g.A = MatrixXd::Constant(1, 1, 1.0 - 1e-7);
+    g.B = MatrixXd::Constant(1, 1, 1e5);
+    g.C = MatrixXd::Constant(1, 1, 1.0);
+    g.D = MatrixXd::Zero(1, 1);
+    EXPECT_NEAR(dc_gain(g)(0, 0), 1e12, 1e12 * 1e-6);
+}

@@ -1,0 +1,562 @@
+// implementation.cpp: see implementation.hpp.
+#include "codegen/emit/implementation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "codegen/emit/antiwindup.hpp"
+#include "codegen/emit/emit.hpp"
+#include "codegen/reduce/reduce.hpp"
+#include "codegen/sampled/dsys.hpp"
+
+namespace hc::impl {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+
+namespace {
+
+[[noreturn]] void fail(const std::string& what) {
+    throw std::runtime_error("codegen/emit/implementation.cpp: " + what);
+}
+
+std::string num(double v) {
+    if (!std::isfinite(v)) return "null";
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return b;
+}
+std::string g6(double v) {
+    if (!std::isfinite(v)) return "inf";
+    char b[40];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return b;
+}
+std::string vec_json(const VectorXd& v) {
+    std::string s = "[";
+    for (Eigen::Index i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v(i));
+    return s + "]";
+}
+std::string mat_json(const Eigen::Matrix2d& m) {
+    return "[[" + num(m(0, 0)) + ", " + num(m(0, 1)) + "], [" + num(m(1, 0)) + ", " + num(m(1, 1)) + "]]";
+}
+
+// e <- y part of the sampled analysis plant (discrete), the loop the compensator closes.
+StateSpace g22_sampled(const sd::LoopSpec& s) {
+    const StateSpace p = sd::analysis_plant(s);
+    StateSpace g;
+    g.ts = p.ts;
+    g.A = p.A;
+    g.B = p.B.middleCols(sd::kInY, 2);
+    g.C = p.C.middleRows(sd::kOutE, 2);
+    g.D = p.D.block(sd::kOutE, sd::kInY, 2, 2);
+    return g;
+}
+
+// e <- y of the continuous loop of eq 2: e = E (r - x_e), G x_e = y  =>  e = -E G^-1 y.
+StateSpace g22_continuous(const sd::LoopSpec& s) {
+    StateSpace g = sd::append(sd::tf_to_ss({-s.stiffness(0, 0)}, {1.0, s.kv[0], s.kp[0]}),
+                              sd::tf_to_ss({-s.stiffness(1, 1)}, {1.0, s.kv[1], s.kp[1]}));
+    g.ts = 0.0;
+    return g;
+}
+
+struct PathResult {
+    VectorXd hsv, clhsv;
+    int full_order = 0;
+};
+
+// Candidates of one path: the full-order compensator and its reductions, each discretized (for
+// the continuous path) and measured in the sampled loop.
+PathResult add_path(const std::string& path, const StateSpace& hfull, const sd::DesignSpec& ds,
+                    std::vector<Candidate>& out) {
+    const sd::LoopSpec& s = ds.loop;
+    const bool cont = !hfull.is_discrete();
+    const StateSpace g22 = cont ? g22_continuous(s) : g22_sampled(s);
+    auto to_d = [&](const StateSpace& h) { return cont ? sd::tustin(h, s.ts_s, ds.impl.prewarp_rad_s) : h; };
+    PathResult pr;
+    pr.full_order = static_cast<int>(hfull.nx());
+    auto push = [&](const std::string& method, int order, const std::function<StateSpace()>& make) {
+        Candidate c;
+        c.path = path;
+        c.method = method;
+        c.order = order;
+        try {
+            c.h = to_d(make());
+            c.order = static_cast<int>(c.h.nx());
+            c.fig = sd::evaluate(s, c.h, 2.0);
+        } catch (const std::exception& e) {
+            c.note = std::string("failed: ") + e.what();
+            c.fig.stable = false;
+            c.fig.gamma = std::numeric_limits<double>::infinity();
+        }
+        out.push_back(c);
+    };
+    push("full", pr.full_order, [&] { return hfull; });
+    red::Split sp;
+    bool split_ok = true;
+    try {
+        sp = red::split_stable(hfull);
+        pr.hsv = red::hankel_sv(sp.stable);
+    } catch (const std::exception&) {
+        split_ok = false;
+    }
+    try {
+        pr.clhsv = red::closed_loop_hsv(hfull, g22);
+    } catch (const std::exception&) {
+        pr.clhsv.resize(0);
+    }
+    const int nu = split_ok ? static_cast<int>(sp.unstable.nx()) : 0;
+    for (int r = 0; r < pr.full_order; ++r) {
+        if (split_ok && r >= nu && r - nu < sp.stable.nx()) {
+            push("bt", r, [&] { return red::add(red::balanced_truncation(sp.stable, r - nu), sp.unstable); });
+            push("bsp", r, [&] { return red::add(red::balanced_spa(sp.stable, r - nu), sp.unstable); });
+        }
+        if (pr.clhsv.size() > 0) push("clbt", r, [&] { return red::closed_loop_reduction(hfull, g22, r); });
+    }
+    return pr;
+}
+
+// Float32 error of a realization: golden input, convolution in double vs float32 recursion.
+double float_error(const StateSpace& h, emit::Coeffs* out) {
+    const MatrixXd l = emit::antiwindup_gain(h);
+    const emit::Coeffs c = emit::round_to_float(h, l);
+    const MatrixXd u = emit::golden_input(h.ts, 500, 1000);
+    // the reference is the double-precision realization before rounding: this measures both the
+    // coefficient rounding and the float32 arithmetic of the realization
+    const MatrixXd y = emit::convolution_response(h, u);
+    const MatrixXd y32 = emit::float32_recursion(c, u);
+    const double peak = std::max(y.cwiseAbs().maxCoeff(), 1e-300);
+    if (out) *out = c;
+    return (y32 - y).cwiseAbs().maxCoeff() / peak;
+}
+
+void run_gnuplot(const std::string& dir, const std::string& name, const std::string& script) {
+    const std::string gp = dir + "/" + name + ".gp";
+    emit::write_file(gp, script);
+    const std::string cmd = "cd '" + dir + "' && gnuplot '" + name + ".gp' >/dev/null 2>'" + name + ".gp.err'";
+    if (std::system(cmd.c_str()) != 0)
+        fail("gnuplot failed on " + gp + ": " + emit::read_file(dir + "/" + name + ".gp.err"));
+}
+
+void write_plots(const std::string& dir, const sd::DesignSpec& ds, const Candidate& chosen, const StateSpace& emitted_h,
+                 const Candidate* full, const Candidate* naive, double gamma_ref) {
+    const sd::LoopSpec& s = ds.loop;
+    const double T = s.ts_s, wn = M_PI / T;
+    // Bode of compensators, diagonal entries
+    {
+        std::ostringstream o;
+        o << "# f_hz |H11|emitted |H22|emitted |H11|full |H22|full |H11|naive |H22|naive\n";
+        for (int i = 0; i <= 400; ++i) {
+            const double w = std::exp(std::log(0.01) + (std::log(wn) - std::log(0.01)) * i / 400.0);
+            const std::complex<double> z = std::polar(1.0, w * T);
+            const auto he = sd::eval(emitted_h, z);
+            o << w / (2 * M_PI) << " " << std::abs(he(0, 0)) << " " << std::abs(he(1, 1));
+            for (const Candidate* c : {full, naive}) {
+                if (c && c->h.nx() >= 0 && c->h.B.cols() == 2) {
+                    const auto h = sd::eval(c->h, z);
+                    o << " " << std::abs(h(0, 0)) << " " << std::abs(h(1, 1));
+                } else {
+                    o << " NaN NaN";
+                }
+            }
+            o << "\n";
+        }
+        emit::write_file(dir + "/impl_bode_compensator.dat", o.str());
+        run_gnuplot(dir, "impl_bode_compensator",
+                    "set terminal pngcairo size 900,600\nset output 'impl_bode_compensator.png'\nset logscale xy\n"
+                    "set grid\nset xlabel 'frequency (Hz)'\nset ylabel '|H| (m/s^2 per N)'\n"
+                    "set title 'Compensator " + ds.impl.name + ": emitted (" + chosen.path + " " + chosen.method + ", order " +
+                        std::to_string(chosen.order) + ") vs full order'\n"
+                    "plot 'impl_bode_compensator.dat' u 1:2 w l lw 2 t 'emitted H11', '' u 1:3 w l lw 2 t 'emitted H22', "
+                    "'' u 1:4 w l dt 2 t 'sampled full H11', '' u 1:5 w l dt 2 t 'sampled full H22', "
+                    "'' u 1:6 w l dt 3 t 'continuous path (Tustin) H11', '' u 1:7 w l dt 3 t 'continuous path (Tustin) H22'\n");
+    }
+    // sensitivities against weights
+    {
+        const StateSpace cl = sd::closed_loop_analysis(s, emitted_h);
+        const StateSpace w1x = sd::tustin(sd::tf_to_ss(s.w1x[0].num, s.w1x[0].den), T, s.prewarp_rad_s);
+        const StateSpace w1f = sd::tustin(sd::tf_to_ss(s.w1f[1].num, s.w1f[1].den), T, s.prewarp_rad_s);
+        std::ostringstream o;
+        o << "# f_hz |Sxx11| 1/|W1x11| |Sff22| gamma/|W1f22|\n";
+        for (int i = 0; i <= 400; ++i) {
+            const double w = std::exp(std::log(0.001) + (std::log(wn) - std::log(0.001)) * i / 400.0);
+            const std::complex<double> z = std::polar(1.0, w * T);
+            const auto t = sd::eval(cl, z);
+            const double ax = std::abs(sd::eval(w1x, z)(0, 0)), af = std::abs(sd::eval(w1f, z)(0, 0));
+            o << w / (2 * M_PI) << " " << std::abs(t(sd::kOutXe, sd::kInR)) << " " << (ax > 0 ? 1 / ax : NAN) << " "
+              << std::abs(t(sd::kOutFe + 1, sd::kInFdo + 1)) << " " << (af > 0 ? gamma_ref / af : NAN) << "\n";
+        }
+        emit::write_file(dir + "/impl_sensitivity.dat", o.str());
+        run_gnuplot(dir, "impl_sensitivity",
+                    "set terminal pngcairo size 900,600\nset output 'impl_sensitivity.png'\nset logscale xy\nset grid\n"
+                    "set xlabel 'frequency (Hz)'\nset title 'Sampled loop (ts " + g6(T) + " s, delay " +
+                        std::to_string(s.delay_steps) + ") with the emitted compensator'\n"
+                    "plot 'impl_sensitivity.dat' u 1:2 w l lw 2 t '|S_xx,11|', '' u 1:3 w l dt 2 t '1/|W1x,11|', "
+                    "'' u 1:4 w l lw 2 t '|S_ff,22|', '' u 1:5 w l dt 2 t 'gamma/|W1f,22|'\n");
+    }
+    // force step: f_s,z and torques, emitted vs naive
+    {
+        std::ostringstream o;
+        o << "# t f_sz tau1 tau2 (emitted) f_sz tau1 tau2 (continuous path)\n";
+        const MatrixXd& a = chosen.fig.step_log;
+        const MatrixXd* b = (naive && naive->fig.stable) ? &naive->fig.step_log : nullptr;
+        const int n = static_cast<int>(std::min<Eigen::Index>(a.cols(), static_cast<Eigen::Index>(std::lround(1.0 / T))));
+        for (int k = 0; k < n; ++k) {
+            o << a(0, k) << " " << a(2, k) << " " << a(3, k) << " " << a(4, k);
+            if (b && k < b->cols()) o << " " << (*b)(2, k) << " " << (*b)(3, k) << " " << (*b)(4, k);
+            else o << " NaN NaN NaN";
+            o << "\n";
+        }
+        emit::write_file(dir + "/impl_force_step.dat", o.str());
+        run_gnuplot(dir, "impl_force_step",
+                    "set terminal pngcairo size 900,800\nset output 'impl_force_step.png'\nset multiplot layout 2,1\nset grid\n"
+                    "set title 'Force step f_d,z = " + g6(chosen.fig.step_force_n) + " N in the sampled loop'\n"
+                    "set ylabel 'f_s,z (N)'\nplot 'impl_force_step.dat' u 1:2 w l lw 2 t 'emitted', '' u 1:5 w l dt 2 t 'continuous path'\n"
+                    "set title ''\nset xlabel 't (s)'\nset ylabel 'torque (N m)'\n"
+                    "plot 'impl_force_step.dat' u 1:3 w l lw 1 t 'tau1 emitted', '' u 1:4 w l lw 1 t 'tau2 emitted', "
+                    "'' u 1:6 w l dt 2 t 'tau1 continuous path', '' u 1:7 w l dt 2 t 'tau2 continuous path'\n"
+                    "unset multiplot\n");
+    }
+}
+
+void figures_json(std::vector<std::pair<std::string, std::string>>& j, const std::string& prefix, const Candidate& c) {
+    j.emplace_back(prefix + "gamma", num(c.fig.gamma));
+    j.emplace_back(prefix + "max_abs_pole", num(c.fig.max_abs_pole));
+    j.emplace_back(prefix + "order", std::to_string(c.order));
+    j.emplace_back(prefix + "reduction_method", "\"" + c.method + "\"");
+    j.emplace_back(prefix + "sff22_dc", num(c.fig.stable ? c.fig.sff(1, 1) : NAN));
+    j.emplace_back(prefix + "sxx11_dc", num(c.fig.stable ? c.fig.sxx(0, 0) : NAN));
+    j.emplace_back(prefix + "step_peak_torque_nm", num(c.fig.stable ? c.fig.step_peak_torque_nm : NAN));
+    j.emplace_back(prefix + "step_settling_s", num(c.fig.stable ? c.fig.step_settling_s : NAN));
+    j.emplace_back(prefix + "nyquist_chatter", num(c.fig.stable ? c.fig.nyquist_chatter : NAN));
+    j.emplace_back(prefix + "nyquist_chatter_torque_nm", num(c.fig.stable ? c.fig.nyquist_chatter_torque_nm : NAN));
+}
+
+}  // namespace
+
+double impedance_gain(double kp, double kv, double stiffness, double zeta) {
+    if (!(zeta > 0 && stiffness > 0)) fail("impedance_gain: zeta and stiffness must be > 0");
+    const double wn = kv / (2 * zeta);
+    return std::max(0.0, (wn * wn - kp) / stiffness);
+}
+
+Outcome run_implementation(const Inputs& in) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Outcome oc;
+    oc.spec = sd::read_design_spec(in.spec_path);
+    oc.spec_sha256 = emit::sha256_hex(emit::read_file(in.spec_path));
+    const sd::DesignSpec& ds = oc.spec;
+    const sd::LoopSpec& s = ds.loop;
+    const sd::ImplSpec& im = ds.impl;
+    emit::check_name(im.name);
+    PathResult ps, pn;
+    if (im.kind == "constant") {
+        Candidate c;
+        c.path = "constant";
+        c.method = "gain";
+        c.order = 0;
+        c.h = sd::gain(Eigen::Vector2d(im.gain[0], im.gain[1]).asDiagonal(), s.ts_s);
+        c.fig = sd::evaluate(s, c.h, 2.0);
+        oc.candidates.push_back(c);
+    } else {
+        if (in.solver) {
+            const StateSpace pd = sd::generalized_plant(s);
+            const StateSpace pw = sd::to_wplane(pd);
+            const WplaneSolution sol = in.solver(pw, 2, 2);
+            oc.gamma_opt_discrete = sol.gamma_opt;
+            StateSpace hd = sd::from_wplane(sol.k, s.ts_s);
+            ps = add_path("sampled", hd, ds, oc.candidates);
+        }
+        if (in.have_continuous) pn = add_path("naive", in.h_continuous, ds, oc.candidates);
+        if (oc.candidates.empty()) fail("no design: neither a sampled-data solver nor a continuous design was given");
+    }
+    oc.hsv_sampled = ps.hsv;
+    oc.hsv_naive = pn.hsv;
+    oc.clhsv_sampled = ps.clhsv;
+    oc.clhsv_naive = pn.clhsv;
+    // --- the choice
+    auto full_of = [&](const std::string& path) -> const Candidate* {
+        for (const Candidate& c : oc.candidates)
+            if (c.path == path && (c.method == "full" || c.method == "gain")) return &c;
+        return nullptr;
+    };
+    double best_full = std::numeric_limits<double>::infinity();
+    for (const Candidate& c : oc.candidates)
+        if ((c.method == "full" || c.method == "gain") && c.fig.stable) best_full = std::min(best_full, c.fig.gamma);
+    const double tol = im.reduction_tol;
+    for (Candidate& c : oc.candidates) {
+        const Candidate* f = full_of(c.path);
+        std::string why;
+        if (!c.note.empty()) why = c.note;
+        else if (!c.fig.stable) why = "unstable sampled loop (max |z| " + g6(c.fig.max_abs_pole) + ")";
+        else if (im.order >= 0 && c.order != im.order) why = "order fixed at " + std::to_string(im.order);
+        else if (im.order < 0 && f && c.fig.gamma > (1 + tol) * f->fig.gamma) why = "gamma above its full order by more than reduction_tol";
+        else if (im.order < 0 && c.fig.gamma > (1 + tol) * best_full) why = "gamma above the sampled-data optimum by more than reduction_tol";
+        else if (c.fig.step_peak_torque_nm > std::max(im.tau_max_nm[0], im.tau_max_nm[1])) why = "force-step torque above tau_max";
+        else if (c.fig.nyquist_chatter_torque_nm > im.chatter_limit * c.fig.step_peak_torque_nm) why = "Nyquist torque component above chatter_limit";
+        c.admissible = why.empty();
+        if (!c.admissible && c.note.empty()) c.note = why;
+    }
+    // preference: admissible by (order, gamma); then the other stable ones by gamma
+    std::vector<int> pref, rest;
+    for (int i = 0; i < static_cast<int>(oc.candidates.size()); ++i) {
+        const Candidate& c = oc.candidates[i];
+        if (c.admissible) pref.push_back(i);
+        else if (c.fig.stable && (im.order < 0 || c.order == im.order)) rest.push_back(i);
+    }
+    std::sort(pref.begin(), pref.end(), [&](int x, int y) {
+        const Candidate &a = oc.candidates[x], &b = oc.candidates[y];
+        return a.order != b.order ? a.order < b.order : a.fig.gamma < b.fig.gamma;
+    });
+    // fallback tiers: torque under tau_max first, and among those the lowest order within
+    // reduction_tol of the best such gamma (the Nyquist criterion relaxed); then the others by gamma
+    const double tmax = std::max(im.tau_max_nm[0], im.tau_max_nm[1]);
+    double best_feasible = std::numeric_limits<double>::infinity();
+    for (int i : rest)
+        if (oc.candidates[i].fig.step_peak_torque_nm <= tmax) best_feasible = std::min(best_feasible, oc.candidates[i].fig.gamma);
+    auto tier = [&](int i) {
+        const Candidate& c = oc.candidates[i];
+        if (c.fig.step_peak_torque_nm > tmax) return 2;
+        return c.fig.gamma <= (1 + tol) * best_feasible ? 0 : 1;
+    };
+    std::sort(rest.begin(), rest.end(), [&](int x, int y) {
+        const Candidate &a = oc.candidates[x], &b = oc.candidates[y];
+        const int ta = tier(x), tb = tier(y);
+        if (ta != tb) return ta < tb;
+        if (ta == 0 && a.order != b.order) return a.order < b.order;
+        return a.fig.gamma < b.fig.gamma;
+    });
+    const size_t n_pref = pref.size();
+    pref.insert(pref.end(), rest.begin(), rest.end());
+    if (pref.empty()) pref.push_back(0);
+    const StateSpace g22 = g22_sampled(s);
+    emit::Coeffs co;
+    double em = std::numeric_limits<double>::infinity(), eb = em;
+    int pick = -1;
+    for (size_t pi = 0; pi < pref.size(); ++pi) {
+        Candidate& c = oc.candidates[pref[pi]];
+        if (c.h.nx() == 0) {
+            co = emit::round_to_float(c.h, MatrixXd::Zero(0, 2));
+            oc.realization = "gain";
+            em = eb = 0;
+            pick = pref[pi];
+            break;
+        }
+        // both realizations, float32-rounded; keep those whose sampled loop stays stable
+        emit::Coeffs cm, cb;
+        double e1 = std::numeric_limits<double>::infinity(), e2 = e1;
+        try { e1 = float_error(red::modal_form(c.h), &cm); } catch (const std::exception&) {}
+        try {
+            const StateSpace bal = sd::max_abs_pole(c.h.A) < 1.0 ? red::balance(c.h)
+                                                                 : red::closed_loop_reduction(c.h, g22, static_cast<int>(c.h.nx()));
+            if (bal.nx() == c.h.nx()) e2 = float_error(bal, &cb);
+        } catch (const std::exception&) {}
+        auto loop_ok = [&](const emit::Coeffs& k, double e) {
+            return std::isfinite(e) && sd::max_abs_pole(sd::closed_loop_analysis(s, k.h).A) < 1.0;
+        };
+        const bool ok1 = loop_ok(cm, e1), ok2 = loop_ok(cb, e2);
+        em = e1;
+        eb = e2;
+        if (ok1 || ok2) {
+            const bool use_modal = ok1 && (!ok2 || e1 <= e2);
+            oc.realization = use_modal ? "modal" : "balanced";
+            co = use_modal ? cm : cb;
+            pick = pref[pi];
+            break;
+        }
+        c.note = "float32-rounded realizations (modal and balanced) give an unstable sampled loop";
+        c.admissible = false;
+        if (pi + 1 == pref.size()) {  // nothing survives rounding: take the first, refused below unless force
+            pick = pref[0];
+            const Candidate& f = oc.candidates[pick];
+            co = std::isfinite(e1) ? cm : emit::round_to_float(f.h, MatrixXd::Zero(f.h.nx(), 2));
+            oc.realization = std::isfinite(e1) ? "modal" : "as designed";
+        }
+    }
+    oc.chosen = pick;
+    {
+        const Candidate& c = oc.candidates[pick];
+        const bool was_pref = std::find(pref.begin(), pref.begin() + static_cast<long>(n_pref), pick) != pref.begin() + static_cast<long>(n_pref);
+        if (was_pref)
+            oc.reason = "lowest order (" + std::to_string(c.order) + ") among candidates that are stable in the sampled loop (also after float32 rounding), within reduction_tol = " +
+                        g6(tol) + " of their path's full-order gamma and of the best full-order gamma (" + g6(best_full) +
+                        "), with force-step torque under tau_max and Nyquist torque component under chatter_limit = " + g6(im.chatter_limit) +
+                        " of the peak; ties broken by gamma";
+        else if (c.fig.stable)
+            oc.reason = c.fig.step_peak_torque_nm <= tmax
+                            ? "no candidate met every criterion (see the notes); relaxing the Nyquist criterion: the lowest order among stable candidates whose force-step torque stays under tau_max and whose gamma is within reduction_tol of the best such gamma (" +
+                                  g6(best_feasible) + "), and whose float32 realization keeps the loop stable"
+                            : "no candidate met every criterion and none keeps the force-step torque under tau_max; emitting the stable candidate with the lowest gamma whose float32 realization keeps the loop stable";
+        else
+            oc.reason = "no candidate has a stable sampled loop";
+    }
+    const Candidate& ch = oc.candidates[pick];
+    oc.float_err_modal = em;
+    oc.float_err_balanced = eb;
+    // --- verification before writing, from the float32 numbers
+    const sd::LoopFigures pre = sd::evaluate(s, co.h, 2.0);
+    if (!pre.stable && !in.force)
+        fail("refusing to emit " + im.name + ": the sampled loop with the float32 coefficients is unstable (max |z| = " +
+             g6(pre.max_abs_pole) + "); rerun with --force to emit anyway");
+    emit::DesignData dd;
+    dd.name = im.name;
+    dd.version = in.version;
+    dd.spec_path = in.spec_path;
+    dd.spec_sha256 = oc.spec_sha256;
+    dd.coeffs = co;
+    dd.kp = s.kp;
+    dd.kv = s.kv;
+    dd.tau_max_nm = im.tau_max_nm;
+    dd.delay_steps = s.delay_steps;
+    oc.emitted_order = ch.h.nx() == 0 ? 0 : static_cast<int>(co.h.nx());
+    const Candidate* fs = full_of("sampled");
+    oc.full_order = fs ? fs->order : (full_of("naive") ? full_of("naive")->order : 0);
+    dd.banner = {"design: " + im.name + ", kind " + im.kind + ", path " + ch.path + ", method " + ch.method + ", order " +
+                     std::to_string(oc.emitted_order) + " (full " + std::to_string(oc.full_order) + "), realization " + oc.realization,
+                 "ts " + g6(s.ts_s) + " s, delay " + std::to_string(s.delay_steps) + " step(s)",
+                 "gamma: continuous opt " + (in.have_continuous ? g6(in.gamma_opt_continuous) : std::string("n/a")) +
+                     ", sampled-data opt " + (oc.gamma_opt_discrete > 0 ? g6(oc.gamma_opt_discrete) : std::string("n/a")) +
+                     ", emitted (float32 in the sampled loop) " + g6(pre.gamma),
+                 "sampled loop: max |z| " + g6(pre.max_abs_pole) + ", S_ff,22(1) " + g6(pre.sff(1, 1)) + ", S_xx,11(1) " + g6(pre.sxx(0, 0))};
+    emit::write_compensator(in.out_dir, dd);
+    const emit::Coeffs back = emit::read_compensator(in.out_dir + "/compensator.c", im.name);
+    if (back.h.A != co.h.A || back.h.B != co.h.B || back.h.C != co.h.C || back.h.D != co.h.D || back.l != co.l)
+        fail("re-read coefficients of " + in.out_dir + "/compensator.c differ from those written");
+    oc.emitted = sd::evaluate(s, back.h, 2.0);
+    const emit::GoldenStats gs = emit::write_golden(in.out_dir, dd);
+    oc.golden_rel_err = gs.rel_err;
+    oc.golden_snr_db = gs.snr_db;
+    oc.golden_tol_rel = gs.tol_rel;
+    oc.golden_tol_snr_db = gs.tol_snr_db;
+    if (oc.emitted.stable) {
+        emit::DcSens dc{oc.emitted.sff, oc.emitted.sfx, oc.emitted.sxx, oc.emitted.sxf, s.ts_s, s.delay_steps};
+        emit::write_sampled_dc(in.out_dir, im.name, dc);
+    }
+    // --- naive reference: its path's own choice (lowest order within tol of its full order)
+    const Candidate* nv = nullptr;
+    if (const Candidate* nf = full_of("naive")) {
+        for (const Candidate& c : oc.candidates)
+            if (c.path == "naive" && c.fig.stable && c.fig.gamma <= (1 + tol) * nf->fig.gamma && (!nv || c.order < nv->order))
+                nv = &c;
+        if (!nv) nv = nf;
+    }
+    Candidate em_c = ch;
+    em_c.fig = oc.emitted;
+    em_c.order = oc.emitted_order;
+    if (oc.emitted.stable)
+        write_plots(in.out_dir, ds, em_c, back.h, fs, nv, oc.emitted.gamma);
+    oc.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    // --- report fields
+    auto& j = oc.json;
+    j.emplace_back("ts_s", num(s.ts_s));
+    j.emplace_back("delay_steps", std::to_string(s.delay_steps));
+    j.emplace_back("compensator_kind", "\"" + im.kind + "\"");
+    j.emplace_back("gamma_opt_discrete", oc.gamma_opt_discrete > 0 ? num(oc.gamma_opt_discrete) : "null");
+    j.emplace_back("gamma_emitted", num(oc.emitted.gamma));
+    j.emplace_back("emitted_max_abs_pole", num(oc.emitted.max_abs_pole));
+    j.emplace_back("emitted_closed_loop_stable", oc.emitted.stable ? "true" : "false");
+    j.emplace_back("emitted_order", std::to_string(oc.emitted_order));
+    j.emplace_back("full_order", std::to_string(oc.full_order));
+    j.emplace_back("emitted_path", "\"" + ch.path + "\"");
+    j.emplace_back("reduction_method", "\"" + ch.method + "\"");
+    j.emplace_back("realization", "\"" + oc.realization + "\"");
+    j.emplace_back("float32_rel_err_modal", num(em));
+    j.emplace_back("float32_rel_err_balanced", num(eb));
+    j.emplace_back("sff22_dc_emitted", num(oc.emitted.stable ? oc.emitted.sff(1, 1) : NAN));
+    j.emplace_back("sxx11_dc_emitted", num(oc.emitted.stable ? oc.emitted.sxx(0, 0) : NAN));
+    j.emplace_back("sff_dc_emitted", mat_json(oc.emitted.sff));
+    j.emplace_back("sfx_dc_emitted", mat_json(oc.emitted.sfx));
+    j.emplace_back("step_force_n", num(oc.emitted.step_force_n));
+    j.emplace_back("step_peak_torque_nm", num(oc.emitted.stable ? oc.emitted.step_peak_torque_nm : NAN));
+    j.emplace_back("step_settling_s", num(oc.emitted.stable ? oc.emitted.step_settling_s : NAN));
+    j.emplace_back("nyquist_chatter", num(oc.emitted.stable ? oc.emitted.nyquist_chatter : NAN));
+    j.emplace_back("nyquist_chatter_torque_nm", num(oc.emitted.stable ? oc.emitted.nyquist_chatter_torque_nm : NAN));
+    j.emplace_back("golden_rel_err", num(gs.rel_err));
+    j.emplace_back("golden_snr_db", num(gs.snr_db));
+    j.emplace_back("hsv_sampled", vec_json(ps.hsv));
+    j.emplace_back("closed_loop_hsv_sampled", vec_json(ps.clhsv));
+    j.emplace_back("hsv_naive", vec_json(pn.hsv));
+    j.emplace_back("closed_loop_hsv_naive", vec_json(pn.clhsv));
+    if (nv) figures_json(j, "naive_", *nv);
+    if (fs) figures_json(j, "sampled_full_", *fs);
+    {
+        std::string a = "[";
+        for (size_t i = 0; i < oc.candidates.size(); ++i) {
+            const Candidate& c = oc.candidates[i];
+            a += std::string(i ? ", " : "") + "{\"path\": \"" + c.path + "\", \"method\": \"" + c.method + "\", \"order\": " +
+                 std::to_string(c.order) + ", \"stable\": " + (c.fig.stable ? "true" : "false") + ", \"max_abs_pole\": " +
+                 num(c.fig.max_abs_pole) + ", \"gamma\": " + num(c.fig.gamma) + ", \"sff22_dc\": " +
+                 num(c.fig.stable ? c.fig.sff(1, 1) : NAN) + ", \"sxx11_dc\": " + num(c.fig.stable ? c.fig.sxx(0, 0) : NAN) +
+                 ", \"step_peak_torque_nm\": " + num(c.fig.stable ? c.fig.step_peak_torque_nm : NAN) +
+                 ", \"step_settling_s\": " + num(c.fig.stable ? c.fig.step_settling_s : NAN) +
+                 ", \"nyquist_chatter\": " + num(c.fig.stable ? c.fig.nyquist_chatter : NAN) +
+                 ", \"nyquist_chatter_torque_nm\": " + num(c.fig.stable ? c.fig.nyquist_chatter_torque_nm : NAN) +
+                 ", \"admissible\": " + (c.admissible ? "true" : "false") + ", \"chosen\": " +
+                 (static_cast<int>(i) == pick ? "true" : "false") + "}";
+        }
+        j.emplace_back("candidates", a + "]");
+    }
+    j.emplace_back("implementation_s", num(oc.time_s));
+    // --- report section
+    std::ostringstream md;
+    md << "## Implementation: the sampled loop (ts = " << g6(s.ts_s) << " s, delay " << s.delay_steps << " step(s))\n\n";
+    md << "| | gamma (weighted norm) | max abs pole | order | S_ff,22(DC) | S_xx,11(DC) | step peak torque (N m) | settling (s) | Nyquist chatter (m/s^2) | Nyquist torque (N m) |\n";
+    md << "|---|---|---|---|---|---|---|---|---|---|\n";
+    if (in.have_continuous) md << "| continuous optimum (s-plane, synthesis) | " << g6(in.gamma_opt_continuous) << " | | | | | | | | |\n";
+    if (oc.gamma_opt_discrete > 0) md << "| sampled-data optimum (gamma_opt_discrete) | " << g6(oc.gamma_opt_discrete) << " | | | | | | | | |\n";
+    auto row = [&](const std::string& label, const sd::LoopFigures& f, int order) {
+        md << "| " << label << " | " << g6(f.gamma) << " | " << g6(f.max_abs_pole) << " | " << order << " | "
+           << (f.stable ? g6(f.sff(1, 1)) : "-") << " | " << (f.stable ? g6(f.sxx(0, 0)) : "-") << " | "
+           << (f.stable ? g6(f.step_peak_torque_nm) : "-") << " | " << (f.stable ? g6(f.step_settling_s) : "-") << " | "
+           << (f.stable ? g6(f.nyquist_chatter) : "-") << " | " << (f.stable ? g6(f.nyquist_chatter_torque_nm) : "-") << " |\n";
+    };
+    row("**emitted** (float32, re-read): " + ch.path + " " + ch.method, oc.emitted, oc.emitted_order);
+    if (fs) row("sampled-data design, full order", fs->fig, fs->order);
+    if (const Candidate* nf = full_of("naive")) row("continuous path, full order, Tustin", nf->fig, nf->order);
+    if (nv && nv != full_of("naive")) row("continuous path, its own reduction (naive_*)", nv->fig, nv->order);
+    md << "\n**Emitted:** " << ch.path << " / " << ch.method << " / order " << oc.emitted_order << ", realization "
+       << oc.realization << " (float32 relative error: modal " << g6(em) << ", balanced " << g6(eb)
+       << "; the smaller is emitted). Why: " << oc.reason << ".\n\n";
+    auto hsv_md = [&](const char* label, const VectorXd& v) {
+        if (v.size() == 0) return;
+        md << "- " << label << ":";
+        for (Eigen::Index i = 0; i < v.size(); ++i) md << " " << g6(v(i));
+        md << "\n";
+    };
+    md << "Hankel singular values (kept: the first emitted_order of the method used):\n\n";
+    hsv_md("sampled-data H_d, open loop (stable part)", ps.hsv);
+    hsv_md("sampled-data H_d, closed-loop weighted", ps.clhsv);
+    hsv_md("continuous H, open loop (stable part)", pn.hsv);
+    hsv_md("continuous H, closed-loop weighted", pn.clhsv);
+    md << "\nAll candidates, each measured in the sampled loop (" << oc.candidates.size() << "):\n\n";
+    md << "| path | method | order | stable | max abs pole | gamma | S_ff,22(DC) | S_xx,11(DC) | peak torque | settling | Nyquist chatter | Nyquist torque | admissible / note |\n";
+    md << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (size_t i = 0; i < oc.candidates.size(); ++i) {
+        const Candidate& c = oc.candidates[i];
+        const auto& f = c.fig;
+        md << "| " << c.path << " | " << c.method << " | " << c.order << " | " << (f.stable ? "yes" : "no") << " | "
+           << g6(f.max_abs_pole) << " | " << g6(f.gamma) << " | " << (f.stable ? g6(f.sff(1, 1)) : "-") << " | "
+           << (f.stable ? g6(f.sxx(0, 0)) : "-") << " | " << (f.stable ? g6(f.step_peak_torque_nm) : "-") << " | "
+           << (f.stable ? g6(f.step_settling_s) : "-") << " | " << (f.stable ? g6(f.nyquist_chatter) : "-") << " | "
+           << (f.stable ? g6(f.nyquist_chatter_torque_nm) : "-") << " | "
+           << (static_cast<int>(i) == pick ? "**chosen**" : (c.admissible ? "admissible" : c.note)) << " |\n";
+    }
+    md << "\nGolden vectors: float32 recursion vs double convolution, max relative error " << g6(gs.rel_err) << ", SNR "
+       << g6(gs.snr_db) << " dB (recommended tolerance " << g6(gs.tol_rel) << ", " << g6(gs.tol_snr_db) << " dB).\n\n";
+    if (oc.emitted.stable)
+        md << "![compensator Bode](impl_bode_compensator.png)\n\n![sampled-loop sensitivities](impl_sensitivity.png)\n\n"
+              "![force step](impl_force_step.png)\n\n";
+    md << "Implementation stages took " << g6(oc.time_s) << " s.\n";
+    oc.markdown = md.str();
+    return oc;
+}
+
+}  // namespace hc::impl

@@ -1,0 +1,81 @@
+// implementation.hpp: hinfgen's implementation stages (issue 4), run after synthesis:
+//   1. the sampled-data design at [implementation] ts_s / delay_steps: the discrete generalized
+//      plant of the loop that runs (codegen/sampled), mapped to the w-plane, solved by the
+//      standard-problem solver handed in, mapped back (H_d);
+//   2. the paper's continuous path: the continuous H, reduced, Tustin, in the same sampled loop;
+//   3. order reduction of both (balanced truncation, DC-matched balanced SPA, closed-loop
+//      balancing), each candidate measured in the sampled loop;
+//   4. the choice: lowest order that is stable, within reduction_tol of its path's full-order
+//      gamma and of the sampled optimum, whose force-step torque stays under tau_max and whose
+//      Nyquist torque component stays under chatter_limit of the peak torque;
+//   5. emission (codegen/emit) of the chosen one in the realization with the smaller measured
+//      float32 error, re-reading of the emitted numbers, verification from them, golden vectors,
+//      sampled_dc.toml, report fields, report section and plots.
+// A compensator whose sampled loop (from the emitted numbers) is unstable is refused unless force.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "codegen/lib/state_space.hpp"
+#include "codegen/sampled/impl_spec.hpp"
+#include "codegen/sampled/sampled_loop.hpp"
+
+namespace hc::impl {
+
+// Solves the continuous standard problem for the w-plane plant (inputs [w; u], outputs [z; y],
+// nmeas = ncon = 2): returns gamma_opt and the controller u = K y.
+struct WplaneSolution {
+    double gamma_opt = 0.0;
+    StateSpace k;
+};
+using WplaneSolver = std::function<WplaneSolution(const StateSpace& pw, int nmeas, int ncon)>;
+
+struct Inputs {
+    std::string spec_path, out_dir, version = "0";
+    bool force = false;
+    bool have_continuous = false;  // the continuous design from synthesis
+    StateSpace h_continuous;       // H(s) of eq 10 (e -> y), may be unstable
+    double gamma_opt_continuous = 0.0;
+    WplaneSolver solver;           // empty: no sampled design (continuous path only)
+};
+
+struct Candidate {
+    std::string path;    // "sampled", "naive" (continuous, reduced, Tustin) or "constant"
+    std::string method;  // "full", "bt", "bsp", "clbt", "gain"
+    int order = 0;
+    StateSpace h;        // discrete, double precision
+    sd::LoopFigures fig;
+    bool admissible = false;
+    std::string note;    // why not admissible
+};
+
+struct Outcome {
+    sd::DesignSpec spec;
+    std::string spec_sha256;
+    double gamma_opt_discrete = 0.0;  // 0 if no sampled design
+    std::vector<Candidate> candidates;
+    int chosen = -1;
+    std::string reason;
+    Eigen::VectorXd hsv_sampled, hsv_naive, clhsv_sampled, clhsv_naive;
+    std::string realization;           // "modal" or "balanced"
+    double float_err_modal = 0, float_err_balanced = 0;
+    sd::LoopFigures emitted;           // from the re-read float32 coefficients
+    int emitted_order = 0, full_order = 0;
+    double golden_rel_err = 0, golden_snr_db = 0, golden_tol_rel = 0, golden_tol_snr_db = 0;
+    double time_s = 0.0;
+    std::vector<std::pair<std::string, std::string>> json;  // report.json fields (JSON values)
+    std::string markdown;                                   // report.md section
+};
+
+// Runs everything and writes DIR/compensator.{h,c}, compensator_golden.{h,c}, sampled_dc.toml,
+// implementation plots (*.png via gnuplot) and their data. Throws with a message on failure.
+Outcome run_implementation(const Inputs& in);
+
+// Hogan-style impedance gain for the baseline: the constant h with which the contact dynamics
+// s^2 + kv s + (kp + h k_E) of axis i has damping ratio zeta (eq 2 with H = h, E = k_E).
+double impedance_gain(double kp, double kv, double stiffness, double zeta);
+
+}  // namespace hc::impl

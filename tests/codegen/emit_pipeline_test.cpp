@@ -1,0 +1,147 @@
+// emit_pipeline_test.cpp: the implementation stages end to end on the paper's example at 1 ms
+// with one step of delay, against properties that must hold (not against earlier output).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include "codegen/emit/emit.hpp"
+#include "codegen/emit/implementation.hpp"
+#include "codegen/sampled/dsys.hpp"
+#include "codegen/sampled/sampled_loop.hpp"
+#include "codegen/emit/wplane_solver.hpp"
+
+using namespace hc;
+
+static std::string outdir(const std::string& tag) {
+    const char* b = std::getenv("BUILD");
+    const std::string d = std::string(b ? b : "build") + "/test-tmp/pipeline_" + tag;
+    if (std::system(("rm -rf " + d + " && mkdir -p " + d).c_str()) != 0) throw std::runtime_error("mkdir " + d);
+    return d;
+}
+
+static impl::WplaneSolver solver() { return impl::make_wplane_solver(1e-6, 1e-3); }
+
+static impl::Inputs paper_inputs(const std::string& spec, const std::string& dir) {
+    impl::Inputs in;
+    in.spec_path = spec;
+    in.out_dir = dir;
+    in.version = "test";
+    in.solver = solver();
+    // the continuous path: H(s) for the same loop without hold and delay
+    const sd::DesignSpec ds = sd::read_design_spec(spec);
+    const impl::WplaneSolution rc = impl::continuous_design(ds.loop);
+    in.have_continuous = true;
+    in.h_continuous = rc.k;
+    in.gamma_opt_continuous = rc.gamma_opt;
+    return in;
+}
+
+class Paper : public ::testing::Test {
+  protected:
+    static void SetUpTestSuite() {
+        dir_ = new std::string(outdir("paper"));
+        oc_ = new impl::Outcome(impl::run_implementation(paper_inputs("tests/codegen/emit_specs/paper_1ms.toml", *dir_)));
+    }
+    static void TearDownTestSuite() {
+        delete oc_;
+        delete dir_;
+    }
+    static impl::Outcome* oc_;
+    static std::string* dir_;
+};
+impl::Outcome* Paper::oc_ = nullptr;
+std::string* Paper::dir_ = nullptr;
+
+TEST_F(Paper, EmittedLoopIsStableAndNoBetterThanTheOptimum) {
+    const impl::Outcome& oc = *oc_;
+    EXPECT_TRUE(oc.emitted.stable);
+    EXPECT_LT(oc.emitted.max_abs_pole, 1.0);
+    ASSERT_GT(oc.gamma_opt_discrete, 0.0);
+    // no compensator beats the sampled-data optimum, and every one is >= |W1f,22(inf)| = 0.1
+    // (the ZOH double integrator's zero at z = -1 fixes the force row there)
+    EXPECT_GE(oc.emitted.gamma, oc.gamma_opt_discrete * (1 - 1e-4));
+    EXPECT_GE(oc.gamma_opt_discrete, 0.1 * (1 - 1e-6));
+    // the choice keeps the force-step torque under the spec's limit (150 N m) and is the one the
+    // report names; every sampled-path reduction below order 6 by plain truncation is unstable
+    EXPECT_LE(oc.emitted.step_peak_torque_nm, 150.0);
+    EXPECT_TRUE(oc.candidates[oc.chosen].fig.stable);
+    for (const auto& c : oc.candidates)
+        if (c.path == "sampled" && c.method == "bt" && c.order < 6) { EXPECT_FALSE(c.fig.stable) << "bt order " << c.order; }
+    std::cout << "gamma_opt_discrete " << oc.gamma_opt_discrete << ", gamma_emitted " << oc.emitted.gamma
+              << ", order " << oc.emitted_order << "/" << oc.full_order << ", method "
+              << oc.candidates[oc.chosen].path << "/" << oc.candidates[oc.chosen].method << ", " << oc.realization
+              << ", time " << oc.time_s << " s\n";
+}
+
+TEST_F(Paper, SampledDcMatchesEq9FromTheEmittedDcGain) {
+    // at z = 1 the ZOH loop equals the continuous one at s = 0: S_ff = (I + E Kp^-1 H(1))^-1
+    const emit::Coeffs k = emit::read_compensator(*dir_ + "/compensator.c", "paper_1ms");
+    const Eigen::Matrix2d h1 = sd::dc_gain(k.h);
+    const Eigen::Matrix2d E = Eigen::Matrix2d::Identity() * 1e5, Kp = Eigen::Matrix2d::Identity() * 400.0;
+    const Eigen::Matrix2d sff = (Eigen::Matrix2d::Identity() + E * Kp.inverse() * h1).inverse();
+    EXPECT_LT((sff - oc_->emitted.sff).norm(), 1e-6 * std::max(1.0, sff.norm())) << sff << "\nvs\n" << oc_->emitted.sff;
+    const std::string toml = emit::read_file(*dir_ + "/sampled_dc.toml");
+    EXPECT_NE(toml.find("sff22_dc_emitted = "), std::string::npos);
+    EXPECT_NE(toml.find("delay_steps = 1"), std::string::npos);
+}
+
+TEST_F(Paper, ReportHasTheIssueFields) {
+    for (const char* key : {"ts_s", "delay_steps", "gamma_opt_discrete", "gamma_emitted", "emitted_max_abs_pole",
+                            "emitted_order", "full_order", "reduction_method", "sff22_dc_emitted", "sxx11_dc_emitted",
+                            "step_peak_torque_nm", "step_settling_s", "nyquist_chatter", "naive_gamma",
+                            "naive_step_peak_torque_nm", "naive_nyquist_chatter", "candidates"}) {
+        bool found = false;
+        for (const auto& kv : oc_->json) found = found || kv.first == key;
+        EXPECT_TRUE(found) << key;
+    }
+    for (const char* f : {"/compensator.h", "/compensator.c", "/compensator_golden.h", "/compensator_golden.c",
+                          "/sampled_dc.toml", "/impl_bode_compensator.png", "/impl_sensitivity.png", "/impl_force_step.png"})
+        EXPECT_NO_THROW(emit::read_file(*dir_ + f)) << f;
+}
+
+TEST_F(Paper, SameSpecGivesByteIdenticalC) {
+    const std::string d2 = outdir("paper_again");
+    impl::run_implementation(paper_inputs("tests/codegen/emit_specs/paper_1ms.toml", d2));
+    for (const char* f : {"/compensator.h", "/compensator.c", "/compensator_golden.h", "/compensator_golden.c", "/sampled_dc.toml"})
+        EXPECT_EQ(emit::read_file(*dir_ + f), emit::read_file(d2 + f)) << f;
+}
+
+TEST(Pipeline, ConstantBaselineRunsTheSameVerification) {
+    const std::string d = outdir("baseline");
+    impl::Inputs in;
+    in.spec_path = "codegen/specs/impedance_baseline.toml";
+    in.out_dir = d;
+    const impl::Outcome oc = impl::run_implementation(in);
+    ASSERT_TRUE(oc.emitted.stable);
+    // eq 9 at DC with H = h: S_ff = kp / (kp + h k_E)
+    const double h = static_cast<double>(4.1633e-3f);
+    EXPECT_NEAR(oc.emitted.sff(1, 1), 400.0 / (400.0 + h * 1e5), 1e-9);
+    EXPECT_EQ(oc.emitted_order, 0);
+    // the gain is what Hogan-style damping 0.7 gives
+    EXPECT_NEAR(impl::impedance_gain(400, 40, 1e5, 0.7), 4.1633e-3, 1e-7);
+}
+
+TEST(Pipeline, RefusesUnstableUnlessForced) {
+    const std::string d = outdir("unstable");
+    const std::string spec = d + "/unstable.toml";
+    std::string text = emit::read_file("codegen/specs/impedance_baseline.toml");
+    auto sub = [&](const std::string& a, const std::string& b) { text.replace(text.find(a), a.size(), b); };
+    sub("name = \"impedance_baseline\"", "name = \"too_stiff\"");
+    sub("gain_m_per_s2_per_n = [4.1633e-3, 4.1633e-3]", "gain_m_per_s2_per_n = [1.0, 1.0]");
+    emit::write_file(spec, text);
+    impl::Inputs in;
+    in.spec_path = spec;
+    in.out_dir = d;
+    try {
+        impl::run_implementation(in);
+        FAIL() << "expected a refusal";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("refusing to emit"), std::string::npos) << e.what();
+    }
+    in.force = true;
+    const impl::Outcome oc = impl::run_implementation(in);
+    EXPECT_FALSE(oc.emitted.stable);
+    EXPECT_NO_THROW(emit::read_file(d + "/compensator.c"));
+}
