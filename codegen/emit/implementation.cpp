@@ -274,6 +274,15 @@ Outcome run_implementation(const Inputs& in) {
             oc.gamma_opt_discrete = sol.gamma_opt;
             StateSpace hd = sd::from_wplane(sol.k, s.ts_s);
             ps = add_path("sampled", hd, ds, oc.candidates);
+            // the same design with the torque weight rho raised 100x: it penalizes the Nyquist
+            // component of the command that the force cannot see; judged with the spec's weights
+            try {
+                sd::LoopSpec s2 = s;
+                s2.rho *= 100.0;
+                const WplaneSolution sol2 = in.solver(sd::to_wplane(sd::generalized_plant(s2)), 2, 2);
+                add_path("sampled_rho100", sd::from_wplane(sol2.k, s.ts_s), ds, oc.candidates);
+            } catch (const std::exception&) {
+            }
         }
         if (in.have_continuous) pn = add_path("naive", in.h_continuous, ds, oc.candidates);
         if (oc.candidates.empty()) fail("no design: neither a sampled-data solver nor a continuous design was given");
