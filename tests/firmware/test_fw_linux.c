@@ -196,6 +196,37 @@ static void closed_loop(const char *ifname)
     assert_non_null(strstr(out, "fw-linux: steps 3000 samples 3000 missed 0"));
 }
 
+/* Realtime mode without a plant: 200 steps at 1 ms deadlines, each without data (DISABLED, so
+ * nothing latches), the SCHED_FIFO/mlockall outcome stated, counters printed, exit 0. */
+static void test_realtime_runs(void **state)
+{
+    (void)state;
+    int sv[2];
+    assert_int_equal(0, socketpair(AF_UNIX, SOCK_SEQPACKET, 0, sv));
+    char fdarg[16];
+    snprintf(fdarg, sizeof fdarg, "%d", sv[1]);
+    char *argv[] = {prog, "--fd", fdarg, "--realtime", "--design", "test_gain", "--max-steps", "200",
+                    NULL};
+    pid_t pid;
+    int ofd;
+    run_capture(argv, sv[1], NULL, 0, &pid, &ofd);
+    close(sv[1]);
+    int st;
+    waitpid(pid, &st, 0);
+    char out[8192];
+    const ssize_t r = pread(ofd, out, sizeof out - 1, 0);
+    out[r > 0 ? r : 0] = '\0';
+    close(ofd);
+    close(sv[0]);
+    print_message("%s", out);
+    assert_true(WIFEXITED(st));
+    EXPECT_EQ(0, WEXITSTATUS(st));
+    assert_non_null(strstr(out, "SCHED_FIFO"));
+    assert_non_null(strstr(out, "mlockall"));   /* "memory locked (mlockall)" or "not permitted" */
+    assert_non_null(strstr(out, "fw-linux: steps 200 samples 0 missed 200"));
+    assert_non_null(strstr(out, "fw-linux: mode 0 fault 0 (NONE)"));
+}
+
 static void test_lockstep_closed_loop(void **state)
 {
     (void)state;
@@ -226,6 +257,7 @@ int main(int argc, char **argv)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_missing_interface),
         cmocka_unit_test(test_cli_errors),
+        cmocka_unit_test(test_realtime_runs),
         cmocka_unit_test(test_lockstep_closed_loop),
         cmocka_unit_test(test_lockstep_closed_loop_vcan),
     };
