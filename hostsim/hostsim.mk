@@ -81,9 +81,9 @@ HIL_FW    := $(filter $(BIN)/fw-linux,$(ALL_TARGETS))
 HIL_DEPS   = $(BIN)/hostsim $(BIN)/hiltable $(HIL_FW) $(if $(DESIGNS),gen)
 .PHONY: hil hil-demo
 hil: $(HIL_DEPS)
-	$(Q)BIN=$(BIN) hostsim/hil/hil.sh $(SCENARIO)$(if $(DESIGN),:$(DESIGN))
+	$(Q)BIN=$(BIN) hostsim/hil/hil.sh --out-root $(BUILD)/hil $(SCENARIO)$(if $(DESIGN),:$(DESIGN))
 hil-demo: $(HIL_DEPS)
-	$(Q)BIN=$(BIN) hostsim/hil/hil.sh --demo --check
+	$(Q)BIN=$(BIN) hostsim/hil/hil.sh --out-root $(BUILD)/hil --demo --check
 
 # The lockstep HIL assertions run in `make test` once the firmware (fw-linux) and the
 # generated designs exist.

@@ -186,7 +186,15 @@ int run(const Args &a) {
     hc_can_link_close(&link);
 
     write_csv(a.out + "/timeseries.csv", rec);
-    const hc::sim::Figures f = hc::sim::compute_figures(sc, rec);
+    if (!res.controller_answered && res.startup_resends > 0)
+        std::fprintf(stderr, "hostsim: the controller never answered step 0 (%ld re-sends)\n", res.startup_resends);
+    hc::sim::Figures f;
+    std::string figures_error;
+    try {
+        f = hc::sim::compute_figures(sc, rec);
+    } catch (const std::exception &e) {
+        figures_error = e.what();
+    }
     const hc::sim::Targets hold = [&] {
         hc::sim::Timeline tl(sc.setpoints, sc.control_step_s, sc.start_tip_m);
         return tl.at(std::lround(sc.figures.hold_end_s / sc.control_step_s) - 1);
@@ -211,6 +219,9 @@ int run(const Args &a) {
     j.str("design", design);
     j.str("mode", a.mode);
     j.str("controller", a.controller);
+    j.boolean("aborted", res.aborted);
+    j.boolean("controller_answered_step0", res.controller_answered);
+    j.str("figures_error", figures_error);
     j.num("stiffness_n_per_m", sc.surface.stiffness_n_per_m);
     j.num("contact_time_s", f.contact_time_s);
     j.num("bounces_after_first_contact", static_cast<double>(f.bounces_after_first_contact));
@@ -252,6 +263,10 @@ int run(const Args &a) {
                 f.x_tracking_rms_m, static_cast<unsigned long long>(port.stats().frames_sent),
                 static_cast<unsigned long long>(lost), static_cast<unsigned long long>(crc),
                 res.deadline_misses, wall_s);
+    if (res.aborted || !figures_error.empty()) {
+        std::fprintf(stderr, "hostsim: run incomplete%s%s\n", figures_error.empty() ? "" : ": ", figures_error.c_str());
+        return 1;
+    }
     return 0;
 }
 

@@ -55,7 +55,14 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
             ++res.startup_resends;
         }
         while (next_cmd < sc.setpoints.size() && timeline.step_of(next_cmd) <= 0) ++next_cmd;
+        res.controller_answered = first_wait == TorqueWait::kGot;
+        if (!res.controller_answered && opt.startup_wait_s > 0.0) {
+            std::fprintf(stderr, "hostsim: no controller answered step 0 within %.1f s\n", opt.startup_wait_s);
+            res.aborted = true;
+            return res;
+        }
     }
+    long miss_run = 0;
     const int64_t t0_ns = now_ns();
 
     for (long k = 0; k < n_steps; ++k) {
@@ -109,8 +116,10 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
             r.mode = ans.mode;
             r.saturated = ans.saturated != 0;
             tau_apply = tau_last;
+            miss_run = 0;
         } else {
             ++res.deadline_misses;
+            ++miss_run;
             ++steps_since_answer;
             if (steps_since_answer >= watchdog_steps) {
                 tau_apply = {0.0, 0.0};
@@ -121,6 +130,12 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
         }
         sink(r);
         ++res.steps;
+        if (opt.lockstep && opt.max_consecutive_misses > 0 && miss_run >= opt.max_consecutive_misses) {
+            res.aborted = true;
+            std::fprintf(stderr, "hostsim: %ld consecutive steps unanswered at t = %.3f s: ending the run\n",
+                         miss_run, r.t_s);
+            break;
+        }
         if (opt.progress) {
             const int pct = static_cast<int>(100 * (k + 1) / n_steps);
             if (pct / 10 != last_pct / 10) {

@@ -51,8 +51,11 @@ struct LoopOptions {
     bool progress = false;            // print progress to stderr on long runs
     // Start-up: step 0 (its commands and sensor frames) is re-sent every 1 s until the
     // controller answers it, for up to this long, so a controller still starting is not a
-    // deadline miss. 0: send once.
+    // deadline miss; no answer by then ends the run (aborted) before step 0. 0: send once.
     double startup_wait_s = 0.0;
+    // Lockstep: end the run after this many consecutive misses (a dead controller would
+    // otherwise cost a timeout per remaining step). 0: never.
+    long max_consecutive_misses = 50;
 };
 
 // One control step's record (t_k sample and what happened over [t_k, t_k+1)).
@@ -77,6 +80,8 @@ struct LoopResult {
     long deadline_misses = 0;
     long watchdog_zeroed_steps = 0;
     long startup_resends = 0;      // times step 0 was re-sent while the controller started
+    bool controller_answered = false;  // step 0 was answered
+    bool aborted = false;          // ended early: max_consecutive_misses in lockstep
     double contact_tip_z_m = 0.0;  // x_o in z
 };
 

@@ -15,9 +15,9 @@ using namespace hc::sim;
 namespace {
 Scenario paper() { return load_scenario("hostsim/scenarios/paper_contact.toml"); }
 
-std::vector<StepRecord> run(const Scenario &sc, hc::test::InProcessPort &port, LoopResult *res) {
+std::vector<StepRecord> run(const Scenario &sc, hc::test::InProcessPort &port, LoopResult *res,
+                            LoopOptions opt = LoopOptions{}) {
     std::vector<StepRecord> rec;
-    LoopOptions opt;
     *res = run_plant(sc, port, opt, [&](const StepRecord &r) { rec.push_back(r); });
     return rec;
 }
@@ -65,9 +65,28 @@ TEST(PlantLoop, MissingAnswersAreCountedHeldAndZeroedByTheWatchdog) {
     EXPECT_EQ(res.watchdog_zeroed_steps, 0);  // a single miss is held, not zeroed
     hc::test::InProcessPort dead;
     dead.drop_every = 1;  // never answers
-    run(sc, dead, &res);
+    LoopOptions keep_going;
+    keep_going.max_consecutive_misses = 0;
+    run(sc, dead, &res, keep_going);
     EXPECT_EQ(res.deadline_misses, 200);
     EXPECT_EQ(res.watchdog_zeroed_steps, 200 - 19);  // 20 ms watchdog at 1 ms
+    EXPECT_FALSE(res.aborted);
+    EXPECT_FALSE(res.controller_answered);
+}
+
+// A dead controller in lockstep ends the run after max_consecutive_misses steps instead of
+// costing a timeout per remaining step.
+TEST(PlantLoop, LockstepEndsAfterTooManyConsecutiveMisses) {
+    Scenario sc = paper();
+    hc::test::InProcessPort dead;
+    dead.drop_every = 1;
+    LoopOptions opt;
+    opt.max_consecutive_misses = 30;
+    LoopResult res;
+    const auto rec = run(sc, dead, &res, opt);
+    EXPECT_TRUE(res.aborted);
+    EXPECT_EQ(res.steps, 30);
+    EXPECT_EQ(rec.size(), 30u);
 }
 
 // The torque answering step k acts over [t_k+1, t_k+2): a port that answers a torque only to
@@ -115,4 +134,18 @@ TEST(PlantLoop, RealtimeStepsAtTheControlPeriod) {
     EXPECT_EQ(n, 50);
     EXPECT_EQ(res.deadline_misses, 0);
     EXPECT_GE(wall, 0.049) << "realtime steps ran faster than the control period";
+}
+
+// With a start-up wait, a controller that never answers step 0 ends the run before it starts.
+TEST(PlantLoop, NoControllerAtStartUpEndsTheRunAtOnce) {
+    Scenario sc = paper();
+    hc::test::InProcessPort dead;
+    dead.drop_every = 1;
+    LoopOptions opt;
+    opt.startup_wait_s = 0.01;
+    LoopResult res;
+    const auto rec = run(sc, dead, &res, opt);
+    EXPECT_TRUE(res.aborted);
+    EXPECT_FALSE(res.controller_answered);
+    EXPECT_EQ(rec.size(), 0u);
 }
