@@ -138,11 +138,16 @@ int run(const Args &a) {
         if (r < 0) throw std::runtime_error(a.bus_log + ": cannot write the bus log: " + std::strerror(-r));
     }
     uint64_t logged = 0;
-    auto drain = [&](int timeout_ms) {
+    // Drains what is queued, waiting at most linger_ms in all for frames still on their way
+    // (bounded: the controller keeps sending heartbeats while idle).
+    auto drain = [&](int linger_ms) {
         if (!logging) return;
+        const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(linger_ms);
         hc_can_frame f;
         int64_t t_ns;
-        while (hc_can_link_recv(&logl, &f, &t_ns, timeout_ms) == 1) {
+        for (;;) {
+            const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now()).count();
+            if (hc_can_link_recv(&logl, &f, &t_ns, left > 0 ? static_cast<int>(left) : 0) != 1) break;
             hc_candump_write(&blog, t_ns, &f);
             ++logged;
         }
