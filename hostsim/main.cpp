@@ -204,11 +204,15 @@ int run(const Args &a) {
         hc::sim::Timeline tl(sc.setpoints, sc.control_step_s, sc.start_tip_m);
         return tl.at(std::lround(sc.figures.hold_end_s / sc.control_step_s) - 1);
     }();
-    double predicted = NAN;
+    double predicted = NAN, predicted_true_xo = NAN;
     std::string dc_path = a.sampled_dc.empty() ? "build/gen/" + design + "/sampled_dc.toml" : a.sampled_dc;
     struct stat st;
     if (stat(dc_path.c_str(), &st) == 0) {
-        predicted = hc::sim::predict_force_ss_error_z(hc::sim::load_sampled_dc(dc_path), hold, res.contact_tip_z_m);
+        const hc::sim::SampledDc dc = hc::sim::load_sampled_dc(dc_path);
+        // Eq 8 in the controller's coordinates: it sees the surface where the quantized joint
+        // angles put it (x_o + offset); the same with the true x_o is reported beside it.
+        predicted = hc::sim::predict_force_ss_error_z(dc, hold, res.contact_tip_z_m + f.seen_offset_z_m);
+        predicted_true_xo = hc::sim::predict_force_ss_error_z(dc, hold, res.contact_tip_z_m);
     } else {
         std::fprintf(stderr, "hostsim: %s not found: no eq 8 prediction (run `make gen`)\n", dc_path.c_str());
         dc_path.clear();
@@ -237,6 +241,8 @@ int run(const Args &a) {
     j.num("force_ss_error_n", f.force_ss_error_n);
     j.num("predicted_force_ss_error_n", predicted);
     j.str("prediction_source", dc_path);
+    j.num("predicted_force_ss_error_true_xo_n", predicted_true_xo);
+    j.num("controller_view_offset_z_m", f.seen_offset_z_m);
     j.num("hold_fd_z_n", hold.f_n[1]);
     j.num("hold_zd_m", hold.x_m[1]);
     j.num("contact_tip_z_m", res.contact_tip_z_m);

@@ -73,6 +73,26 @@ void CanPort::send_command(const hc::sim::SetpointCmd &c) {
     }
 }
 
+hc::sim::SensorSample CanPort::as_received(const hc::sim::SensorSample &s) const {
+    hc_msg_sensor_a a{};
+    hc_msg_sensor_b b{};
+    for (int i = 0; i < 2; ++i) {
+        a.q_rad[i] = static_cast<float>(s.q_rad[i]);
+        a.f_n[i] = static_cast<float>(s.f_n[i]);
+        b.qd_rad_s[i] = static_cast<float>(s.qd_rad_s[i]);
+    }
+    hc_can_frame f[2];
+    hc::sim::SensorSample r = s;
+    if (hc_can_pack_sensor(&a, &b, f) > 0 && hc_can_unpack_sensor(&f[0], &f[1], &a, &b) == 0) {
+        for (int i = 0; i < 2; ++i) {
+            r.q_rad[i] = a.q_rad[i];
+            r.f_n[i] = a.f_n[i];
+            r.qd_rad_s[i] = b.qd_rad_s[i];
+        }
+    }
+    return r;
+}
+
 void CanPort::send_sensors(uint8_t seq, const hc::sim::SensorSample &s) {
     hc_msg_sensor_a a{};
     hc_msg_sensor_b b{};

@@ -45,6 +45,8 @@ class CanPort : public hc::sim::ControllerPort {
     // Waits up to timeout_s for any valid frame from the controller (its heartbeat shows it is
     // listening). Returns true when one came.
     bool wait_controller(double timeout_s);
+    // Packs and unpacks the sample: what the controller receives.
+    hc::sim::SensorSample as_received(const hc::sim::SensorSample &s) const override;
     // Sends a mode command (hc_mode_cmd).
     void send_mode(uint8_t cmd);
 

@@ -76,18 +76,20 @@ Figures compute_figures(const Scenario &sc, const std::vector<StepRecord> &rec) 
     }
     // Force figures over [first touch, hold end]; final = mean over the last part of the hold.
     const double ss_begin = w.hold_end_s - w.ss_fraction * (w.hold_end_s - w.hold_begin_s);
-    double sum_abs = 0.0, sum_err = 0.0;
+    double sum_abs = 0.0, sum_err = 0.0, sum_off = 0.0;
     long n = 0;
     for (const StepRecord &r : rec) {
         if (r.t_s >= ss_begin && r.t_s < w.hold_end_s) {
             sum_abs += std::fabs(r.truth.f_n[1]);
             sum_err += r.targets.f_n[1] - r.sensed.f_n[1];
+            sum_off += r.tip_seen_m[1] - r.truth.tip_m[1];
             ++n;
         }
     }
     if (n == 0) throw std::runtime_error(sc.source_path + ": [figures] hold_s leaves no samples to average");
     f.force_final_n = sum_abs / static_cast<double>(n);
     f.force_ss_error_n = sum_err / static_cast<double>(n);
+    f.seen_offset_z_m = sum_off / static_cast<double>(n);
     double last_out = -1.0;
     for (const StepRecord &r : rec) {
         if (r.t_s + sc.control_step_s < f.contact_time_s || r.t_s >= w.hold_end_s) continue;

@@ -34,6 +34,9 @@ struct Figures {
     double force_ss_error_n = 0.0;       // mean (f_d,z - f_s,z) over the last part of the hold
     double x_tracking_rms_m = 0.0;       // rms (x_d - x) during the slide
     double max_penetration_m = 0.0;
+    // Mean (seen - true) tip height over the steady-state window: the offset of the surface in
+    // the controller's coordinates caused by the wire's angle resolution (1e-5 rad).
+    double seen_offset_z_m = 0.0;
     long steps = 0;
 };
 

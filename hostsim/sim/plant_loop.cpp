@@ -39,6 +39,7 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
     first.truth = world.state();
     first.sensed = sensors.sample(first.truth);
     first.targets = timeline.at(0);
+    first.tip_seen_m = forward_kinematics(sc.arm, port.as_received(first.sensed).q_rad);
     TorqueAnswer first_ans;
     TorqueWait first_wait = TorqueWait::kMissed;
     {
@@ -86,6 +87,7 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
             r.truth = world.state();
             r.sensed = sensors.sample(r.truth);
             r.targets = timeline.at(k);
+            r.tip_seen_m = forward_kinematics(sc.arm, port.as_received(r.sensed).q_rad);
             const uint8_t seq = static_cast<uint8_t>(k & 15);
             port.send_sensors(seq, r.sensed);
             w = port.wait_torque(seq, opt.lockstep, opt.lockstep_timeout_s,

@@ -42,6 +42,9 @@ class ControllerPort {
     // Realtime: collect until the absolute wall deadline (CLOCK_MONOTONIC ns) for seq.
     virtual TorqueWait wait_torque(uint8_t seq, bool lockstep, double timeout_s,
                                    int64_t deadline_ns, TorqueAnswer *out) = 0;
+    // The sample exactly as the controller receives it (after the wire's fixed-point
+    // resolution); identity unless the port quantizes.
+    virtual SensorSample as_received(const SensorSample &s) const { return s; }
 };
 
 struct LoopOptions {
@@ -64,6 +67,7 @@ struct StepRecord {
     double t_s = 0.0;
     ArmState truth;            // at t_k
     SensorSample sensed;       // sent at t_k
+    Vec2 tip_seen_m{};         // the tip by the planar kinematics of the q the controller received
     Targets targets;           // x_d, f_d in force at step k (timeline.hpp)
     Vec2 tau_applied_nm{};     // over [t_k, t_k+1)
     bool answered = false;     // torque for seq k arrived in time

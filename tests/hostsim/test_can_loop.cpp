@@ -74,9 +74,16 @@ TEST(CanLoop, DoubleOverFramesRegulatesToTheClosedForm) {
     const Figures f = compute_figures(sc, r.rec);
     hc::test::ImpedanceDouble d;
     const double E = sc.surface.stiffness_n_per_m, sff = 1.0 / (1.0 + E * d.h / d.kp);
-    const double want = sff * (-10.0 - E * (-0.0002 - (sc.surface.z_m + sc.tool_radius_m)));
-    // float32 signals on the wire (1e-5 rad, 0.01 N): within 2% + 0.02 N of the closed form.
-    EXPECT_NEAR(f.force_ss_error_n, want, 0.02 * std::fabs(want) + 0.02);
+    // The controller sees the tip through angles rounded to 1e-5 rad on the wire, so the surface
+    // sits at x_o + offset in its coordinates (a few um: ~E S_ff offset of force).
+    EXPECT_LT(std::fabs(f.seen_offset_z_m), 2e-5);
+    const double xo_seen = sc.surface.z_m + sc.tool_radius_m + f.seen_offset_z_m;
+    const double want = sff * (-10.0 - E * (-0.0002 - xo_seen));
+    // The wire's angle resolution (1e-5 rad) makes the frictionless x axis hunt by +-20 um and
+    // the force wander by about +-0.05 N (measured with the same double in process and the
+    // angles rounded to 1e-5 rad: ss error 0.943 to 1.028 N against 1.000 N): 2% + 0.06 N.
+    EXPECT_NEAR(f.force_ss_error_n, want, 0.02 * std::fabs(want) + 0.06)
+        << "closed form " << want << " N (surface offset seen " << f.seen_offset_z_m << " m)";
     EXPECT_EQ(f.bounces_after_first_contact, 0);
 }
 
