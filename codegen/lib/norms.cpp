@@ -11,8 +11,9 @@
 
 namespace hc {
 
-FreqResp::FreqResp(const StateSpace& G) : ts_(G.ts) {
-    check_ss(G, "FreqResp");
+FreqResp::FreqResp(const StateSpace& Gin) : ts_(Gin.ts) {
+    check_ss(Gin, "FreqResp");
+    const StateSpace G = balance(Gin);  // diagonal similarity first: see norms.hpp
     D_ = G.D;
     if (G.nx() == 0) {
         H_ = Mat(0, 0);
@@ -81,7 +82,7 @@ NormResult hinf_norm(const StateSpace& Gin, double rel_tol) {
     check_ss(Gin, "hinf_norm");
     if (!is_stable(Gin)) throw NumericsError("hinf_norm: system is not stable (the H-infinity norm is infinite)");
     const bool disc = Gin.is_discrete();
-    const StateSpace G = disc ? bilinear_d2c(Gin) : Gin;
+    const StateSpace G = balance(disc ? bilinear_d2c(Gin) : Gin);
     const double alpha = disc ? 2.0 / Gin.ts : 0.0;
     auto to_w = [&](double wc) {
         if (!disc) return wc;
@@ -107,7 +108,17 @@ NormResult hinf_norm(const StateSpace& Gin, double rel_tol) {
     };
     try_w(0.0);
     const CVec p = poles(G);
-    for (Eigen::Index i = 0; i < p.size(); ++i) try_w(std::abs(p(i)));
+    double pmin = std::numeric_limits<double>::infinity(), pmax = 0.0;
+    for (Eigen::Index i = 0; i < p.size(); ++i) {
+        const double a = std::abs(p(i));
+        try_w(a);
+        if (a > 0.0) pmin = std::min(pmin, a);
+        pmax = std::max(pmax, a);
+    }
+    // A coarse logarithmic sweep (10 points per decade, 0.1 min|p| to 10 max|p|) makes the starting
+    // bound robust for badly scaled systems; the Hamiltonian iteration below then refines it.
+    if (pmax > 0.0)
+        for (double w = 0.1 * pmin; w <= 10.0 * pmax; w *= std::pow(10.0, 0.1)) try_w(w);
     const Mat& A = G.A;
     const Mat& B = G.B;
     const Mat& C = G.C;

@@ -1,7 +1,9 @@
 // norms.hpp: frequency response, poles, stability, and system norms of hc::StateSpace.
 //
-//   FreqResp            evaluates G at s = j w (continuous) or z = exp(j w ts) (discrete). A is
-//                       reduced once to upper Hessenberg form H = Q^T A Q (orthogonal Q); each
+//   FreqResp            evaluates G at s = j w (continuous) or z = exp(j w ts) (discrete). The
+//                       realization is first balanced (diagonal similarity, ss_ops balance();
+//                       a central H-infinity controller can have ||A|| ~ 1e11, where the
+//                       unbalanced evaluation loses 3 digits), then A is reduced once to upper Hessenberg form H = Q^T A Q (orthogonal Q); each
 //                       point then solves (s I - H) X = Q^T B by Gaussian elimination with
 //                       adjacent-row pivoting, O(n^2) per point, no explicit inverse.
 //   hinf_norm           two-step Hamiltonian method of Bruinsma and Steinbuch (1990), as SLICOT

@@ -192,6 +192,13 @@ StateSpace minreal(const StateSpace& G, double tol) {
     if (tol <= 0.0) tol = std::max<double>(1.0, static_cast<double>(n)) * 1e-12;
     Mat A1, B1, C1;
     cont_part(G.A, G.B, G.C, tol, A1, B1, C1);
+    // Orthogonal transformations of a graded (balanced) realization cost digits of its DC gain (a
+    // central H-infinity controller lost 2e-6 relative): if nothing is removed, keep G as it is.
+    Mat Ao, Bo, Co;
+    if (A1.rows() == n) {
+        cont_part(G.A.transpose(), G.C.transpose(), G.B.transpose(), tol, Ao, Bo, Co);
+        if (Ao.rows() == n) return G;
+    }
     // Observability by duality.
     Mat A2, B2t, C2t;
     cont_part(A1.transpose(), C1.transpose(), B1.transpose(), tol, A2, B2t, C2t);
@@ -279,6 +286,37 @@ StateSpace bilinear_d2c(const StateSpace& G) {
     C.C = std::sqrt(2.0 * al) * G.C * (n ? Mat(lu.solve(I)) : Mat(0, 0));
     C.D = G.D - G.C * MB;
     return C;
+}
+
+}  // namespace hc
+
+namespace hc {
+
+StateSpace balance(const StateSpace& G, Vec* tout) {
+    check_ss(G, "balance");
+    StateSpace B = G;
+    const auto n = G.nx();
+    Vec t = Vec::Ones(n);
+    for (int it = 0; it < 200; ++it) {
+        bool changed = false;
+        for (Eigen::Index i = 0; i < n; ++i) {
+            const double c = std::sqrt(B.A.col(i).squaredNorm() - B.A(i, i) * B.A(i, i) + B.C.col(i).squaredNorm());
+            const double r = std::sqrt(B.A.row(i).squaredNorm() - B.A(i, i) * B.A(i, i) + B.B.row(i).squaredNorm());
+            if (c == 0.0 || r == 0.0) continue;
+            const double f = std::exp2(std::round(0.5 * std::log2(r / c)));
+            if (f == 1.0) continue;
+            // D^-1 A D with D_i = f: column i times f, row i divided by f.
+            B.A.col(i) *= f;
+            B.C.col(i) *= f;
+            B.A.row(i) /= f;
+            B.B.row(i) /= f;
+            t(i) *= f;
+            changed = true;
+        }
+        if (!changed) break;
+    }
+    if (tout) *tout = t;
+    return B;
 }
 
 }  // namespace hc

@@ -40,3 +40,11 @@ StateSpace bilinear_d2c(const StateSpace& G);
 void check_ss(const StateSpace& G, const char* who);
 
 }  // namespace hc
+
+namespace hc {
+// Diagonal similarity scaling x = T x~ (T diagonal, powers of 2) that balances the row norms of
+// [A B] against the column norms of [A; C] (Parlett-Reinsch on the system matrix, as SLICOT
+// TB01ID). The transfer function is unchanged; conditioning of eigenvalue and Riccati problems
+// built from (A, B, C) improves for badly scaled realizations. If t is given it receives diag(T).
+StateSpace balance(const StateSpace& G, Vec* t = nullptr);
+}  // namespace hc

@@ -265,7 +265,7 @@ StateSpace hinf_central(const StateSpace& P, int nmeas, int ncon, double gamma) 
     std::string why;
     if (!solve_at(s, gamma, r, &why)) throw HinfInfeasible("hinf: gamma = " + fmt(gamma) + " is not feasible: " + why);
     const Mat D22 = P.D.bottomRightCorner(nmeas, ncon);
-    return unscale(s, central_normalized(s, gamma, r), D22);
+    return balance(unscale(s, central_normalized(s, gamma, r), D22));
 }
 
 HinfResult hinf_synthesize(const StateSpace& P, int nmeas, int ncon, const HinfOptions& opts) {
@@ -303,7 +303,7 @@ HinfResult hinf_synthesize(const StateSpace& P, int nmeas, int ncon, const HinfO
     if (!solve_at(s, res.gamma, r, &why))
         throw NumericsError("hinf: backed-off gamma " + fmt(res.gamma) + " is not feasible: " + why);
     const Mat D22 = P.D.bottomRightCorner(nmeas, ncon);
-    res.K = unscale(s, central_normalized(s, res.gamma, r), D22);
+    res.K = balance(unscale(s, central_normalized(s, res.gamma, r), D22));
     // Independent verification on the realized controller.
     res.closed_loop = lft(P, res.K, nmeas, ncon);
     res.closed_loop_stable = is_stable(res.closed_loop);

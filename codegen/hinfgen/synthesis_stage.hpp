@@ -1,0 +1,25 @@
+// synthesis_stage.hpp: hinfgen's first stage (issue 3): the continuous design of the paper's
+// force compensator, its figures and its report keys.
+#pragma once
+
+#include <string>
+
+#include "model_matching.hpp"
+#include "report.hpp"
+#include "spec.hpp"
+
+namespace hc {
+
+// Paper's figures for its example (sec V), reported beside ours.
+constexpr double kPaperSff22Dc = 0.1064;
+constexpr double kPaperSxx11Dc = 5.335e-6;
+
+// Runs design_continuous, checks the result independently (closed loop from the realized Q,
+// |W1f,22 S_ff,22| on a dense grid, Q and H stable), adds the report keys, writes report.md and
+// (if plots) the gnuplot figures into out_dir. Throws on any failed check.
+ContinuousDesign run_synthesis_stage(const Spec& spec, const std::string& out_dir, Report& report, bool plots);
+
+// FNV-1a 64-bit hash of a file's bytes, hex (for the generated-file banners).
+std::string content_hash(const std::string& path);
+
+}  // namespace hc

@@ -1,0 +1,123 @@
+// Tests for codegen/synth/spec: the paper's spec parses to eqs 24-29; one test per error class,
+// each asserting file, line, key and expectation in the message.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "spec.hpp"
+
+using namespace hc;
+
+namespace {
+std::string paper_text() {
+    std::ifstream f("codegen/specs/lee_yae_example.toml");
+    std::ostringstream s;
+    s << f.rdbuf();
+    return s.str();
+}
+std::string replace(std::string t, const std::string& from, const std::string& to) {
+    const size_t p = t.find(from);
+    EXPECT_NE(p, std::string::npos) << "test bug: '" << from << "' not in the spec";
+    if (p != std::string::npos) t.replace(p, from.size(), to);
+    return t;
+}
+int line_of(const std::string& t, const std::string& what) {
+    const size_t p = t.find(what);
+    int l = 1;
+    for (size_t i = 0; i < p && i < t.size(); ++i) l += t[i] == '\n';
+    return l;
+}
+void expect_error(const std::string& text, const std::string& want) {
+    try {
+        parse_spec_text(text, "bad.toml");
+        FAIL() << "expected SpecError containing: " << want;
+    } catch (const SpecError& e) {
+        EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << "expected: " << want << "\n got: " << e.what();
+    }
+}
+}  // namespace
+
+TEST(Spec, PaperExampleIsEqs24To29) {
+    Spec s = parse_spec("codegen/specs/lee_yae_example.toml");
+    EXPECT_EQ(s.name, "lee_yae_example");
+    ASSERT_EQ(s.n, 2);
+    EXPECT_EQ(s.stiffness_n_per_m[0], 1e5);
+    EXPECT_EQ(s.kv[1], 40.0);
+    EXPECT_EQ(s.kp[0], 400.0);
+    EXPECT_EQ(s.jacobian(0, 1), 1.7321);
+    EXPECT_EQ(s.lambda(1, 1), 1.0417);
+    EXPECT_TRUE(s.w1x[1].is_zero());
+    EXPECT_EQ(s.w1f[1].num[0], 0.01);
+    EXPECT_EQ(s.rho, 1e-6);
+    EXPECT_EQ(s.backoff, 1e-3);
+    EXPECT_TRUE(s.implementation.present);
+    EXPECT_EQ(s.implementation.ts_s, 0.001);
+    EXPECT_EQ(s.implementation.tau_max_nm[1], 150.0);
+}
+
+TEST(SpecErrors, MissingFile) {
+    try {
+        parse_spec("no/such/spec.toml");
+        FAIL();
+    } catch (const SpecError& e) {
+        EXPECT_STREQ(e.what(), "no/such/spec.toml:0: cannot open the spec file");
+    }
+}
+
+TEST(SpecErrors, Syntax) {
+    const std::string t = replace(paper_text(), "kv = [40.0, 40.0]", "kv = [40.0, 40.0");
+    // toml++ reports the line where it saw the unexpected token: the next key.
+    expect_error(t, "bad.toml:" + std::to_string(line_of(t, "kp = [400.0")) + ": TOML syntax error: Error while parsing array");
+}
+
+TEST(SpecErrors, MissingKey) {
+    const std::string t = replace(paper_text(), "rho = 1.0e-6", "");
+    expect_error(t, "bad.toml:" + std::to_string(line_of(t, "[weights]")) + ": key 'weights.rho': missing, expected a number > 0");
+}
+
+TEST(SpecErrors, MissingTable) {
+    std::string t = replace(paper_text(), "[target]", "[targets]");
+    expect_error(t, "bad.toml:1: key 'target': missing table [target]");
+}
+
+TEST(SpecErrors, WrongType) {
+    const std::string t = replace(paper_text(), "rho = 1.0e-6", "rho = \"small\"");
+    expect_error(t, "bad.toml:" + std::to_string(line_of(t, "rho = ")) + ": key 'weights.rho': expected a number, got a string");
+}
+
+TEST(SpecErrors, WrongLength) {
+    const std::string t = replace(paper_text(), "kp = [400.0, 400.0]", "kp = [400.0, 400.0, 1.0]");
+    expect_error(t, "bad.toml:" + std::to_string(line_of(t, "kp = ")) + ": key 'target.kp': expected 2 entries (one per axis), got 3");
+}
+
+TEST(SpecErrors, OutOfRange) {
+    const std::string t = replace(paper_text(), "stiffness_n_per_m = [1.0e5, 1.0e5]", "stiffness_n_per_m = [1.0e5, -1.0]");
+    expect_error(t, "key 'environment.stiffness_n_per_m[1]': expected > 0, got -1");
+}
+
+TEST(SpecErrors, UnstableWeight) {
+    const std::string t = replace(paper_text(), "den = [10.0, 1.0]", "den = [10.0, -1.0]");
+    expect_error(t, "bad.toml:" + std::to_string(line_of(t, "den = [10.0, -1.0]")) +
+                        ": key 'weights.w1x[0].den': expected a stable weight (all denominator roots in the open left half plane");
+}
+
+TEST(SpecErrors, ImproperWeight) {
+    const std::string t = replace(paper_text(), "num = [0.01, 1.0], den = [0.1, 1.0]", "num = [1.0, 0.01, 1.0], den = [0.1, 1.0]");
+    expect_error(t, "key 'weights.w1f[1]': expected a proper transfer function (numerator degree <= denominator degree), got degrees 2 > 1");
+}
+
+TEST(SpecErrors, UnknownOption) {
+    const std::string t = replace(paper_text(), "w2f = \"zero\"", "w2f = \"unit\"");
+    expect_error(t, "key 'weights.w2f': expected \"zero\"");
+}
+
+TEST(SpecErrors, SingularJacobian) {
+    const std::string t = replace(paper_text(), "jacobian = [[0.0, 1.7321], [2.0, 1.0]]", "jacobian = [[1.0, 2.0], [2.0, 4.0]]");
+    expect_error(t, "key 'arm.jacobian': expected a nonsingular Jacobian");
+}
+
+TEST(SpecErrors, BadName) {
+    const std::string t = replace(paper_text(), "name = \"lee_yae_example\"", "name = \"../evil\"");
+    expect_error(t, "bad.toml:" + std::to_string(line_of(t, "name = ")) + ": key 'name': expected letters, digits");
+}
