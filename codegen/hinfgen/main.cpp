@@ -2,10 +2,11 @@
 // everything for that design into DIR:
 //   1. synthesis (issue 3): model-matching plant (eqs 19-23), H-infinity gamma iteration, Q, H
 //      (eq 10), independent verification; report.json, report.md, fig3_sxx.png, fig4_sff.png
-//   2. implementation (issue 4, branch emit): when codegen/sampled/implementation.hpp exists it
-//      declares  void hc::run_implementation(const Spec&, const ContinuousDesign&,
-//                                             const std::string& out_dir, Report&);
-//      and hinfgen calls it after synthesis. Until then only the continuous report is written.
+//   2. implementation (issue 4, branch emit): hc::impl::run_implementation (codegen/emit/
+//      implementation.hpp) is linked in (HINFGEN_EXTRA_OBJS) but not yet called here: `make gen`
+//      runs it through the emit engineer's tool build/bin/hinfimpl into the same folder
+//      (implementation.json/md, compensator.{h,c}). Calling it here is the next step; it needs one
+//      agreed H (theirs is designed on the same loop by their own continuous_design()).
 // Errors: every failure prints "hinfgen: <message naming file, line, condition>" and exits 1.
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -17,10 +18,6 @@
 
 #include "hinfgen/synthesis_stage.hpp"
 
-#if __has_include("sampled/implementation.hpp")
-#include "sampled/implementation.hpp"
-#define HINFGEN_HAVE_IMPLEMENTATION 1
-#endif
 
 int main(int argc, char** argv) {
     CLI::App app{"hinfgen: H-infinity force-compensator design from a TOML spec (Lee and Yae eqs 10-29)"};
@@ -41,13 +38,6 @@ int main(int argc, char** argv) {
         if (out_dir.empty()) out_dir = out_root + "/" + spec.name;
         std::filesystem::create_directories(out_dir);
         const hc::ContinuousDesign design = hc::run_synthesis_stage(spec, out_dir, report, !no_plots);
-#ifdef HINFGEN_HAVE_IMPLEMENTATION
-        {
-            const auto ti = std::chrono::steady_clock::now();
-            hc::run_implementation(spec, design, out_dir, report);
-            report.number("implementation_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - ti).count());
-        }
-#endif
         report.number("total_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         report.write(out_dir + "/report.json");
         std::printf("hinfgen: %s: gamma_opt %.6g, gamma_achieved %.6g, synthesis %.3f s -> %s\n", spec.name.c_str(),

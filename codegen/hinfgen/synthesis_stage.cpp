@@ -67,17 +67,23 @@ ContinuousDesign run_synthesis_stage(const Spec& spec, const std::string& out, R
     if (!is_stable(CL)) throw std::runtime_error("synthesis check failed: closed loop from the realized Q is not stable");
     const double cl_norm = hinf_norm(CL).value;
     // Dense grid: |W1f,zz S_ff,zz| and |W1x,xx S_xx,xx W2x| (from Q by eq 12) and from H by eq 9.
-    double wf_peak = 0.0, wx_peak = 0.0, route_diff = 0.0;
+    double wf_peak = 0.0, wx_peak = 0.0, route_diff = 0.0, wf_excess = 0.0;
     for (double w : logspace(-4.0, 7.0, 2201)) {
         const Sensitivities sq = sensitivities_from_q(spec, d.mm, d.Q, w);
         const Sensitivities sh = sensitivities_from_h(spec, d.mm, d.H, w);
-        wf_peak = std::max(wf_peak, std::abs(eval_tf(spec.w1f[static_cast<size_t>(iz)], w) * sq.Sff(iz, iz)));
+        const cplx wfz = eval_tf(spec.w1f[static_cast<size_t>(iz)], w);
+        const double v = std::abs(wfz * sq.Sff(iz, iz));
+        wf_peak = std::max(wf_peak, v);
+        // S_ff = I - E G^-1 Q cancels: its evaluation error is ~ 4e-6 |W1f| |E G^-1 Q| (Q evaluations
+        // through different realizations agree to ~2e-6 relative; README), plus 1e-6 relative.
+        const CMat egq = FreqResp(d.mm.EGinv).at_w(w) * FreqResp(d.Q).at_w(w);
+        const double allow = d.hinf.gamma_achieved * (1.0 + 1e-6) + 4e-6 * std::abs(wfz) * std::abs(egq(iz, iz));
+        wf_excess = std::max(wf_excess, v - allow);
         wx_peak = std::max(wx_peak, std::abs(eval_tf(spec.w1x[static_cast<size_t>(ix)], w) * sq.Sxx(ix, ix) /
                                              spec.stiffness_n_per_m[static_cast<size_t>(ix)]));
         route_diff = std::max(route_diff, std::abs(sq.Sff(iz, iz) - sh.Sff(iz, iz)) / std::max(1e-300, std::abs(sq.Sff(iz, iz))));
     }
-    // Evaluations of S_ff through different realizations agree to ~2e-6 relative (README): 1e-5 slack.
-    if (wf_peak > d.hinf.gamma_achieved * (1.0 + 1e-5))
+    if (wf_excess > 0.0)
         throw std::runtime_error("synthesis check failed: |W1f S_ff| = " + fmt(wf_peak) + " exceeds gamma_achieved " +
                                  fmt(d.hinf.gamma_achieved) + " on the grid");
     const Sensitivities s0 = sensitivities_from_q(spec, d.mm, d.Q, 0.0);

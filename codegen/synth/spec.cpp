@@ -252,7 +252,15 @@ Spec parse_root(const toml::table& root, const std::string& path) {
             }
         };
         integer("delay_steps", s.implementation.delay_steps);
-        integer("order", s.implementation.order);
+        // order: an integer >= 0 or "auto" (= 0, chosen by reduction_tol), as the emit stage writes it.
+        if (const toml::node* n = r.get(im, "implementation", "order", false, "")) {
+            if (n->is_string()) {
+                if (r.string(n, "implementation.order") != "auto")
+                    r.fail(n, "implementation.order", "expected an integer >= 0 or \"auto\", got \"" + r.string(n, "implementation.order") + "\"");
+            } else {
+                integer("order", s.implementation.order);
+            }
+        }
         if (const toml::node* n = r.get(im, "implementation", "reduction_tol", false, "")) {
             s.implementation.reduction_tol = r.number(n, "implementation.reduction_tol");
             if (!(s.implementation.reduction_tol >= 0.0))

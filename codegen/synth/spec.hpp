@@ -15,7 +15,7 @@
 //                  rho > 0 (eq 28: W3tau = rho I)
 //   [synthesis]    gamma_rel_tol in (0, 0.1], backoff in [0, 1)            (optional, defaults)
 //   [implementation]  ts_s > 0, delay_steps >= 0, reduction_tol >= 0, order >= 0 (0: automatic),
-//                  tau_max_nm: n numbers > 0                                 (optional, defaults)
+//                  (order may also be "auto"), tau_max_nm: n numbers > 0      (optional, defaults)
 //                  -- parsed and kept for the implementation stages (branch emit)
 //
 // Errors: hc::SpecError, what() = "FILE:LINE: key 'table.key': expected ..., got ...".

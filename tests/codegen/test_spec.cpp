@@ -121,3 +121,9 @@ TEST(SpecErrors, BadName) {
     const std::string t = replace(paper_text(), "name = \"lee_yae_example\"", "name = \"../evil\"");
     expect_error(t, "bad.toml:" + std::to_string(line_of(t, "name = ")) + ": key 'name': expected letters, digits");
 }
+
+TEST(Spec, OrderAutoAccepted) {
+    const std::string t = replace(paper_text(), "order = 0", "order = \"auto\"");
+    EXPECT_EQ(parse_spec_text(t, "x.toml").implementation.order, 0);
+    expect_error(replace(paper_text(), "order = 0", "order = \"big\""), "key 'implementation.order': expected an integer >= 0 or \"auto\"");
+}
