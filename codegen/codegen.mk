@@ -43,3 +43,9 @@ TEST_SUITES += $(CODEGEN_TEST_BINS)
 
 # Keep test objects (they are intermediate in the pattern chain and make would delete them).
 .SECONDARY: $(patsubst %.cpp,$(BUILD)/obj/%.o,$(CODEGEN_TESTS))
+
+# End-to-end shell suite of the hinfgen CLI (paper spec, bad spec, assumption violation).
+$(BUILD)/tests/codegen_hinfgen_cli: tests/codegen/hinfgen_cli.sh $(BIN)/hinfgen
+	@mkdir -p $(@D)
+	$(Q)printf '#!/usr/bin/env bash\nexec tests/codegen/hinfgen_cli.sh $(BIN)\n' > $@ && chmod +x $@
+TEST_SUITES += $(BUILD)/tests/codegen_hinfgen_cli

@@ -51,12 +51,15 @@ Scaled normalize(const StateSpace& P, int nmeas, int ncon) {
     // D12 = U S V^T (U p1 x p1 full), rank check.
     Eigen::JacobiSVD<Mat> s12(D12, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const Vec& sv12 = s12.singularValues();
-    if (!(sv12(0) > 0.0) || sv12(s.m2 - 1) <= 1e-12 * sv12(0))
+    // Rank: relative to the largest singular value, and (absolute) to the plant scale: the paper's
+    // D12 has singular values ~4e-12 of ||C1||, so the absolute floor is 1e-15 of that scale.
+    const double pscale = std::max({1.0, P.A.norm(), P.B.norm(), P.C.norm(), P.D.norm()});
+    if (!(sv12(0) > 0.0) || sv12(s.m2 - 1) <= 1e-12 * sv12(0) || sv12(s.m2 - 1) <= 1e-15 * pscale)
         throw HinfAssumptionError("hinf assumption violated: D12 does not have full column rank (singular values " +
                                   fmt(sv12(0)) + " ... " + fmt(sv12(s.m2 - 1)) + ")");
     Eigen::JacobiSVD<Mat> s21(D21, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const Vec& sv21 = s21.singularValues();
-    if (!(sv21(0) > 0.0) || sv21(s.p2 - 1) <= 1e-12 * sv21(0))
+    if (!(sv21(0) > 0.0) || sv21(s.p2 - 1) <= 1e-12 * sv21(0) || sv21(s.p2 - 1) <= 1e-15 * pscale)
         throw HinfAssumptionError("hinf assumption violated: D21 does not have full row rank (singular values " +
                                   fmt(sv21(0)) + " ... " + fmt(sv21(s.p2 - 1)) + ")");
     // Uz = [U(:, m2:), U(:, :m2)] so that Uz^T D12 = [0; S V^T].
