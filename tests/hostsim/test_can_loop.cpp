@@ -1,0 +1,95 @@
+// The whole plant side over frames: hostsim's CanPort and plant loop against a TEST DOUBLE
+// controller (impedance_double.hpp) that speaks the same CAN frames through can/'s link, both
+// ends on an AF_UNIX SOCK_SEQPACKET pair (can/linux's fake CAN socket; no vcan needed). Checks
+// the frames' round trip (every step answered, nothing lost, no CRC error), that the operator
+// commands reach the controller, the closed-form DC force, and that two runs give the same
+// frames byte for byte.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <sys/socket.h>
+#include <thread>
+#include <unistd.h>
+
+#include "can_port.hpp"
+#include "figures.hpp"
+#include "double_node.hpp"
+
+using namespace hc::sim;
+
+namespace {
+
+struct FrameRun {
+    std::vector<StepRecord> rec;
+    LoopResult res;
+    hc::io::PortStats st;
+    uint64_t lost = 0, crc = 0;
+    long commands = 0, bad = 0;
+    std::vector<hc_can_frame> to_ctl;
+};
+
+FrameRun run_over_frames(const Scenario &sc) {
+    int sv[2];
+    EXPECT_EQ(socketpair(AF_UNIX, SOCK_SEQPACKET, 0, sv), 0);
+    hc_can_link plant{};
+    EXPECT_EQ(hc_can_link_adopt_fd(&plant, sv[0], "fake0"), 0);
+    hc::test::DoubleNode node;
+    EXPECT_EQ(hc_can_link_adopt_fd(&node.link, sv[1], "fake1"), 0);
+    std::thread th([&] { node.run(); });
+    hc::io::CanPort port(&plant);
+    FrameRun r;
+    LoopOptions opt;
+    opt.lockstep_timeout_s = 2.0;
+    r.res = run_plant(sc, port, opt, [&](const StepRecord &s) { r.rec.push_back(s); });
+    node.stop = true;
+    th.join();
+    r.st = port.stats();
+    for (size_t i = 0; i < HC_CAN_N_MESSAGES; ++i) {
+        r.lost += port.e2e().msg[i].lost;
+        r.crc += port.e2e().msg[i].crc_errors;
+    }
+    r.commands = node.commands;
+    r.bad = node.bad;
+    r.to_ctl = node.seen;
+    hc_can_link_close(&plant);
+    hc_can_link_close(&node.link);
+    return r;
+}
+
+}  // namespace
+
+TEST(CanLoop, DoubleOverFramesRegulatesToTheClosedForm) {
+    const Scenario sc = load_scenario("hostsim/scenarios/paper_contact.toml");
+    const FrameRun r = run_over_frames(sc);
+    const long n = std::lround(sc.duration_s / sc.control_step_s);
+    EXPECT_EQ(r.res.deadline_misses, 0);
+    EXPECT_EQ(r.st.torque_ok, static_cast<uint64_t>(n));
+    EXPECT_EQ(r.st.frames_sent, static_cast<uint64_t>(2 * n + 4 * sc.setpoints.size()));
+    EXPECT_EQ(r.lost, 0u);
+    EXPECT_EQ(r.crc, 0u);
+    EXPECT_EQ(r.bad, 0);
+    EXPECT_EQ(r.commands, static_cast<long>(sc.setpoints.size()));
+    const Figures f = compute_figures(sc, r.rec);
+    hc::test::ImpedanceDouble d;
+    const double E = sc.surface.stiffness_n_per_m, sff = 1.0 / (1.0 + E * d.h / d.kp);
+    const double want = sff * (-10.0 - E * (-0.0002 - (sc.surface.z_m + sc.tool_radius_m)));
+    // float32 signals on the wire (1e-5 rad, 0.01 N): within 2% + 0.02 N of the closed form.
+    EXPECT_NEAR(f.force_ss_error_n, want, 0.02 * std::fabs(want) + 0.02);
+    EXPECT_EQ(f.bounces_after_first_contact, 0);
+}
+
+TEST(CanLoop, TwoRunsSendTheSameFramesByteForByte) {
+    Scenario sc = load_scenario("hostsim/scenarios/paper_contact.toml");
+    sc.duration_s = 0.8;  // through first contact
+    const FrameRun a = run_over_frames(sc);
+    const FrameRun b = run_over_frames(sc);
+    ASSERT_EQ(a.to_ctl.size(), b.to_ctl.size());
+    size_t diff = 0;
+    for (size_t i = 0; i < a.to_ctl.size(); ++i)
+        if (a.to_ctl[i].id != b.to_ctl[i].id || a.to_ctl[i].len != b.to_ctl[i].len ||
+            std::memcmp(a.to_ctl[i].data, b.to_ctl[i].data, 8) != 0)
+            ++diff;
+    EXPECT_EQ(diff, 0u) << "frames differ between two identical runs";
+}
