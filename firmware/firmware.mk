@@ -87,7 +87,7 @@ EXTRA_CFLAGS_$(FWLINUX_DIR)/fw_linux.c := $(FWLINUX_INC)
 FW_LINK_READY := $(wildcard can/linux/hc_can_link.c)
 # generated designs exist once the emitter and hinfgen do (codegen/*.mk is read before this file)
 FW_GEN_READY  := $(and $(DESIGNS),$(wildcard codegen/emit/*.cpp),$(or \
-  $(filter $(BIN)/hinfgen,$(ALL_TARGETS)),$(wildcard codegen/hinfgen/*.cpp codegen/hinfgen.cpp)))
+  $(filter $(BIN)/hinfgen $(BIN)/hinfimpl,$(ALL_TARGETS)),$(wildcard codegen/hinfgen/*.cpp codegen/hinfgen.cpp)))
 FW_REGISTRY_C := $(BUILD)/gen/firmware/hc_design_registry.c
 FW_DESIGN_OBJS := $(DESIGNS:%=$(BUILD)/fwgen/%/compensator.o)
 
