@@ -306,7 +306,8 @@ HinfResult hinf_synthesize(const StateSpace& P, int nmeas, int ncon, const HinfO
     if (!solve_at(s, res.gamma, r, &why))
         throw NumericsError("hinf: backed-off gamma " + fmt(res.gamma) + " is not feasible: " + why);
     const Mat D22 = P.D.bottomRightCorner(nmeas, ncon);
-    res.K = balance(unscale(s, central_normalized(s, res.gamma, r), D22));
+    res.K = unscale(s, central_normalized(s, res.gamma, r), D22);
+    if (opts.balance_controller) res.K = balance(res.K);
     // Independent verification on the realized controller.
     res.closed_loop = lft(P, res.K, nmeas, ncon);
     res.closed_loop_stable = is_stable(res.closed_loop);
