@@ -34,9 +34,10 @@ $(BIN)/test_codegen_emit_pipeline: $(BUILD)/obj/tests/codegen/emit_pipeline_test
 	$(Q)$(CXX) $(LDFLAGS) $^ -o $@ -lgtest -lgtest_main -pthread
 TEST_SUITES += $(BIN)/test_codegen_emit_pipeline
 
-# hinfimpl: the implementation stages as a tool; `make gen` runs it for every spec in DESIGNS
-# that exists, into $(BUILD)/gen/<name>/ (compensator.{h,c}, golden, sampled_dc.toml,
-# implementation.{json,md}, plots).
+# hinfimpl: the implementation stages alone, as a tool (with its own continuous design of the same
+# loop for the paper's path). `make gen` runs hinfgen (synthesis, then these stages) for every spec
+# in DESIGNS into $(BUILD)/gen/<name>/ (report.{json,md}, compensator.{h,c}, golden,
+# sampled_dc.toml, plots).
 $(BIN)/hinfimpl: $(BUILD)/obj/codegen/emit/cli/hinfimpl.o $(IMPL_OBJS) $(HC_SYNTH_LIB) $(HC_NUMERICS_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
@@ -45,10 +46,10 @@ ALL_TARGETS += $(BIN)/hinfimpl
 
 IMPL_GEN_SPECS := $(wildcard $(DESIGNS:%=codegen/specs/%.toml))
 IMPL_GEN_OUT := $(IMPL_GEN_SPECS:codegen/specs/%.toml=$(BUILD)/gen/%/compensator.c)
-$(BUILD)/gen/%/compensator.c: codegen/specs/%.toml $(BIN)/hinfimpl
-	$(call say,GEN,$(@D))
+$(BUILD)/gen/%/compensator.c: codegen/specs/%.toml $(BIN)/hinfgen
+	$(call say,HINFGEN,$(@D))
 	@mkdir -p $(@D)
-	$(Q)$(BIN)/hinfimpl --spec $< --out $(@D)
+	$(Q)$(BIN)/hinfgen --spec $< --out $(@D)
 .PHONY: impl-gen
 impl-gen: $(IMPL_GEN_OUT)
 gen: impl-gen

@@ -14,5 +14,6 @@ $(BIN)/hinfgen: $(HINFGEN_OBJS) $(HINFGEN_EXTRA_OBJS) $(HC_SYNTH_LIB) $(HC_NUMER
 ALL_TARGETS += $(BIN)/hinfgen
 
 # make gen: synthesize SPEC into $(BUILD)/gen/<name>/ (name from the spec).
+# (the specs in DESIGNS are built by the pattern rule in implementation.mk; SPEC only if it is another)
 gen: $(BIN)/hinfgen
-	$(Q)$(BIN)/hinfgen --spec $(SPEC) --out-root $(BUILD)/gen
+	$(Q)$(if $(filter $(SPEC),$(DESIGNS:%=codegen/specs/%.toml)),true,$(BIN)/hinfgen --spec $(SPEC) --out-root $(BUILD)/gen)

@@ -2,11 +2,12 @@
 // everything for that design into DIR:
 //   1. synthesis (issue 3): model-matching plant (eqs 19-23), H-infinity gamma iteration, Q, H
 //      (eq 10), independent verification; report.json, report.md, fig3_sxx.png, fig4_sff.png
-//   2. implementation (issue 4, branch emit): hc::impl::run_implementation (codegen/emit/
-//      implementation.hpp) is linked in (HINFGEN_EXTRA_OBJS) but not yet called here: `make gen`
-//      runs it through the emit engineer's tool build/bin/hinfimpl into the same folder
-//      (implementation.json/md, compensator.{h,c}). Calling it here is the next step; it needs one
-//      agreed H (theirs is designed on the same loop by their own continuous_design()).
+//   2. implementation (issue 4): hc::impl::run_implementation (codegen/emit/implementation.hpp)
+//      with this synthesis's H (eq 10) as the paper's continuous path and the w-plane solver for
+//      the sampled-data design: compensator.{h,c}, golden vectors, sampled_dc.toml; its fields
+//      join report.json and its section joins report.md. `--no-implementation` stops after 1.
+//      For [compensator] kind = "constant" specs the synthesis is the reference the baseline
+//      is compared with, and the implementation stage verifies and emits the constant gain.
 // Errors: every failure prints "hinfgen: <message naming file, line, condition>" and exits 1.
 #include <CLI/CLI.hpp>
 #include <chrono>
@@ -17,18 +18,26 @@
 #include <stdexcept>
 
 #include "hinfgen/synthesis_stage.hpp"
+#include "codegen/emit/emit.hpp"
+#include "codegen/emit/implementation.hpp"
+#include "codegen/emit/wplane_solver.hpp"
+#include "codegen/sampled/impl_spec.hpp"
+#include <fstream>
+#include <sstream>
 
 
 int main(int argc, char** argv) {
     CLI::App app{"hinfgen: H-infinity force-compensator design from a TOML spec (Lee and Yae eqs 10-29)"};
     std::string spec_path, out_dir, out_root;
-    bool no_plots = false;
+    bool no_plots = false, no_impl = false, force = false;
     app.add_option("--spec", spec_path, "design spec (TOML)")->required();
     auto* o1 = app.add_option("--out", out_dir, "output folder (created)");
     auto* o2 = app.add_option("--out-root", out_root, "write into ROOT/<spec name>/ instead of --out");
     o1->excludes(o2);
     o2->excludes(o1);
     app.add_flag("--no-plots", no_plots, "skip the gnuplot figures");
+    app.add_flag("--no-implementation", no_impl, "synthesis only: no sampled design, reduction or C emission");
+    app.add_flag("--force", force, "emit even if the sampled loop (from the emitted numbers) is unstable");
     CLI11_PARSE(app, argc, argv);
     try {
         const auto t0 = std::chrono::steady_clock::now();
@@ -38,10 +47,39 @@ int main(int argc, char** argv) {
         if (out_dir.empty()) out_dir = out_root + "/" + spec.name;
         std::filesystem::create_directories(out_dir);
         const hc::ContinuousDesign design = hc::run_synthesis_stage(spec, out_dir, report, !no_plots);
+        std::printf("hinfgen: %s: gamma_opt %.6g, gamma_achieved %.6g, synthesis %.3f s\n", spec.name.c_str(),
+                    design.hinf.gamma_opt, design.hinf.gamma_achieved, design.synthesis_s);
+        if (!no_impl) {
+            const auto t1 = std::chrono::steady_clock::now();
+            hc::impl::Inputs in;
+            in.spec_path = spec_path;
+            in.out_dir = out_dir;
+            in.version = "0.1";
+            in.force = force;
+            const hc::sd::DesignSpec ds = hc::sd::read_design_spec(spec_path);
+            double backoff_used = 0;
+            if (ds.impl.kind == "hinf") {
+                in.have_continuous = true;
+                in.h_continuous = design.H;  // eq 10, the paper's compensator
+                in.gamma_opt_continuous = design.hinf.gamma_opt;
+                in.solver = hc::impl::make_wplane_solver(spec.gamma_rel_tol, spec.backoff, &backoff_used);
+            }
+            const hc::impl::Outcome oc = hc::impl::run_implementation(in);
+            for (const auto& kv : oc.json) report.raw(kv.first, kv.second);
+            if (ds.impl.kind == "hinf") report.number("sampled_backoff", backoff_used);
+            report.number("implementation_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
+            std::ifstream md_in(out_dir + "/report.md");
+            std::ostringstream md;
+            md << md_in.rdbuf() << "\n" << oc.markdown;
+            hc::emit::write_file(out_dir + "/report.md", md.str());
+            const auto& ch = oc.candidates[oc.chosen];
+            std::printf("hinfgen: %s: emitted %s/%s order %d (full %d), gamma_emitted %.6g, gamma_opt_discrete %.6g, max|z| %.6g\n",
+                        spec.name.c_str(), ch.path.c_str(), ch.method.c_str(), oc.emitted_order, oc.full_order,
+                        oc.emitted.gamma, oc.gamma_opt_discrete, oc.emitted.max_abs_pole);
+        }
         report.number("total_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         report.write(out_dir + "/report.json");
-        std::printf("hinfgen: %s: gamma_opt %.6g, gamma_achieved %.6g, synthesis %.3f s -> %s\n", spec.name.c_str(),
-                    design.hinf.gamma_opt, design.hinf.gamma_achieved, design.synthesis_s, out_dir.c_str());
+        std::printf("hinfgen: %s -> %s\n", spec.name.c_str(), out_dir.c_str());
         return 0;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "hinfgen: %s\n", e.what());
