@@ -1,0 +1,199 @@
+#!/usr/bin/env bash
+# run-bench.sh: the benchmarks of `make bench` (tests/bench.mk passes the environment below).
+# Runs each benchmark once, prints one table (figure | value | unit | target | met? | command)
+# and writes the same figures to $BUILD/bench/results.json (no Python: awk/printf).
+#   BUILD CROSS SPEC              as in the Makefile
+#   BENCH_STEPS                   host control steps (>= 1e6 for the issue's figure)
+#   BENCH_ODE_SUBSTEPS            ODE substeps
+#   BENCH_CODEGEN_RUNS            hinfgen runs (median)
+#   BENCH_SIZE_ELF                image measured by arm-none-eabi-size
+#   BENCH_CI_DIR                  -fcallgraph-info=su objects of the step's MCU code
+#   BENCH_OUT                     output folder [$BUILD/bench]
+#   BENCH_CPI                     cycles per instruction assumed for the CPU-load rows [1.5]
+# A figure that cannot be measured here is written as null with the reason, never made up.
+set -uo pipefail
+BUILD=${BUILD:-build} CROSS=${CROSS:-arm-none-eabi-} SPEC=${SPEC:-codegen/specs/lee_yae_example.toml}
+steps=${BENCH_STEPS:-1000000} ode_n=${BENCH_ODE_SUBSTEPS:-200000} cg_runs=${BENCH_CODEGEN_RUNS:-5}
+out=${BENCH_OUT:-$BUILD/bench} cpi=${BENCH_CPI:-1.5} fcpu=168000000
+size_elf=${BENCH_SIZE_ELF:-$BUILD/mcu/selftest/hinfcontact-selftest.elf}
+ci_dir=${BENCH_CI_DIR:-$BUILD/bench/mcu-ci}
+bin=$BUILD/bin
+mkdir -p "$out"
+rows=$out/rows.tsv json=$out/results.json
+: >"$rows"
+failures=0
+
+# row KEY VALUE UNIT TARGET MET COMMAND: one figure (VALUE "null" + MET = the reason when not
+# measured).
+row() { printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" "$5" "$6" >>"$rows"; }
+# met VALUE OP LIMIT: "yes"/"NO" (awk float comparison)
+met() { awk -v v="$1" -v l="$3" -v op="$2" 'BEGIN { ok = (op == "<=") ? v <= l : v >= l; print ok ? "yes" : "NO" }'; }
+# kv FILE KEY: the value of "KEY VALUE UNIT" lines
+kv() { awk -v k="$2" '$1 == k { print $2; exit }' "$1"; }
+calc() { awk "BEGIN { printf \"$1\", $2 }"; }
+
+# ---- MCU: instructions per region under QEMU (the self-test image and its insncount plugin) ----
+elf=$BUILD/mcu/selftest/hinfcontact-selftest.elf plugin=$BUILD/mcu/qemu/libinsncount.so
+mcu_cmd="firmware/platform/stm32f4/qemu/run-selftest.sh $elf $plugin $out/mcu"
+rm -rf "$out/mcu"
+if firmware/platform/stm32f4/qemu/run-selftest.sh "$elf" "$plugin" "$out/mcu" "$CROSS"; then
+  # net instructions per region: total/calls - the empty region's marker overhead
+  awk 'FNR == NR { if ($1 == "r") name[$2] = $3; next }
+       $1 == "region" && $2 == 0 { ovh = $6 }
+       $1 == "region" { n[$2] = (($2 in name) ? name[$2] : "region" $2); mean[$2] = $6 / $4; mx[$2] = $10 }
+       END { for (r in n) printf "%s %.1f %d\n", n[r], mean[r] - ovh, mx[r] - ovh }' \
+    "$out/mcu/mcu.txt" "$out/mcu/insn.txt" >"$out/mcu/regions.txt"
+  reg() { awk -v r="$1" -v c="$2" '$1 == r { print $c; exit }' "$out/mcu/regions.txt"; }
+  full=$(reg 'full_step(unpack+ctrl.step+pack)' 2)
+  row mcu_insns_per_step "$full" insn "<= 1500" "$(met "$full" '<=' 1500)" "$mcu_cmd (mean, self-test PI design)"
+  row mcu_insns_per_step_max "$(reg 'full_step(unpack+ctrl.step+pack)' 3)" insn "-" "-" "$mcu_cmd (max)"
+  row mcu_insns_ctrl_step "$(reg 'ctrl.step(RUNNING)' 2)" insn "-" "-" "$mcu_cmd (hc_ctrl_step RUNNING)"
+  row mcu_insns_arm_model "$(reg arm.evaluate 2)" insn "-" "-" "$mcu_cmd (hc_arm_evaluate)"
+  row mcu_insns_compensator "$(reg 'comp.output+update' 2)" insn "-" "-" "$mcu_cmd (hc_comp output+update)"
+  row mcu_insns_guard "$(reg 'ctrl.step(DISABLED:guard+zero)' 2)" insn "-" "-" "$mcu_cmd (step while DISABLED)"
+  row mcu_insns_unpack "$(reg 'can.unpack_sensor+map(2_frames)' 2)" insn "-" "-" "$mcu_cmd (2 sensor frames)"
+  row mcu_insns_pack "$(reg 'can.pack_torque' 2)" insn "-" "-" "$mcu_cmd (torque frame)"
+  for hz in 1000 5000 10000; do
+    load=$(calc '%.2f' "100 * $full * $cpi * $hz / $fcpu")
+    tgt="-"; ok="-"
+    [[ $hz == 10000 ]] && { tgt="< 10"; ok=$(awk -v v="$load" 'BEGIN { print v < 10 ? "yes" : "NO" }'); }
+    row "mcu_cpu_load_$((hz / 1000))khz_pct" "$load" "%" "$tgt" "$ok" "mcu_insns_per_step x CPI $cpi x $hz Hz / 168 MHz"
+  done
+  painted=$(awk '$1 == "i" && $2 == "stack.used_bytes" { print $3 }' "$out/mcu/mcu.txt")
+  row mcu_stack_painted_bytes "$painted" B "-" "-" "$mcu_cmd (painted high-water of the whole self-test)"
+else
+  rc=$?
+  for k in mcu_insns_per_step mcu_insns_ctrl_step; do row $k null insn "<= 1500" "QEMU self-test failed (exit $rc)" "$mcu_cmd"; done
+  failures=$((failures + 1))
+fi
+
+# ---- MCU: flash and RAM of the image, stack depth of the step ------------------------------------
+size_cmd="${CROSS}size -A $size_elf"
+if [[ -f $size_elf ]]; then
+  read -r flash ram stack <<<"$("${CROSS}size" -A "$size_elf" | awk '
+    $1 == ".isr_vector" || $1 == ".text" || $1 == ".rodata" || $1 == ".ARM.extab" || $1 == ".ARM.exidx" { f += $2 }
+    $1 == ".data" { f += $2; r += $2 } $1 == ".bss" { r += $2 } $1 == ".stack" { r += $2; s = $2 }
+    END { print f + 0, r + 0, s + 0 }')"
+  what="flash image"; judged=1
+  [[ $size_elf == *selftest* ]] && { what="SELF-TEST image (test code + 1200-step sequence; the flash image is not on main yet)"; judged=0; }
+  [[ $size_elf == *-pi.elf ]] && what="flash image with the self-test PI design"
+  ok_f=$(met "$flash" '<=' 32768) ok_r=$(met "$ram" '<=' 8192)
+  ((judged)) || { ok_f="not judged: $what"; ok_r="$ok_f"; }
+  row mcu_flash_bytes "$flash" B "<= 32768" "$ok_f" "$size_cmd (.isr_vector+.text+.rodata+.ARM.ex*+.data)"
+  row mcu_ram_bytes "$ram" B "<= 8192" "$ok_r" "$size_cmd (.stack $stack + .data + .bss; no heap)"
+  row mcu_ram_static_bytes "$((ram - stack))" B "-" "-" "$size_cmd (.data + .bss)"
+else
+  row mcu_flash_bytes null B "<= 32768" "no image $size_elf" "$size_cmd"
+  row mcu_ram_bytes null B "<= 8192" "no image $size_elf" "$size_cmd"
+fi
+mapfile -t cis < <(find "$ci_dir" -name '*.ci' 2>/dev/null | sort)
+sd_cmd="tests/bench/stack-depth.sh ROOT \$(find $ci_dir -name '*.ci')"
+worst=0 wpath=""
+for r in hc_st_input_from_frames hc_ctrl_step hc_st_torque_frame; do
+  if line=$(tests/bench/stack-depth.sh "$r" "${cis[@]}" 2>&1); then
+    echo "$line" >>"$out/stack.txt"
+    d=${line%% *}; ((d > worst)) && { worst=$d; wpath=${line#* }; }
+  else worst=null; wpath="$line"; break; fi
+done
+row mcu_stack_bytes "$worst" B "-" "-" "$sd_cmd, max over ROOT = unpack, hc_ctrl_step, pack (-fstack-usage frames; newlib callees uncounted): ${wpath%% uncounted*}"
+
+# ---- firmware step on the host ----------------------------------------------------------------
+host_cmd="$bin/fw-step-bench $steps"
+if "$bin/fw-step-bench" "$steps" >"$out/host.txt"; then
+  row host_ns_per_step_p50 "$(kv "$out/host.txt" host_ns_per_step_p50)" ns "-" "-" "$host_cmd (full step, $((steps / 2)) samples)"
+  row host_ns_per_step_p99 "$(kv "$out/host.txt" host_ns_per_step_p99)" ns "-" "-" "$host_cmd"
+  row host_ns_per_step_max "$(kv "$out/host.txt" host_ns_per_step_max)" ns "-" "-" "$host_cmd (includes preemption on a loaded host)"
+  for p in ctrl_step arm_model compensator guard unpack pack timer_overhead; do
+    row "host_ns_${p}_p50" "$(kv "$out/host.txt" "host_ns_${p}_p50")" ns "-" "-" "$host_cmd"
+  done
+else
+  row host_ns_per_step_p50 null ns "-" "fw-step-bench failed (exit $?)" "$host_cmd"
+  failures=$((failures + 1))
+fi
+
+# ---- codegen ---------------------------------------------------------------------------------
+cg_cmd="$bin/hinfgen --spec $SPEC --out $out/codegen"
+if [[ -x $bin/hinfgen && -f $SPEC ]]; then
+  : >"$out/codegen-wall.txt"
+  for ((i = 0; i < cg_runs; i++)); do
+    t0=$(date +%s%N)
+    "$bin/hinfgen" --spec "$SPEC" --out "$out/codegen" >"$out/codegen-log.txt" 2>&1 || { failures=$((failures + 1)); break; }
+    echo $(( $(date +%s%N) - t0 )) >>"$out/codegen-wall.txt"
+  done
+  med=$(sort -n "$out/codegen-wall.txt" | awk '{ v[NR] = $1 } END { if (NR) printf "%.3f", v[int((NR + 1) / 2)] / 1e9 }')
+  row codegen_wall_s "${med:-null}" s "< 1" "$([[ -n $med ]] && met "$med" '<=' 1 || echo 'hinfgen failed')" "$cg_cmd (median of $cg_runs)"
+  # stage timings as hinfgen reports them in report.json: "timings": {"synthesis_s": ...}
+  if [[ -f $out/codegen/report.json ]]; then
+    tr ',{}' '\n\n\n' <"$out/codegen/report.json" | sed -n 's/^ *"\([a-z_]*_s\)": *\([0-9.eE+-]*\).*/\1 \2/p' |
+      while read -r k v; do row "codegen_${k}" "$v" s "-" "-" "$cg_cmd (report.json, last run)"; done
+  fi
+else
+  row codegen_wall_s null s "< 1" "not measurable: $bin/hinfgen or $SPEC not on main yet" "$cg_cmd"
+fi
+
+# ---- bus ----------------------------------------------------------------------------------------
+if "$bin/canbudget" >"$out/canbudget.txt"; then bus_rc=0; else bus_rc=$?; fi
+if grep -q 'Control cycle' "$out/canbudget.txt"; then
+  bits=$(awk -F'|' '$3 ~ /SENSOR_1/ { gsub(/ /, "", $5); print $5 }' "$out/canbudget.txt")
+  tbits=$(awk -F'|' '$3 ~ /TORQUE/ { gsub(/ /, "", $5); print $5 }' "$out/canbudget.txt")
+  cyc=$(sed -n 's/^Control cycle.*: \([0-9]*\) bits = .*/\1/p' "$out/canbudget.txt")
+  load=$(sed -n 's/^Control cycle.* = \([0-9.]*\) % of the bus.*/\1/p' "$out/canbudget.txt")
+  total=$(sed -n 's/^Total cyclic load at [0-9]* Hz: \([0-9.]*\) %.*/\1/p' "$out/canbudget.txt")
+  maxhz=$(sed -n 's/^Maximum loop rate: \([0-9]*\) Hz with the control.*/\1/p' "$out/canbudget.txt")
+  max40=$(sed -n 's/.*; \([0-9]*\) Hz at the 40 % target.*/\1/p' "$out/canbudget.txt")
+  row bus_bits_sensor_frame "$bits" bit "-" "-" "$bin/canbudget (DLC 8, worst-case stuffing + 3-bit IFS)"
+  row bus_bits_torque_frame "$tbits" bit "-" "-" "$bin/canbudget (DLC 7)"
+  row bus_bits_per_cycle "$cyc" bit "-" "-" "$bin/canbudget (2 sensor + 1 torque frame)"
+  row bus_load_1khz "$load" "%" "<= 40" "$(met "$load" '<=' 40)" "$bin/canbudget (control cycle, 1 kHz, 1 Mbit/s)"
+  row bus_total_load_1khz "$total" "%" "-" "-" "$bin/canbudget (with heartbeat + telemetry)"
+  row bus_max_loop_hz "$maxhz" Hz "-" "-" "$bin/canbudget (control cycle alone at 100 %)"
+  row bus_max_loop_hz_at_40pct "$max40" Hz "-" "-" "$bin/canbudget"
+else
+  row bus_load_1khz null "%" "<= 40" "canbudget failed (exit $bus_rc)" "$bin/canbudget"
+  failures=$((failures + 1))
+fi
+
+# ---- ODE world -----------------------------------------------------------------------------------
+ode_cmd="$bin/hostsim-ode-bench $ode_n"
+if "$bin/hostsim-ode-bench" "$ode_n" >"$out/ode.txt"; then
+  row ode_steps_per_s "$(kv "$out/ode.txt" ode_steps_per_s)" steps/s "-" "-" "$ode_cmd (h = 1e-4 s, mostly in contact)"
+  row ode_sim_speed "$(kv "$out/ode.txt" ode_sim_speed)" sim_s/wall_s "-" "-" "$ode_cmd"
+else
+  row ode_steps_per_s null steps/s "-" "hostsim-ode-bench failed (exit $?)" "$ode_cmd"
+  failures=$((failures + 1))
+fi
+
+# ---- HIL -----------------------------------------------------------------------------------------
+hil_why="not measurable here: needs build/bin/fw-linux (a generated design from hinfgen, not on main yet)"
+[[ -x $bin/fw-linux ]] && hil_why="not measured by make bench yet: the HIL summary carries no wall-clock figures"
+row hil_lockstep_speed_vm null sim_s/wall_s "-" "$hil_why" "hostsim/hil/hil.sh --mode lockstep paper_contact (tests/vm/with-vcan, TCG)"
+row hil_lockstep_speed_native null sim_s/wall_s "-" "not measurable here: this kernel has no CAN" "hostsim/hil/hil.sh --mode lockstep paper_contact on a host with vcan"
+row hil_period_err_us_p99 null us "<= 50 (native)" "not measurable here: this kernel has no CAN" "hostsim/hil/hil.sh --mode realtime paper_contact on a host with vcan"
+row hil_roundtrip_us_p99 null us "-" "not measurable here: this kernel has no CAN" "hostsim/hil/hil.sh --mode realtime paper_contact on a host with vcan"
+
+# ---- the table and the JSON ---------------------------------------------------------------------
+machine="$(uname -srm), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg) at the end of the run"
+date_utc=$(date -u '+%Y-%m-%d %H:%M UTC')
+{
+  echo "hinfcontact benchmarks, $date_utc; $machine; commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
+  echo "MCU figures: QEMU netduinoplus2 (STM32F405, Cortex-M4F) + insncount plugin: instruction counts, not cycles; CPU load assumes CPI $cpi at 168 MHz."
+  echo "Host ns figures: measured on this shared, heavily loaded machine (several builds running): noisy; p50 is the robust one."
+  echo
+  echo "| figure | value | unit | target | met? | command |"
+  echo "|---|---:|---|---|---|---|"
+  awk -F'\t' '{ printf "| %s | %s | %s | %s | %s | `%s` |\n", $1, ($2 == "null" ? "n/a" : $2), $3, $4, $5, $6 }' "$rows"
+} | tee "$out/table.md"
+awk -F'\t' -v date="$date_utc" -v machine="$machine" -v cpi="$cpi" '
+  function esc(s) { gsub(/\\/, "\\\\", s); gsub(/"/, "\\\"", s); return s }
+  { k[NR] = $1; v[NR] = $2; u[NR] = $3; t[NR] = $4; m[NR] = $5; c[NR] = $6 }
+  END {
+    printf "{\n  \"date\": \"%s\",\n  \"machine\": \"%s\",\n  \"mcu_cpi_assumed\": %s,\n", esc(date), esc(machine), cpi
+    for (i = 1; i <= NR; i++) printf "  \"%s\": %s,\n", k[i], (v[i] == "" ? "null" : v[i])
+    printf "  \"figures\": [\n"
+    for (i = 1; i <= NR; i++)
+      printf "    {\"key\": \"%s\", \"value\": %s, \"unit\": \"%s\", \"target\": \"%s\", \"met\": \"%s\", \"command\": \"%s\"}%s\n",
+        k[i], (v[i] == "" ? "null" : v[i]), esc(u[i]), esc(t[i]), esc(m[i]), esc(c[i]), (i < NR ? "," : "")
+    printf "  ]\n}\n"
+  }' "$rows" >"$json"
+echo "results: $json"
+exit $((failures > 0))

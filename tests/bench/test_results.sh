@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# test_results.sh: a make test suite (tests/bench.mk passes the bench environment). Runs
+# run-bench.sh at a tiny size into $BUILD/bench/test-run (not the real results) and checks that
+# results.json is well-formed JSON with every figure the issue names (a number, or null when the
+# table says why), that every table row names its command, and that the checker rejects a file
+# with a figure missing, a broken file and a figure given as a string.
+set -uo pipefail
+source tests/tools/tap.sh
+BUILD=${BUILD:-build}
+out=$BUILD/bench/test-run
+rm -rf "$out"
+BENCH_OUT=$out BENCH_STEPS=4000 BENCH_ODE_SUBSTEPS=2000 BENCH_CODEGEN_RUNS=1 \
+  tests/bench/run-bench.sh >"$out.log" 2>&1
+expect_eq "run-bench.sh exit status (tiny run; log $out.log)" 0 "$?"
+chk=$BUILD/bin/bench-json-check
+keys=(mcu_insns_per_step mcu_insns_ctrl_step mcu_insns_arm_model mcu_insns_compensator
+      mcu_insns_guard mcu_insns_unpack mcu_insns_pack mcu_cpu_load_1khz_pct mcu_cpu_load_5khz_pct
+      mcu_cpu_load_10khz_pct mcu_flash_bytes mcu_ram_bytes mcu_stack_bytes
+      host_ns_per_step_p50 host_ns_per_step_p99 host_ns_ctrl_step_p50 host_ns_arm_model_p50
+      host_ns_compensator_p50 host_ns_guard_p50 host_ns_unpack_p50 host_ns_pack_p50
+      codegen_wall_s bus_bits_sensor_frame bus_load_1khz bus_max_loop_hz ode_steps_per_s
+      hil_lockstep_speed_vm hil_period_err_us_p99 hil_roundtrip_us_p99)
+"$chk" "$out/results.json" "${keys[@]}" 2>"$out/check.txt"
+expect_eq "results.json well-formed with all ${#keys[@]} figures ($(head -c 200 "$out/check.txt"))" 0 "$?"
+# figures that must be measurable on this machine are numbers, not null
+for k in mcu_insns_per_step mcu_flash_bytes mcu_stack_bytes host_ns_per_step_p50 bus_load_1khz ode_steps_per_s; do
+  v=$(sed -n "s/^  \"$k\": \(.*\),$/\1/p" "$out/results.json")
+  check "$k is a measured number (got '$v')" awk -v v="$v" 'BEGIN { exit !(v ~ /^-?[0-9]+(\.[0-9]+)?$/) }'
+done
+# the measured figures are plausible against independent bounds: the bus cycle is 2 x 135 + 125
+# bits (8n + 47 + floor((34 + 8n - 1) / 4) for n = 8, 8, 7), i.e. 39.5 % of 1 Mbit/s at 1 kHz
+expect_eq "bus_load_1khz from the frame formula" "39.50" "$(sed -n 's/^  "bus_load_1khz": \(.*\),$/\1/p' "$out/results.json")"
+nocmd=$(awk -F'\t' '$6 == "" { n++ } END { print n + 0 }' "$out/rows.tsv")
+expect_eq "every row names its command" 0 "$nocmd"
+nullwhy=$(awk -F'\t' '$2 == "null" && ($5 == "" || $5 == "-") { n++ } END { print n + 0 }' "$out/rows.tsv")
+expect_eq "every unmeasured figure says why" 0 "$nullwhy"
+rows=$(wc -l <"$out/rows.tsv"); trows=$(grep '^| [a-z]' "$out/table.md" | grep -vc '^| figure |')
+expect_eq "the printed table has one line per figure" "$rows" "$trows"
+# the checker can fail
+grep -v '"ode_steps_per_s":' "$out/results.json" >"$out/missing.json"
+"$chk" "$out/missing.json" "${keys[@]}" 2>/dev/null
+expect_eq "checker rejects a missing figure" 1 "$?"
+sed '0,/"bus_load_1khz": \([^,]*\),/s//"bus_load_1khz": "\1",/' "$out/results.json" >"$out/string.json"
+"$chk" "$out/string.json" "${keys[@]}" 2>/dev/null
+expect_eq "checker rejects a figure given as a string" 1 "$?"
+head -c 300 "$out/results.json" >"$out/cut.json"
+"$chk" "$out/cut.json" 2>/dev/null
+expect_eq "checker rejects a truncated file" 1 "$?"
+finish
