@@ -7,7 +7,7 @@
 #   BENCH_ODE_SUBSTEPS            ODE substeps
 #   BENCH_CODEGEN_RUNS            hinfgen runs (median)
 #   BENCH_SIZE_ELF                image measured by arm-none-eabi-size
-#   BENCH_CI_DIR                  -fcallgraph-info=su objects of the step's MCU code
+#   BENCH_CI_DIR                  -fcallgraph-info=su output of the image (firmware/mcu.mk)
 #   BENCH_OUT                     output folder [$BUILD/bench]
 #   BENCH_CPI                     cycles per instruction assumed for the CPU-load rows [1.5]
 # A figure that cannot be measured here is written as null with the reason, never made up.
@@ -16,7 +16,7 @@ BUILD=${BUILD:-build} CROSS=${CROSS:-arm-none-eabi-} SPEC=${SPEC:-codegen/specs/
 steps=${BENCH_STEPS:-1000000} ode_n=${BENCH_ODE_SUBSTEPS:-200000} cg_runs=${BENCH_CODEGEN_RUNS:-5}
 out=${BENCH_OUT:-$BUILD/bench} cpi=${BENCH_CPI:-1.5} fcpu=168000000
 size_elf=${BENCH_SIZE_ELF:-$BUILD/mcu/selftest/hinfcontact-selftest.elf}
-ci_dir=${BENCH_CI_DIR:-$BUILD/bench/mcu-ci}
+ci_dir=${BENCH_CI_DIR:-$BUILD/mcu/obj}
 bin=$BUILD/bin
 mkdir -p "$out"
 rows=$out/rows.tsv json=$out/results.json
@@ -44,8 +44,10 @@ if firmware/platform/stm32f4/qemu/run-selftest.sh "$elf" "$plugin" "$out/mcu" "$
        END { for (r in n) printf "%s %.1f %d\n", n[r], mean[r] - ovh, mx[r] - ovh }' \
     "$out/mcu/mcu.txt" "$out/mcu/insn.txt" >"$out/mcu/regions.txt"
   reg() { awk -v r="$1" -v c="$2" '$1 == r { print $c; exit }' "$out/mcu/regions.txt"; }
+  # the design the replayed sequence ran (the recorder writes its name into the generated source)
+  design=$(sed -n 's/^const char hc_st_sequence_design\[\] = "\(.*\)";/\1/p' "$BUILD/mcu/gen/st_sequence.c")
   full=$(reg 'full_step(unpack+ctrl.step+pack)' 2)
-  row mcu_insns_per_step "$full" insn "<= 1500" "$(met "$full" '<=' 1500)" "$mcu_cmd (mean, self-test PI design)"
+  row mcu_insns_per_step "$full" insn "<= 1500" "$(met "$full" '<=' 1500)" "$mcu_cmd (mean; design: $design)"
   row mcu_insns_per_step_max "$(reg 'full_step(unpack+ctrl.step+pack)' 3)" insn "-" "-" "$mcu_cmd (max)"
   row mcu_insns_ctrl_step "$(reg 'ctrl.step(RUNNING)' 2)" insn "-" "-" "$mcu_cmd (hc_ctrl_step RUNNING)"
   row mcu_insns_arm_model "$(reg arm.evaluate 2)" insn "-" "-" "$mcu_cmd (hc_arm_evaluate)"
@@ -86,16 +88,28 @@ else
   row mcu_flash_bytes null B "<= 32768" "no image $size_elf" "$size_cmd"
   row mcu_ram_bytes null B "<= 8192" "no image $size_elf" "$size_cmd"
 fi
+# worst static stack depth of the product's step (firmware/mcu.mk builds with -fstack-usage
+# -fcallgraph-info=su; firmware/platform/stm32f4/stack-depth.sh walks the call graph): the
+# receive path (hc_app_rx: pairing + unpack) and the step (hc_app_step: law + pack + send) run
+# one after the other from the main loop, so the step needs the larger of the two.
 mapfile -t cis < <(find "$ci_dir" -name '*.ci' 2>/dev/null | sort)
-sd_cmd="tests/bench/stack-depth.sh ROOT \$(find $ci_dir -name '*.ci')"
-worst=0 wpath=""
-for r in hc_st_input_from_frames hc_ctrl_step hc_st_torque_frame; do
-  if line=$(tests/bench/stack-depth.sh "$r" "${cis[@]}" 2>&1); then
-    echo "$line" >>"$out/stack.txt"
-    d=${line%% *}; ((d > worst)) && { worst=$d; wpath=${line#* }; }
-  else worst=null; wpath="$line"; break; fi
+sd_cmd="firmware/platform/stm32f4/stack-depth.sh ROOT \$(find $ci_dir -name '*.ci')"
+worst=null wpath="no .ci files under $ci_dir"
+: >"$out/stack.txt"
+for r in hc_app_rx hc_app_step; do
+  ((${#cis[@]})) || break
+  if firmware/platform/stm32f4/stack-depth.sh "$r" "${cis[@]}" >>"$out/stack.txt" 2>&1; then
+    d=$(sed -n "s/^stack depth of $r: \([0-9]*\) bytes.*/\1/p" "$out/stack.txt")
+    if [[ $worst == null ]] || ((d > worst)); then
+      worst=$d wpath="$r: $(grep -A1 "^stack depth of $r:" "$out/stack.txt" | sed -n 's/^  path: //p')"
+    fi
+  else worst=null wpath="stack-depth.sh $r failed: $(tail -n 1 "$out/stack.txt")"; break; fi
 done
-row mcu_stack_bytes "$worst" B "-" "-" "$sd_cmd, max over ROOT = unpack, hc_ctrl_step, pack (-fstack-usage frames; newlib callees uncounted): ${wpath%% uncounted*}"
+if [[ $worst == null ]]; then
+  row mcu_stack_bytes null B "-" "$wpath" "$sd_cmd"
+else
+  row mcu_stack_bytes "$worst" B "-" "-" "$sd_cmd, ROOT = hc_app_rx, hc_app_step (newlib callees and port hooks uncounted); deepest: $wpath"
+fi
 
 # ---- firmware step on the host ----------------------------------------------------------------
 host_cmd="$bin/fw-step-bench $steps"
@@ -122,10 +136,13 @@ if [[ -x $bin/hinfgen && -f $SPEC ]]; then
   done
   med=$(sort -n "$out/codegen-wall.txt" | awk '{ v[NR] = $1 } END { if (NR) printf "%.3f", v[int((NR + 1) / 2)] / 1e9 }')
   row codegen_wall_s "${med:-null}" s "< 1" "$([[ -n $med ]] && met "$med" '<=' 1 || echo 'hinfgen failed')" "$cg_cmd (median of $cg_runs)"
-  # stage timings as hinfgen reports them in report.json: "timings": {"synthesis_s": ...}
+  # stage timings as hinfgen reports them: the "timings" object of report.json, e.g.
+  # "timings": {"synthesis_s": 0.2, "reduction_s": 0.01, ...} (numbers only; last run)
   if [[ -f $out/codegen/report.json ]]; then
-    tr ',{}' '\n\n\n' <"$out/codegen/report.json" | sed -n 's/^ *"\([a-z_]*_s\)": *\([0-9.eE+-]*\).*/\1 \2/p' |
-      while read -r k v; do row "codegen_${k}" "$v" s "-" "-" "$cg_cmd (report.json, last run)"; done
+    tr -d "\n" <"$out/codegen/report.json" |
+      sed -n "s/.*\"timings\"[[:space:]]*:[[:space:]]*{\([^}]*\)}.*/\1/p" | tr "," "\n" |
+      sed -n "s/^[[:space:]]*\"\([A-Za-z0-9_]*\)\"[[:space:]]*:[[:space:]]*\([0-9.eE+-]*\)[[:space:]]*\$/\1 \2/p" |
+      while read -r k v; do row "codegen_${k}" "$v" s "-" "-" "$cg_cmd (report.json timings, last run)"; done
   fi
 else
   row codegen_wall_s null s "< 1" "not measurable: $bin/hinfgen or $SPEC not on main yet" "$cg_cmd"
