@@ -2,7 +2,8 @@
 # value, unit, target, met?, command) and writes $(BUILD)/bench/results.json. Not part of
 # `make test` (no timeouts); tests/bench/test_results.sh (a make test suite) checks the JSON of a
 # tiny run. Sizes of the runs: BENCH_STEPS (host control steps, default 1e6), BENCH_ODE_SUBSTEPS
-# (default 200000), BENCH_CODEGEN_RUNS (default 5).
+# (default 200000), BENCH_CODEGEN_RUNS (default 5), BENCH_HIL (1: one lockstep HIL run in
+# tests/vm/with-vcan, about 1-3 min under TCG; 0: skipped).
 #   $(BIN)/fw-step-bench        firmware/bench/host_step_bench.c: host ns per control step
 #   $(BIN)/hostsim-ode-bench    hostsim/bench/ode_bench.cpp: ODE world steps per second
 #   the stack depth comes from firmware/mcu.mk's -fcallgraph-info=su output ($(MCU_OUT)/obj)
@@ -41,12 +42,14 @@ BENCH_DEPS := $(BIN)/fw-step-bench $(BIN)/hostsim-ode-bench $(BIN)/canbudget $(M
 # The runner's environment: everything the script needs, named.
 BENCH_ENV = BUILD='$(BUILD)' CROSS='$(CROSS)' SPEC='$(SPEC)' BENCH_STEPS='$(BENCH_STEPS)' \
   BENCH_ODE_SUBSTEPS='$(BENCH_ODE_SUBSTEPS)' BENCH_CODEGEN_RUNS='$(BENCH_CODEGEN_RUNS)' \
-  BENCH_SIZE_ELF='$(BENCH_SIZE_ELF)' BENCH_CI_DIR='$(MCU_OUT)/obj'
+  BENCH_SIZE_ELF='$(BENCH_SIZE_ELF)' BENCH_CI_DIR='$(MCU_OUT)/obj' BENCH_HIL='$(BENCH_HIL)'
 
 .PHONY: bench-build
 bench-build: $(BENCH_DEPS)
 
-bench: bench-build
+BENCH_HIL ?= 1
+BENCH_HIL_DEPS := $(if $(filter 1,$(BENCH_HIL)),$(BIN)/hostsim $(BIN)/tests/firmware/fw-linux-testdesign)
+bench: bench-build $(BENCH_HIL_DEPS)
 	$(Q)$(BENCH_ENV) tests/bench/run-bench.sh
 
 # make test: a tiny run of the same script (seconds), then the JSON is checked for every key.

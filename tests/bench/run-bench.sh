@@ -181,12 +181,30 @@ else
 fi
 
 # ---- HIL -----------------------------------------------------------------------------------------
-hil_why="not measurable here: needs build/bin/fw-linux (a generated design from hinfgen, not on main yet)"
-[[ -x $bin/fw-linux ]] && hil_why="not measured by make bench yet: the HIL summary carries no wall-clock figures"
-row hil_lockstep_speed_vm null sim_s/wall_s "-" "$hil_why" "hostsim/hil/hil.sh --mode lockstep paper_contact (tests/vm/with-vcan, TCG)"
-row hil_lockstep_speed_native null sim_s/wall_s "-" "not measurable here: this kernel has no CAN" "hostsim/hil/hil.sh --mode lockstep paper_contact on a host with vcan"
-row hil_period_err_us_p99 null us "<= 50 (native)" "not measurable here: this kernel has no CAN" "hostsim/hil/hil.sh --mode realtime paper_contact on a host with vcan"
-row hil_roundtrip_us_p99 null us "-" "not measurable here: this kernel has no CAN" "hostsim/hil/hil.sh --mode realtime paper_contact on a host with vcan"
+# Lockstep speed in the VM: one run of the paper's scenario through tests/vm/with-vcan (QEMU,
+# TCG here); simulated seconds per wall second of hostsim's loop (summary.json), VM boot excluded.
+hil_cmd="tests/vm/with-vcan tests/bench/hil-lockstep.sh $out/hil"
+hil_why="not measured: BENCH_HIL=0"
+if [[ ${BENCH_HIL:-1} == 1 ]]; then
+  rm -rf "$out/hil"
+  if [[ ! -x $bin/hostsim || ! -x $bin/tests/firmware/fw-linux-testdesign ]]; then
+    hil_why="not measured: $bin/hostsim or $bin/tests/firmware/fw-linux-testdesign missing"
+  elif tests/vm/with-vcan tests/bench/hil-lockstep.sh "$out/hil" "$bin" >"$out/hil.log" 2>&1 &&
+       [[ -f $out/hil/summary.json ]]; then
+    hj() { tr ',{}' '\n\n\n' <"$out/hil/summary.json" | sed -n "s/^ *\"$1\": *\([0-9.eE+-]*\).*/\1/p"; }
+    dur=$(hj duration_s) wall=$(hj wall_time_s) label=$(sed -n 's/.*"controller": *"\([^"]*\)".*/\1/p' "$out/hil/summary.json")
+    hil_why=""
+    row hil_lockstep_speed_vm "$(calc '%.3f' "$dur / $wall")" sim_s/wall_s "-" "-" \
+      "$hil_cmd (paper_contact, $dur s simulated in $wall s; controller $label; $( [[ -e /sys/class/net/vcan0 ]] && echo native || echo 'QEMU VM, TCG'))"
+  else
+    hil_why="HIL run failed (see $out/hil.log)"
+    failures=$((failures + 1))
+  fi
+fi
+[[ -n $hil_why ]] && row hil_lockstep_speed_vm null sim_s/wall_s "-" "$hil_why" "$hil_cmd"
+row hil_lockstep_speed_native null sim_s/wall_s "-" "not measurable here: this kernel has no CAN" "WITH_VCAN_MODE=native $hil_cmd on a host with vcan"
+row hil_period_err_us_p99 null us "<= 50 (native)" "not measurable here: no CAN natively; realtime period/round-trip statistics are not yet reported by hostsim or fw-linux" "hostsim/hil/hil.sh --mode realtime paper_contact on a host with vcan"
+row hil_roundtrip_us_p99 null us "-" "not measurable here: as above" "hostsim/hil/hil.sh --mode realtime paper_contact on a host with vcan"
 
 # ---- the table and the JSON ---------------------------------------------------------------------
 machine="$(uname -srm), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg) at the end of the run"

@@ -9,7 +9,7 @@ source tests/tools/tap.sh
 BUILD=${BUILD:-build}
 out=$BUILD/bench/test-run
 rm -rf "$out"
-BENCH_OUT=$out BENCH_STEPS=4000 BENCH_ODE_SUBSTEPS=2000 BENCH_CODEGEN_RUNS=1 \
+BENCH_HIL=0 BENCH_OUT=$out BENCH_STEPS=4000 BENCH_ODE_SUBSTEPS=2000 BENCH_CODEGEN_RUNS=1 \
   tests/bench/run-bench.sh >"$out.log" 2>&1
 expect_eq "run-bench.sh exit status (tiny run; log $out.log)" 0 "$?"
 chk=$BUILD/bin/bench-json-check

@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# hil-lockstep.sh OUT [BIN]: one lockstep HIL run of hostsim/scenarios/paper_contact.toml over
+# vcan0 (run it inside tests/vm/with-vcan). The controller is the real fw-linux program linked
+# with the firmware test design (BIN/tests/firmware/fw-linux-testdesign, test_gain), because the
+# generated paper design needs hinfgen; BIN/fw-linux is used instead when it exists. hostsim
+# writes OUT/summary.json with duration_s and wall_time_s: the lockstep speed is their ratio.
+set -uo pipefail
+out=$1 bin=${2:-build/bin}
+mkdir -p "$out"
+ctl=("$bin/tests/firmware/fw-linux-testdesign" --if vcan0 --lockstep --design test_gain --auto-run)
+[[ -x $bin/fw-linux ]] && ctl=("$bin/fw-linux" --if vcan0 --lockstep --design lee_yae_example --auto-run)
+"${ctl[@]}" >"$out/controller.log" 2>&1 &
+pid=$!
+"$bin/hostsim" --scenario hostsim/scenarios/paper_contact.toml --if vcan0 --lockstep --out "$out" \
+  --controller-label "$(basename "${ctl[0]}") ${ctl[5]}" --wait-controller-s 60 --timeout-s 2
+rc=$?
+kill -TERM "$pid" 2>/dev/null
+wait "$pid" 2>/dev/null
+exit $rc
