@@ -14,7 +14,8 @@ CPPFLAGS_can := -Ican/proto -Ican/linux
 CANPROTO_LIB := $(BUILD)/lib/libhc_canproto.a
 CANLINUX_LIB := $(BUILD)/lib/libhc_canlinux.a
 
-CANPROTO_SRC := can/proto/hc_can_table.c can/proto/hc_can_msgs.c can/proto/hc_can_e2e.c \
+CANPROTO_SRC := can/proto/hc_can_table.c can/proto/hc_can_msgs.c can/proto/hc_can_fast.c \
+  can/proto/hc_can_e2e.c \
   can/proto/hc_can_secoc.c
 CANPROTO_OBJ := $(CANPROTO_SRC:%.c=$(BUILD)/obj/%.o)
 
@@ -34,6 +35,14 @@ $(BIN)/test_can_proto: $(BUILD)/obj/tests/can/test_proto.o $(CANPROTO_LIB)
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lcmocka -lm
 
 TEST_SUITES += $(BIN)/test_can_proto
+
+# The specialised fast-loop pack/unpack (hc_can_fast.c) against the table-driven reference
+$(BIN)/test_can_fast: $(BUILD)/obj/tests/can/test_fast.o $(CANPROTO_LIB)
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lcmocka -lm
+
+TEST_SUITES += $(BIN)/test_can_fast
 
 CANLINUX_SRC := can/linux/hc_can_link.c can/linux/hc_candump.c
 CANLINUX_OBJ := $(CANLINUX_SRC:%.c=$(BUILD)/obj/%.o)

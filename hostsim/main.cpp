@@ -138,11 +138,16 @@ int run(const Args &a) {
         if (r < 0) throw std::runtime_error(a.bus_log + ": cannot write the bus log: " + std::strerror(-r));
     }
     uint64_t logged = 0;
-    auto drain = [&](int timeout_ms) {
+    // Drains what is queued, waiting at most linger_ms in all for frames still on their way
+    // (bounded: the controller keeps sending heartbeats while idle).
+    auto drain = [&](int linger_ms) {
         if (!logging) return;
+        const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(linger_ms);
         hc_can_frame f;
         int64_t t_ns;
-        while (hc_can_link_recv(&logl, &f, &t_ns, timeout_ms) == 1) {
+        for (;;) {
+            const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now()).count();
+            if (hc_can_link_recv(&logl, &f, &t_ns, left > 0 ? static_cast<int>(left) : 0) != 1) break;
             hc_candump_write(&blog, t_ns, &f);
             ++logged;
         }
@@ -186,16 +191,28 @@ int run(const Args &a) {
     hc_can_link_close(&link);
 
     write_csv(a.out + "/timeseries.csv", rec);
-    const hc::sim::Figures f = hc::sim::compute_figures(sc, rec);
+    if (!res.controller_answered && res.startup_resends > 0)
+        std::fprintf(stderr, "hostsim: the controller never answered step 0 (%ld re-sends)\n", res.startup_resends);
+    hc::sim::Figures f;
+    std::string figures_error;
+    try {
+        f = hc::sim::compute_figures(sc, rec);
+    } catch (const std::exception &e) {
+        figures_error = e.what();
+    }
     const hc::sim::Targets hold = [&] {
         hc::sim::Timeline tl(sc.setpoints, sc.control_step_s, sc.start_tip_m);
         return tl.at(std::lround(sc.figures.hold_end_s / sc.control_step_s) - 1);
     }();
-    double predicted = NAN;
+    double predicted = NAN, predicted_true_xo = NAN;
     std::string dc_path = a.sampled_dc.empty() ? "build/gen/" + design + "/sampled_dc.toml" : a.sampled_dc;
     struct stat st;
     if (stat(dc_path.c_str(), &st) == 0) {
-        predicted = hc::sim::predict_force_ss_error_z(hc::sim::load_sampled_dc(dc_path), hold, res.contact_tip_z_m);
+        const hc::sim::SampledDc dc = hc::sim::load_sampled_dc(dc_path);
+        // Eq 8 in the controller's coordinates: it sees the surface where the quantized joint
+        // angles put it (x_o + offset); the same with the true x_o is reported beside it.
+        predicted = hc::sim::predict_force_ss_error_z(dc, hold, res.contact_tip_z_m + f.seen_offset_z_m);
+        predicted_true_xo = hc::sim::predict_force_ss_error_z(dc, hold, res.contact_tip_z_m);
     } else {
         std::fprintf(stderr, "hostsim: %s not found: no eq 8 prediction (run `make gen`)\n", dc_path.c_str());
         dc_path.clear();
@@ -211,6 +228,9 @@ int run(const Args &a) {
     j.str("design", design);
     j.str("mode", a.mode);
     j.str("controller", a.controller);
+    j.boolean("aborted", res.aborted);
+    j.boolean("controller_answered_step0", res.controller_answered);
+    j.str("figures_error", figures_error);
     j.num("stiffness_n_per_m", sc.surface.stiffness_n_per_m);
     j.num("contact_time_s", f.contact_time_s);
     j.num("bounces_after_first_contact", static_cast<double>(f.bounces_after_first_contact));
@@ -221,6 +241,8 @@ int run(const Args &a) {
     j.num("force_ss_error_n", f.force_ss_error_n);
     j.num("predicted_force_ss_error_n", predicted);
     j.str("prediction_source", dc_path);
+    j.num("predicted_force_ss_error_true_xo_n", predicted_true_xo);
+    j.num("controller_view_offset_z_m", f.seen_offset_z_m);
     j.num("hold_fd_z_n", hold.f_n[1]);
     j.num("hold_zd_m", hold.x_m[1]);
     j.num("contact_tip_z_m", res.contact_tip_z_m);
@@ -252,6 +274,10 @@ int run(const Args &a) {
                 f.x_tracking_rms_m, static_cast<unsigned long long>(port.stats().frames_sent),
                 static_cast<unsigned long long>(lost), static_cast<unsigned long long>(crc),
                 res.deadline_misses, wall_s);
+    if (res.aborted || !figures_error.empty()) {
+        std::fprintf(stderr, "hostsim: run incomplete%s%s\n", figures_error.empty() ? "" : ": ", figures_error.c_str());
+        return 1;
+    }
     return 0;
 }
 

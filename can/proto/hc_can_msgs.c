@@ -1,6 +1,8 @@
 /* hc_can_msgs.c: typed pack/unpack of every message, driven by the table (hc_can_table.c):
  * the bit positions and scales come only from there. Pack validates all arguments before it
- * writes; unpack validates the whole frame (hc_can_validate) before it writes anything. */
+ * writes; unpack validates the whole frame (hc_can_validate_table) before it writes anything.
+ * The fast-loop messages (SENSOR_1/2, TORQUE) are here as hc_can_*_table(), the reference for
+ * their specialised public versions in hc_can_fast.c. */
 #include "hc_can_msgs.h"
 
 #include <errno.h>
@@ -74,10 +76,11 @@ static int check(const hc_can_frame *f, uint32_t id, const hc_can_message **m)
     if (f->id != id) {
         return -ENOMSG;
     }
-    return hc_can_validate(f, m);
+    return hc_can_validate_table(f, m); /* the reference path: the table walk for every ID */
 }
 
-int hc_can_pack_sensor(const hc_msg_sensor_a *a, const hc_msg_sensor_b *b, hc_can_frame out[2])
+int hc_can_pack_sensor_table(const hc_msg_sensor_a *a, const hc_msg_sensor_b *b,
+                             hc_can_frame out[2])
 {
     const hc_can_message *m1 = msg_of(HC_CAN_ID_SENSOR_1), *m2 = msg_of(HC_CAN_ID_SENSOR_2);
     int j;
@@ -100,8 +103,8 @@ int hc_can_pack_sensor(const hc_msg_sensor_a *a, const hc_msg_sensor_b *b, hc_ca
     return 2;
 }
 
-int hc_can_unpack_sensor(const hc_can_frame *f1, const hc_can_frame *f2, hc_msg_sensor_a *a,
-                         hc_msg_sensor_b *b)
+int hc_can_unpack_sensor_table(const hc_can_frame *f1, const hc_can_frame *f2,
+                               hc_msg_sensor_a *a, hc_msg_sensor_b *b)
 {
     const hc_can_message *m1, *m2;
     int err;
@@ -129,7 +132,7 @@ int hc_can_unpack_sensor(const hc_can_frame *f1, const hc_can_frame *f2, hc_msg_
     return 0;
 }
 
-int hc_can_pack_torque(const hc_msg_torque *t, hc_can_frame *out)
+int hc_can_pack_torque_table(const hc_msg_torque *t, hc_can_frame *out)
 {
     const hc_can_message *m = msg_of(HC_CAN_ID_TORQUE);
     if (!t || !out || t->seq > 15u || t->echo_seq > 15u || t->mode > HC_MODE_FAULT ||
@@ -146,7 +149,7 @@ int hc_can_pack_torque(const hc_msg_torque *t, hc_can_frame *out)
     return frame_end(out);
 }
 
-int hc_can_unpack_torque(const hc_can_frame *f, hc_msg_torque *out)
+int hc_can_unpack_torque_table(const hc_can_frame *f, hc_msg_torque *out)
 {
     const hc_can_message *m;
     int err = out ? check(f, HC_CAN_ID_TORQUE, &m) : -EINVAL;
