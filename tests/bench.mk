@@ -37,7 +37,7 @@ $(BIN)/hostsim-ode-bench: $(BUILD)/obj/hostsim/bench/ode_bench.o $(HOSTSIM_LIB)
 BENCH_SIZE_ELF := $(or $(if $(MCU_GEN_READY),$(MCU_ELF)),$(MCU_PI_ELF),$(MCU_ST_ELF))
 
 BENCH_DEPS := $(BIN)/fw-step-bench $(BIN)/hostsim-ode-bench $(BIN)/canbudget $(MCU_ST_ELF) \
-  $(MCU_PLUGIN) $(BENCH_SIZE_ELF) $(if $(FW_GEN_READY),$(BIN)/hinfgen)
+  $(MCU_PLUGIN) $(BENCH_SIZE_ELF) $(if $(wildcard codegen/hinfgen),$(BIN)/hinfgen $(BIN)/hinfimpl)
 
 # The runner's environment: everything the script needs, named.
 BENCH_ENV = BUILD='$(BUILD)' CROSS='$(CROSS)' SPEC='$(SPEC)' BENCH_STEPS='$(BENCH_STEPS)' \

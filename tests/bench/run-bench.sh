@@ -126,26 +126,30 @@ else
 fi
 
 # ---- codegen ---------------------------------------------------------------------------------
-cg_cmd="$bin/hinfgen --spec $SPEC --out $out/codegen"
-if [[ -x $bin/hinfgen && -f $SPEC ]]; then
-  : >"$out/codegen-wall.txt"
+# The two tools `make gen` runs for a spec: hinfgen (synthesis: gamma iteration, report) and
+# hinfimpl (reduction, discretization and verification of the sampled loop, C emission). Wall
+# time of the pair, median of BENCH_CODEGEN_RUNS runs; the stage times are the ones the tools
+# print ("synthesis X s"; hinfimpl's line ends with its own total, its stages are not split).
+name=$(basename "$SPEC" .toml)
+cg_cmd="$bin/hinfgen --spec $SPEC --out-root $out/codegen && $bin/hinfimpl --spec $SPEC --out $out/codegen/$name"
+if [[ -x $bin/hinfgen && -x $bin/hinfimpl && -f $SPEC ]]; then
+  : >"$out/codegen-wall.txt"; : >"$out/codegen-log.txt"
   for ((i = 0; i < cg_runs; i++)); do
     t0=$(date +%s%N)
-    "$bin/hinfgen" --spec "$SPEC" --out "$out/codegen" >"$out/codegen-log.txt" 2>&1 || { failures=$((failures + 1)); break; }
+    { "$bin/hinfgen" --spec "$SPEC" --out-root "$out/codegen" &&
+      "$bin/hinfimpl" --spec "$SPEC" --out "$out/codegen/$name"; } >>"$out/codegen-log.txt" 2>&1 ||
+      { failures=$((failures + 1)); break; }
     echo $(( $(date +%s%N) - t0 )) >>"$out/codegen-wall.txt"
   done
-  med=$(sort -n "$out/codegen-wall.txt" | awk '{ v[NR] = $1 } END { if (NR) printf "%.3f", v[int((NR + 1) / 2)] / 1e9 }')
-  row codegen_wall_s "${med:-null}" s "< 1" "$([[ -n $med ]] && met "$med" '<=' 1 || echo 'hinfgen failed')" "$cg_cmd (median of $cg_runs)"
-  # stage timings as hinfgen reports them: the "timings" object of report.json, e.g.
-  # "timings": {"synthesis_s": 0.2, "reduction_s": 0.01, ...} (numbers only; last run)
-  if [[ -f $out/codegen/report.json ]]; then
-    tr -d "\n" <"$out/codegen/report.json" |
-      sed -n "s/.*\"timings\"[[:space:]]*:[[:space:]]*{\([^}]*\)}.*/\1/p" | tr "," "\n" |
-      sed -n "s/^[[:space:]]*\"\([A-Za-z0-9_]*\)\"[[:space:]]*:[[:space:]]*\([0-9.eE+-]*\)[[:space:]]*\$/\1 \2/p" |
-      while read -r k v; do row "codegen_${k}" "$v" s "-" "-" "$cg_cmd (report.json timings, last run)"; done
-  fi
+  med() { sort -n | awk '{ v[NR] = $1 } END { if (NR) printf "%.3f", v[int((NR + 1) / 2)] }'; }
+  wall=$(awk '{ print $1 / 1e9 }' "$out/codegen-wall.txt" | med)
+  row codegen_wall_s "${wall:-null}" s "< 1" "$([[ -n $wall ]] && met "$wall" '<=' 1 || echo 'codegen failed')" "$cg_cmd (median of $cg_runs; loaded machine)"
+  syn=$(sed -n 's/^hinfgen: .*synthesis \([0-9.]*\) s.*/\1/p' "$out/codegen-log.txt" | med)
+  impl=$(sed -n 's/^hinfimpl: .*, \([0-9.]*\) s$/\1/p' "$out/codegen-log.txt" | med)
+  row codegen_synthesis_s "${syn:-null}" s "-" "$([[ -n $syn ]] && echo - || echo 'hinfgen printed no synthesis time')" "$bin/hinfgen --spec $SPEC (its printed synthesis time, median)"
+  row codegen_impl_s "${impl:-null}" s "-" "$([[ -n $impl ]] && echo - || echo 'hinfimpl printed no time')" "$bin/hinfimpl --spec $SPEC (reduction + discretization/verification + emission, its printed total, median)"
 else
-  row codegen_wall_s null s "< 1" "not measurable: $bin/hinfgen or $SPEC not on main yet" "$cg_cmd"
+  row codegen_wall_s null s "< 1" "not measurable: $bin/hinfgen, $bin/hinfimpl or $SPEC missing" "$cg_cmd"
 fi
 
 # ---- bus ----------------------------------------------------------------------------------------
