@@ -48,7 +48,8 @@ BENCH_ENV = BUILD='$(BUILD)' CROSS='$(CROSS)' SPEC='$(SPEC)' BENCH_STEPS='$(BENC
 bench-build: $(BENCH_DEPS)
 
 BENCH_HIL ?= 1
-BENCH_HIL_DEPS := $(if $(filter 1,$(BENCH_HIL)),$(BIN)/hostsim $(BIN)/tests/firmware/fw-linux-testdesign)
+BENCH_HIL_DEPS := $(if $(filter 1,$(BENCH_HIL)),$(BIN)/hostsim $(BIN)/tests/firmware/fw-linux-testdesign \
+  $(if $(FW_GEN_READY),$(BIN)/fw-linux))
 bench: bench-build $(BENCH_HIL_DEPS)
 	$(Q)$(BENCH_ENV) tests/bench/run-bench.sh
 

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # hil-lockstep.sh OUT [BIN]: one lockstep HIL run of hostsim/scenarios/paper_contact.toml over
-# vcan0 (run it inside tests/vm/with-vcan). The controller is the real fw-linux program linked
+# vcan0 (run it inside tests/vm/with-vcan). The controller is BIN/fw-linux with the paper design
+# (lee_yae_example) when it is built; otherwise the same fw-linux program linked
 # with the firmware test design (BIN/tests/firmware/fw-linux-testdesign, test_gain), because the
-# generated paper design needs hinfgen; BIN/fw-linux is used instead when it exists. hostsim
+# generated paper design needs codegen. hostsim
 # writes OUT/summary.json with duration_s and wall_time_s: the lockstep speed is their ratio.
 set -uo pipefail
 out=$1 bin=${2:-build/bin}
