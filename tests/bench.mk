@@ -14,12 +14,13 @@ BENCH_STEPS ?= 1000000
 BENCH_ODE_SUBSTEPS ?= 200000
 BENCH_CODEGEN_RUNS ?= 5
 
-# ---- host step benchmark: the core + the MCU self-test's plant, scenario and design -------------
+# ---- host step benchmark: the core + the MCU self-test's plant, scenario and design (the same
+# design objects as the self-test: the generated MCU_DESIGN when codegen can make it) -----------
 BENCH_FW_INC := -Ifirmware/core -Ican/proto -I$(MCU_ST_DIR)
 EXTRA_CFLAGS_firmware/bench/host_step_bench.c := $(BENCH_FW_INC)
 $(BIN)/fw-step-bench: $(BUILD)/obj/firmware/bench/host_step_bench.o \
   $(call host_objs,$(MCU_ST_DIR)/plant.c $(MCU_ST_DIR)/scenario.c $(MCU_ST_DIR)/st_design.c \
-  $(MCU_ST_DIR)/st_design_pi.c) $(MCU_HOST_CORE_OBJS) $(CANPROTO_LIB)
+  $(or $(MCU_ST_DESIGN_SRCS),$(MCU_ST_DIR)/st_design_pi.c)) $(MCU_ST_GEN_HOST_OBJS) $(MCU_HOST_CORE_OBJS) $(CANPROTO_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lm
