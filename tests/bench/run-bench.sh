@@ -216,7 +216,7 @@ date_utc=$(date -u '+%Y-%m-%d %H:%M UTC')
 {
   echo "hinfcontact benchmarks, $date_utc; $machine; commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
   echo "MCU figures: QEMU netduinoplus2 (STM32F405, Cortex-M4F) + insncount plugin: instruction counts, not cycles; CPU load assumes CPI $cpi at 168 MHz."
-  echo "Host ns figures: measured on this shared, heavily loaded machine (several builds running): noisy; p50 is the robust one."
+  echo "Host ns and wall-time figures: measured on a shared 2-core machine with other engineers' builds running (load average above): noisy; p50 is the robust one."
   echo
   echo "| figure | value | unit | target | met? | command |"
   echo "|---|---:|---|---|---|---|"
