@@ -198,7 +198,8 @@ if [[ ${BENCH_HIL:-1} == 1 ]]; then
     hj() { tr ',{}' '\n\n\n' <"$out/hil/summary.json" | sed -n "s/^ *\"$1\": *\([0-9.eE+-]*\).*/\1/p"; }
     dur=$(hj duration_s) wall=$(hj wall_time_s) label=$(sed -n 's/.*"controller": *"\([^"]*\)".*/\1/p' "$out/hil/summary.json")
     hil_why=""
-    row hil_lockstep_speed_vm "$(calc '%.3f' "$dur / $wall")" sim_s/wall_s "-" "-" \
+    hil_speed=$(calc '%.3f' "$dur / $wall")
+    row hil_lockstep_speed_vm "$hil_speed" sim_s/wall_s "-" "-" \
       "$hil_cmd (paper_contact, $dur s simulated in $wall s; controller $label; $( [[ -e /sys/class/net/vcan0 ]] && echo native || echo 'QEMU VM, TCG'))"
   else
     hil_why="HIL run failed (see $out/hil.log)"
@@ -207,7 +208,10 @@ if [[ ${BENCH_HIL:-1} == 1 ]]; then
 fi
 [[ -n $hil_why ]] && row hil_lockstep_speed_vm null sim_s/wall_s "-" "$hil_why" "$hil_cmd"
 row hil_lockstep_speed_native null sim_s/wall_s "-" "not measurable here: this kernel has no CAN" "WITH_VCAN_MODE=native $hil_cmd on a host with vcan"
-row hil_period_err_us_p99 null us "<= 50 (native)" "not measurable here: no CAN natively; realtime period/round-trip statistics are not yet reported by hostsim or fw-linux" "hostsim/hil/hil.sh --mode realtime paper_contact on a host with vcan"
+rt_why="not measurable here: no CAN natively; hostsim and fw-linux do not report period-error or round-trip statistics yet"
+[[ -n ${hil_speed:-} ]] && awk -v s="$hil_speed" 'BEGIN { exit !(s < 1) }' &&
+  rt_why="$rt_why; in the TCG VM even lockstep runs at $hil_speed x real time, so a 1 kHz realtime loop cannot keep its period there"
+row hil_period_err_us_p99 null us "<= 50 (native)" "$rt_why" "hostsim/hil/hil.sh --mode realtime paper_contact on a host with vcan"
 row hil_roundtrip_us_p99 null us "-" "not measurable here: as above" "hostsim/hil/hil.sh --mode realtime paper_contact on a host with vcan"
 
 # ---- the table and the JSON ---------------------------------------------------------------------
