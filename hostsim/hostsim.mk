@@ -87,7 +87,7 @@ hil-demo: $(HIL_DEPS)
 	$(Q)BIN=$(BIN) hostsim/hil/hil.sh --out-root $(BUILD)/hil --demo
 	@echo
 	$(Q)$(BIN)/hiltable --check $(HIL_DEMO_CHECKED:%=$(BUILD)/hil/%/summary.json) || \
-	  echo 'hil-demo: figures marked FAIL are outside the issue bounds (README, "Known misses")
+	  echo 'hil-demo: figures marked FAIL are outside the issue bounds (README, "Known misses")'
 
 # The lockstep HIL assertions run in `make test` once the firmware (fw-linux) and the
 # generated designs exist.

@@ -4,7 +4,7 @@
  *   SRAM   0x20000000, 128 KiB (SRAM1 + SRAM2): main stack (HC_STACK_SIZE) first, then .data, .bss
  * No heap: there is no .heap section and no _sbrk, and the link fails if malloc is pulled in.
  */
-HC_STACK_SIZE = DEFINED(HC_STACK_SIZE) ? HC_STACK_SIZE : 8K;
+HC_STACK_SIZE = DEFINED(HC_STACK_SIZE) ? HC_STACK_SIZE : 2K;  /* measured: step 496 B static, self-test high-water 1040 B */
 
 MEMORY
 {
