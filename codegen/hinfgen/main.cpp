@@ -67,15 +67,16 @@ int main(int argc, char** argv) {
             const hc::impl::Outcome oc = hc::impl::run_implementation(in);
             for (const auto& kv : oc.json) report.raw(kv.first, kv.second);
             if (ds.impl.kind == "hinf") report.number("sampled_backoff", backoff_used);
-            report.number("implementation_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
+            const double impl_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+            report.number("implementation_s", impl_s);
             std::ifstream md_in(out_dir + "/report.md");
             std::ostringstream md;
             md << md_in.rdbuf() << "\n" << oc.markdown;
             hc::emit::write_file(out_dir + "/report.md", md.str());
             const auto& ch = oc.candidates[oc.chosen];
-            std::printf("hinfgen: %s: emitted %s/%s order %d (full %d), gamma_emitted %.6g, gamma_opt_discrete %.6g, max|z| %.6g\n",
+            std::printf("hinfgen: %s: emitted %s/%s order %d (full %d), gamma_emitted %.6g, gamma_opt_discrete %.6g, max|z| %.6g, implementation %.3f s\n",
                         spec.name.c_str(), ch.path.c_str(), ch.method.c_str(), oc.emitted_order, oc.full_order,
-                        oc.emitted.gamma, oc.gamma_opt_discrete, oc.emitted.max_abs_pole);
+                        oc.emitted.gamma, oc.gamma_opt_discrete, oc.emitted.max_abs_pole, impl_s);
         }
         report.number("total_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         report.write(out_dir + "/report.json");

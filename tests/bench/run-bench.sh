@@ -126,18 +126,17 @@ else
 fi
 
 # ---- codegen ---------------------------------------------------------------------------------
-# The two tools `make gen` runs for a spec: hinfgen (synthesis: gamma iteration, report) and
-# hinfimpl (reduction, discretization and verification of the sampled loop, C emission). Wall
-# time of the pair, median of BENCH_CODEGEN_RUNS runs; the stage times are the ones the tools
-# print ("synthesis X s"; hinfimpl's line ends with its own total, its stages are not split).
+# hinfgen, as `make gen` runs it for a spec: synthesis (gamma iteration, report, plots), then the
+# implementation stages (sampled design, reduction, verification, C emission). Wall time, median
+# of BENCH_CODEGEN_RUNS runs; the stage times are the ones hinfgen prints ("synthesis X s",
+# "implementation X s"; the implementation stages are not split further).
 name=$(basename "$SPEC" .toml)
-cg_cmd="$bin/hinfgen --spec $SPEC --out-root $out/codegen && $bin/hinfimpl --spec $SPEC --out $out/codegen/$name"
-if [[ -x $bin/hinfgen && -x $bin/hinfimpl && -f $SPEC ]]; then
+cg_cmd="$bin/hinfgen --spec $SPEC --out-root $out/codegen"
+if [[ -x $bin/hinfgen && -f $SPEC ]]; then
   : >"$out/codegen-wall.txt"; : >"$out/codegen-log.txt"
   for ((i = 0; i < cg_runs; i++)); do
     t0=$(date +%s%N)
-    { "$bin/hinfgen" --spec "$SPEC" --out-root "$out/codegen" &&
-      "$bin/hinfimpl" --spec "$SPEC" --out "$out/codegen/$name"; } >>"$out/codegen-log.txt" 2>&1 ||
+    { "$bin/hinfgen" --spec "$SPEC" --out-root "$out/codegen"; } >>"$out/codegen-log.txt" 2>&1 ||
       { failures=$((failures + 1)); break; }
     echo $(( $(date +%s%N) - t0 )) >>"$out/codegen-wall.txt"
   done
@@ -145,11 +144,11 @@ if [[ -x $bin/hinfgen && -x $bin/hinfimpl && -f $SPEC ]]; then
   wall=$(awk '{ print $1 / 1e9 }' "$out/codegen-wall.txt" | med)
   row codegen_wall_s "${wall:-null}" s "< 1" "$([[ -n $wall ]] && met "$wall" '<=' 1 || echo 'codegen failed')" "$cg_cmd (median of $cg_runs; loaded machine)"
   syn=$(sed -n 's/^hinfgen: .*synthesis \([0-9.]*\) s.*/\1/p' "$out/codegen-log.txt" | med)
-  impl=$(sed -n 's/^hinfimpl: .*, \([0-9.]*\) s$/\1/p' "$out/codegen-log.txt" | med)
+  impl=$(sed -n 's/^hinfgen: .*, implementation \([0-9.]*\) s$/\1/p' "$out/codegen-log.txt" | med)
   row codegen_synthesis_s "${syn:-null}" s "-" "$([[ -n $syn ]] && echo - || echo 'hinfgen printed no synthesis time')" "$bin/hinfgen --spec $SPEC (its printed synthesis time, median)"
-  row codegen_impl_s "${impl:-null}" s "-" "$([[ -n $impl ]] && echo - || echo 'hinfimpl printed no time')" "$bin/hinfimpl --spec $SPEC (reduction + discretization/verification + emission, its printed total, median)"
+  row codegen_impl_s "${impl:-null}" s "-" "$([[ -n $impl ]] && echo - || echo 'hinfgen printed no implementation time')" "$bin/hinfgen --spec $SPEC (implementation stages: reduction + discretization/verification + emission, its printed total, median)"
 else
-  row codegen_wall_s null s "< 1" "not measurable: $bin/hinfgen, $bin/hinfimpl or $SPEC missing" "$cg_cmd"
+  row codegen_wall_s null s "< 1" "not measurable: $bin/hinfgen or $SPEC missing" "$cg_cmd"
 fi
 
 # ---- bus ----------------------------------------------------------------------------------------
