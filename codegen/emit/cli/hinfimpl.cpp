@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include <chrono>
+#include <filesystem>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -28,6 +29,7 @@ int main(int argc, char** argv) {
         hc::impl::Inputs in;
         in.spec_path = spec;
         in.out_dir = out;
+        std::filesystem::create_directories(out);
         in.version = "0.1";
         in.force = force;
         const hc::sd::DesignSpec ds = hc::sd::read_design_spec(spec);
