@@ -13,6 +13,65 @@ namespace {
 [[noreturn]] void fail(const std::string& what) {
     throw std::runtime_error("codegen/sampled/sampled_loop.cpp: " + what);
 }
+
+// The analysis outputs [x_e; e; f_e; a; tau] as maps of [x; r; fdo; y], for a plant whose first
+// four states are (position error, its rate) and whose PD acts as a = Ka x - y.
+void set_analysis_outputs(StateSpace& p, const LoopSpec& s, const MatrixXd& Ka) {
+    const Eigen::Matrix2d I2 = Eigen::Matrix2d::Identity(), E = s.stiffness;
+    MatrixXd Cx = MatrixXd::Zero(2, p.A.rows());
+    Cx.leftCols(2) = I2;
+    // x_e
+    p.C.middleRows(kOutXe, 2) = Cx;
+    // e = E (r - x_e) - fdo ; f_e = -e
+    p.C.middleRows(kOutE, 2) = -E * Cx;
+    p.D.block(kOutE, kInR, 2, 2) = E;
+    p.D.block(kOutE, kInFdo, 2, 2) = -I2;
+    p.C.middleRows(kOutFe, 2) = E * Cx;
+    p.D.block(kOutFe, kInR, 2, 2) = -E;
+    p.D.block(kOutFe, kInFdo, 2, 2) = I2;
+    // a = Ka x - y
+    p.C.middleRows(kOutA, 2) = Ka;
+    p.D.block(kOutA, kInY, 2, 2) = -I2;
+    // tau = J^T (Lambda a + E (r - x_e))
+    const Eigen::Matrix2d JT = s.jacobian.transpose();
+    p.C.middleRows(kOutTau, 2) = JT * (s.lambda * Ka - E * Cx);
+    p.D.block(kOutTau, kInR, 2, 2) = JT * E;
+    p.D.block(kOutTau, kInY, 2, 2) = -JT * s.lambda;
+}
+
+// The generalized plant around an analysis plant pa: inputs [d; y] (d through W2x, W2f), outputs
+// the selected x_e and f_e entries through W1x, W1f, then rho tau and e. ts > 0: the weights are
+// discretized by Tustin (prewarp_rad_s) at that step; ts == 0: continuous.
+StateSpace weighted_plant(const LoopSpec& s, const StateSpace& pa, double ts) {
+    const bool has_f = !s.w2f.isZero(0.0);
+    const int nd = has_f ? 4 : 2;
+    MatrixXd win = MatrixXd::Zero(kNumAnalysisIn, nd + 2);
+    win.block(kInR, 0, 2, 2) = s.w2x;
+    if (has_f) win.block(kInFdo, 2, 2, 2) = s.w2f;
+    win.block(kInY, nd, 2, 2) = Eigen::Matrix2d::Identity();
+    std::vector<int> rows;
+    StateSpace wblk;
+    bool first = true;
+    auto add = [&](int row, const Tf& w) {
+        if (w.is_zero()) return;
+        rows.push_back(row);
+        const StateSpace wc = tf_to_ss(w.num, w.den);
+        const StateSpace wk = ts > 0.0 ? tustin(wc, ts, s.prewarp_rad_s) : wc;
+        wblk = first ? wk : append(wblk, wk);
+        first = false;
+    };
+    for (int i = 0; i < 2; ++i) add(kOutXe + i, s.w1x[i]);
+    for (int i = 0; i < 2; ++i) add(kOutFe + i, s.w1f[i]);
+    MatrixXd restd = MatrixXd::Identity(4, 4);
+    restd.topLeftCorner(2, 2) *= s.rho;
+    for (int r : {int(kOutTau), kOutTau + 1, int(kOutE), kOutE + 1}) rows.push_back(r);
+    wblk = first ? gain(restd, ts) : append(wblk, gain(restd, ts));
+    MatrixXd sel = MatrixXd::Zero(static_cast<int>(rows.size()), kNumAnalysisOut);
+    for (size_t i = 0; i < rows.size(); ++i) sel(static_cast<int>(i), rows[i]) = 1.0;
+    StateSpace g = series(series(gain(win, ts), pa), series(gain(sel, ts), wblk));
+    g.ts = ts;
+    return g;
+}
 }  // namespace
 
 bool Tf::is_zero() const {
@@ -41,7 +100,6 @@ StateSpace analysis_plant(const LoopSpec& s) {
     const double T = s.ts_s;
     using Eigen::Matrix2d;
     const Matrix2d I2 = Matrix2d::Identity();
-    const Matrix2d E = s.stiffness;
     MatrixXd Ka = MatrixXd::Zero(2, n);  // a_k = Ka x - y
     Ka(0, 0) = s.kp[0];
     Ka(1, 1) = s.kp[1];
@@ -73,65 +131,12 @@ StateSpace analysis_plant(const LoopSpec& s) {
         p.B.block(4, kInY, 2, 2) = -I2;
         for (int i = 1; i < d; ++i) p.A.block(4 + 2 * i, 4 + 2 * (i - 1), 2, 2) = I2;
     }
-    MatrixXd Cx = MatrixXd::Zero(2, n);
-    Cx.leftCols(2) = I2;
-    // x_e
-    p.C.middleRows(kOutXe, 2) = Cx;
-    // e = E (r - x_e) - fdo ; f_e = -e
-    p.C.middleRows(kOutE, 2) = -E * Cx;
-    p.D.block(kOutE, kInR, 2, 2) = E;
-    p.D.block(kOutE, kInFdo, 2, 2) = -I2;
-    p.C.middleRows(kOutFe, 2) = E * Cx;
-    p.D.block(kOutFe, kInR, 2, 2) = -E;
-    p.D.block(kOutFe, kInFdo, 2, 2) = I2;
-    // a = Ka x - y
-    p.C.middleRows(kOutA, 2) = Ka;
-    p.D.block(kOutA, kInY, 2, 2) = -I2;
-    // tau = J^T (Lambda a + E (r - x_e))
-    const Matrix2d JT = s.jacobian.transpose();
-    p.C.middleRows(kOutTau, 2) = JT * (s.lambda * Ka - E * Cx);
-    p.D.block(kOutTau, kInR, 2, 2) = JT * E;
-    p.D.block(kOutTau, kInY, 2, 2) = -JT * s.lambda;
+    set_analysis_outputs(p, s, Ka);
     return p;
 }
 
 StateSpace generalized_plant(const LoopSpec& s) {
-    const StateSpace pa = analysis_plant(s);
-    const double T = s.ts_s;
-    const bool has_f = !s.w2f.isZero(0.0);
-    const int nd = has_f ? 4 : 2;
-    // inputs [d; y] -> analysis inputs [r; fdo; y]
-    MatrixXd win = MatrixXd::Zero(kNumAnalysisIn, nd + 2);
-    win.block(kInR, 0, 2, 2) = s.w2x;
-    if (has_f) win.block(kInFdo, 2, 2, 2) = s.w2f;
-    win.block(kInY, nd, 2, 2) = Eigen::Matrix2d::Identity();
-    // outputs: selected x_e and f_e entries through their weights, rho tau, e
-    std::vector<int> rows;
-    StateSpace wblk = gain(MatrixXd::Zero(0, 0), T);
-    bool first = true;
-    auto add = [&](int row, const Tf& w) {
-        if (w.is_zero()) return;
-        rows.push_back(row);
-        StateSpace wd = tustin(tf_to_ss(w.num, w.den), T, s.prewarp_rad_s);
-        wblk = first ? wd : append(wblk, wd);
-        first = false;
-    };
-    for (int i = 0; i < 2; ++i) add(kOutXe + i, s.w1x[i]);
-    for (int i = 0; i < 2; ++i) add(kOutFe + i, s.w1f[i]);
-    const StateSpace rest = gain(MatrixXd::Identity(4, 4) * 1.0, T);
-    MatrixXd restd = MatrixXd::Identity(4, 4);
-    restd.topLeftCorner(2, 2) *= s.rho;
-    rows.push_back(kOutTau);
-    rows.push_back(kOutTau + 1);
-    rows.push_back(kOutE);
-    rows.push_back(kOutE + 1);
-    wblk = first ? gain(restd, T) : append(wblk, gain(restd, T));
-    (void)rest;
-    MatrixXd sel = MatrixXd::Zero(static_cast<int>(rows.size()), kNumAnalysisOut);
-    for (size_t i = 0; i < rows.size(); ++i) sel(static_cast<int>(i), rows[i]) = 1.0;
-    StateSpace p = series(series(gain(win, T), pa), series(gain(sel, T), wblk));
-    p.ts = T;
-    return p;
+    return weighted_plant(s, analysis_plant(s), s.ts_s);
 }
 
 static void check_h(const LoopSpec& s, const StateSpace& h) {
@@ -215,7 +220,7 @@ namespace hc::sd {
 
 StateSpace continuous_generalized_plant(const LoopSpec& s) {
     using Eigen::Matrix2d;
-    const Matrix2d I2 = Matrix2d::Identity(), E = s.stiffness;
+    const Matrix2d I2 = Matrix2d::Identity();
     StateSpace p;  // analysis plant, inputs [r; fdo; y], outputs as analysis_plant
     p.ts = 0.0;
     MatrixXd Ka = MatrixXd::Zero(2, 4);
@@ -228,51 +233,10 @@ StateSpace continuous_generalized_plant(const LoopSpec& s) {
     p.A.bottomRows(2) = -Ka;
     p.B = MatrixXd::Zero(4, kNumAnalysisIn);
     p.B.block(2, kInY, 2, 2) = I2;
-    MatrixXd Cx = MatrixXd::Zero(2, 4);
-    Cx.leftCols(2) = I2;
     p.C = MatrixXd::Zero(kNumAnalysisOut, 4);
     p.D = MatrixXd::Zero(kNumAnalysisOut, kNumAnalysisIn);
-    p.C.middleRows(kOutXe, 2) = Cx;
-    p.C.middleRows(kOutE, 2) = -E * Cx;
-    p.D.block(kOutE, kInR, 2, 2) = E;
-    p.D.block(kOutE, kInFdo, 2, 2) = -I2;
-    p.C.middleRows(kOutFe, 2) = E * Cx;
-    p.D.block(kOutFe, kInR, 2, 2) = -E;
-    p.D.block(kOutFe, kInFdo, 2, 2) = I2;
-    p.C.middleRows(kOutA, 2) = Ka;
-    p.D.block(kOutA, kInY, 2, 2) = -I2;
-    const Matrix2d JT = s.jacobian.transpose();
-    p.C.middleRows(kOutTau, 2) = JT * (s.lambda * Ka - E * Cx);
-    p.D.block(kOutTau, kInR, 2, 2) = JT * E;
-    p.D.block(kOutTau, kInY, 2, 2) = -JT * s.lambda;
-    // weights, continuous
-    const bool has_f = !s.w2f.isZero(0.0);
-    const int nd = has_f ? 4 : 2;
-    MatrixXd win = MatrixXd::Zero(kNumAnalysisIn, nd + 2);
-    win.block(kInR, 0, 2, 2) = s.w2x;
-    if (has_f) win.block(kInFdo, 2, 2, 2) = s.w2f;
-    win.block(kInY, nd, 2, 2) = I2;
-    std::vector<int> rows;
-    StateSpace wblk;
-    bool first = true;
-    auto add = [&](int row, const Tf& w) {
-        if (w.is_zero()) return;
-        rows.push_back(row);
-        StateSpace wc = tf_to_ss(w.num, w.den);
-        wblk = first ? wc : append(wblk, wc);
-        first = false;
-    };
-    for (int i = 0; i < 2; ++i) add(kOutXe + i, s.w1x[i]);
-    for (int i = 0; i < 2; ++i) add(kOutFe + i, s.w1f[i]);
-    MatrixXd restd = MatrixXd::Identity(4, 4);
-    restd.topLeftCorner(2, 2) *= s.rho;
-    for (int r : {int(kOutTau), kOutTau + 1, int(kOutE), kOutE + 1}) rows.push_back(r);
-    wblk = first ? gain(restd, 0.0) : append(wblk, gain(restd, 0.0));
-    MatrixXd sel = MatrixXd::Zero(static_cast<int>(rows.size()), kNumAnalysisOut);
-    for (size_t i = 0; i < rows.size(); ++i) sel(static_cast<int>(i), rows[i]) = 1.0;
-    StateSpace g = series(series(gain(win, 0.0), p), series(gain(sel, 0.0), wblk));
-    g.ts = 0.0;
-    return g;
+    set_analysis_outputs(p, s, Ka);
+    return weighted_plant(s, p, 0.0);
 }
 
 }  // namespace hc::sd
