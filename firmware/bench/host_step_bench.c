@@ -89,12 +89,8 @@ int main(int argc, char **argv)
         return 1;
     }
     hc_st_plant plant;
-    hc_arm_params_default(&plant.arm);
     const float q0[2] = HC_ST_Q0_RAD;
-    memcpy(plant.q_rad, q0, sizeof q0);
-    plant.qd_rad_s[0] = plant.qd_rad_s[1] = 0.0f;
-    plant.z_surface_m = HC_ST_Z_SURFACE_M;
-    plant.e_n_m = HC_ST_WALL_E_N_M;
+    hc_st_plant_init(&plant, q0, HC_ST_Z_SURFACE_M, HC_ST_WALL_E_N_M);
 
     float tau_applied[2] = {0.0f, 0.0f};
     unsigned long running = 0, refused = 0, bad_frames = 0;

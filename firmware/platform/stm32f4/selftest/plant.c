@@ -30,3 +30,13 @@ void hc_st_plant_advance(hc_st_plant *p, const float tau_nm[2], float dt_s, unsi
         }
     }
 }
+
+void hc_st_plant_init(hc_st_plant *p, const float q0_rad[2], float z_surface_m, float e_n_m)
+{
+    hc_arm_params_default(&p->arm);
+    p->q_rad[0] = q0_rad[0];
+    p->q_rad[1] = q0_rad[1];
+    p->qd_rad_s[0] = p->qd_rad_s[1] = 0.0f;
+    p->z_surface_m = z_surface_m;
+    p->e_n_m = e_n_m;
+}

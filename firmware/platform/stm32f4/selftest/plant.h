@@ -18,6 +18,9 @@ typedef struct hc_st_plant {
     float e_n_m;
 } hc_st_plant;
 
+/* At rest at q0_rad, the paper's arm (hc_arm_params_default), a wall at z_surface_m of
+ * stiffness e_n_m. */
+void hc_st_plant_init(hc_st_plant *p, const float q0_rad[2], float z_surface_m, float e_n_m);
 /* Contact force at the current state. */
 void hc_st_plant_force(const hc_st_plant *p, float f_n[2]);
 /* Advances dt_s with constant tau in `substeps` steps. */
