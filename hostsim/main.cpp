@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <stdexcept>
 #include <sys/stat.h>
 
@@ -19,6 +20,7 @@ extern "C" {
 #include "hc_candump.h"
 }
 #if HOSTSIM_WITH_LCM
+#include "hc_bridge.h"
 #include "hc_telem.h"
 #endif
 
@@ -55,9 +57,11 @@ void write_csv(const std::string &path, const std::vector<hc::sim::StepRecord> &
 }
 
 #if HOSTSIM_WITH_LCM
-// Telemetry every control step (hostsim/telemetry/README.md): simulation truth, the
-// controller's latest answer and telemetry, the bus counters.
-void publish(hc_telem *tm, const hc::sim::Scenario &sc, const hc::sim::StepRecord &r, const hc::io::CanPort &port) {
+// HC_TRUTH every control step (hostsim/telemetry/README.md): what only the simulation knows.
+// HC_CONTROLLER and HC_BUS are not built here: every frame on the bus goes through hc_bridge
+// (feed_bridge below), the decoder can2lcm runs on a real board or on this run's bus.log, so
+// the simulation's channels are those of the hardware, message by message.
+void publish_truth(hc_telem *tm, const hc::sim::Scenario &sc, const hc::sim::StepRecord &r) {
     hinfcontact_truth_t t{};
     t.step = r.k;
     t.t_s = r.t_s;
@@ -76,37 +80,17 @@ void publish(hc_telem *tm, const hc::sim::Scenario &sc, const hc::sim::StepRecor
     t.z_surface_m = sc.surface.z_m;
     t.x_d_m = r.targets.x_m[0];
     t.z_d_m = r.targets.x_m[1];
+    t.fz_peak_n = r.fz_peak_n;
     hc_telem_publish_truth(tm, &t);
-    const hc::io::ControllerTelemetry &ct = port.telemetry();
-    hinfcontact_controller_t c{};
-    c.torque_frames = static_cast<int64_t>(port.stats().torque_ok);
-    c.echo_seq = static_cast<int8_t>(r.k & 15);
-    c.mode = static_cast<int8_t>(r.mode);
-    c.saturated = r.saturated;
-    for (int i = 0; i < 2; ++i) {
-        c.tau_nm[i] = r.tau_applied_nm[i];
-        c.x_e_m[i] = ct.x_e_m[i];
-        c.f_e_n[i] = ct.f_e_n[i];
-        c.comp_y_m_s2[i] = ct.h_out_m_s2[i];
-    }
-    c.loop_time_us = ct.loop_time_us;
-    c.fault_code = ct.fault_code;
-    c.protocol_version = HC_PROTOCOL_VERSION;
-    hc_telem_publish_controller(tm, &c);
-    hinfcontact_bus_t b{};
-    int n = 0;
-    for (size_t i = 0; i < HC_CAN_N_MESSAGES && n < HC_TELEM_BUS_MAX_IDS; ++i) {
-        const hc_can_e2e_counts &m = port.e2e().msg[i];
-        b.id[n] = static_cast<int32_t>(hc_can_message_at(i)->id);
-        b.frames[n] = m.ok;
-        b.lost[n] = m.lost;
-        b.crc_errors[n] = m.crc_errors;
-        ++n;
-    }
-    b.n_ids = n;
-    b.late = static_cast<int64_t>(port.stats().torque_stale);
-    b.bitrate_bps = 1000000;
-    hc_telem_publish_bus(tm, &b);
+}
+
+// One frame as the bus monitor received it (kernel time stamp), exactly as can2lcm's feed().
+void feed_bridge(hc_telem *tm, hc_bridge *br, int64_t t_us, const hc_can_frame &f) {
+    hinfcontact_controller_t ctl;
+    hinfcontact_bus_t bus;
+    const int due = hc_bridge_feed(br, t_us, &f, &ctl, &bus);
+    if (due & HC_BRIDGE_BUS) hc_telem_publish_bus(tm, &bus);
+    if (due & HC_BRIDGE_CONTROLLER) hc_telem_publish_controller(tm, &ctl);
 }
 #endif
 
@@ -125,41 +109,69 @@ int run(const Args &a) {
     if (rc < 0) throw std::runtime_error("opening CAN interface " + a.ifname + ": " + std::strerror(-rc));
     hc::io::CanPort port(&link);
 
-    // Bus log: a second socket on the interface receives every frame on the bus (ours too:
-    // SocketCAN loops sent frames back to the host's other sockets) in bus order, written in
-    // candump format by can/linux's logger; drained every step and at the end.
+#if HOSTSIM_WITH_LCM
+    hc_telem *tm = nullptr;
+    if (!a.lcm_url.empty() && hc_telem_open(&tm, a.lcm_url.c_str()) < 0)
+        throw std::runtime_error("cannot open LCM at " + a.lcm_url);
+    // 128 KiB: on the heap, once, before the loop.
+    std::unique_ptr<hc_bridge> bridge;
+    if (tm) {
+        bridge = std::make_unique<hc_bridge>();
+        const hc_bridge_config bcfg = {HC_BRIDGE_DEFAULT_BUS_PERIOD_US, HC_BRIDGE_DEFAULT_WINDOW_US,
+                                       HC_BRIDGE_DEFAULT_BITRATE_BPS};
+        if (hc_bridge_init(bridge.get(), &bcfg) < 0) throw std::runtime_error("hc_bridge_init refused its configuration");
+    }
+    int64_t last_frame_us = -1;
+#else
+    if (!a.lcm_url.empty()) throw std::runtime_error("this hostsim was built without LCM telemetry");
+#endif
+
+    // Bus monitor: a second socket on the interface receives every frame on the bus (ours too:
+    // SocketCAN loops sent frames back to the host's other sockets) in bus order, with kernel
+    // time stamps. Each frame goes to the candump bus log (can/linux's logger) and through
+    // hc_bridge to HC_CONTROLLER and HC_BUS; drained every step and at the end.
     hc_can_link logl;
     hc_candump_log blog;
     const bool logging = !a.bus_log.empty();
-    if (logging) {
+#if HOSTSIM_WITH_LCM
+    const bool monitor = logging || tm != nullptr;
+#else
+    const bool monitor = logging;
+#endif
+    if (monitor) {
         int r = hc_can_link_open(&logl, a.ifname.c_str(), nullptr, 0);
-        if (r < 0) throw std::runtime_error("opening the bus logger on " + a.ifname + ": " + std::strerror(-r));
-        r = hc_candump_open(&blog, a.bus_log.c_str(), a.ifname.c_str());
+        if (r < 0) throw std::runtime_error("opening the bus monitor on " + a.ifname + ": " + std::strerror(-r));
+    }
+    if (logging) {
+        int r = hc_candump_open(&blog, a.bus_log.c_str(), a.ifname.c_str());
         if (r < 0) throw std::runtime_error(a.bus_log + ": cannot write the bus log: " + std::strerror(-r));
     }
     uint64_t logged = 0;
     // Drains what is queued, waiting at most linger_ms in all for frames still on their way
     // (bounded: the controller keeps sending heartbeats while idle).
     auto drain = [&](int linger_ms) {
-        if (!logging) return;
+        if (!monitor) return;
         const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(linger_ms);
         hc_can_frame f;
         int64_t t_ns;
         for (;;) {
             const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now()).count();
             if (hc_can_link_recv(&logl, &f, &t_ns, left > 0 ? static_cast<int>(left) : 0) != 1) break;
-            hc_candump_write(&blog, t_ns, &f);
-            ++logged;
+            if (logging) {
+                hc_candump_write(&blog, t_ns, &f);
+                ++logged;
+            }
+#if HOSTSIM_WITH_LCM
+            if (tm) {
+                // the time base of the candump log (whole microseconds), so can2lcm on bus.log
+                // gives the same messages, utime included
+                last_frame_us = t_ns / 1000;
+                hc_bridge_set_rx_overflow(bridge.get(), static_cast<int64_t>(logl.stats.rx_kernel_drops));
+                feed_bridge(tm, bridge.get(), last_frame_us, f);
+            }
+#endif
         }
     };
-#if HOSTSIM_WITH_LCM
-    hc_telem *tm = nullptr;
-    if (!a.lcm_url.empty() && hc_telem_open(&tm, a.lcm_url.c_str()) < 0)
-        throw std::runtime_error("cannot open LCM at " + a.lcm_url);
-#else
-    if (!a.lcm_url.empty()) throw std::runtime_error("this hostsim was built without LCM telemetry");
-#endif
-
     hc::sim::LoopOptions opt;
     opt.lockstep = a.mode == "lockstep";
     opt.lockstep_timeout_s = a.timeout_s;
@@ -173,15 +185,18 @@ int run(const Args &a) {
         rec.push_back(r);
         drain(0);
 #if HOSTSIM_WITH_LCM
-        if (tm) publish(tm, sc, r, port);
+        if (tm) publish_truth(tm, sc, r);
 #endif
     });
     drain(200);  // the last answers and anything still queued
-    if (logging) {
-        hc_can_link_close(&logl);
-        hc_candump_close(&blog);
-    }
+    if (monitor) hc_can_link_close(&logl);
+    if (logging) hc_candump_close(&blog);
 #if HOSTSIM_WITH_LCM
+    if (tm && last_frame_us >= 0) {  // the last, partial bus period (as can2lcm at a log's end)
+        hinfcontact_bus_t bus;
+        hc_bridge_bus(bridge.get(), last_frame_us, &bus);
+        hc_telem_publish_bus(tm, &bus);
+    }
     const uint64_t lcm_failed = tm ? hc_telem_close(tm, stderr) : 0;
 #else
     const uint64_t lcm_failed = 0;

@@ -4,8 +4,9 @@
 
 ifneq ($(HOSTSIM_CAN_LIBS),)
 ifneq ($(TELEM_LIB),)
+# hostsim feeds every bus frame through hc_bridge (TELEM_BRIDGE_LIB), the decoder of can2lcm.
 EXTRA_CXXFLAGS_hostsim/main.cpp := -Ihostsim/io $(CANLINUX_INC) $(TELEM_INC) -DHOSTSIM_WITH_LCM=1
-HOSTSIM_MAIN_LIBS := $(TELEM_LIB) $(TELEM_LDLIBS)
+HOSTSIM_MAIN_LIBS := $(TELEM_BRIDGE_LIB) $(TELEM_LIB) $(TELEM_LDLIBS)
 $(BUILD)/obj/hostsim/main.o: | $(TELEM_GEN_H)
 else
 EXTRA_CXXFLAGS_hostsim/main.cpp := -Ihostsim/io $(CANLINUX_INC) -DHOSTSIM_WITH_LCM=0

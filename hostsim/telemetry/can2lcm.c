@@ -200,7 +200,9 @@ static void report(const hc_bridge *b)
 int main(int argc, char **argv)
 {
     const char *ifname = NULL, *log = NULL, *url = NULL;
-    double speed = 0.0, bitrate = 1e6, period_ms = 1.0, window_ms = 100.0;
+    double speed = 0.0, bitrate = HC_BRIDGE_DEFAULT_BITRATE_BPS,
+           period_ms = HC_BRIDGE_DEFAULT_BUS_PERIOD_US / 1000.0,
+           window_ms = HC_BRIDGE_DEFAULT_WINDOW_US / 1000.0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
         if (v == NULL) return usage();

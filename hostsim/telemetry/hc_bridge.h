@@ -38,6 +38,12 @@ typedef struct hc_bridge_config {
     int32_t bitrate_bps;   /* nominal bit rate, > 0 (1000000) */
 } hc_bridge_config;
 
+/* The configuration can2lcm uses by default and hostsim always uses, so that both publish the
+ * same HC_BUS messages from the same frames: 1 ms periods, a 100 ms window, 1 Mbit/s. */
+#define HC_BRIDGE_DEFAULT_BUS_PERIOD_US 1000
+#define HC_BRIDGE_DEFAULT_WINDOW_US 100000
+#define HC_BRIDGE_DEFAULT_BITRATE_BPS 1000000
+
 typedef struct hc_bridge_id_stats {
     uint32_t id;
     int64_t frames;        /* every frame seen with this ID, good or bad */

@@ -24,7 +24,15 @@
  *
  * URLs: NULL means $LCM_DEFAULT_URL or LCM's default (udpm://239.255.76.67:7667?ttl=0, which
  * needs a multicast route on the loopback: see hostsim/telemetry/lcm-route.sh). Unit tests use
- * "memq://"; "file:///path/run.lcm?mode=w" writes an LCM log directly.
+ * "memq://". "file://PATH?mode=w" (exactly that query) writes an LCM log (lcm-logger's format)
+ * without an lcm_t: hc_telem encodes and writes each event itself (lcm_eventlog), so that
+ *   - the log is flushed at least every HC_TELEM_LOG_FLUSH_US of wall time: a reader following
+ *     the file (hc-lcm-follow, the VM's live relay) sees the run as it happens. LCM's own file
+ *     provider leaves it to stdio, whose buffer is st_blksize: 252 KiB on the VM's 9p mount,
+ *     about 250 control steps;
+ *   - a failed write counts as a failed publish (LCM's file provider ignores fwrite errors);
+ *     a failed flush at close counts once more and is reported.
+ * hc_telem_lcm() is NULL for such a log. Other file:// URLs (mode=r, ...) go to LCM.
  */
 #ifndef HC_TELEM_H
 #define HC_TELEM_H
@@ -45,6 +53,12 @@ extern "C" {
 #define HC_TELEM_CHANNEL_TRUTH "HC_TRUTH"
 #define HC_TELEM_CHANNEL_CONTROLLER "HC_CONTROLLER"
 #define HC_TELEM_CHANNEL_BUS "HC_BUS"
+
+/* Written logs ("file://PATH?mode=w"): flushed after an event when this much wall time has
+ * passed since the last flush (20 ms: live enough to watch, ~50 writes/s at most). */
+#define HC_TELEM_LOG_FLUSH_US 20000
+/* Largest encoded message (bus_t, the largest, is 648 bytes with its fingerprint). */
+#define HC_TELEM_MAX_ENCODED 2048
 
 /* Entries of the per-ID arrays in hinfcontact_bus_t (the .lcm fixes it at 16). */
 #define HC_TELEM_BUS_MAX_IDS 16
@@ -75,7 +89,8 @@ int hc_telem_publish_bus(hc_telem *t, hinfcontact_bus_t *msg);
 /* Counts so far. */
 hc_telem_counts hc_telem_get_counts(const hc_telem *t);
 
-/* The lcm_t inside (for subscribing or lcm_get_fileno() in a poll loop); owned by t. */
+/* The lcm_t inside (for subscribing or lcm_get_fileno() in a poll loop); owned by t. NULL
+ * when t writes a log (file://PATH?mode=w). */
 lcm_t *hc_telem_lcm(hc_telem *t);
 
 /* Prints the per-channel counts to report (NULL: no print), frees t, and returns the total

@@ -44,6 +44,7 @@ static const column truth_cols[] = {
     COL(hinfcontact_truth_t, x_d_m, K_F64, 1),
     COL(hinfcontact_truth_t, z_d_m, K_F64, 1),
     COL(hinfcontact_truth_t, f_d_n, K_F64, 2),
+    COL(hinfcontact_truth_t, fz_peak_n, K_F64, 1),
 };
 
 /* Field order as in hostsim/lcmtypes/controller_t.lcm. */

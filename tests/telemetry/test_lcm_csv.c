@@ -59,6 +59,7 @@ static void make_log(int with_bad_event)
         m.f_contact_n[1] = -10.0 / 3.0 * k; /* not exactly representable in decimal */
         m.in_contact = (int8_t)(k == 2);
         m.f_d_n[1] = -10.0;
+        m.fz_peak_n = 10.0 / 7.0 * k;
         int n = hinfcontact_truth_t_encode(buf, 0, sizeof buf, &m);
         assert_true(n > 0);
         write_event(log, m.utime + 7, HC_TELEM_CHANNEL_TRUTH, buf, n);
@@ -152,9 +153,9 @@ static void truth_values_come_back_exactly(void **state)
     char *text = convert(HC_TELEM_CHANNEL_TRUTH, 0, &err);
     table t;
     parse(text, &t);
-    /* log_utime + the 23 columns of truth_t.lcm (3 int64, t_s, q qd tau x2, x z, f_c f_s x2,
-     * penetration, in_contact, z_surface, x_d z_d, f_d x2). */
-    assert_int_equal(t.ncols, 24);
+    /* log_utime + the 24 columns of truth_t.lcm (3 int64, t_s, q qd tau x2, x z, f_c f_s x2,
+     * penetration, in_contact, z_surface, x_d z_d, f_d x2, fz_peak). */
+    assert_int_equal(t.ncols, 25);
     assert_int_equal(t.nrows, 4);
     assert_string_equal(t.cell[0][0], "log_utime");
     assert_string_equal(t.cell[0][5], "q_rad_0");
@@ -169,6 +170,7 @@ static void truth_values_come_back_exactly(void **state)
         assert_true(getd(&t, r, "f_contact_n_1") == -10.0 / 3.0 * k);
         assert_string_equal(get(&t, r, "in_contact"), k == 2 ? "1" : "0");
         assert_true(getd(&t, r, "f_d_n_1") == -10.0);
+        assert_true(getd(&t, r, "fz_peak_n") == 10.0 / 7.0 * k);
     }
     assert_non_null(strstr(err, "lcm2csv: HC_TRUTH: 3 rows"));
     assert_non_null(strstr(err, "skipped 2 events on OTHER (no known type)"));

@@ -42,7 +42,7 @@ enum {
     TRUTH_SIZE = 8 /* fingerprint */ + 3 * 8 /* utime seq step */ + 8 /* t_s */ +
                  3 * 2 * 8 /* q qd tau */ + 2 * 8 /* x z */ + 2 * 2 * 8 /* f_contact f_sensor */ +
                  8 /* penetration */ + 1 /* in_contact */ + 8 /* z_surface */ +
-                 2 * 8 /* x_d z_d */ + 2 * 8 /* f_d */,
+                 2 * 8 /* x_d z_d */ + 2 * 8 /* f_d */ + 8 /* fz_peak */,
     CONTROLLER_SIZE = 8 + 2 * 8 /* utime seq */ + 8 /* torque_frames */ + 1 + 1 /* seqs */ +
                       2 * 8 /* tau */ + 1 + 1 + 1 /* mode saturated fault */ +
                       8 /* telemetry_frames */ + 3 * 2 * 8 /* x_e f_e comp_y */ +
@@ -74,6 +74,7 @@ static void truth_round_trip(void **state)
     fill(&in.x_m, 8, 2); fill(&in.z_m, 8, 3); fill(&in.penetration_m, 8, 4);
     in.in_contact = 1;
     fill(&in.z_surface_m, 8, 5); fill(&in.x_d_m, 8, 6); fill(&in.z_d_m, 8, 7);
+    fill(&in.fz_peak_n, 8, 8);
 
     int size = hinfcontact_truth_t_encoded_size(&in);
     assert_int_equal(size, TRUTH_SIZE);

@@ -11,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cmocka.h>
@@ -180,6 +181,111 @@ static void failures_are_counted_and_reported(void **state)
     unlink(path);
 }
 
+/* Bytes in the file now (what a follower of the file can read). */
+static long file_size(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    assert_int_equal(fseek(f, 0, SEEK_END), 0);
+    long n = ftell(f);
+    fclose(f);
+    return n;
+}
+
+static void sleep_us(long us)
+{
+    struct timespec ts = {us / 1000000, (us % 1000000) * 1000};
+    nanosleep(&ts, NULL);
+}
+
+/* file://PATH?mode=w: hc_telem writes the log itself. The events read back with LCM's own
+ * reader are the messages published, in order, on their channels; the file holds them before
+ * close once HC_TELEM_LOG_FLUSH_US has passed (a follower sees the run live). */
+static void writes_a_log_flushed_for_followers(void **state)
+{
+    (void)state;
+    char path[] = "/tmp/hc_telem_log_XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    close(fd);
+    char url[128];
+    snprintf(url, sizeof url, "file://%s?mode=w", path);
+    hc_telem *t = NULL;
+    assert_int_equal(hc_telem_open(&t, url), 0);
+    assert_null(hc_telem_lcm(t));
+    hinfcontact_truth_t tr;
+    memset(&tr, 0, sizeof tr);
+    tr.utime = 1234;
+    tr.t_s = 0.25;
+    tr.fz_peak_n = 10.0 / 3.0;
+    assert_int_equal(hc_telem_publish_truth(t, &tr), 0);
+    sleep_us(2 * HC_TELEM_LOG_FLUSH_US);
+    hinfcontact_bus_t b;
+    memset(&b, 0, sizeof b);
+    b.utime = 5678;
+    b.n_ids = 16;
+    b.id[15] = 0x7ff;
+    assert_int_equal(hc_telem_publish_bus(t, &b), 0);
+    /* both events are in the file now, before close: 28-byte header + channel + data each */
+    long expect = 28 + 8 + hinfcontact_truth_t_encoded_size(&tr) + 28 + 6 +
+                  hinfcontact_bus_t_encoded_size(&b);
+    assert_int_equal(file_size(path), expect);
+    tr.utime = 0; /* stamped now */
+    assert_int_equal(hc_telem_publish_truth(t, &tr), 0);
+    assert_int_equal(hc_telem_close(t, NULL), 0);
+
+    lcm_eventlog_t *log = lcm_eventlog_create(path, "r");
+    assert_non_null(log);
+    const char *chans[3] = {"HC_TRUTH", "HC_BUS", "HC_TRUTH"};
+    for (int k = 0; k < 3; k++) {
+        lcm_eventlog_event_t *ev = lcm_eventlog_read_next_event(log);
+        assert_non_null(ev);
+        assert_int_equal(ev->eventnum, k);
+        assert_string_equal(ev->channel, chans[k]);
+        if (k == 1) {
+            hinfcontact_bus_t got;
+            assert_int_equal(hinfcontact_bus_t_decode(ev->data, 0, ev->datalen, &got), ev->datalen);
+            assert_int_equal(got.utime, 5678);
+            assert_int_equal(got.seq, 0);
+            assert_int_equal(got.id[15], 0x7ff);
+        } else {
+            hinfcontact_truth_t got;
+            assert_int_equal(hinfcontact_truth_t_decode(ev->data, 0, ev->datalen, &got), ev->datalen);
+            assert_int_equal(got.seq, k / 2);
+            assert_true(got.fz_peak_n == 10.0 / 3.0);
+            if (k == 0) assert_int_equal(got.utime, 1234);
+            else assert_true(got.utime > 1600000000000000LL); /* the wall clock, 2020 or later */
+            hinfcontact_truth_t_decode_cleanup(&got);
+        }
+        lcm_eventlog_free_event(ev);
+    }
+    assert_null(lcm_eventlog_read_next_event(log));
+    lcm_eventlog_destroy(log);
+    unlink(path);
+}
+
+/* A log whose writes fail (/dev/full: ENOSPC at the flush) counts the failures. */
+static void log_write_failures_are_counted(void **state)
+{
+    (void)state;
+    hc_telem *t = NULL;
+    assert_int_equal(hc_telem_open(&t, "file:///dev/full?mode=w"), 0);
+    hinfcontact_truth_t tr;
+    memset(&tr, 0, sizeof tr);
+    sleep_us(2 * HC_TELEM_LOG_FLUSH_US);
+    assert_int_equal(hc_telem_publish_truth(t, &tr), -EIO); /* flushed now: ENOSPC */
+    assert_int_equal(hc_telem_get_counts(t).failed[HC_TELEM_TRUTH], 1);
+    char *text = NULL;
+    size_t len = 0;
+    FILE *rep = open_memstream(&text, &len);
+    assert_true(hc_telem_close(t, rep) >= 1);
+    fclose(rep);
+    assert_non_null(strstr(text, "HC_TRUTH      0 published, 1 failed (DROPPED"));
+    free(text);
+    assert_int_equal(hc_telem_open(&t, "file:///nonexistent/dir/x.lcm?mode=w"), -EIO);
+    assert_null(t);
+}
+
 static void bad_arguments(void **state)
 {
     (void)state;
@@ -199,6 +305,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(publishes_every_channel_over_memq),
         cmocka_unit_test(failures_are_counted_and_reported),
+        cmocka_unit_test(writes_a_log_flushed_for_followers),
+        cmocka_unit_test(log_write_failures_are_counted),
         cmocka_unit_test(bad_arguments),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
