@@ -8,7 +8,7 @@
 #   TELEM_GEN_H   generated headers: make them an order-only prerequisite (| $(TELEM_GEN_H)) of
 #                 every object that includes hc_telem.h, so a clean parallel build generates first
 #   TELEM_JAR     jar of the Java types for lcm-spy
-#   TELEM_TOOLS   lcm2csv, can2lcm, hc-telem-testpub in $(BIN)
+#   TELEM_TOOLS   lcm2csv, can2lcm, hc-telem-testpub, hc-lcm-record, hc-lcm-follow in $(BIN)
 
 LCM_CFLAGS := $(shell pkg-config --cflags lcm 2>/dev/null)
 LCM_LIBS   := $(shell pkg-config --libs lcm 2>/dev/null)
@@ -48,7 +48,7 @@ $(BUILD)/lcmobj/%.o: $(LCMGEN_C)/%.c $(LCMGEN_C_HDRS)
 
 TELEM_LIB_SRCS := hostsim/telemetry/hc_telem.c hostsim/telemetry/lcm_csv.c
 TELEM_TOOL_SRCS := hostsim/telemetry/lcm2csv.c hostsim/telemetry/hc_telem_testpub.c \
-  hostsim/telemetry/lcm_record.c
+  hostsim/telemetry/lcm_record.c hostsim/telemetry/lcm_follow.c
 TELEM_SRCS     := $(TELEM_LIB_SRCS) $(TELEM_TOOL_SRCS)
 $(foreach f,$(TELEM_SRCS),$(eval EXTRA_CFLAGS_$(f) := $(TELEM_INC)))
 TELEM_OBJS     := $(patsubst %.c,$(BUILD)/obj/%.o,$(TELEM_SRCS))
@@ -74,7 +74,14 @@ $(BIN)/hc-lcm-record: $(BUILD)/obj/hostsim/telemetry/lcm_record.o
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) $^ -o $@ $(TELEM_LDLIBS)
 
-TELEM_TOOLS := $(BIN)/lcm2csv $(BIN)/hc-telem-testpub $(BIN)/hc-lcm-record $(BIN)/can2lcm
+# hc-lcm-follow: publishes LCM logs while they are written (the live view of a HIL run in the VM)
+$(BIN)/hc-lcm-follow: $(BUILD)/obj/hostsim/telemetry/lcm_follow.o
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CC) $(LDFLAGS) $^ -o $@ $(TELEM_LDLIBS)
+
+TELEM_TOOLS := $(BIN)/lcm2csv $(BIN)/hc-telem-testpub $(BIN)/hc-lcm-record $(BIN)/can2lcm \
+  $(BIN)/hc-lcm-follow
 # The bridge is its own library so that the publisher alone needs no can/.
 EXTRA_CFLAGS_hostsim/telemetry/hc_bridge.c := $(TELEM_INC) $(CANPROTO_INC)
 EXTRA_CFLAGS_hostsim/telemetry/can2lcm.c := $(TELEM_INC) $(CANLINUX_INC)
@@ -130,6 +137,11 @@ TEST_DEPS += $(TELEM_JAR)  # defined above; line 108 ran before TELEM_JAR existe
 spy: $(TELEM_JAR)
 	$(Q)TELEM_JAR=$(TELEM_JAR) SPY_LOG=$(LOG) hostsim/telemetry/spy.sh
 TEST_SUITES += tests/telemetry/spy_headless.sh
+# A real HIL run watched live through the relay, then checked (needs the HIL pieces too).
+TEST_SUITES += tests/telemetry/hil_live.sh
+TEST_DEPS += $(BIN)/hc-lcm-follow
+# hil.sh relays the runs live (hc-lcm-follow) and plot.sh draws from the log (lcm2csv).
+hil hil-demo: $(BIN)/hc-lcm-follow $(BIN)/lcm2csv
 
 # hc_bridge test: links can/proto
 EXTRA_CFLAGS_tests/telemetry/test_bridge.c := $(TELEM_INC) $(CANPROTO_INC)

@@ -14,6 +14,13 @@
 #   --mode M            lockstep (default) | realtime
 #   --controller C      fw (default) | double (hostsim's TEST DOUBLE, for checking the scripts)
 #   --out-root DIR      [build/hil]
+# Live telemetry: while the runs go, hc-lcm-follow (on this host) publishes every run's run.lcm
+# as hostsim writes it (in the VM it lands here through 9p) on LCM's multicast, so `make spy`
+# in another terminal shows every channel decoded. HIL_LIVE=auto (default) relays when stderr is
+# a terminal (someone is watching; test suites and logs get no relay and no route change),
+# HIL_LIVE=1 always, HIL_LIVE=0 never; HIL_LIVE_URL
+# publishes elsewhere [$LCM_DEFAULT_URL or udpm://239.255.76.67:7667?ttl=0]. The multicast
+# route on lo is set when root (lcm-route.sh), else the missing commands are printed.
 # Output per run: DIR/<scenario>/ (DIR/<scenario>-<design>/ when the design is not the
 # scenario's own): summary.json, timeseries.csv, bus.log, run.lcm, force.png, position.png,
 # contact_zoom.png.
@@ -67,6 +74,31 @@ for s in "${specs[@]}"; do
   outs+=("$out")
 done
 
+for o in "${outs[@]}"; do rm -f "$o/run.lcm"; done  # the live relay must not replay old logs
+relay= live=${HIL_LIVE:-auto}
+if [[ $live == auto ]]; then
+  if [[ -t 2 ]]; then live=1; else
+    live=0
+    echo "hil: live telemetry off (not a terminal); HIL_LIVE=1 relays the runs to \`make spy\`; afterwards: make spy LOG=<run>/run.lcm" >&2
+  fi
+fi
+if [[ $live == 1 ]]; then
+  live_url=${HIL_LIVE_URL:-${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}}
+  if [[ ! -x $bin/hc-lcm-follow ]] || ! ldd "$bin/hostsim" 2>/dev/null | grep -q liblcm; then
+    echo "hil: no live telemetry ($bin/hc-lcm-follow missing or hostsim built without LCM); each run's run.lcm replays: make spy LOG=<run>/run.lcm" >&2
+  elif [[ $live_url == udpm://* ]] && ! hostsim/telemetry/lcm-route.sh ensure; then
+    echo "hil: no live telemetry until the route above is set; each run's run.lcm replays afterwards: make spy LOG=<run>/run.lcm" >&2
+  else
+    mkdir -p "$root"
+    logs=()
+    for o in "${outs[@]}"; do logs+=("$o/run.lcm"); done
+    "$bin/hc-lcm-follow" --url "$live_url" "${logs[@]}" 2>"$root/live-relay.txt" &
+    relay=$!
+    echo "hil: live telemetry on $live_url: run \`make spy\` in another terminal to watch every channel decoded" >&2
+    echo "hil:   (the VM runs lockstep slower than real time, so the channels come at the loop's rate: 100-300 Hz here, not 1 kHz)" >&2
+  fi
+fi
+
 t0=$(date +%s)
 # One vCPU: lockstep is a ping-pong between two processes, and cross-vCPU wake-ups under TCG
 # cost more than they save (1 s of the contact scenario: 11 s wall with 1 vCPU, 30 s with 2).
@@ -75,6 +107,11 @@ WITH_VCAN_SMP=${WITH_VCAN_SMP:-1} tests/vm/with-vcan hostsim/hil/hil-inner.sh "$
 rc=$?
 set -e
 echo "hil: runs took $(( $(date +%s) - t0 )) s" >&2
+if [[ -n $relay ]]; then
+  kill -TERM "$relay" 2>/dev/null
+  wait "$relay" && rs=ok || rs="FAILED: some messages did not reach the viewer (the logs are complete)"
+  echo "hil: live relay $rs ($root/live-relay.txt)" >&2
+fi
 for o in "${outs[@]}"; do
   if [[ -f $o/summary.json ]]; then
     hostsim/hil/plot.sh "$o" || echo "hil.sh: plots of $o failed" >&2

@@ -5,11 +5,18 @@
 #      written out as CSV per channel to RUN_DIR/lcm/ (the numbers the plots can be drawn from);
 #   2. can2lcm on bus.log (the same decoder as on a real board) gives HC_CONTROLLER and HC_BUS
 #      in RUN_DIR/can2lcm.lcm and RUN_DIR/can2lcm/, with no bad line, lost or corrupted frame;
-#   3. cross-check of two independent decoders and of the timing convention: the torque hostsim
+#   3. hostsim published HC_CONTROLLER and HC_BUS from every bus frame through hc_bridge: they
+#      equal can2lcm's from bus.log message by message, every field (utime included: both take
+#      the frames' kernel receive times, in bus.log's whole microseconds); only log_utime, the
+#      time each was written, differs;
+#   4. HC_TRUTH in run.lcm equals timeseries.csv to its printed precision (%.9g, t_s %.4f),
+#      column by column, row by row: the plots (drawn from the log) and the CSV agree;
+#   5. cross-check of two independent decoders and of the timing convention: the torque hostsim
 #      applied during step k+1 (HC_TRUTH tau_nm, hostsim's own CAN decode) equals the torque
 #      frame can2lcm decoded from the bus for step k (one step of delay), for every step;
-#   4. with --spy, lcm-spy under Xvfb while lcm-logplayer replays run.lcm (spy-check.sh):
-#      RUN_DIR/spy/lcm-spy.png.
+#   6. with --spy, lcm-spy under Xvfb while lcm-logplayer replays run.lcm (spy-check.sh):
+#      it finds the types, RUN_DIR/spy/lcm-spy.png, and the replay recorded beside the viewer
+#      holds the same messages as run.lcm.
 # Prints one line per check; exits 1 if any failed. Environment: BIN (default build/bin),
 # SPY_SPEED (replay speed for --spy; default so the run replays at about 1 kHz).
 set -uo pipefail
@@ -36,7 +43,50 @@ errs=$(awk '$2 ~ /^0x/ { l += $6; c += $7; o += $8 } END { print l + 0, c + 0, o
 [[ $errs == "0 0 0" ]] && ok "bus.log: no frame lost, corrupted or bad" || no "bus.log: lost/crc/other = $errs"
 "$bin/lcm2csv" "$dir/can2lcm.lcm" "$dir/can2lcm" 2>/dev/null || no "lcm2csv $dir/can2lcm.lcm"
 
-# 3: columns by name from the headers
+# 3: hostsim's bridge channels against can2lcm's, every column but log_utime
+same() {  # same NAME A.csv B.csv: equal apart from the first column (log_utime)
+  if [[ -f $2 && -f $3 ]] && cmp -s <(cut -d, -f2- "$2") <(cut -d, -f2- "$3"); then
+    ok "$1 ($(($(wc -l <"$2") - 1)) messages)"
+  else
+    no "$1: $(diff <(cut -d, -f2- "$2" 2>/dev/null) <(cut -d, -f2- "$3" 2>/dev/null) | head -n 3 | cut -c1-120 | tr '\n' ' ')"
+  fi
+}
+for ch in HC_CONTROLLER HC_BUS; do
+  same "$ch: hostsim's = can2lcm's on bus.log, message by message" "$dir/lcm/$ch.csv" "$dir/can2lcm/$ch.csv"
+done
+
+# 4: HC_TRUTH against timeseries.csv (columns by name; t_s is printed %.4f, contact %d)
+ts=$dir/timeseries.csv
+if [[ -f $ts && -f $dir/lcm/HC_TRUTH.csv ]]; then
+  res=$(awk -F, -v map="t_s:t_s q1_rad:q_rad_0 q2_rad:q_rad_1 qd1_rad_s:qd_rad_s_0 qd2_rad_s:qd_rad_s_1
+      x_m:x_m z_m:z_m xd_m:x_d_m zd_m:z_d_m fx_n:f_contact_n_0 fz_n:f_contact_n_1 fs_x_n:f_sensor_n_0
+      fs_z_n:f_sensor_n_1 fd_x_n:f_d_n_0 fd_z_n:f_d_n_1 tau1_nm:tau_nm_0 tau2_nm:tau_nm_1
+      penetration_m:penetration_m contact:in_contact fz_peak_n:fz_peak_n" '
+    FNR == 1 { for (i = 1; i <= NF; i++) col[FILENAME == ARGV[1], $i] = i; next }
+    FILENAME == ARGV[1] { nts = FNR - 1; for (i = 1; i <= NF; i++) tsv[FNR - 1, i] = $i; next }
+    { nl = FNR - 1; for (i = 1; i <= NF; i++) lv[FNR - 1, i] = $i }
+    END {
+      npairs = split(map, pairs, /[ \n]+/); bad = 0; cells = 0; first = ""
+      for (p = 1; p <= npairs; p++) {
+        if (pairs[p] == "") continue
+        split(pairs[p], nm, ":"); a = col[1, nm[1]]; b = col[0, nm[2]]
+        if (!a || !b) { print "no column " (a ? nm[2] " in HC_TRUTH" : nm[1] " in timeseries.csv"); exit }
+        fmt = nm[1] == "t_s" ? "%.4f" : nm[1] == "contact" ? "%d" : "%.9g"
+        for (k = 1; k <= nts && k <= nl; k++) {
+          cells++; got = sprintf(fmt, lv[k, b])
+          if (got != tsv[k, a]) { bad++; if (first == "") first = sprintf("row %d %s: timeseries %s, log %s", k, nm[1], tsv[k, a], got) }
+        }
+      }
+      if (nts != nl) { print "rows: timeseries " nts ", HC_TRUTH " nl; exit }
+      print (bad ? bad " of " cells " cells differ, first " first : "ok " cells " cells, " nts " rows")
+    }' "$ts" "$dir/lcm/HC_TRUTH.csv")
+  [[ $res == ok* ]] && ok "HC_TRUTH = timeseries.csv to its printed precision: ${res#ok }" \
+    || no "HC_TRUTH vs timeseries.csv: $res"
+else
+  no "no timeseries.csv or HC_TRUTH CSV to compare"
+fi
+
+# 5: columns by name from the headers
 col() { head -n1 "$1" | tr ',' '\n' | grep -nx "$2" | cut -d: -f1; }
 t=$dir/lcm/HC_TRUTH.csv c=$dir/can2lcm/HC_CONTROLLER.csv
 if [[ -f $t && -f $c ]]; then
@@ -62,11 +112,16 @@ if [[ $spy == --spy ]]; then
   # replay at about 1 kHz: speed = 1000 Hz / the log's rate
   rate=$(awk '$1 == "HC_TRUTH" { print $5 }' "$dir/lcm-stats.txt")
   speed=${SPY_SPEED:-$(awk -v r="${rate:-1000}" 'BEGIN { s = 1000 / r; if (s < 1) s = 1; printf "%.2f", s }')}
+  mkdir -p "$dir/spy"
   SPY_SHOT_AFTER=${SPY_SHOT_AFTER:-2} "$here/spy-check.sh" "$dir/spy" lcm-logplayer -s "$speed" "$dir/run.lcm" \
     >"$dir/spy/check.txt" 2>&1 || true
-  mkdir -p "$dir/spy"
   found=$(grep -o 'Found [0-9]* LCM types' "$dir/spy/lcm-spy.log" 2>/dev/null | head -n1)
   [[ $found == "Found 3 LCM types" && -s $dir/spy/lcm-spy.png ]] \
     && ok "lcm-spy on the replayed run: $found, $dir/spy/lcm-spy.png" || no "lcm-spy check (see $dir/spy/)"
+  rm -rf "$dir/spy/replay-csv"
+  "$bin/lcm2csv" "$dir/spy/spy-check.lcm" "$dir/spy/replay-csv" 2>/dev/null
+  for ch in HC_TRUTH HC_CONTROLLER HC_BUS; do
+    same "$ch: the replay into lcm-spy holds run.lcm's messages" "$dir/lcm/$ch.csv" "$dir/spy/replay-csv/$ch.csv"
+  done
 fi
 exit $bad
