@@ -30,7 +30,7 @@ for run in "$@"; do
   "${ctl[@]}" >"$out/controller.log" 2>&1 &
   pid=$!
   lcm_args=()
-  if ldd "$hostsim" 2>/dev/null | grep -q liblcm; then
+  if [[ $(ldd "$hostsim" 2>/dev/null) == *liblcm* ]]; then  # (no `| grep -q`: SIGPIPE under pipefail)
     lcm_args=(--lcm "file://$absout/run.lcm?mode=w")
   fi
   # Lockstep in the VM runs 10-30x slower than real time: no wall-clock deadline in it, a

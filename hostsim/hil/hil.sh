@@ -84,7 +84,8 @@ if [[ $live == auto ]]; then
 fi
 if [[ $live == 1 ]]; then
   live_url=${HIL_LIVE_URL:-${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}}
-  if [[ ! -x $bin/hc-lcm-follow ]] || ! ldd "$bin/hostsim" 2>/dev/null | grep -q liblcm; then
+  # (not `ldd | grep -q`: with pipefail, grep quitting early can fail the pipeline by SIGPIPE)
+  if [[ ! -x $bin/hc-lcm-follow || $(ldd "$bin/hostsim" 2>/dev/null) != *liblcm* ]]; then
     echo "hil: no live telemetry ($bin/hc-lcm-follow missing or hostsim built without LCM); each run's run.lcm replays: make spy LOG=<run>/run.lcm" >&2
   elif [[ $live_url == udpm://* ]] && ! hostsim/telemetry/lcm-route.sh ensure; then
     echo "hil: no live telemetry until the route above is set; each run's run.lcm replays afterwards: make spy LOG=<run>/run.lcm" >&2
@@ -117,6 +118,22 @@ for o in "${outs[@]}"; do
     hostsim/hil/plot.sh "$o" || echo "hil.sh: plots of $o failed" >&2
   fi
 done
+# Every run's telemetry (hostsim/telemetry/check-run.sh --replay, 2-4 s a run): run.lcm complete,
+# hostsim's channels = can2lcm's on bus.log, HC_TRUTH = timeseries.csv, and run.lcm replays
+# (lcm-logplayer) into a recording that holds the same messages. HIL_CHECK_TELEMETRY=0 skips it.
+telem_bad=0
+if [[ ${HIL_CHECK_TELEMETRY:-1} == 1 ]]; then
+  for o in "${outs[@]}"; do
+    [[ -f $o/run.lcm ]] || continue
+    if BIN=$bin hostsim/telemetry/check-run.sh "$o" --replay >"$o/check-run.txt" 2>&1; then
+      echo "hil: telemetry of $o: $(grep -c '^check-run: ok' "$o/check-run.txt") checks ok (run.lcm replays; $o/check-run.txt)" >&2
+    else
+      telem_bad=1
+      echo "hil: telemetry of $o FAILED:" >&2
+      grep '^check-run: FAIL' "$o/check-run.txt" >&2
+    fi
+  done
+fi
 sums=()
 for o in "${outs[@]}"; do [[ -f $o/summary.json ]] && sums+=("$o/summary.json"); done
 ((${#sums[@]})) || { echo "hil.sh: no run produced a summary" >&2; exit 1; }
@@ -132,5 +149,6 @@ if ((check)); then
   chk=()
   for f in "${sums[@]}"; do [[ $f == *impedance_baseline* ]] || chk+=("$f"); done
   ((${#chk[@]} == 0)) || "$bin/hiltable" --check "${chk[@]}" || rc=1
+  ((telem_bad == 0)) || rc=1
 fi
 exit $rc

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# check-run.sh RUN_DIR [--spy]: check the telemetry a HIL run left in RUN_DIR (run.lcm from
+# check-run.sh RUN_DIR [--replay|--spy]: check the telemetry a HIL run left in RUN_DIR (run.lcm from
 # hostsim, bus.log from the candump logger) and convert it:
 #   1. run.lcm decodes completely, no sequence number missing (lcm2csv --stats), and it is
 #      written out as CSV per channel to RUN_DIR/lcm/ (the numbers the plots can be drawn from);
@@ -14,14 +14,18 @@
 #   5. cross-check of two independent decoders and of the timing convention: the torque hostsim
 #      applied during step k+1 (HC_TRUTH tau_nm, hostsim's own CAN decode) equals the torque
 #      frame can2lcm decoded from the bus for step k (one step of delay), for every step;
-#   6. with --spy, lcm-spy under Xvfb while lcm-logplayer replays run.lcm (spy-check.sh):
-#      it finds the types, RUN_DIR/spy/lcm-spy.png, and the replay recorded beside the viewer
-#      holds the same messages as run.lcm.
+#   6. with --replay, run.lcm replays: lcm-logplayer publishes it (at about REPLAY_HZ [2000]
+#      messages per second per channel) and a recording of the replay (lcm-log.sh) holds the
+#      same messages as run.lcm. As root in a private network namespace (unshare -n).
+#      With --spy, the same into lcm-spy under Xvfb (spy-check.sh): it finds the types,
+#      RUN_DIR/spy/lcm-spy.png, and the replay recorded beside the viewer holds run.lcm's
+#      messages (replayed at about 1 kHz).
 # Prints one line per check; exits 1 if any failed. Environment: BIN (default build/bin),
 # SPY_SPEED (replay speed for --spy; default so the run replays at about 1 kHz).
 set -uo pipefail
-(($# >= 1)) || { echo "usage: check-run.sh RUN_DIR [--spy]" >&2; exit 2; }
+(($# >= 1)) || { echo "usage: check-run.sh RUN_DIR [--replay|--spy]" >&2; exit 2; }
 dir=$1 spy=${2:-}
+[[ -z $spy || $spy == --replay || $spy == --spy ]] || { echo "usage: check-run.sh RUN_DIR [--replay|--spy]" >&2; exit 2; }
 here=$(dirname "$0")
 bin=${BIN:-build/bin}
 bad=0
@@ -108,10 +112,26 @@ else
   no "no HC_TRUTH or HC_CONTROLLER CSV to cross-check"
 fi
 
+# speed HZ: lcm-logplayer's speed for about HZ messages per second per channel
+speed() { awk -v r="$(awk '$1 == "HC_TRUTH" { print $5 }' "$dir/lcm-stats.txt")" -v hz="$1" \
+  'BEGIN { if (r + 0 <= 0) r = 1000; s = hz / r; if (s < 1) s = 1; printf "%.2f", s }'; }
+if [[ $spy == --replay ]]; then
+  isolate=(); [[ $(id -u) -eq 0 ]] && isolate=(unshare -n)
+  rm -rf "$dir/replay" && mkdir -p "$dir/replay"
+  if BIN=$bin LCM_LOG_STRICT=1 "${isolate[@]}" "$here/lcm-log.sh" "$dir/replay/replay.lcm" \
+       lcm-logplayer -s "$(speed "${REPLAY_HZ:-2000}")" "$dir/run.lcm" >"$dir/replay/replay.txt" 2>&1; then
+    ok "run.lcm replayed by lcm-logplayer and recorded again, nothing missing"
+  else
+    no "replay of run.lcm (see $dir/replay/replay.txt)"
+  fi
+  "$bin/lcm2csv" "$dir/replay/replay.lcm" "$dir/replay/csv" 2>/dev/null
+  for ch in HC_TRUTH HC_CONTROLLER HC_BUS; do
+    same "$ch: the replay holds run.lcm's messages" "$dir/lcm/$ch.csv" "$dir/replay/csv/$ch.csv"
+  done
+fi
 if [[ $spy == --spy ]]; then
   # replay at about 1 kHz: speed = 1000 Hz / the log's rate
-  rate=$(awk '$1 == "HC_TRUTH" { print $5 }' "$dir/lcm-stats.txt")
-  speed=${SPY_SPEED:-$(awk -v r="${rate:-1000}" 'BEGIN { s = 1000 / r; if (s < 1) s = 1; printf "%.2f", s }')}
+  speed=${SPY_SPEED:-$(speed 1000)}
   mkdir -p "$dir/spy"
   SPY_SHOT_AFTER=${SPY_SHOT_AFTER:-2} "$here/spy-check.sh" "$dir/spy" lcm-logplayer -s "$speed" "$dir/run.lcm" \
     >"$dir/spy/check.txt" 2>&1 || true
