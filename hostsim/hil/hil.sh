@@ -96,7 +96,7 @@ if [[ $live == 1 ]]; then
     "$bin/hc-lcm-follow" --url "$live_url" "${logs[@]}" 2>"$root/live-relay.txt" &
     relay=$!
     echo "hil: live telemetry on $live_url: run \`make spy\` in another terminal to watch every channel decoded" >&2
-    echo "hil:   (the VM runs lockstep slower than real time, so the channels come at the loop's rate: 100-300 Hz here, not 1 kHz)" >&2
+    echo "hil:   (one message per control step: in the TCG VM the lockstep loop runs below real time, measured 65-190 steps/s, so lcm-spy shows that rate, not 1 kHz)" >&2
   fi
 fi
 
