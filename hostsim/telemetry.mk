@@ -137,8 +137,8 @@ TEST_DEPS += $(TELEM_JAR)  # defined above; line 108 ran before TELEM_JAR existe
 spy: $(TELEM_JAR)
 	$(Q)TELEM_JAR=$(TELEM_JAR) SPY_LOG=$(LOG) hostsim/telemetry/spy.sh
 TEST_SUITES += tests/telemetry/spy_headless.sh
-# A real HIL run watched live through the relay, then checked (needs the HIL pieces too).
-TEST_SUITES += tests/telemetry/hil_live.sh
+# hc-lcm-follow on logs written while it follows them; a real HIL run watched live through it.
+TEST_SUITES += tests/telemetry/lcm_follow.sh tests/telemetry/hil_live.sh
 TEST_DEPS += $(BIN)/hc-lcm-follow
 # hil.sh relays the runs live (hc-lcm-follow) and plot.sh draws from the log (lcm2csv).
 hil hil-demo: $(BIN)/hc-lcm-follow $(BIN)/lcm2csv
