@@ -26,7 +26,7 @@ check "multicast route on lo" hostsim/telemetry/lcm-route.sh ensure
 run=$out/runs/contact_short
 
 # 1. live: the screenshot once about 60 of the 1000 steps are in run.lcm (~1.6 kB per step)
-SPY_SHOT_WHEN="(( \$(stat -c %s '$run/run.lcm' 2>/dev/null || echo 0) > 100000 ))" SPY_SHOT_AFTER=0 \
+SPY_SHOT_WHEN="(( \$(stat -c %s '$run/run.lcm' 2>/dev/null || echo 0) > 100000 ))" SPY_SHOT_AFTER=1 \
   HIL_LIVE=1 hostsim/telemetry/spy-check.sh "$out/spy" hostsim/hil/hil.sh --out-root "$out/runs" \
   contact_short >"$out/live.txt" 2>&1
 expect_eq "HIL run under the live viewer: exit status" 0 $?
