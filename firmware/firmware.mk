@@ -10,6 +10,33 @@
 #   FW_LAYERING  tests/firmware/check-layering.sh NM OBJ...: the symbol check on core objects
 #   DESIGNS      generated designs linked into fw-linux (codegen sets it; empty: none yet)
 
+# ---- the operator-command key (SecOC, can/proto/hc_can_secoc.h) --------------------------
+#   HC_KEY_FILE  16-byte raw AES-128 key the images are built with       [$(BUILD)/keys/hc_cmac.key]
+# Unset, make creates $(BUILD)/keys/hc_cmac.key from /dev/urandom (mode 0600) when missing.
+# firmware/port/gen-key.sh turns it into $(HC_KEY_C) for fw-linux and the MCU image. These
+# recipes are silent even with V=1 (no command line or output shows the key; none would, but
+# the rule is kept simple to audit). Host tools (hostsim, hccmd) read HC_KEY_FILE themselves.
+HC_KEY_DEFAULT := $(BUILD)/keys/hc_cmac.key
+HC_KEY_FILE ?= $(HC_KEY_DEFAULT)
+HC_KEY_C    := $(BUILD)/gen/keys/hc_secoc_key.c
+HC_KEY_OBJ  := $(BUILD)/fwgen/keys/hc_secoc_key.o
+HC_KEY_TEST_OBJ := $(BUILD)/obj/tests/firmware/test_key.o
+EXTRA_CFLAGS_tests/firmware/test_key.c := -Ifirmware/port
+
+$(HC_KEY_DEFAULT):
+	@mkdir -p $(@D) && chmod 700 $(@D)
+	@umask 077 && head -c 16 /dev/urandom >$@.tmp && mv $@.tmp $@
+	@echo '  KEY     $@ (16 random bytes from /dev/urandom, mode 0600)'
+
+.PHONY: fw-key-check
+$(HC_KEY_C): firmware/port/gen-key.sh fw-key-check $(if $(filter $(HC_KEY_DEFAULT),$(HC_KEY_FILE)),| $(HC_KEY_DEFAULT))
+	@firmware/port/gen-key.sh '$(HC_KEY_FILE)' $@
+
+$(HC_KEY_OBJ): $(HC_KEY_C)
+	$(call say,CC,$<)
+	@mkdir -p $(@D)
+	@umask 077 && $(CC) $(CFLAGS) -Ifirmware/port -c $< -o $@
+
 FWCORE_SRCS := $(sort $(wildcard firmware/core/*.c))
 FWCORE_INC  := -Ifirmware/core
 FWPORT_INC  := -Ifirmware/port
@@ -121,7 +148,7 @@ $(BUILD)/gen/%/compensator.c $(BUILD)/gen/%/compensator.h $(BUILD)/gen/%/compens
 endif
 
 ifneq ($(and $(FW_LINK_READY),$(FW_GEN_READY)),)
-$(BIN)/fw-linux: $(FWLINUX_OBJ) $(BUILD)/fwgen/registry.o $(FW_DESIGN_OBJS) $(FWLINUX_LIBS)
+$(BIN)/fw-linux: $(FWLINUX_OBJ) $(BUILD)/fwgen/registry.o $(FW_DESIGN_OBJS) $(HC_KEY_OBJ) $(FWLINUX_LIBS)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lm
@@ -138,7 +165,7 @@ ifneq ($(FW_LINK_READY),)
 EXTRA_CFLAGS_tests/firmware/fw_linux_test_design.c := $(FWCORE_INC) -I$(FWLINUX_DIR)
 EXTRA_CFLAGS_tests/firmware/test_fw_linux.c := $(FWTEST_INC) $(FWGLUE_INC) $(CANLINUX_INC)
 $(BIN)/tests/firmware/fw-linux-testdesign: $(FWLINUX_OBJ) \
-  $(BUILD)/obj/tests/firmware/fw_linux_test_design.o $(FWLINUX_LIBS)
+  $(BUILD)/obj/tests/firmware/fw_linux_test_design.o $(HC_KEY_TEST_OBJ) $(FWLINUX_LIBS)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lm

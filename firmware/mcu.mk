@@ -78,6 +78,13 @@ $(MCU_OUT)/obj/gen/mcu_design_$(MCU_DESIGN).o: $(MCU_OUT)/gen/mcu_design_$(MCU_D
 	@mkdir -p $(@D)
 	$(Q)$(MCU_CC) $(MCU_CFLAGS) $(MCU_CPPFLAGS) -I$(BUILD)/gen/$(MCU_DESIGN) -c $< -o $@
 
+# The operator-command key (firmware/firmware.mk: HC_KEY_C from HC_KEY_FILE), for the images.
+MCU_KEY_OBJ := $(MCU_OUT)/obj/gen/keys/hc_secoc_key.o
+$(MCU_KEY_OBJ): $(HC_KEY_C)
+	$(call say,MCU-CC,$<)
+	@mkdir -p $(@D)
+	@umask 077 && $(MCU_CC) $(MCU_CFLAGS) -Ifirmware/port -c $< -o $@
+
 MCU_LINK = $(MCU_CC) $(MCU_LDFLAGS) -Wl,-Map=$(@:.elf=.map) -o $@ $(filter %.o,$^) $(MCU_LDLIBS)
 
 # Generated designs exist once codegen can run (firmware.mk's FW_GEN_READY: emitter and hinfgen
@@ -86,7 +93,7 @@ MCU_DESIGN_READY := $(and $(FW_GEN_READY),$(wildcard codegen/specs/$(MCU_DESIGN)
 MCU_GEN_READY := $(and $(MCU_DESIGN_READY),$(MCU_GLUE_SRCS))
 ifneq ($(MCU_GEN_READY),)
 $(MCU_ELF): $(call mcu_objs,$(MCU_APP_SRCS)) $(MCU_OUT)/obj/gen/$(MCU_DESIGN)/compensator.o \
-  $(MCU_OUT)/obj/gen/mcu_design_$(MCU_DESIGN).o $(MCU_DIR)/stm32f405.ld
+  $(MCU_OUT)/obj/gen/mcu_design_$(MCU_DESIGN).o $(MCU_KEY_OBJ) $(MCU_DIR)/stm32f405.ld
 	$(call say,MCU-LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(MCU_LINK)
@@ -121,7 +128,7 @@ $(MCU_OUT)/obj/gen/mcu_design_selftest_pi.o: $(MCU_OUT)/gen/mcu_design_selftest_
 	@mkdir -p $(@D)
 	$(Q)$(MCU_CC) $(MCU_CFLAGS) $(MCU_CPPFLAGS) -I$(MCU_DIR)/selftest -c $< -o $@
 $(MCU_PI_ELF): $(call mcu_objs,$(MCU_APP_SRCS) $(MCU_DIR)/selftest/st_design.c) \
-  $(MCU_OUT)/obj/gen/mcu_design_selftest_pi.o $(MCU_DIR)/stm32f405.ld
+  $(MCU_OUT)/obj/gen/mcu_design_selftest_pi.o $(MCU_KEY_OBJ) $(MCU_DIR)/stm32f405.ld
 	$(call say,MCU-LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(MCU_LINK)

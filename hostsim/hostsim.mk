@@ -5,7 +5,7 @@ HOSTSIM_ODE_CFLAGS := $(shell pkg-config --cflags ode) -DdDOUBLE
 HOSTSIM_ODE_LIBS   := $(shell pkg-config --libs ode)
 HOSTSIM_TOML_CFLAGS := $(shell pkg-config --cflags tomlplusplus)
 HOSTSIM_TOML_LIBS   := $(shell pkg-config --libs tomlplusplus)
-CPPFLAGS_hostsim   += -Ihostsim/sim $(HOSTSIM_ODE_CFLAGS) $(HOSTSIM_TOML_CFLAGS)
+CPPFLAGS_hostsim   += -Ihostsim/sim -Ican/tools $(HOSTSIM_ODE_CFLAGS) $(HOSTSIM_TOML_CFLAGS)
 
 HOSTSIM_SIM_SRC := $(wildcard hostsim/sim/*.cpp)
 HOSTSIM_SIM_OBJ := $(HOSTSIM_SIM_SRC:%.cpp=$(BUILD)/obj/%.o)
@@ -78,13 +78,13 @@ endif
 # make hil-demo: the paper's scenario for the three designs and the stiffness sweep, one table,
 # checked against the issue's figures (the integrator hooks it to `make demo`).
 HIL_FW    := $(filter $(BIN)/fw-linux,$(ALL_TARGETS))
-HIL_DEPS   = $(BIN)/hostsim $(BIN)/hiltable $(HIL_FW) $(if $(DESIGNS),gen)
+HIL_DEPS   = $(BIN)/hostsim $(BIN)/hiltable $(HIL_FW) $(HC_KEY_C) $(if $(DESIGNS),gen)
 .PHONY: hil hil-demo
 hil: $(HIL_DEPS)
-	$(Q)BIN=$(BIN) hostsim/hil/hil.sh --out-root $(BUILD)/hil $(SCENARIO)$(if $(DESIGN),:$(DESIGN))
+	$(Q)BIN=$(BIN) HC_KEY_FILE=$(HC_KEY_FILE) hostsim/hil/hil.sh --out-root $(BUILD)/hil $(SCENARIO)$(if $(DESIGN),:$(DESIGN))
 HIL_DEMO_CHECKED := paper_contact paper_contact-lee_yae_high_dc stiffness_1e4 stiffness_1e6
 hil-demo: $(HIL_DEPS)
-	$(Q)BIN=$(BIN) hostsim/hil/hil.sh --out-root $(BUILD)/hil --demo
+	$(Q)BIN=$(BIN) HC_KEY_FILE=$(HC_KEY_FILE) hostsim/hil/hil.sh --out-root $(BUILD)/hil --demo
 	@echo
 	$(Q)$(BIN)/hiltable --check $(HIL_DEMO_CHECKED:%=$(BUILD)/hil/%/summary.json) || \
 	  echo 'hil-demo: figures marked FAIL are outside the issue bounds (README, "Known misses")'

@@ -23,6 +23,7 @@ extern "C" {
 #endif
 
 #include "can_port.hpp"
+#include "hc_key_file.hpp"
 #include "figures.hpp"
 #include "plant_loop.hpp"
 #include "scenario.hpp"
@@ -31,7 +32,7 @@ extern "C" {
 namespace {
 
 struct Args {
-    std::string scenario, ifname = "vcan0", out, design, sampled_dc, mode = "lockstep", bus_log, lcm_url, controller = "unnamed";
+    std::string scenario, ifname = "vcan0", out, design, sampled_dc, mode = "lockstep", bus_log, lcm_url, controller = "unnamed", key_file;
     double timeout_s = 2.0, watchdog_s = 0.02, wait_controller_s = 30.0;
     bool progress = false;
 };
@@ -116,6 +117,7 @@ int run(const Args &a) {
     if (mkdir(a.out.c_str(), 0777) != 0 && errno != EEXIST)
         throw std::runtime_error(a.out + ": cannot create output folder: " + std::strerror(errno));
 
+    const std::array<uint8_t, 16> key = hc::can::read_key_file(a.key_file);
     hc_can_link link;
     const uint32_t ids[] = {HC_CAN_ID_TORQUE, HC_CAN_ID_HEARTBEAT, HC_CAN_ID_TELEM_POS,
                             HC_CAN_ID_TELEM_FORCE, HC_CAN_ID_TELEM_COMP, HC_CAN_ID_TELEM_COUNTERS};
@@ -123,7 +125,7 @@ int run(const Args &a) {
     if (rc == -ENODEV) throw std::runtime_error("no CAN interface " + a.ifname);
     if (rc == -EAFNOSUPPORT) throw std::runtime_error("this kernel has no CAN support (run inside tests/vm/with-vcan)");
     if (rc < 0) throw std::runtime_error("opening CAN interface " + a.ifname + ": " + std::strerror(-rc));
-    hc::io::CanPort port(&link);
+    hc::io::CanPort port(&link, key);
 
     // Bus log: a second socket on the interface receives every frame on the bus (ours too:
     // SocketCAN loops sent frames back to the host's other sockets) in bus order, written in
@@ -301,6 +303,7 @@ int main(int argc, char **argv) {
     app.add_option("--bus-log", a.bus_log, "write every frame on the bus to this candump log");
     app.add_option("--lcm", a.lcm_url, "publish truth, controller and bus telemetry to this LCM URL");
     app.add_flag("--progress", a.progress, "print progress on stderr");
+    app.add_option("--key-file", a.key_file, "operator-command key (16 raw bytes, HC_KEY_FILE; make creates build/keys/hc_cmac.key): every command is signed with it")->required();
     CLI11_PARSE(app, argc, argv);
     if (rt->count()) a.mode = "realtime";
     try {

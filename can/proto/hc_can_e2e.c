@@ -104,6 +104,39 @@ void hc_can_e2e_init(hc_can_e2e_rx *rx)
     memset(rx, 0, sizeof *rx);
 }
 
+static int validate_counted(hc_can_e2e_counts *c, const hc_can_frame *f)
+{
+    const int err = hc_can_validate(f, NULL);
+    switch (err) {
+    case 0: break;
+    case -EMSGSIZE: c->len_errors++; break;
+    case -EBADMSG: c->crc_errors++; break;
+    case -EILSEQ: c->reserved_errors++; break;
+    case -ERANGE: c->range_errors++; break;
+    default: break;
+    }
+    return err;
+}
+
+int hc_can_e2e_check_data(hc_can_e2e_rx *rx, const hc_can_frame *f)
+{
+    size_t idx;
+    int err;
+    if (!rx || !f) {
+        return -EINVAL;
+    }
+    if (!hc_can_find(f->id, &idx)) {
+        rx->unknown_id++;
+        return -ENOMSG;
+    }
+    err = validate_counted(&rx->msg[idx], f);
+    if (err < 0) {
+        return err;
+    }
+    rx->msg[idx].ok++;
+    return 0;
+}
+
 int hc_can_e2e_check(hc_can_e2e_rx *rx, const hc_can_frame *f)
 {
     size_t idx;
@@ -118,14 +151,9 @@ int hc_can_e2e_check(hc_can_e2e_rx *rx, const hc_can_frame *f)
         return -ENOMSG;
     }
     c = &rx->msg[idx];
-    err = hc_can_validate(f, NULL);
-    switch (err) {
-    case 0: break;
-    case -EMSGSIZE: c->len_errors++; return err;
-    case -EBADMSG: c->crc_errors++; return err;
-    case -EILSEQ: c->reserved_errors++; return err;
-    case -ERANGE: c->range_errors++; return err;
-    default: return err;
+    err = validate_counted(c, f);
+    if (err < 0) {
+        return err;
     }
     seq = f->data[1] & 0x0Fu;
     d = 0;

@@ -78,6 +78,12 @@ void hc_can_e2e_init(hc_can_e2e_rx *rx);
  * A gap of d = (seq - last - 1) mod 16 counts as d lost frames; d = 15 is a repeat (seq == last).
  * The first frame of an ID after init is accepted with 0 lost. */
 int hc_can_e2e_check(hc_can_e2e_rx *rx, const hc_can_frame *f);
+/* The same checks and counts without the counter rule (no repeat, gap or lost counting, the
+ * last counter untouched): for authenticated frames (operator commands), whose 4-bit counter is
+ * the truncated SecOC freshness value that hc_can_secoc_verify() checks; a repeat there is a
+ * replay, refused as -ESTALE, and an unauthenticated frame must not move the receiver's counter
+ * state. 0 (accepted) or the errno of hc_can_e2e_check(). */
+int hc_can_e2e_check_data(hc_can_e2e_rx *rx, const hc_can_frame *f);
 /* Counters of one ID, or NULL when the ID is not in the table. */
 const hc_can_e2e_counts *hc_can_e2e_counts_of(const hc_can_e2e_rx *rx, uint32_t id);
 /* Frames dropped by the checker: unknown IDs plus every per-ID error counter (not ok, gaps or

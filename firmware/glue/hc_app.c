@@ -20,18 +20,26 @@ void hc_app_config_default(hc_app_config *cfg, const hc_design *design)
     hc_ctrl_config_default(&cfg->ctrl, design);
     cfg->heartbeat_div = 100;
     cfg->telem_div = 20;
+    cfg->secoc_key = NULL;
+    cfg->secoc_fv_floor = 0;
 }
 
 int hc_app_init(hc_app *app, const hc_app_config *cfg, const hc_port *port)
 {
     if (cfg == NULL || port == NULL || port->can_send == NULL || port->time_us == NULL ||
-        port->panic == NULL || cfg->heartbeat_div == 0 || cfg->telem_div == 0)
+        port->panic == NULL || cfg->heartbeat_div == 0 || cfg->telem_div == 0 ||
+        cfg->secoc_key == NULL)
         return -EINVAL;
     const int rc = hc_ctrl_init(&app->ctrl, &cfg->ctrl);
     if (rc < 0)
         return rc;
     app->port = *port;
     hc_can_e2e_init(&app->e2e);
+    hc_cmac_init(&app->cmac, cfg->secoc_key);
+    hc_can_secoc_rx_init(&app->secoc);
+    for (unsigned i = 0; i < HC_SECOC_N_IDS; ++i)
+        app->secoc.last_fv[i] = cfg->secoc_fv_floor;
+    app->fv_report = 0;
     app->heartbeat_div = cfg->heartbeat_div;
     app->telem_div = cfg->telem_div;
     app->have_s1 = app->have_s2 = 0;
@@ -46,7 +54,7 @@ int hc_app_init(hc_app *app, const hc_app_config *cfg, const hc_port *port)
     app->loop_time_us = 0;
     app->out = (hc_ctrl_output){{0, 0}, HC_CTRL_DISABLED, 0, 0, 0, 0, {0, 0}, {0, 0}, {0, 0},
                                 {0, 0}, {0, 0}};
-    app->count = (hc_app_counters){0, 0, 0, 0, 0, 0, 0, 0, 0};
+    app->count = (hc_app_counters){0};
     return 0;
 }
 
@@ -97,12 +105,24 @@ int hc_app_rx(hc_app *app, const hc_can_frame *f)
     switch (f->id) {
     case HC_CAN_ID_SENSOR_1:
     case HC_CAN_ID_SENSOR_2:
+        rc = hc_can_e2e_check(&app->e2e, f);
+        break;
     case HC_CAN_ID_CMD_MODE:
     case HC_CAN_ID_CMD_X_D:
     case HC_CAN_ID_CMD_Z_D:
     case HC_CAN_ID_CMD_FX_D:
     case HC_CAN_ID_CMD_FZ_D:
-        rc = hc_can_e2e_check(&app->e2e, f);
+        /* CRC, length, reserved bits and ranges first (cheap, and a corrupted frame is not an
+         * attack), then the MAC and freshness; the counter is the FV's low bits, so the E2E
+         * counter rule is not applied to it. */
+        rc = hc_can_e2e_check_data(&app->e2e, f);
+        if (rc < 0)
+            break;
+        rc = hc_can_secoc_verify(&app->cmac, &app->secoc, f, NULL);
+        if (rc == -EACCES)
+            app->count.cmds_forged++;
+        else if (rc == -ESTALE)
+            app->count.cmds_stale++;
         break;
     default:
         app->count.rx_dropped++;

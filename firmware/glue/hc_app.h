@@ -10,7 +10,13 @@
  *     whose partner never comes is replaced by the next one of its ID (the core sees the lost
  *     step as a counter gap: bridged up to max_missed_steps, then HC_FAULT_SENSOR_TIMEOUT)
  *   CMD_MODE  -> hc_ctrl_command;  CMD_X_D, CMD_Z_D, CMD_FX_D, CMD_FZ_D -> hc_ctrl_set_setpoint
- * Operator commands are accepted on CRC + counter; their SecOC MAC is not verified here yet.
+ * Operator commands are authenticated (can/proto/hc_can_secoc.h: AES-128-CMAC truncated to 24
+ * bits over ID, payload and a per-ID 32-bit freshness value): after the E2E data check (CRC,
+ * length, reserved bits, ranges; hc_can_e2e_check_data, no counter rule since the counter is
+ * the truncated FV) every command goes through hc_can_secoc_verify, and only an authentic,
+ * fresh one reaches the core. Forged (-EACCES) and replayed or stale (-ESTALE) commands are
+ * dropped and counted (cmds_forged, cmds_stale) and change nothing else. Cyclic sensor frames
+ * keep CRC + counter only (firmware/glue/README.md says why).
  *
  * Sent: TORQUE once per step; HEARTBEAT every heartbeat_div steps (and from hc_app_idle when no
  * step ran for a heartbeat period); TELEM_POS/FORCE/COMP/COUNTERS every telem_div steps.
@@ -22,6 +28,7 @@
 
 #include "hc_can_e2e.h"
 #include "hc_can_msgs.h"
+#include "hc_can_secoc.h"
 #include "hc_ctrl.h"
 #include "hc_port.h"
 
@@ -29,6 +36,12 @@ typedef struct hc_app_config {
     hc_ctrl_config ctrl;
     uint16_t heartbeat_div;   /* steps per heartbeat; default 100 (10 Hz at 1 kHz) */
     uint16_t telem_div;       /* steps per telemetry burst; default 20 (50 Hz at 1 kHz) */
+    const uint8_t *secoc_key; /* the 16-byte AES-128 command key, provisioned at build time
+                                 (required: NULL fails hc_app_init; the default is NULL). Only
+                                 its CMAC subkeys are kept; the platform owns the bytes. */
+    uint32_t secoc_fv_floor;  /* every command FV <= this is stale from the start; 0 (default)
+                                 is the fresh-start rule: the first command of each ID may carry
+                                 FV 1..16. See firmware/glue/README.md, "Resynchronisation". */
 } hc_app_config;
 
 typedef struct hc_app_counters {
@@ -37,6 +50,8 @@ typedef struct hc_app_counters {
     uint32_t samples;         /* complete sensor steps assembled */
     uint32_t cmds;            /* operator commands and setpoints accepted */
     uint32_t cmds_rejected;   /* refused by the core (mode or range) */
+    uint32_t cmds_forged;     /* failed the MAC (-EACCES): wrong key, tampered, lost sync */
+    uint32_t cmds_stale;      /* authentic but not fresh (-ESTALE): replayed or old FV */
     uint32_t tx_frames;
     uint32_t tx_drops;        /* port->can_send failed */
     uint32_t overruns;        /* reported by the platform */
@@ -51,6 +66,9 @@ typedef struct hc_app {
     hc_port port;
     hc_ctrl ctrl;
     hc_can_e2e_rx e2e;
+    hc_cmac_key cmac;          /* CMAC subkeys of the command key */
+    hc_can_secoc_rx secoc;     /* last accepted FV per command ID */
+    uint8_t fv_report;         /* command index of the next CMD_FV frame */
     uint16_t heartbeat_div, telem_div;
     hc_can_frame s1, s2;
     uint8_t have_s1, have_s2;
@@ -72,7 +90,8 @@ int hc_app_init(hc_app *app, const hc_app_config *cfg, const hc_port *port);
 
 /* One received frame. 1: a complete sensor sample is now ready (hc_app_sample_ready); 0: taken
  * (command, setpoint, or half a sample); < 0: dropped (the E2E/unpack errno, -ENOMSG for an ID
- * the controller does not receive, or the core's refusal of a command). */
+ * the controller does not receive, -EACCES for a command whose MAC fails, -ESTALE for an
+ * authentic command that is not fresh, or the core's refusal of a command). */
 int hc_app_rx(hc_app *app, const hc_can_frame *f);
 
 int hc_app_sample_ready(const hc_app *app);

@@ -8,12 +8,16 @@
 # For each run: starts the controller, then hostsim, which logs every frame on the bus to
 # OUT/bus.log (candump format), the LCM telemetry to OUT/run.lcm, and writes
 # OUT/timeseries.csv and OUT/summary.json; then ends the controller with SIGTERM.
-# Exits non-zero if any run failed.
+# Exits non-zero if any run failed. hostsim signs the operator commands with HC_KEY_FILE
+# (default: the key make provisions beside BIN, build/keys/hc_cmac.key), the key fw-linux was
+# built with.
 set -uo pipefail
 mode=$1 kind=$2
 shift 2
 bin=${BIN:-build/bin}
 hostsim=$bin/hostsim
+key=${HC_KEY_FILE:-$(dirname "$bin")/keys/hc_cmac.key}
+[[ -f $key ]] || { echo "hil-inner: no key file $key (HC_KEY_FILE; make builds it with fw-linux)" >&2; exit 1; }
 n=$# i=0 failed=0
 for run in "$@"; do
   i=$((i + 1))
@@ -37,7 +41,7 @@ for run in "$@"; do
   # generous per-step timeout (counted as a miss, never a hang) and up to 60 s for the
   # controller to come up (step 0 is re-sent until it answers).
   "$hostsim" --scenario "$scen" --if vcan0 "--$mode" --design "$design" --out "$out" \
-    --controller-label "$label" --bus-log "$out/bus.log" "${lcm_args[@]}" --wait-controller-s 60 --timeout-s 2 --progress
+    --controller-label "$label" --key-file "$key" --bus-log "$out/bus.log" "${lcm_args[@]}" --wait-controller-s 60 --timeout-s 2 --progress
   rc=$?
   kill -TERM "$pid" 2>/dev/null
   wait "$pid" 2>/dev/null

@@ -26,6 +26,24 @@ void check_pack(int rc, const char *what) {
 
 }  // namespace
 
+CanPort::CanPort(hc_can_link *link, const std::array<uint8_t, 16> &key) : link_(link) {
+    hc_can_e2e_init(&rx_);
+    hc_cmac_init(&key_, key.data());
+}
+
+CanPort::~CanPort() { hc_cmac_wipe(&key_); }
+
+uint32_t CanPort::take_fv(uint32_t id) {
+    uint32_t &fv = next_fv_[id - HC_CAN_ID_CMD_MODE];
+    if (fv == 0) throw std::runtime_error("can_port: the 32-bit freshness counter is exhausted: rekey");
+    return fv++;
+}
+
+void CanPort::sign_and_send(uint32_t fv, hc_can_frame &f) {
+    check_pack(hc_can_secoc_sign(&key_, fv, &f), "the MAC of a command");
+    send(f);
+}
+
 void CanPort::send(const hc_can_frame &f) {
     const int rc = hc_can_link_send(link_, &f);
     if (rc < 0) {
@@ -37,11 +55,11 @@ void CanPort::send(const hc_can_frame &f) {
 }
 
 void CanPort::send_mode(uint8_t cmd) {
-    hc_msg_cmd_mode m{cmd_seq_[0], cmd};
-    cmd_seq_[0] = static_cast<uint8_t>((cmd_seq_[0] + 1) & 15);
+    const uint32_t fv = take_fv(HC_CAN_ID_CMD_MODE);
+    hc_msg_cmd_mode m{static_cast<uint8_t>(fv & 15), cmd};
     hc_can_frame f;
     check_pack(hc_can_pack_cmd_mode(&m, &f), "a mode command");
-    send(f);
+    sign_and_send(fv, f);
 }
 
 void CanPort::send_command(const hc::sim::SetpointCmd &c) {
@@ -56,11 +74,12 @@ void CanPort::send_command(const hc::sim::SetpointCmd &c) {
     }
     const float ramp = static_cast<float>(std::round(tenths) / 10.0);
     hc_can_frame f;
-    const struct { uint32_t id; double v; int slot; bool pos; } items[] = {
-        {HC_CAN_ID_CMD_X_D, c.x_m, 1, true}, {HC_CAN_ID_CMD_Z_D, c.z_m, 2, true},
-        {HC_CAN_ID_CMD_FX_D, c.fx_n, 3, false}, {HC_CAN_ID_CMD_FZ_D, c.fz_n, 4, false}};
+    const struct { uint32_t id; double v; bool pos; } items[] = {
+        {HC_CAN_ID_CMD_X_D, c.x_m, true}, {HC_CAN_ID_CMD_Z_D, c.z_m, true},
+        {HC_CAN_ID_CMD_FX_D, c.fx_n, false}, {HC_CAN_ID_CMD_FZ_D, c.fz_n, false}};
     for (const auto &it : items) {
-        uint8_t &seq = cmd_seq_[it.slot];
+        const uint32_t fv = take_fv(it.id);
+        const auto seq = static_cast<uint8_t>(fv & 15);
         if (it.pos) {
             hc_msg_cmd_pos m{seq, static_cast<float>(it.v), ramp};
             check_pack(hc_can_pack_cmd_pos(it.id, &m, &f), "a position command");
@@ -68,8 +87,7 @@ void CanPort::send_command(const hc::sim::SetpointCmd &c) {
             hc_msg_cmd_force m{seq, static_cast<float>(it.v), ramp};
             check_pack(hc_can_pack_cmd_force(it.id, &m, &f), "a force command");
         }
-        seq = static_cast<uint8_t>((seq + 1) & 15);
-        send(f);
+        sign_and_send(fv, f);
     }
 }
 

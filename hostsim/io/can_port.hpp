@@ -10,7 +10,10 @@ extern "C" {
 #include "hc_can_e2e.h"
 #include "hc_can_link.h"
 #include "hc_can_msgs.h"
+#include "hc_can_secoc.h"
 }
+
+#include <array>
 
 #include "plant_loop.hpp"
 
@@ -37,7 +40,12 @@ struct ControllerTelemetry {
 
 class CanPort : public hc::sim::ControllerPort {
   public:
-    explicit CanPort(hc_can_link *link) : link_(link) { hc_can_e2e_init(&rx_); }
+    // key: the operator-command key (HC_KEY_FILE); every command frame is signed with it
+    // (hc_can_secoc_sign), with per-ID freshness values starting at 1.
+    CanPort(hc_can_link *link, const std::array<uint8_t, 16> &key);
+    ~CanPort();
+    CanPort(const CanPort &) = delete;
+    CanPort &operator=(const CanPort &) = delete;
     void send_command(const hc::sim::SetpointCmd &cmd) override;
     void send_sensors(uint8_t seq, const hc::sim::SensorSample &s) override;
     hc::sim::TorqueWait wait_torque(uint8_t seq, bool lockstep, double timeout_s,
@@ -59,8 +67,12 @@ class CanPort : public hc::sim::ControllerPort {
     hc_can_e2e_rx rx_;
     PortStats st_;
     ControllerTelemetry tm_;
-    uint8_t cmd_seq_[5] = {0, 0, 0, 0, 0};  // mode, x, z, fx, fz
+    hc_cmac_key key_;
+    uint32_t next_fv_[HC_SECOC_N_IDS] = {1, 1, 1, 1, 1};  // mode, x, z, fx, fz
     void send(const hc_can_frame &f);
+    // The next FV of a command ID, advanced; its low 4 bits are the frame counter.
+    uint32_t take_fv(uint32_t id);
+    void sign_and_send(uint32_t fv, hc_can_frame &f);
     // Handles one received frame; returns true (and fills out) for the torque answering seq.
     bool handle(const hc_can_frame &f, uint8_t seq, hc::sim::TorqueAnswer *out);
 };

@@ -44,7 +44,22 @@ static fake_port fp;
 static fw_test_design td;
 static hc_app app;
 static uint8_t seq;
-static uint8_t cmd_seq[5];
+
+/* The command key of the tests: RFC 4493's example key, passed explicitly (never the build's). */
+static const uint8_t test_key[16] = {0x2b, 0x7e, 0x15, 0x16, 0x28, 0xae, 0xd2, 0xa6,
+                                     0xab, 0xf7, 0x15, 0x88, 0x09, 0xcf, 0x4f, 0x3c};
+static hc_cmac_key op_key;        /* the operator's copy */
+static uint32_t op_fv[HC_SECOC_N_IDS];   /* the operator's next FV per command ID */
+
+/* Sign a packed command frame with the operator's next FV of its ID (the counter is set to the
+ * FV's low bits before the MAC and CRC). */
+static uint32_t sign_next(hc_can_frame *f)
+{
+    const uint32_t fv = op_fv[f->id - HC_CAN_ID_CMD_MODE]++;
+    f->data[1] = (uint8_t)((f->data[1] & 0xF0u) | (fv & 15u));
+    assert_int_equal(HC_CAN_LEN_CMD, hc_can_secoc_sign(&op_key, fv, f));
+    return fv;
+}
 
 /* q = (0, 90 deg): gravity by hand (3 g, 0) */
 static void sensor_frames(hc_can_frame f[2], uint8_t s, float fz)
@@ -64,12 +79,18 @@ static int feed(float fz)
     return hc_app_rx(&app, &f[1]);
 }
 
-static int mode_cmd(int cmd)
+static hc_can_frame mode_frame(int cmd)
 {
-    hc_msg_cmd_mode m = {cmd_seq[0], (uint8_t)cmd};
-    cmd_seq[0] = (uint8_t)((cmd_seq[0] + 1) & 15);
+    hc_msg_cmd_mode m = {0, (uint8_t)cmd};
     hc_can_frame f;
     assert_true(hc_can_pack_cmd_mode(&m, &f) > 0);
+    sign_next(&f);
+    return f;
+}
+
+static int mode_cmd(int cmd)
+{
+    const hc_can_frame f = mode_frame(cmd);
     return hc_app_rx(&app, &f);
 }
 
@@ -102,13 +123,16 @@ static int setup(void **state)
 {
     (void)state;
     memset(&fp, 0, sizeof fp);
-    memset(cmd_seq, 0, sizeof cmd_seq);
     seq = 0;
+    hc_cmac_init(&op_key, test_key);
+    for (unsigned i = 0; i < HC_SECOC_N_IDS; ++i)
+        op_fv[i] = 1;
     fw_test_design_init(&td, 0);
     td.d.a = td.d.b = td.d.c = td.d.l = NULL;
     td.dd[0] = td.dd[3] = 0.01f;
     hc_app_config cfg;
     hc_app_config_default(&cfg, &td.d);
+    cfg.secoc_key = test_key;
     const hc_port port = {&fp, fake_send, fake_time, fake_panic};
     return hc_app_init(&app, &cfg, &port) == 0 ? 0 : -1;
 }
@@ -154,8 +178,10 @@ static void test_setpoint_frames(void **state)
     hc_msg_cmd_force fz = {0, -12.5f, 0.0f};
     hc_can_frame f;
     assert_true(hc_can_pack_cmd_pos(HC_CAN_ID_CMD_Z_D, &zp, &f) > 0);
+    sign_next(&f);
     EXPECT_EQ(0, hc_app_rx(&app, &f));
     assert_true(hc_can_pack_cmd_force(HC_CAN_ID_CMD_FZ_D, &fz, &f) > 0);
+    sign_next(&f);
     EXPECT_EQ(0, hc_app_rx(&app, &f));
     feed(0);
     hc_app_step(&app);
@@ -163,7 +189,10 @@ static void test_setpoint_frames(void **state)
     EXPECT_NEAR(-12.5, app.out.f_d_n[1], 1e-5);
     EXPECT_NEAR(2.0, app.out.x_d_m[0], 1e-5);    /* x_d stays where RUN started */
     hc_msg_cmd_pos xp = {0, 9.0f, 0.0f};           /* beyond reach: the core refuses */
-    assert_true(hc_can_pack_cmd_pos(HC_CAN_ID_CMD_X_D, &xp, &f) < 0 || hc_app_rx(&app, &f) < 0);
+    if (hc_can_pack_cmd_pos(HC_CAN_ID_CMD_X_D, &xp, &f) > 0) {
+        sign_next(&f);
+        assert_true(hc_app_rx(&app, &f) < 0);
+    }
 }
 
 /* Corrupted frames are dropped by the E2E check and never reach the core. */
@@ -271,15 +300,226 @@ static void test_heartbeat_and_telemetry(void **state)
     EXPECT_EQ(1, app.count.tx_drops);
 }
 
+/* ---- authenticated commands (can/proto/hc_can_secoc.h) ----------------------------------- */
+
+static hc_ctrl ctrl_before;
+static hc_can_secoc_rx secoc_before;
+
+static void snapshot(void)
+{
+    memcpy(&ctrl_before, &app.ctrl, sizeof ctrl_before);
+    secoc_before = app.secoc;
+}
+
+/* The whole controller state (and the accepted FVs) are what they were at snapshot(). */
+static void assert_unchanged(const char *what)
+{
+    if (memcmp(&ctrl_before, &app.ctrl, sizeof ctrl_before) != 0)
+        fail_msg("%s changed the controller state (mode %d -> %d)", what, ctrl_before.mode,
+                 app.ctrl.mode);
+    if (memcmp(secoc_before.last_fv, app.secoc.last_fv, sizeof secoc_before.last_fv) != 0 ||
+        secoc_before.accepted != app.secoc.accepted)
+        fail_msg("%s moved the accepted freshness values", what);
+}
+
+/* An ARMED controller after k sensor steps; the mode FV accepted so far is 1 (the ARM). */
+static void arm_once(void)
+{
+    feed(0);
+    hc_app_step(&app);
+    EXPECT_EQ(0, mode_cmd(HC_CMD_ARM));
+    EXPECT_EQ(HC_CTRL_ARMED, app.ctrl.mode);
+    EXPECT_EQ(1, app.secoc.last_fv[0]);
+}
+
+static hc_can_frame zd_frame(float z_m)
+{
+    hc_msg_cmd_pos m = {0, z_m, 0.5f};
+    hc_can_frame f;
+    assert_true(hc_can_pack_cmd_pos(HC_CAN_ID_CMD_Z_D, &m, &f) > 0);
+    return f;
+}
+
+static void test_secoc_genuine_accepted(void **state)
+{
+    (void)state;
+    arm_once();
+    hc_can_frame f = zd_frame(1.5f);
+    EXPECT_EQ(1, sign_next(&f));
+    snapshot();
+    EXPECT_EQ(0, hc_app_rx(&app, &f));
+    EXPECT_EQ(1, app.ctrl.target_set[HC_SP_Z]);       /* it reached the core */
+    EXPECT_NEAR(1.5, app.ctrl.target[HC_SP_Z], 1e-5);
+    EXPECT_EQ(1, app.secoc.last_fv[HC_CAN_ID_CMD_Z_D - HC_CAN_ID_CMD_MODE]);
+    EXPECT_EQ(2, app.count.cmds);
+    EXPECT_EQ(0, app.count.cmds_forged);
+    EXPECT_EQ(0, app.count.cmds_stale);
+    EXPECT_EQ(0, app.count.rx_dropped);
+    /* 40 more of one ID: the counter wraps twice, the FV goes on (1 + 40) */
+    for (int i = 0; i < 40; ++i) {
+        f = zd_frame(1.0f + 0.01f * (float)i);
+        sign_next(&f);
+        EXPECT_EQ(0, hc_app_rx(&app, &f));
+    }
+    EXPECT_EQ(41, app.secoc.last_fv[HC_CAN_ID_CMD_Z_D - HC_CAN_ID_CMD_MODE]);
+    /* the window: 16 ahead of the last accepted FV is accepted (lost frames in between) */
+    op_fv[HC_CAN_ID_CMD_Z_D - HC_CAN_ID_CMD_MODE] = 41 + 16;
+    f = zd_frame(1.2f);
+    EXPECT_EQ(57, sign_next(&f));
+    EXPECT_EQ(0, hc_app_rx(&app, &f));
+    EXPECT_EQ(57, app.secoc.last_fv[HC_CAN_ID_CMD_Z_D - HC_CAN_ID_CMD_MODE]);
+    EXPECT_EQ(43, app.count.cmds);
+}
+
+/* Every rejection: the frame's errno, the counter it lands in, nothing else changed. */
+static void expect_rejected(const hc_can_frame *f, int err, const char *what)
+{
+    const hc_app_counters c0 = app.count;
+    snapshot();
+    const int rc = hc_app_rx(&app, f);
+    if (rc != err)
+        fail_msg("%s: expected %d, got %d", what, err, rc);
+    assert_unchanged(what);
+    EXPECT_EQ(c0.cmds, app.count.cmds);
+    EXPECT_EQ(c0.rx_dropped + 1, app.count.rx_dropped);
+    EXPECT_EQ(c0.cmds_forged + (err == -EACCES), app.count.cmds_forged);
+    EXPECT_EQ(c0.cmds_stale + (err == -ESTALE), app.count.cmds_stale);
+}
+
+static void test_secoc_forged_rejected(void **state)
+{
+    (void)state;
+    feed(0);
+    hc_app_step(&app);
+    /* wrong key: ARM from DISABLED would succeed if it got through */
+    static const uint8_t other_key[16] = {0x2b, 0x7e, 0x15, 0x16, 0x28, 0xae, 0xd2, 0xa6,
+                                          0xab, 0xf7, 0x15, 0x88, 0x09, 0xcf, 0x4f, 0x3d};
+    hc_cmac_key wrong;
+    hc_cmac_init(&wrong, other_key);
+    hc_msg_cmd_mode m = {1, HC_CMD_ARM};
+    hc_can_frame f;
+    assert_true(hc_can_pack_cmd_mode(&m, &f) > 0);
+    assert_int_equal(HC_CAN_LEN_CMD, hc_can_secoc_sign(&wrong, 1, &f));
+    expect_rejected(&f, -EACCES, "a command signed with the wrong key");
+    EXPECT_EQ(HC_CTRL_DISABLED, app.ctrl.mode);
+    /* no MAC at all (what pack alone gives), with a valid CRC */
+    assert_true(hc_can_pack_cmd_mode(&m, &f) > 0);
+    expect_rejected(&f, -EACCES, "an unsigned command");
+    /* every bit of the 24-bit MAC flipped, CRC made valid again so the MAC check decides */
+    const hc_can_frame good = mode_frame(HC_CMD_ARM);
+    for (int byte = 5; byte < 8; ++byte) {
+        for (int bit = 0; bit < 8; ++bit) {
+            f = good;
+            f.data[byte] ^= (uint8_t)(1u << bit);
+            f.data[0] = hc_can_frame_crc(&f);
+            expect_rejected(&f, -EACCES, "a flipped MAC bit");
+        }
+    }
+    /* a signed payload altered (ARM -> RUN, and the setpoint value), CRC valid */
+    f = good;
+    f.data[1] ^= 0x30u;                                   /* cmd 1 -> 2 (bits 12..15) */
+    f.data[0] = hc_can_frame_crc(&f);
+    expect_rejected(&f, -EACCES, "a changed command under a valid MAC");
+    hc_can_frame z = zd_frame(1.5f);
+    sign_next(&z);
+    z.data[3] ^= 0x01u;
+    z.data[0] = hc_can_frame_crc(&z);
+    expect_rejected(&z, -EACCES, "a changed setpoint under a valid MAC");
+    /* a corrupted frame (CRC wrong) is an E2E error, not an attack: not counted as forged */
+    f = good;
+    f.data[6] ^= 0x01u;
+    expect_rejected(&f, -EBADMSG, "a MAC bit flip without CRC repair");
+    /* FV too far ahead of the last accepted one (0 + 17): lost sync, refused as -EACCES */
+    op_fv[0] = 17;
+    f = mode_frame(HC_CMD_ARM);
+    expect_rejected(&f, -EACCES, "an FV 17 ahead");
+    EXPECT_EQ(HC_CTRL_DISABLED, app.ctrl.mode);
+    /* wrong key 1, unsigned 1, MAC bits 24, changed payload 2, too far ahead 1 */
+    EXPECT_EQ(29, app.count.cmds_forged);
+    EXPECT_EQ(0, app.count.cmds_stale);
+    /* the genuine frame is still good: nothing above moved the receiver */
+    EXPECT_EQ(0, hc_app_rx(&app, &good));
+    EXPECT_EQ(HC_CTRL_ARMED, app.ctrl.mode);
+    EXPECT_EQ(1, app.count.cmds);
+}
+
+static void test_secoc_replay_and_stale_rejected(void **state)
+{
+    (void)state;
+    arm_once();
+    hc_can_frame f[6];
+    for (int i = 0; i < 5; ++i) {                         /* z FVs 1..5 */
+        f[i] = zd_frame(1.0f + 0.1f * (float)i);
+        sign_next(&f[i]);
+        EXPECT_EQ(0, hc_app_rx(&app, &f[i]));
+    }
+    const hc_can_frame arm = mode_frame(HC_CMD_DISARM);   /* mode FV 2 */
+    EXPECT_EQ(0, hc_app_rx(&app, &arm));
+    EXPECT_EQ(HC_CTRL_DISABLED, app.ctrl.mode);
+    /* the previous frame again, bit for bit */
+    expect_rejected(&f[4], -ESTALE, "a replay of the previous frame");
+    expect_rejected(&arm, -ESTALE, "a replayed DISARM");
+    /* an older frame (FV 2) and a freshly signed command with an old FV (3) */
+    expect_rejected(&f[1], -ESTALE, "a replay of FV 2");
+    f[5] = zd_frame(1.7f);
+    op_fv[HC_CAN_ID_CMD_Z_D - HC_CAN_ID_CMD_MODE] = 3;
+    sign_next(&f[5]);
+    expect_rejected(&f[5], -ESTALE, "a new frame with the old FV 3");
+    /* the ARM of FV 1, captured earlier, replayed after the DISARM: stays DISABLED */
+    op_fv[0] = 1;
+    const hc_can_frame old_arm = mode_frame(HC_CMD_ARM);
+    expect_rejected(&old_arm, -ESTALE, "the old ARM (FV 1)");
+    EXPECT_EQ(HC_CTRL_DISABLED, app.ctrl.mode);
+    EXPECT_EQ(5, app.count.cmds_stale);
+    EXPECT_EQ(0, app.count.cmds_forged);
+    /* the next genuine frames of both IDs are accepted */
+    op_fv[0] = 3;
+    EXPECT_EQ(0, mode_cmd(HC_CMD_ARM));
+    f[5] = zd_frame(1.1f);
+    op_fv[HC_CAN_ID_CMD_Z_D - HC_CAN_ID_CMD_MODE] = 6;
+    sign_next(&f[5]);
+    EXPECT_EQ(0, hc_app_rx(&app, &f[5]));
+    EXPECT_EQ(HC_CTRL_ARMED, app.ctrl.mode);
+}
+
+/* Resynchronisation after a controller reboot with a floor: FVs of an earlier session (<= the
+ * floor) are refused, the operator continues at floor + 1. */
+static void test_secoc_floor(void **state)
+{
+    (void)state;
+    hc_app_config cfg;
+    hc_app_config_default(&cfg, &td.d);
+    cfg.secoc_key = test_key;
+    cfg.secoc_fv_floor = 1000;
+    const hc_port port = {&fp, fake_send, fake_time, fake_panic};
+    assert_int_equal(0, hc_app_init(&app, &cfg, &port));
+    feed(0);
+    hc_app_step(&app);
+    for (unsigned i = 0; i < HC_SECOC_N_IDS; ++i)
+        EXPECT_EQ(1000, app.secoc.last_fv[i]);
+    op_fv[0] = 1000;                                      /* = the floor: stale */
+    hc_can_frame f = mode_frame(HC_CMD_ARM);
+    expect_rejected(&f, -ESTALE, "FV = floor");
+    op_fv[0] = 5;                                         /* an old session's FV */
+    f = mode_frame(HC_CMD_ARM);
+    assert_true(hc_app_rx(&app, &f) < 0);
+    EXPECT_EQ(HC_CTRL_DISABLED, app.ctrl.mode);
+    op_fv[0] = 1001;
+    EXPECT_EQ(0, mode_cmd(HC_CMD_ARM));
+    EXPECT_EQ(HC_CTRL_ARMED, app.ctrl.mode);
+}
+
 static void test_init_rejects(void **state)
 {
     (void)state;
     hc_app a;
     hc_app_config cfg;
     hc_app_config_default(&cfg, &td.d);
+    const hc_port port = {&fp, fake_send, fake_time, fake_panic};
+    EXPECT_EQ(-EINVAL, hc_app_init(&a, &cfg, &port));   /* no command key: refused */
+    cfg.secoc_key = test_key;
     const hc_port nosend = {&fp, NULL, fake_time, fake_panic};
     EXPECT_EQ(-EINVAL, hc_app_init(&a, &cfg, &nosend));
-    const hc_port port = {&fp, fake_send, fake_time, fake_panic};
     cfg.telem_div = 0;
     EXPECT_EQ(-EINVAL, hc_app_init(&a, &cfg, &port));
     hc_app_config_default(&cfg, NULL);
@@ -294,6 +534,10 @@ int main(void)
         cmocka_unit_test_setup(test_bad_frames_dropped, setup),
         cmocka_unit_test_setup(test_lost_steps, setup),
         cmocka_unit_test_setup(test_heartbeat_and_telemetry, setup),
+        cmocka_unit_test_setup(test_secoc_genuine_accepted, setup),
+        cmocka_unit_test_setup(test_secoc_forged_rejected, setup),
+        cmocka_unit_test_setup(test_secoc_replay_and_stale_rejected, setup),
+        cmocka_unit_test_setup(test_secoc_floor, setup),
         cmocka_unit_test_setup(test_init_rejects, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

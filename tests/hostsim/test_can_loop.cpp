@@ -38,7 +38,10 @@ FrameRun run_over_frames(const Scenario &sc) {
     hc::test::DoubleNode node;
     EXPECT_EQ(hc_can_link_adopt_fd(&node.link, sv[1], "fake1"), 0);
     std::thread th([&] { node.run(); });
-    hc::io::CanPort port(&plant);
+    // RFC 4493's example key: the test double does not check MACs (fw-linux's glue does).
+    const std::array<uint8_t, 16> key = {0x2b, 0x7e, 0x15, 0x16, 0x28, 0xae, 0xd2, 0xa6,
+                                         0xab, 0xf7, 0x15, 0x88, 0x09, 0xcf, 0x4f, 0x3c};
+    hc::io::CanPort port(&plant, key);
     FrameRun r;
     LoopOptions opt;
     opt.lockstep_timeout_s = 2.0;

@@ -29,6 +29,7 @@
 #include "hc_app.h"
 #include "hc_can_link.h"
 #include "hc_design_registry.h"
+#include "hc_secoc_key.h"
 
 typedef struct fw_opts {
     const char *ifname;
@@ -41,6 +42,7 @@ typedef struct fw_opts {
     float target[4];        /* x, z, fx, fz */
     float ramp_s;
     long max_steps;         /* 0: unlimited */
+    long fv_floor;          /* --fv-floor: command FVs <= this are stale from the start */
 } fw_opts;
 
 static volatile sig_atomic_t g_stop;   /* platform code: the one signal flag */
@@ -76,14 +78,16 @@ static void usage(FILE *to)
     fprintf(to,
             "usage: fw-linux --if IFNAME [--lockstep | --realtime] [--period-us US] [--design NAME]\n"
             "                [--auto-run] [--target X,Z,FX,FZ] [--ramp-s S] [--max-steps N]\n"
-            "                [--list-designs]\n"
+            "                [--fv-floor N] [--list-designs]\n"
             "  --lockstep     one step per complete sensor step (default; deterministic)\n"
             "  --realtime     a step every period at absolute deadlines\n"
             "  --period-us    step period (default: the design's ts; must equal it)\n"
             "  --design       compensator to run (default lee_yae_example)\n"
             "  --auto-run     arm and run without operator frames (faults still latch)\n"
             "  --target       setpoint x_d, z_d (m), f_d x, z (N), ramped over --ramp-s (2 s)\n"
-            "  --max-steps    stop after N control steps\n");
+            "  --max-steps    stop after N control steps\n"
+            "  --fv-floor     operator commands with a freshness value <= N are stale (default 0:\n"
+            "                 fresh start; set it above every FV of earlier sessions)\n");
 }
 
 static void list_designs(FILE *to)
@@ -123,8 +127,9 @@ static int parse_args(int argc, char **argv, fw_opts *o)
         {"auto-run", no_argument, 0, 'a'},        {"target", required_argument, 0, 't'},
         {"ramp-s", required_argument, 0, 'R'},    {"max-steps", required_argument, 0, 'm'},
         {"list-designs", no_argument, 0, 'L'},    {"help", no_argument, 0, 'h'},
+        {"fv-floor", required_argument, 0, 'V'},
         {0, 0, 0, 0}};
-    *o = (fw_opts){NULL, -1, 0, 0, "lee_yae_example", 0, 0, {0, 0, 0, 0}, 2.0f, 0};
+    *o = (fw_opts){NULL, -1, 0, 0, "lee_yae_example", 0, 0, {0, 0, 0, 0}, 2.0f, 0, 0};
     int c, modes = 0;
     long v;
     while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -159,6 +164,10 @@ static int parse_args(int argc, char **argv, fw_opts *o)
         case 'm':
             if (parse_long(optarg, 1, 2000000000L, &v) < 0) goto bad_value;
             o->max_steps = v;
+            break;
+        case 'V':
+            if (parse_long(optarg, 0, 0x7fffffffL, &v) < 0) goto bad_value;
+            o->fv_floor = v;
             break;
         case 'L': list_designs(stdout); return 1;
         case 'h': usage(stdout); return 1;
@@ -324,8 +333,10 @@ static void print_counters(const hc_app *app, const hc_can_link *link)
            " saturated %" PRIu32 " faults %" PRIu32 "\n",
            c->steps, a->samples, c->missed, c->held, c->saturated, c->faults);
     printf("fw-linux: rx %" PRIu32 " rx_dropped %" PRIu32 " e2e_errors %" PRIu32
-           " cmds %" PRIu32 " cmds_rejected %" PRIu32 "\n",
-           a->rx_frames, a->rx_dropped, hc_can_e2e_total_errors(&app->e2e), a->cmds, c->rejected);
+           " cmds %" PRIu32 " cmds_rejected %" PRIu32 " cmds_forged %" PRIu32
+           " cmds_stale %" PRIu32 "\n",
+           a->rx_frames, a->rx_dropped, hc_can_e2e_total_errors(&app->e2e), a->cmds, c->rejected,
+           a->cmds_forged, a->cmds_stale);
     printf("fw-linux: tx %" PRIu32 " tx_drops %" PRIu32 " overruns %" PRIu32 " late %" PRIu32
            " kernel_rx_drops %" PRIu64 "\n",
            a->tx_frames, a->tx_drops, a->overruns, a->late, link->stats.rx_kernel_drops);
@@ -345,6 +356,8 @@ int main(int argc, char **argv)
     }
     hc_app_config cfg;
     hc_app_config_default(&cfg, design);
+    cfg.secoc_key = hc_secoc_key;   /* provisioned at build time (firmware/port/hc_secoc_key.h) */
+    cfg.secoc_fv_floor = (uint32_t)o.fv_floor;
     if (o.period_us != 0)
         cfg.ctrl.period_s = (float)o.period_us * 1e-6f;
     const long period_ns = (long)llroundf(cfg.ctrl.period_s * 1e9f);

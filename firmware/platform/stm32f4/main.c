@@ -18,6 +18,7 @@
 #include "bxcan.h"
 #include "hc_app.h"
 #include "hc_port.h"
+#include "hc_secoc_key.h"
 #include "mcu_design.h"
 #include "stm32f4_platform.h"
 #include "tim.h"
@@ -137,6 +138,7 @@ int main(void)
     const hc_port port = {&g_can, port_send, port_time_us, port_panic};
     hc_app_config app_cfg;
     hc_app_config_default(&app_cfg, design);
+    app_cfg.secoc_key = hc_secoc_key;   /* provisioned at build time (HC_KEY_FILE) */
     if (hc_app_init(&g_app, &app_cfg, &port) < 0 ||
         hc_tim_step_init(TIM2, hc_stm32_tim_apb1_hz(hw), g_period_us) < 0) {
         stop_outputs();
