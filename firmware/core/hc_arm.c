@@ -30,6 +30,35 @@ int hc_arm_params_check(const hc_arm_params *p)
     return 0;
 }
 
+void hc_sincosf(float x, float *s, float *c)
+{
+    if (!(fabsf(x) <= 64.0f)) {          /* also NaN and inf */
+        *s = sinf(x);
+        *c = cosf(x);
+        return;
+    }
+    /* k = round(x 2/pi); |k| <= 41, so k * P1 and k * P2 are exact (P1 has 17 significant
+     * bits, P2 15): r = x - k pi/2 with the error of P3's rounding, < 1e-16 rad */
+    const float P1 = 1.57078552246f;     /* 0x3fc90f80 */
+    const float P2 = 1.08042731881e-05f; /* 0x37354400 */
+    const float P3 = 6.07709438e-11f;    /* pi/2 - P1 - P2 */
+    const float t = x * 0.636619747f;
+    const int k = (int)(t + (t >= 0.0f ? 0.5f : -0.5f));
+    const float kf = (float)k;
+    const float r = ((x - kf * P1) - kf * P2) - kf * P3;
+    const float r2 = r * r;
+    const float sr = r + r * r2 * (-1.66666672e-01f + r2 * (8.33333377e-03f +
+                     r2 * (-1.98412701e-04f + r2 * 2.75573188e-06f)));
+    const float cr = 1.0f + r2 * (-0.5f + r2 * (4.16666679e-02f + r2 * (-1.38888892e-03f +
+                     r2 * (2.48015876e-05f + r2 * -2.755732e-07f))));
+    switch ((unsigned)k & 3u) {
+    case 0: *s = sr;  *c = cr;  break;
+    case 1: *s = cr;  *c = -sr; break;
+    case 2: *s = -sr; *c = -cr; break;
+    default: *s = -cr; *c = sr; break;
+    }
+}
+
 void hc_arm_fk(const hc_arm_params *p, const float q_rad[2], float x_m[2])
 {
     const float q12 = q_rad[0] + q_rad[1];
@@ -48,8 +77,9 @@ void hc_arm_evaluate(const hc_arm_params *p, const float q_rad[2], const float q
     const float q1d = qd_rad_s[0], q2d = qd_rad_s[1];
     const float q12d = q1d + q2d;
 
-    const float s1 = sinf(q_rad[0]), c1 = cosf(q_rad[0]);
-    const float s2 = sinf(q_rad[1]), c2 = cosf(q_rad[1]);
+    float s1, c1, s2, c2;
+    hc_sincosf(q_rad[0], &s1, &c1);
+    hc_sincosf(q_rad[1], &s2, &c2);
     /* sin/cos(q1+q2) by the addition theorems: one sin/cos pair fewer per step */
     const float s12 = s1 * c2 + c1 * s2;
     const float c12 = c1 * c2 - s1 * s2;

@@ -24,7 +24,9 @@ typedef struct hc_arm_params {
     float g_m_s2;      /* gravity magnitude, acting along -z */
 } hc_arm_params;
 
-/* Everything the control law needs at one (q, qd), computed with one set of sin/cos. */
+/* Everything the control law needs at one (q, qd), computed with one set of sin/cos: sin/cos of
+ * q1 and q2 (hc_sincosf), those of q1 + q2 by the addition theorems, shared by x, J, Jdot qd,
+ * M and v. */
 typedef struct hc_arm_eval {
     float x_m[2];       /* end-effector position (x, z) */
     float xd_m_s[2];    /* end-effector velocity J qd */
@@ -44,6 +46,14 @@ int hc_arm_params_check(const hc_arm_params *p);
 
 void hc_arm_evaluate(const hc_arm_params *p, const float q_rad[2], const float qd_rad_s[2],
                      hc_arm_eval *out);
+
+/* sin and cos of one angle, sharing one argument reduction: x = k pi/2 + r with |r| <= pi/4
+ * (Cody-Waite, pi/2 in three float parts), then the Taylor polynomials of sin r (to r^9) and
+ * cos r (to r^10), whose truncation error at |r| = pi/4 is below 2e-9 and 1.2e-10. Measured
+ * error against double sin/cos: tests/firmware/test_arm.c. For |x| > 64 rad, NaN and inf it
+ * returns newlib/glibc sinf/cosf (the fast reduction is exact only while k pi/2 fits the split).
+ * About a quarter of the instructions of libm sinf + cosf on the Cortex-M4F (tests/bench). */
+void hc_sincosf(float x, float *s, float *c);
 
 /* Forward kinematics only (for tests and setpoint checks). */
 void hc_arm_fk(const hc_arm_params *p, const float q_rad[2], float x_m[2]);

@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 
 static int all_finite(const float *v, int n)
 {
@@ -38,12 +39,35 @@ int hc_design_check(const hc_design *d)
     return 0;
 }
 
+/* Partition A into 1x1 and 2x2 diagonal blocks (a 2x2 block where a[i][i+1] or a[i+1][i] is
+ * non-zero); HC_COMP_BLOCK_DIAG when every entry outside them is exactly zero. */
+static void find_structure(hc_comp *c, const hc_design *d)
+{
+    const int nx = d->nx;
+    int nb = 0;
+    c->structure = HC_COMP_DENSE;
+    c->nblocks = 0;
+    for (int i = 0; i < nx; ++nb) {
+        const int two = i + 1 < nx && (d->a[i * nx + i + 1] != 0.0f || d->a[(i + 1) * nx + i] != 0.0f);
+        c->block_size[nb] = (uint8_t)(two ? 2 : 1);
+        const int end = i + (two ? 2 : 1);
+        for (int r = i; r < end; ++r)
+            for (int j = 0; j < nx; ++j)
+                if ((j < i || j >= end) && d->a[r * nx + j] != 0.0f)
+                    return;
+        i = end;
+    }
+    c->nblocks = (uint8_t)nb;
+    c->structure = HC_COMP_BLOCK_DIAG;
+}
+
 int hc_comp_init(hc_comp *c, const hc_design *design)
 {
     const int rc = hc_design_check(design);
     if (rc < 0)
         return rc;
     c->design = design;
+    find_structure(c, design);
     hc_comp_reset(c);
     return 0;
 }
@@ -68,6 +92,39 @@ void hc_comp_output(const hc_comp *c, const float e[HC_AXES], float y[HC_AXES])
     }
 }
 
+/* B e + L dy of row i added to acc in the dense loop's order; has_dy = 0 leaves out L (dy == 0). */
+static float input_terms(const hc_design *d, int i, float acc, const float e[HC_AXES],
+                         const float dy[HC_AXES], int has_dy)
+{
+    const float *b = d->b + i * HC_AXES;
+    if (!has_dy)
+        return (acc + b[0] * e[0]) + b[1] * e[1];
+    const float *l = d->l + i * HC_AXES;
+    return (acc + (b[0] * e[0] + l[0] * dy[0])) + (b[1] * e[1] + l[1] * dy[1]);
+}
+
+/* x <- A x + B e + L dy for a block-diagonal A, in place, block by block. */
+static void update_blocks(hc_comp *c, const float e[HC_AXES], const float dy[HC_AXES], int has_dy)
+{
+    const hc_design *d = c->design;
+    const int nx = d->nx;
+    int i = 0;
+    for (int k = 0; k < c->nblocks; ++k) {
+        const float *a = d->a + i * nx + i;
+        if (c->block_size[k] == 2) {
+            const float x0 = c->x[i], x1 = c->x[i + 1];
+            const float n0 = input_terms(d, i, a[0] * x0 + a[1] * x1, e, dy, has_dy);
+            const float n1 = input_terms(d, i + 1, a[nx] * x0 + a[nx + 1] * x1, e, dy, has_dy);
+            c->x[i] = n0;
+            c->x[i + 1] = n1;
+            i += 2;
+        } else {
+            c->x[i] = input_terms(d, i, a[0] * c->x[i], e, dy, has_dy);
+            i += 1;
+        }
+    }
+}
+
 void hc_comp_update(hc_comp *c, const float e[HC_AXES], const float y[HC_AXES],
                     const float y_applied[HC_AXES])
 {
@@ -77,6 +134,10 @@ void hc_comp_update(hc_comp *c, const float e[HC_AXES], const float y[HC_AXES],
     float xn[HC_COMP_MAX_NX];
     for (int j = 0; j < HC_AXES; ++j)
         dy[j] = y_applied[j] - y[j];
+    if (c->structure == HC_COMP_BLOCK_DIAG) {
+        update_blocks(c, e, dy, dy[0] != 0.0f || dy[1] != 0.0f);
+        return;
+    }
     for (int i = 0; i < nx; ++i) {
         float acc = 0.0f;
         for (int j = 0; j < nx; ++j)

@@ -10,15 +10,31 @@
  * Instance + init + step, caller-owned state, const coefficients: init validates the design
  * (ABI, order, finite coefficients) and may fail; reset, output and update cannot fail and never
  * allocate. The state lives in a fixed array of HC_COMP_MAX_NX floats.
+ *
+ * Cost: init looks at A once. When every entry outside 1x1 and 2x2 diagonal blocks is exactly
+ * zero (the real modal realization codegen/emit emits when its float32 error is the smaller),
+ * update touches only the blocks: O(nx) instead of O(nx^2). Update also skips the L terms when
+ * y_applied == y exactly (nothing saturated). Both shortcuts only leave out terms that are
+ * exactly 0 * x, so the result is the dense recursion's, bit for bit, for finite states.
  */
 #ifndef HC_COMP_H
 #define HC_COMP_H
 
 #include "hc_design.h"
 
+/* How hc_comp_update walks A (found by hc_comp_init from the coefficients themselves). */
+enum {
+    HC_COMP_DENSE = 0,      /* general A: nx^2 multiply-adds per step */
+    HC_COMP_BLOCK_DIAG = 1  /* A block-diagonal with 1x1 and 2x2 blocks (the real modal form
+                             * codegen/emit emits): at most 2 nx multiply-adds per step */
+};
+
 typedef struct hc_comp {
     const hc_design *design;
     float x[HC_COMP_MAX_NX];
+    uint8_t structure;                   /* HC_COMP_DENSE or HC_COMP_BLOCK_DIAG */
+    uint8_t nblocks;                     /* BLOCK_DIAG: number of diagonal blocks */
+    uint8_t block_size[HC_COMP_MAX_NX];  /* BLOCK_DIAG: 1 or 2, in order along the diagonal */
 } hc_comp;
 
 /* 0, or -EINVAL when the design is NULL, has another ABI, nx > HC_COMP_MAX_NX, a needed matrix

@@ -111,7 +111,9 @@ static int check_values(const hc_ctrl_config *cfg, const hc_ctrl_input *in)
     for (int i = 0; i < 2; ++i)
         if (fabsf(in->f_n[i]) > cfg->f_max_n)
             return HC_FAULT_F_RANGE;
-    if (fabsf(sinf(in->q_rad[1])) < cfg->sin_q2_min)
+    float s2, c2;
+    hc_sincosf(in->q_rad[1], &s2, &c2);
+    if (fabsf(s2) < cfg->sin_q2_min)
         return HC_FAULT_SINGULAR;
     return HC_FAULT_NONE;
 }

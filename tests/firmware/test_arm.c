@@ -194,6 +194,41 @@ static void test_solve_and_params(void **state)
     EXPECT_EQ(-EINVAL, hc_arm_params_check(&p));
 }
 
+/* hc_sincosf against double sin/cos: on 2e6 + 1 points of [-64, 64] rad (the fast path) the
+ * error must stay within 1.5 ulp of 1 (1.8e-7; a correctly rounded float is within 0.5 ulp, and
+ * the polynomials' truncation is below 2e-9); outside it and for NaN/inf it is libm's. */
+static void test_sincosf(void **state)
+{
+    (void)state;
+    double maxerr = 0, worst_x = 0;
+    for (int i = -1000000; i <= 1000000; ++i) {
+        const float x = (float)i * (64.0f / 1000000.0f);
+        float s, c;
+        hc_sincosf(x, &s, &c);
+        const double es = fabs(s - sin((double)x)), ec = fabs(c - cos((double)x));
+        const double e = es > ec ? es : ec;
+        if (e > maxerr) {
+            maxerr = e;
+            worst_x = x;
+        }
+    }
+    print_message("hc_sincosf: max abs error %.3g at x = %.7g\n", maxerr, worst_x);
+    EXPECT_NEAR(0, maxerr, 1.5 * 0x1p-23);
+    const float special[] = {0.0f, -0.0f, 0.785398163f, 3.14159274f, -3.14159274f, 64.0f, 64.5f,
+                             -1000.0f, 1e30f};
+    for (size_t i = 0; i < sizeof special / sizeof special[0]; ++i) {
+        float s, c;
+        hc_sincosf(special[i], &s, &c);
+        EXPECT_NEAR(sin((double)special[i]), s, fabs(special[i]) > 64.0f ? 1e-6 : 1.8e-7);
+        EXPECT_NEAR(cos((double)special[i]), c, fabs(special[i]) > 64.0f ? 1e-6 : 1.8e-7);
+    }
+    float s, c;
+    hc_sincosf(NAN, &s, &c);
+    assert_true(isnan(s) && isnan(c));
+    hc_sincosf(INFINITY, &s, &c);
+    assert_true(isnan(s) && isnan(c));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -203,6 +238,7 @@ int main(void)
         cmocka_unit_test(test_energy_identity),
         cmocka_unit_test(test_jacobian_fd),
         cmocka_unit_test(test_solve_and_params),
+        cmocka_unit_test(test_sincosf),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,6 +1,6 @@
 /* test_comp.c: the compensator executor (firmware/core/hc_comp) against closed forms: a pure
  * gain (nx = 0), a first-order low-pass step response, a 2-state rotation, the anti-windup
- * term; init's validation. Sequences are processed in two halves (state must carry over) into
+ * term; init's validation; the block-diagonal (O(nx)) and dense paths against a double recursion. Sequences are processed in two halves (state must carry over) into
  * buffers guarded by canaries. */
 #include "fw_test_util.h"
 
@@ -195,6 +195,107 @@ static void test_antiwindup_term(void **state)
     EXPECT_NEAR(0.2 * 2 + 2.0 * 0.1, c.x[1], 1e-7);
 }
 
+/* A block-diagonal A (blocks 2, 1, 2, 1: a rotation-decay pair, a pole, a pair, a pole) takes
+ * the O(nx) path; an A with one entry outside the blocks takes the dense path. Both must follow
+ * the recursion x+ = A x + B e + L (y_applied - y), y = C x + D e computed here in double, over
+ * 400 steps with saturation (y_applied != y) on every third step. */
+static void fill_blocks(fw_test_design *t)
+{
+    enum { NX = 6 };
+    fw_test_design_init(t, NX);
+    const double r = 0.97, th = 0.3;
+    const int pairs[2] = {0, 3};
+    for (int p = 0; p < 2; ++p) {
+        const int i = pairs[p];
+        const double rr = p ? 0.9 : r, tt = p ? 1.1 : th;
+        t->a[i * NX + i] = (float)(rr * cos(tt));
+        t->a[i * NX + i + 1] = (float)(rr * sin(tt));
+        t->a[(i + 1) * NX + i] = (float)(-rr * sin(tt));
+        t->a[(i + 1) * NX + i + 1] = (float)(rr * cos(tt));
+    }
+    t->a[2 * NX + 2] = -0.8f;
+    t->a[5 * NX + 5] = 0.5f;
+    for (int i = 0; i < NX; ++i) {
+        t->b[i * 2] = 0.1f * (float)(i + 1);
+        t->b[i * 2 + 1] = -0.05f * (float)(i + 2);
+        t->l[i * 2] = 0.03f * (float)(6 - i);
+        t->l[i * 2 + 1] = 0.02f * (float)(i - 3);
+        t->c[i] = 0.5f - 0.1f * (float)i;
+        t->c[NX + i] = 0.2f * (float)(i % 3) - 0.1f;
+    }
+    t->dd[0] = 0.3f;
+    t->dd[1] = -0.2f;
+    t->dd[2] = 0.1f;
+    t->dd[3] = 0.4f;
+}
+
+static void check_against_double(const fw_test_design *t, int want_structure)
+{
+    enum { NX = 6, N = 400 };
+    hc_comp c;
+    assert_int_equal(0, hc_comp_init(&c, &t->d));
+    EXPECT_EQ(want_structure, c.structure);
+    double x[NX] = {0};
+    double maxerr = 0, maxy = 0;
+    for (int k = 0; k < N; ++k) {
+        const float e[2] = {(float)sin(0.05 * k), (float)(k < 200 ? 1.0 : -0.5)};
+        float y[2];
+        hc_comp_output(&c, e, y);
+        double yw[2];
+        for (int i = 0; i < 2; ++i) {
+            yw[i] = t->dd[i * 2] * (double)e[0] + t->dd[i * 2 + 1] * (double)e[1];
+            for (int j = 0; j < NX; ++j)
+                yw[i] += t->c[i * NX + j] * x[j];
+            const double err = fabs(yw[i] - y[i]);
+            maxerr = err > maxerr ? err : maxerr;
+            maxy = fabs(yw[i]) > maxy ? fabs(yw[i]) : maxy;
+        }
+        const float ya[2] = {k % 3 == 0 ? y[0] - 0.25f : y[0], k % 3 == 0 ? y[1] + 0.125f : y[1]};
+        hc_comp_update(&c, e, y, ya);
+        const double dy[2] = {(double)ya[0] - y[0], (double)ya[1] - y[1]};
+        double xn[NX];
+        for (int i = 0; i < NX; ++i) {
+            xn[i] = 0;
+            for (int j = 0; j < NX; ++j)
+                xn[i] += t->a[i * NX + j] * x[j];
+            for (int j = 0; j < 2; ++j)
+                xn[i] += t->b[i * 2 + j] * (double)e[j] + t->l[i * 2 + j] * dy[j];
+        }
+        for (int i = 0; i < NX; ++i)
+            x[i] = xn[i];
+    }
+    print_message("structure %d: max |y - y_double| %.3g of peak %.3g\n", want_structure, maxerr, maxy);
+    assert_true(maxy > 0.5);
+    EXPECT_NEAR(0, maxerr, 1e-5 * maxy);
+}
+
+static void test_block_diagonal_path(void **state)
+{
+    (void)state;
+    fw_test_design t;
+    fill_blocks(&t);
+    check_against_double(&t, HC_COMP_BLOCK_DIAG);
+    hc_comp c;
+    assert_int_equal(0, hc_comp_init(&c, &t.d));
+    EXPECT_EQ(4, c.nblocks);
+    EXPECT_EQ(2, c.block_size[0]);
+    EXPECT_EQ(1, c.block_size[1]);
+    EXPECT_EQ(2, c.block_size[2]);
+    EXPECT_EQ(1, c.block_size[3]);
+}
+
+static void test_dense_path(void **state)
+{
+    (void)state;
+    fw_test_design t;
+    fill_blocks(&t);
+    t.a[5 * 6 + 0] = 0.05f;      /* one coupling below the blocks: not block-diagonal */
+    check_against_double(&t, HC_COMP_DENSE);
+    fill_blocks(&t);
+    t.a[0 * 6 + 5] = -0.05f;     /* and one above */
+    check_against_double(&t, HC_COMP_DENSE);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -203,6 +304,8 @@ int main(void)
         cmocka_unit_test(test_lowpass_step_two_halves),
         cmocka_unit_test(test_rotation),
         cmocka_unit_test(test_antiwindup_term),
+        cmocka_unit_test(test_block_diagonal_path),
+        cmocka_unit_test(test_dense_path),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
