@@ -30,7 +30,8 @@ int hc_arm_params_check(const hc_arm_params *p)
     return 0;
 }
 
-void hc_sincosf(float x, float *s, float *c)
+/* hc_sincosf, inlined into hc_arm_evaluate */
+static inline void sincos_inline(float x, float *s, float *c)
 {
     if (!(fabsf(x) <= 64.0f)) {          /* also NaN and inf */
         *s = sinf(x);
@@ -59,6 +60,11 @@ void hc_sincosf(float x, float *s, float *c)
     }
 }
 
+void hc_sincosf(float x, float *s, float *c)
+{
+    sincos_inline(x, s, c);
+}
+
 void hc_arm_fk(const hc_arm_params *p, const float q_rad[2], float x_m[2])
 {
     const float q12 = q_rad[0] + q_rad[1];
@@ -78,8 +84,8 @@ void hc_arm_evaluate(const hc_arm_params *p, const float q_rad[2], const float q
     const float q12d = q1d + q2d;
 
     float s1, c1, s2, c2;
-    hc_sincosf(q_rad[0], &s1, &c1);
-    hc_sincosf(q_rad[1], &s2, &c2);
+    sincos_inline(q_rad[0], &s1, &c1);
+    sincos_inline(q_rad[1], &s2, &c2);
     /* sin/cos(q1+q2) by the addition theorems: one sin/cos pair fewer per step */
     const float s12 = s1 * c2 + c1 * s2;
     const float c12 = c1 * c2 - s1 * s2;

@@ -80,27 +80,30 @@ void hc_comp_reset(hc_comp *c)
 
 void hc_comp_output(const hc_comp *c, const float e[HC_AXES], float y[HC_AXES])
 {
+    /* both rows in one pass over x (each row's sum in the same order as row by row) */
     const hc_design *d = c->design;
     const int nx = d->nx;
-    for (int i = 0; i < HC_AXES; ++i) {
-        float acc = 0.0f;
-        for (int j = 0; j < nx; ++j)
-            acc += d->c[i * nx + j] * c->x[j];
-        for (int j = 0; j < HC_AXES; ++j)
-            acc += d->d[i * HC_AXES + j] * e[j];
-        y[i] = acc;
+    const float *c0 = d->c, *c1 = d->c + nx;
+    float acc0 = 0.0f, acc1 = 0.0f;
+    for (int j = 0; j < nx; ++j) {
+        const float xj = c->x[j];
+        acc0 += c0[j] * xj;
+        acc1 += c1[j] * xj;
     }
+    acc0 += d->d[0] * e[0];
+    acc1 += d->d[2] * e[0];
+    y[0] = acc0 + d->d[1] * e[1];
+    y[1] = acc1 + d->d[3] * e[1];
 }
 
-/* B e + L dy of row i added to acc in the dense loop's order; has_dy = 0 leaves out L (dy == 0). */
-static float input_terms(const hc_design *d, int i, float acc, const float e[HC_AXES],
-                         const float dy[HC_AXES], int has_dy)
+/* B e + L dy of one row added to acc in the dense loop's order; has_dy = 0 leaves out L
+ * (dy == 0 exactly). */
+static inline float input_terms(const float *b, const float *l, float acc, float e0, float e1,
+                                float dy0, float dy1, int has_dy)
 {
-    const float *b = d->b + i * HC_AXES;
     if (!has_dy)
-        return (acc + b[0] * e[0]) + b[1] * e[1];
-    const float *l = d->l + i * HC_AXES;
-    return (acc + (b[0] * e[0] + l[0] * dy[0])) + (b[1] * e[1] + l[1] * dy[1]);
+        return (acc + b[0] * e0) + b[1] * e1;
+    return (acc + (b[0] * e0 + l[0] * dy0)) + (b[1] * e1 + l[1] * dy1);
 }
 
 /* x <- A x + B e + L dy for a block-diagonal A, in place, block by block. */
@@ -108,19 +111,27 @@ static void update_blocks(hc_comp *c, const float e[HC_AXES], const float dy[HC_
 {
     const hc_design *d = c->design;
     const int nx = d->nx;
-    int i = 0;
+    const float e0 = e[0], e1 = e[1], dy0 = dy[0], dy1 = dy[1];
+    const float *a = d->a, *b = d->b, *l = d->l;
+    float *x = c->x;
     for (int k = 0; k < c->nblocks; ++k) {
-        const float *a = d->a + i * nx + i;
         if (c->block_size[k] == 2) {
-            const float x0 = c->x[i], x1 = c->x[i + 1];
-            const float n0 = input_terms(d, i, a[0] * x0 + a[1] * x1, e, dy, has_dy);
-            const float n1 = input_terms(d, i + 1, a[nx] * x0 + a[nx + 1] * x1, e, dy, has_dy);
-            c->x[i] = n0;
-            c->x[i + 1] = n1;
-            i += 2;
+            const float x0 = x[0], x1 = x[1];
+            const float n0 = input_terms(b, l, a[0] * x0 + a[1] * x1, e0, e1, dy0, dy1, has_dy);
+            const float n1 = input_terms(b + HC_AXES, l + HC_AXES, a[nx] * x0 + a[nx + 1] * x1,
+                                         e0, e1, dy0, dy1, has_dy);
+            x[0] = n0;
+            x[1] = n1;
+            a += 2 * nx + 2;
+            b += 2 * HC_AXES;
+            l += 2 * HC_AXES;
+            x += 2;
         } else {
-            c->x[i] = input_terms(d, i, a[0] * c->x[i], e, dy, has_dy);
-            i += 1;
+            x[0] = input_terms(b, l, a[0] * x[0], e0, e1, dy0, dy1, has_dy);
+            a += nx + 1;
+            b += HC_AXES;
+            l += HC_AXES;
+            x += 1;
         }
     }
 }
@@ -152,5 +163,10 @@ void hc_comp_update(hc_comp *c, const float e[HC_AXES], const float y[HC_AXES],
 
 int hc_comp_state_finite(const hc_comp *c)
 {
-    return all_finite(c->x, c->design->nx);
+    /* x - x is +0 for every finite x and NaN for inf and NaN, so the sum is 0 exactly when all
+     * are finite: one subtraction and one addition per state instead of a compare and branch */
+    float z = 0.0f;
+    for (int i = 0; i < c->design->nx; ++i)
+        z += c->x[i] - c->x[i];
+    return z == 0.0f;
 }

@@ -99,9 +99,13 @@ void hc_ctrl_report_fault(hc_ctrl *c, hc_fault_code code)
 /* Value checks of one sample; HC_FAULT_NONE when it may be used. */
 static int check_values(const hc_ctrl_config *cfg, const hc_ctrl_input *in)
 {
+    /* all six finite <=> the sum of v - v (+0 when finite, NaN for inf/NaN) is 0 */
+    float z = 0.0f;
     for (int i = 0; i < 2; ++i)
-        if (!isfinite(in->q_rad[i]) || !isfinite(in->qd_rad_s[i]) || !isfinite(in->f_n[i]))
-            return HC_FAULT_SENSOR_NONFINITE;
+        z += (in->q_rad[i] - in->q_rad[i]) + (in->qd_rad_s[i] - in->qd_rad_s[i]) +
+             (in->f_n[i] - in->f_n[i]);
+    if (!(z == 0.0f))
+        return HC_FAULT_SENSOR_NONFINITE;
     for (int i = 0; i < 2; ++i)
         if (in->q_rad[i] < cfg->q_min_rad[i] || in->q_rad[i] > cfg->q_max_rad[i])
             return HC_FAULT_Q_RANGE;
