@@ -54,6 +54,9 @@ $(BIN)/tests/firmware/%: $(BUILD)/obj/tests/firmware/%.o $(FWTEST_UTIL) $(FWCORE
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lcmocka -lm
 
 TEST_SUITES += $(FWTEST_NAMES:%=$(BIN)/tests/firmware/%)
+# fw-linux's timing histogram (header-only firmware/platform/linux/fw_rt_stats.h)
+EXTRA_CFLAGS_tests/firmware/test_fw_rt_stats.c := $(FWTEST_INC) -Ifirmware/platform/linux
+TEST_SUITES += $(BIN)/tests/firmware/test_fw_rt_stats
 
 # glue tests link the glue and can/proto too
 FWGLUE_TEST_NAMES := test_app

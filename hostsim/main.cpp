@@ -26,6 +26,7 @@ extern "C" {
 #include "figures.hpp"
 #include "plant_loop.hpp"
 #include "scenario.hpp"
+#include "rt_stats.hpp"
 #include "summary.hpp"
 
 namespace {
@@ -263,6 +264,29 @@ int run(const Args &a) {
     j.num("lcm_publish_failures", static_cast<double>(lcm_failed));
     j.num("duration_s", sc.duration_s);
     j.num("wall_time_s", wall_s);
+    // Timing (plant_loop.hpp, rt_stats.hpp): null when there are no samples (period and wake
+    // in lockstep; round trip when nothing was answered).
+    std::string timing_line;
+    auto timing = [&](const char *key, const std::vector<int64_t> &v) {
+        const std::string k(key);
+        if (v.empty()) {
+            for (const char *p : {"_p50", "_p99", "_max"}) j.num(k + p, NAN);
+            j.num(k + "_n", 0);
+            return;
+        }
+        const hc::sim::TimingStats t = hc::sim::timing_stats(v);
+        j.num(k + "_p50", t.p50_us);
+        j.num(k + "_p99", t.p99_us);
+        j.num(k + "_max", t.max_us);
+        j.num(k + "_n", static_cast<double>(t.n));
+        char b[160];
+        std::snprintf(b, sizeof b, "%s%s p50 %.1f p99 %.1f max %.1f (n %ld)", timing_line.empty() ? "" : ", ",
+                      key, t.p50_us, t.p99_us, t.max_us, t.n);
+        timing_line += b;
+    };
+    timing("period_err_us", res.period_err_ns);
+    timing("wake_late_us", res.wake_late_ns);
+    timing("roundtrip_us", res.roundtrip_ns);
     j.write(a.out + "/summary.json");
 
     std::printf("hostsim %s (%s, %s, k = %g N/m): contact %.3f s, bounces %ld, peak %.2f N, "
@@ -274,6 +298,7 @@ int run(const Args &a) {
                 f.x_tracking_rms_m, static_cast<unsigned long long>(port.stats().frames_sent),
                 static_cast<unsigned long long>(lost), static_cast<unsigned long long>(crc),
                 res.deadline_misses, wall_s);
+    if (!timing_line.empty()) std::printf("hostsim timing (%s): %s\n", a.mode.c_str(), timing_line.c_str());
     if (res.aborted || !figures_error.empty()) {
         std::fprintf(stderr, "hostsim: run incomplete%s%s\n", figures_error.empty() ? "" : ": ", figures_error.c_str());
         return 1;

@@ -2,6 +2,7 @@
 #include "plant_loop.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <ctime>
 
@@ -64,6 +65,12 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
         }
     }
     long miss_run = 0;
+    res.roundtrip_ns.reserve(static_cast<size_t>(n_steps));
+    if (!opt.lockstep) {
+        res.period_err_ns.reserve(static_cast<size_t>(n_steps));
+        res.wake_late_ns.reserve(static_cast<size_t>(n_steps));
+    }
+    int64_t prev_wake_ns = 0;
     const int64_t t0_ns = now_ns();
 
     for (long k = 0; k < n_steps; ++k) {
@@ -73,6 +80,12 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
             timespec dl{static_cast<time_t>(start / 1000000000), static_cast<long>(start % 1000000000)};
             while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &dl, nullptr) != 0) {
             }
+            const int64_t wake = now_ns();
+            if (k > 0) {
+                res.period_err_ns.push_back(std::llabs(wake - prev_wake_ns - period_ns));
+                res.wake_late_ns.push_back(wake - start);
+            }
+            prev_wake_ns = wake;
         }
         StepRecord r;
         TorqueAnswer ans;
@@ -90,8 +103,10 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
             r.tip_seen_m = forward_kinematics(sc.arm, port.as_received(r.sensed).q_rad);
             const uint8_t seq = static_cast<uint8_t>(k & 15);
             port.send_sensors(seq, r.sensed);
+            const int64_t sent_ns = now_ns();
             w = port.wait_torque(seq, opt.lockstep, opt.lockstep_timeout_s,
                                  t0_ns + (k + 1) * period_ns, &ans);
+            if (w == TorqueWait::kGot) res.roundtrip_ns.push_back(now_ns() - sent_ns);
         }
         r.k = k;
         r.t_s = static_cast<double>(k) * ts;

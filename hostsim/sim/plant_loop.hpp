@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "arm_world.hpp"
 #include "scenario.hpp"
@@ -87,6 +88,12 @@ struct LoopResult {
     bool controller_answered = false;  // step 0 was answered
     bool aborted = false;          // ended early: max_consecutive_misses in lockstep
     double contact_tip_z_m = 0.0;  // x_o in z
+    // Timing (CLOCK_MONOTONIC ns; summarized by rt_stats.hpp). Realtime mode only, steps 1..n-1:
+    // period error |w_k - w_k-1 - Ts| of the wake-up times w_k after the sleep to step k's start,
+    // and wake lateness w_k - (t0 + k Ts). Both modes, every answered step k >= 1: the round trip
+    // from the return of send_sensors (both sensor frames handed to the kernel) to the return of
+    // wait_torque with the torque frame echoing seq k.
+    std::vector<int64_t> period_err_ns, wake_late_ns, roundtrip_ns;
 };
 
 // Runs the scenario to its end, calling sink for every step. Throws on bad input.

@@ -225,6 +225,21 @@ static void test_realtime_runs(void **state)
     assert_non_null(strstr(out, "mlockall"));   /* "memory locked (mlockall)" or "not permitted" */
     assert_non_null(strstr(out, "fw-linux: steps 200 samples 0 missed 200"));
     assert_non_null(strstr(out, "fw-linux: mode 0 fault 0 (NONE)"));
+    /* the timing line: 199 period samples (steps 1..199), p50 <= p99 <= max for each figure,
+     * and 200 steps paced at 1 ms cannot have a median period error of a whole period */
+    const char *t = strstr(out, "fw-linux: timing ");
+    assert_non_null(t);
+    double v[9];
+    unsigned long n = 0;
+    EXPECT_EQ(10, sscanf(t, "fw-linux: timing period_err_us p50 %lf p99 %lf max %lf wake_late_us "
+                            "p50 %lf p99 %lf max %lf compute_us p50 %lf p99 %lf max %lf n %lu",
+                         &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &n));
+    EXPECT_EQ(199, n);
+    for (int i = 0; i < 9; i += 3) {
+        assert_true(v[i] >= 0.0);
+        assert_true(v[i] <= v[i + 1] && v[i + 1] <= v[i + 2]);
+    }
+    assert_true(v[0] < 1000.0);
 }
 
 static void test_lockstep_closed_loop(void **state)

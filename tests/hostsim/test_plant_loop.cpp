@@ -3,6 +3,7 @@
 // the DC force error of eq 8/9 for a constant H, no bounce, timing of the one-step delay.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -134,6 +135,29 @@ TEST(PlantLoop, RealtimeStepsAtTheControlPeriod) {
     EXPECT_EQ(n, 50);
     EXPECT_EQ(res.deadline_misses, 0);
     EXPECT_GE(wall, 0.049) << "realtime steps ran faster than the control period";
+    // timing samples: steps 1..49 have a wake-up and (all answered) a round trip
+    ASSERT_EQ(res.period_err_ns.size(), 49u);
+    ASSERT_EQ(res.wake_late_ns.size(), 49u);
+    ASSERT_EQ(res.roundtrip_ns.size(), 49u);
+    for (size_t i = 0; i < 49; ++i) {
+        EXPECT_GE(res.period_err_ns[i], 0);
+        EXPECT_GE(res.wake_late_ns[i], 0) << "woke before the step's start";
+        EXPECT_GE(res.roundtrip_ns[i], 0);
+    }
+    // the wake-ups are on the period's grid: they cannot all be late by more than the run
+    EXPECT_LT(*std::min_element(res.wake_late_ns.begin(), res.wake_late_ns.end()), 1000000000);
+}
+
+// Lockstep has no period (no timing samples) but measures the round trip of every step k >= 1.
+TEST(PlantLoop, LockstepRecordsRoundTripsOnly) {
+    Scenario sc = paper();
+    sc.duration_s = 0.02;
+    hc::test::InProcessPort port;
+    LoopResult res;
+    run(sc, port, &res);
+    EXPECT_TRUE(res.period_err_ns.empty());
+    EXPECT_TRUE(res.wake_late_ns.empty());
+    EXPECT_EQ(res.roundtrip_ns.size(), 19u);
 }
 
 // With a start-up wait, a controller that never answers step 0 ends the run before it starts.

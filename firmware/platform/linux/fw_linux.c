@@ -9,7 +9,11 @@
  * at absolute deadlines (clock_nanosleep TIMER_ABSTIME on CLOCK_MONOTONIC), with whatever
  * sample has arrived; SCHED_FIFO and mlockall when permitted (it says so when not); overruns
  * (a step finishing after its period) and late samples (more than one complete sample in one
- * period) are counted; 10 consecutive overruns latch HC_FAULT_OVERRUN.
+ * period) are counted; 10 consecutive overruns latch HC_FAULT_OVERRUN. On exit it prints the
+ * timing of the loop (fw_rt_stats.h): the step period error |w_k - w_k-1 - period| of the
+ * wake-up times w_k, the wake lateness w_k - deadline_k, and the compute time (sample read
+ * to torque sent), each p50/p99/max in us:
+ *   fw-linux: timing period_err_us p50 A p99 B max C wake_late_us p50 ... compute_us ... n N
  * SIGINT/SIGTERM end the loop; the counters are printed to stdout. Errors go to stderr with a
  * non-zero exit: a missing interface is "no CAN interface NAME".
  */
@@ -29,6 +33,7 @@
 #include "hc_app.h"
 #include "hc_can_link.h"
 #include "hc_design_registry.h"
+#include "fw_rt_stats.h"
 
 typedef struct fw_opts {
     const char *ifname;
@@ -271,9 +276,32 @@ static void realtime_setup(void)
         fprintf(stderr, "fw-linux: SCHED_FIFO priority %d\n", sp.sched_priority);
 }
 
+static int64_t ts_ns(const struct timespec *t)
+{
+    return (int64_t)t->tv_sec * 1000000000 + t->tv_nsec;
+}
+
+/* the realtime loop's timing (static: 3 x 80 KiB, not on the stack) */
+static fw_rt_hist g_period_err, g_wake_late, g_compute;
+
+static void print_timing(void)
+{
+    const fw_rt_hist *h[3] = {&g_period_err, &g_wake_late, &g_compute};
+    const char *name[3] = {"period_err_us", "wake_late_us", "compute_us"};
+    printf("fw-linux: timing");
+    for (int i = 0; i < 3; ++i)
+        printf(" %s p50 %.0f p99 %.0f max %.1f", name[i], fw_rt_hist_pct_us(h[i], 50),
+               fw_rt_hist_pct_us(h[i], 99), (double)h[i]->max_ns * 1e-3);
+    printf(" n %" PRIu64 "\n", g_period_err.n);
+}
+
 static int run_realtime(const fw_opts *o, hc_app *app, hc_can_link *link, long period_ns)
 {
     realtime_setup();
+    fw_rt_hist_reset(&g_period_err);
+    fw_rt_hist_reset(&g_wake_late);
+    fw_rt_hist_reset(&g_compute);
+    int64_t prev_wake = -1;
     int auto_done = !o->auto_run;
     long steps = 0;
     int overrun_run = 0;
@@ -284,6 +312,13 @@ static int run_realtime(const fw_opts *o, hc_app *app, hc_can_link *link, long p
         const int src = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL);
         if (src == EINTR)
             continue;
+        struct timespec wake_ts;
+        clock_gettime(CLOCK_MONOTONIC, &wake_ts);
+        const int64_t wake = ts_ns(&wake_ts);
+        fw_rt_hist_add(&g_wake_late, wake - ts_ns(&next));
+        if (prev_wake >= 0)
+            fw_rt_hist_add(&g_period_err, llabs(wake - prev_wake - period_ns));
+        prev_wake = wake;
         int samples = 0, rc;
         hc_can_frame f;
         int64_t t_ns;
@@ -300,6 +335,7 @@ static int run_realtime(const fw_opts *o, hc_app *app, hc_can_link *link, long p
         ts_add_ns(&next, period_ns);
         struct timespec now;
         clock_gettime(CLOCK_MONOTONIC, &now);
+        fw_rt_hist_add(&g_compute, ts_ns(&now) - wake);
         if (ts_before(&next, &now)) {
             /* this step ended after the next deadline: count it and skip the periods missed */
             hc_app_report_overrun(app);
@@ -403,6 +439,8 @@ int main(int argc, char **argv)
             (unsigned)design->nx, period_ns / 1000, o.auto_run ? ", auto-run" : "");
     rc = o.realtime ? run_realtime(&o, &app, &link, period_ns) : run_lockstep(&o, &app, &link);
     print_counters(&app, &link);
+    if (o.realtime)
+        print_timing();
     hc_can_link_close(&link);
     return rc;
 }
