@@ -33,7 +33,7 @@ namespace {
 
 struct Args {
     std::string scenario, ifname = "vcan0", out, design, sampled_dc, mode = "lockstep", bus_log, lcm_url, controller = "unnamed";
-    double timeout_s = 2.0, watchdog_s = 0.02, wait_controller_s = 30.0;
+    double timeout_s = 2.0, watchdog_s = 0.02, wait_controller_s = 30.0, max_wall_s = 0.0;
     bool progress = false;
 };
 
@@ -167,6 +167,7 @@ int run(const Args &a) {
     opt.watchdog_s = a.watchdog_s;
     opt.progress = a.progress;
     opt.startup_wait_s = a.wait_controller_s;
+    opt.max_wall_s = a.max_wall_s;
     std::vector<hc::sim::StepRecord> rec;
     rec.reserve(static_cast<size_t>(sc.duration_s / sc.control_step_s) + 1);
     const auto t0 = std::chrono::steady_clock::now();
@@ -230,6 +231,7 @@ int run(const Args &a) {
     j.str("mode", a.mode);
     j.str("controller", a.controller);
     j.boolean("aborted", res.aborted);
+    j.boolean("wall_limited", res.wall_limited);
     j.boolean("controller_answered_step0", res.controller_answered);
     j.str("figures_error", figures_error);
     j.num("stiffness_n_per_m", sc.surface.stiffness_n_per_m);
@@ -322,6 +324,8 @@ int main(int argc, char **argv) {
     app.add_option("--timeout-s", a.timeout_s, "lockstep: wait per step before counting a miss")->capture_default_str();
     app.add_option("--watchdog-s", a.watchdog_s, "zero the torque after this long without an answer")->capture_default_str();
     app.add_option("--wait-controller-s", a.wait_controller_s, "re-send step 0 until the controller answers, up to this long")->capture_default_str();
+    app.add_option("--max-wall-s", a.max_wall_s, "end the run after this much wall time from step 0 (0: never); summary.json says wall_limited")
+        ->check(CLI::NonNegativeNumber);
     app.add_option("--controller-label", a.controller, "what answers on the bus (recorded in summary.json)");
     app.add_option("--bus-log", a.bus_log, "write every frame on the bus to this candump log");
     app.add_option("--lcm", a.lcm_url, "publish truth, controller and bus telemetry to this LCM URL");

@@ -153,6 +153,13 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
                          miss_run, r.t_s);
             break;
         }
+        if (opt.max_wall_s > 0.0 && k + 1 < n_steps &&
+            static_cast<double>(now_ns() - t0_ns) * 1e-9 >= opt.max_wall_s) {
+            res.wall_limited = true;
+            std::fprintf(stderr, "hostsim: wall-time limit %.1f s reached after %ld of %ld steps\n",
+                         opt.max_wall_s, k + 1, n_steps);
+            break;
+        }
         if (opt.progress) {
             const int pct = static_cast<int>(100 * (k + 1) / n_steps);
             if (pct / 10 != last_pct / 10) {

@@ -60,6 +60,9 @@ struct LoopOptions {
     // Lockstep: end the run after this many consecutive misses (a dead controller would
     // otherwise cost a timeout per remaining step). 0: never.
     long max_consecutive_misses = 50;
+    // End the run after this much wall time from step 0 (0: never), e.g. a realtime benchmark
+    // of fixed wall length on a host that cannot keep the period. LoopResult::wall_limited.
+    double max_wall_s = 0.0;
 };
 
 // One control step's record (t_k sample and what happened over [t_k, t_k+1)).
@@ -87,6 +90,7 @@ struct LoopResult {
     long startup_resends = 0;      // times step 0 was re-sent while the controller started
     bool controller_answered = false;  // step 0 was answered
     bool aborted = false;          // ended early: max_consecutive_misses in lockstep
+    bool wall_limited = false;     // ended early, as asked: LoopOptions::max_wall_s reached
     double contact_tip_z_m = 0.0;  // x_o in z
     // Timing (CLOCK_MONOTONIC ns; summarized by rt_stats.hpp). Realtime mode only, steps 1..n-1:
     // period error |w_k - w_k-1 - Ts| of the wake-up times w_k after the sleep to step k's start,

@@ -148,6 +148,23 @@ TEST(PlantLoop, RealtimeStepsAtTheControlPeriod) {
     EXPECT_LT(*std::min_element(res.wake_late_ns.begin(), res.wake_late_ns.end()), 1000000000);
 }
 
+// A wall-time limit ends a realtime run early, as asked (not an abort): 0.03 s of wall time
+// cover about 30 of the 1000 steps of 1 ms (fewer on a loaded host).
+TEST(PlantLoop, WallTimeLimitEndsTheRun) {
+    Scenario sc = paper();
+    sc.duration_s = 1.0;
+    hc::test::InProcessPort port;
+    LoopOptions opt;
+    opt.lockstep = false;
+    opt.max_wall_s = 0.03;
+    LoopResult res;
+    run(sc, port, &res, opt);
+    EXPECT_TRUE(res.wall_limited);
+    EXPECT_FALSE(res.aborted);
+    EXPECT_GE(res.steps, 1);
+    EXPECT_LT(res.steps, 1000);
+}
+
 // Lockstep has no period (no timing samples) but measures the round trip of every step k >= 1.
 TEST(PlantLoop, LockstepRecordsRoundTripsOnly) {
     Scenario sc = paper();
