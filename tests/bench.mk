@@ -13,6 +13,7 @@ BENCH_OUT := $(BUILD)/bench
 BENCH_STEPS ?= 1000000
 BENCH_ODE_SUBSTEPS ?= 200000
 BENCH_CODEGEN_RUNS ?= 5
+BENCH_RT_WALL_S ?= 60
 
 # ---- host step benchmark: the core + the MCU self-test's plant, scenario and design (the same
 # design objects as the self-test: the generated MCU_DESIGN when codegen can make it) -----------
@@ -43,7 +44,8 @@ BENCH_DEPS := $(BIN)/fw-step-bench $(BIN)/hostsim-ode-bench $(BIN)/canbudget $(M
 # The runner's environment: everything the script needs, named.
 BENCH_ENV = BUILD='$(BUILD)' CROSS='$(CROSS)' SPEC='$(SPEC)' BENCH_STEPS='$(BENCH_STEPS)' \
   BENCH_ODE_SUBSTEPS='$(BENCH_ODE_SUBSTEPS)' BENCH_CODEGEN_RUNS='$(BENCH_CODEGEN_RUNS)' \
-  BENCH_SIZE_ELF='$(BENCH_SIZE_ELF)' BENCH_CI_DIR='$(MCU_OUT)/obj' BENCH_HIL='$(BENCH_HIL)'
+  BENCH_SIZE_ELF='$(BENCH_SIZE_ELF)' BENCH_CI_DIR='$(MCU_OUT)/obj' BENCH_HIL='$(BENCH_HIL)' \
+  BENCH_RT_WALL_S='$(BENCH_RT_WALL_S)'
 
 .PHONY: bench-build
 bench-build: $(BENCH_DEPS)

@@ -1,19 +1,21 @@
 #!/usr/bin/env bash
-# hil-realtime.sh OUT [BIN] [SCENARIO]: one realtime HIL run over vcan0 (run it inside
+# hil-realtime.sh OUT [BIN] [SCENARIO] [WALL_S]: one realtime HIL run over vcan0 (run it inside
 # tests/vm/with-vcan): BIN/fw-linux --realtime (the paper design; the firmware test design
 # when codegen has not built fw-linux) against BIN/hostsim --realtime on SCENARIO
-# (default tests/bench/realtime_60s.toml, 61 s). hostsim writes OUT/summary.json with its
+# (default tests/bench/realtime_60s.toml, 61 s), ended after WALL_S s of wall time (default 60:
+# a host that keeps the period runs 60 of the 61 s; one that cannot, e.g. the TCG VM, still
+# gives 60 s of timing samples, over fewer simulated seconds). hostsim writes OUT/summary.json with its
 # period error, wake lateness and round-trip statistics; fw-linux's exit summary (its own period
 # error, wake lateness and compute time) goes to OUT/controller.log.
 set -uo pipefail
-out=$1 bin=${2:-build/bin} scen=${3:-tests/bench/realtime_60s.toml}
+out=$1 bin=${2:-build/bin} scen=${3:-tests/bench/realtime_60s.toml} wall=${4:-60}
 mkdir -p "$out"
 ctl=("$bin/tests/firmware/fw-linux-testdesign" --if vcan0 --realtime --design test_gain --auto-run)
 [[ -x $bin/fw-linux ]] && ctl=("$bin/fw-linux" --if vcan0 --realtime --design lee_yae_example --auto-run)
 "${ctl[@]}" >"$out/controller.log" 2>&1 &
 pid=$!
 "$bin/hostsim" --scenario "$scen" --if vcan0 --realtime --out "$out" \
-  --controller-label "$(basename "${ctl[0]}") ${ctl[5]} (realtime)" --wait-controller-s 60 --progress
+  --controller-label "$(basename "${ctl[0]}") ${ctl[5]} (realtime)" --wait-controller-s 60 --max-wall-s "$wall" --progress
 rc=$?
 kill -TERM "$pid" 2>/dev/null
 wait "$pid" 2>/dev/null

@@ -10,6 +10,7 @@
 #   BENCH_CI_DIR                  -fcallgraph-info=su output of the image (firmware/mcu.mk)
 #   BENCH_OUT                     output folder [$BUILD/bench]
 #   BENCH_CPI                     cycles per instruction assumed for the CPU-load rows [1.5]
+#   BENCH_RT_WALL_S               wall length of the realtime HIL run [60]
 # A figure that cannot be measured here is written as null with the reason, never made up.
 set -uo pipefail
 BUILD=${BUILD:-build} CROSS=${CROSS:-arm-none-eabi-} SPEC=${SPEC:-codegen/specs/lee_yae_example.toml}
@@ -206,12 +207,72 @@ if [[ ${BENCH_HIL:-1} == 1 ]]; then
   fi
 fi
 [[ -n $hil_why ]] && row hil_lockstep_speed_vm null sim_s/wall_s "-" "$hil_why" "$hil_cmd"
-row hil_lockstep_speed_native null sim_s/wall_s "-" "not measurable here: this kernel has no CAN" "WITH_VCAN_MODE=native $hil_cmd on a host with vcan"
-rt_why="not measurable here: no CAN natively; hostsim and fw-linux do not report period-error or round-trip statistics yet"
-[[ -n ${hil_speed:-} ]] && awk -v s="$hil_speed" 'BEGIN { exit !(s < 1) }' &&
-  rt_why="$rt_why; in the TCG VM even lockstep runs at $hil_speed x real time, so a 1 kHz realtime loop cannot keep its period there"
-row hil_period_err_us_p99 null us "<= 50 (native)" "$rt_why" "hostsim/hil/hil.sh --mode realtime paper_contact on a host with vcan"
-row hil_roundtrip_us_p99 null us "-" "not measurable here: as above" "hostsim/hil/hil.sh --mode realtime paper_contact on a host with vcan"
+# sj FILE KEY: a number (or null) from a flat summary.json
+sj() { tr ',{}' '\n\n\n' <"$1" | sed -n "s/^ *\"$2\": *\([0-9.eE+-]*\|null\).*/\1/p" | head -n 1; }
+where=$( [[ -e /sys/class/net/vcan0 ]] && echo native || echo 'QEMU VM, TCG' )
+# the lockstep run's round trip (hostsim: sensor frames sent -> torque frame echoing them received)
+if [[ -f $out/hil/summary.json && -z $hil_why ]]; then
+  for p in p50 p99 max; do
+    v=$(sj "$out/hil/summary.json" "roundtrip_us_$p")
+    row "hil_lockstep_roundtrip_us_${p}_vm" "${v:-null}" us "-" "$([[ -n $v && $v != null ]] && echo - || echo 'hostsim wrote no round trip')" "$hil_cmd (hostsim summary.json roundtrip_us_$p; $where)"
+  done
+else
+  row hil_lockstep_roundtrip_us_p50_vm null us "-" "${hil_why:-no lockstep run}" "$hil_cmd"
+fi
+
+# Realtime: fw-linux --realtime against hostsim --realtime for BENCH_RT_WALL_S (>= 60) s of wall
+# time (tests/bench/hil-realtime.sh). hostsim: period error |w_k - w_k-1 - Ts| of its step
+# wake-ups, wake lateness, round trip of the answered steps; fw-linux: the same period error of
+# its own loop and its compute time (exit summary, 1 us histogram).
+rt_wall=${BENCH_RT_WALL_S:-60}
+rt_cmd="tests/vm/with-vcan tests/bench/hil-realtime.sh $out/hil-rt $bin tests/bench/realtime_60s.toml $rt_wall"
+rt_why=""
+if [[ ${BENCH_HIL:-1} == 1 ]]; then
+  rm -rf "$out/hil-rt"
+  if [[ ! -x $bin/hostsim ]]; then
+    rt_why="not measured: $bin/hostsim missing"
+  elif tests/vm/with-vcan tests/bench/hil-realtime.sh "$out/hil-rt" "$bin" tests/bench/realtime_60s.toml "$rt_wall" >"$out/hil-rt.log" 2>&1 ||
+       [[ -f $out/hil-rt/summary.json ]]; then
+    rj=$out/hil-rt/summary.json
+    if [[ ! -f $rj ]]; then
+      rt_why="realtime HIL run failed (see $out/hil-rt.log)"; failures=$((failures + 1))
+    else
+      steps=$(sj "$rj" steps) misses=$(sj "$rj" deadline_misses) wall=$(sj "$rj" wall_time_s)
+      simd=$(calc '%.3f' "$steps * 0.001")
+      ctx="$where; $steps steps ($simd s simulated) in $wall s wall, $misses deadline misses"
+      row hil_rt_wall_s_vm "$wall" s ">= 60" "$(met "$wall" '>=' 59.9)" "$rt_cmd (hostsim wall_time_s; $where)"
+      row hil_rt_steps_vm "$steps" steps "-" "-" "$rt_cmd (hostsim steps; $ctx)"
+      row hil_rt_deadline_misses_vm "$misses" steps "-" "-" "$rt_cmd (hostsim deadline_misses: torque not back by t_k+1)"
+      for p in p50 p99 max; do
+        v=$(sj "$rj" "period_err_us_$p")
+        row "hil_rt_period_err_us_${p}_vm" "${v:-null}" us "$([[ $p == p99 ]] && echo '<= 50 (native)' || echo -)" \
+          "$([[ $p == p99 && -n $v && $v != null ]] && met "$v" '<=' 50 | sed 's/NO/NO (VM, not the native target)/' || echo -)" \
+          "$rt_cmd (hostsim period_err_us_$p: |w_k - w_k-1 - 1 ms| of its step wake-ups; $ctx)"
+      done
+      for p in p50 p99 max; do
+        v=$(sj "$rj" "roundtrip_us_$p")
+        why=-; [[ -z $v || $v == null ]] && { v=null; why="no step answered by its deadline in this run ($misses of $steps missed)"; }
+        row "hil_rt_roundtrip_us_${p}_vm" "$v" us "-" "$why" "$rt_cmd (hostsim roundtrip_us_$p: sensor frames sent -> torque echoing them received, answered steps; $ctx)"
+      done
+      fl=$(grep '^fw-linux: timing ' "$out/hil-rt/controller.log" | tail -n 1)
+      for f in period_err compute; do
+        for p in p50 p99 max; do
+          v=$(awk -v f="${f}_us" -v p="$p" '{ for (i = 1; i < NF; ++i) if ($i == f) for (j = i + 1; j < NF; ++j) if ($j == p) { print $(j + 1); exit } }' <<<"$fl")
+          row "fw_rt_${f}_us_${p}_vm" "${v:-null}" us "-" "$([[ -n $v ]] && echo - || echo 'fw-linux printed no timing line')" \
+            "$rt_cmd (fw-linux exit summary '${f}_us $p', 1 us bins; $where)"
+        done
+      done
+    fi
+  else
+    rt_why="realtime HIL run failed (see $out/hil-rt.log)"; failures=$((failures + 1))
+  fi
+else
+  rt_why="not measured: BENCH_HIL=0"
+fi
+[[ -n $rt_why ]] && row hil_rt_period_err_us_p99_vm null us "-" "$rt_why" "$rt_cmd"
+row hil_lockstep_speed_native null sim_s/wall_s "-" "not measurable here: this kernel has no CAN (no can/vcan modules; tests/vm/with-vcan boots a VM for vcan)" "WITH_VCAN_MODE=native $hil_cmd on a host with vcan"
+row hil_period_err_us_p99 null us "<= 50 (native)" "not measurable here: this kernel has no CAN, so no native vcan; the VM figures above are TCG-emulated and say nothing about a native host" "WITH_VCAN_MODE=native $rt_cmd on a host with vcan"
+row hil_roundtrip_us_p99 null us "-" "not measurable here: as above" "WITH_VCAN_MODE=native $rt_cmd on a host with vcan"
 
 # ---- the table and the JSON ---------------------------------------------------------------------
 machine="$(uname -srm), $(nproc) cores, load average $(cut -d' ' -f1-3 /proc/loadavg) at the end of the run"
