@@ -220,17 +220,46 @@ MatrixXd golden_input(double ts, int n_step, int n_chirp) {
 
 MatrixXd convolution_response(const StateSpace& h, const MatrixXd& u) {
     const int n = static_cast<int>(u.cols());
-    // Markov parameters h_0 = D, h_j = C A^(j-1) B
-    std::vector<MatrixXd> mk(n);
-    mk[0] = h.D;
+    const Eigen::Index ny = h.ny(), nu = h.nu();
+    // Markov parameters h_0 = D, h_j = C A^(j-1) B, column-major, one ny x nu block per j
+    std::vector<double> mk(static_cast<size_t>(n * ny * nu));
     MatrixXd ab = h.B;
-    for (int j = 1; j < n; ++j) {
-        mk[j] = h.C * ab;
-        ab = h.A * ab;
+    for (int j = 0; j < n; ++j) {
+        const MatrixXd m = j == 0 ? h.D : MatrixXd(h.C * ab);
+        if (j > 0) ab = h.A * ab;
+        std::copy(m.data(), m.data() + ny * nu, mk.begin() + static_cast<long>(j * ny * nu));
     }
-    MatrixXd y = MatrixXd::Zero(h.ny(), n);
-    for (int k = 0; k < n; ++k)
-        for (int j = 0; j <= k; ++j) y.col(k).noalias() += mk[j] * u.col(k - j);
+    // y_k = sum_{j=0..k} h_j u_{k-j}. Each term h_j u_{k-j} is summed over its columns first and
+    // then added to y_k, j ascending: the order Eigen's y.col(k) += mk[j] * u.col(k - j) uses,
+    // so the result is bit-identical to that form (measured on the three specs' golden files),
+    // with plain loops instead of a dynamic-size product per term (about 7x faster).
+    MatrixXd y = MatrixXd::Zero(ny, n);
+    const double* ud = u.data();
+    if (ny == 2 && nu == 2) {  // the compensator's case, unrolled
+        for (int k = 0; k < n; ++k) {
+            double y0 = 0, y1 = 0;
+            const double* m = mk.data();
+            const double* uc = ud + 2L * k;
+            for (int j = 0; j <= k; ++j, m += 4, uc -= 2) {
+                y0 += m[0] * uc[0] + m[2] * uc[1];
+                y1 += m[1] * uc[0] + m[3] * uc[1];
+            }
+            y(0, k) = y0;
+            y(1, k) = y1;
+        }
+        return y;
+    }
+    for (int k = 0; k < n; ++k) {
+        for (int j = 0; j <= k; ++j) {
+            const double* m = &mk[static_cast<size_t>(j * ny * nu)];
+            const double* uc = ud + static_cast<long>(k - j) * nu;
+            for (Eigen::Index i = 0; i < ny; ++i) {
+                double t = 0;
+                for (Eigen::Index l = 0; l < nu; ++l) t += m[i + l * ny] * uc[l];
+                y(i, k) += t;
+            }
+        }
+    }
     return y;
 }
 

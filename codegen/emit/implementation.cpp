@@ -10,6 +10,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "codegen/emit/antiwindup.hpp"
 #include "codegen/emit/emit.hpp"
@@ -22,6 +23,28 @@ using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
 namespace {
+
+// Wall-time accumulators of the stages (Outcome::stage_s).
+struct Stages {
+    double sampled_synthesis_s = 0, reduction_s = 0, verification_s = 0, emission_s = 0, plots_s = 0;
+};
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// f(i) for i in [0, n) on up to two threads (the machine's cores, at most 2); each i is
+// independent, so the results are those of the loop in order.
+template <class F>
+void parallel_for(size_t n, const F& f) {
+    const unsigned hw = std::thread::hardware_concurrency();
+    const size_t nt = std::min<size_t>(n, hw >= 2 ? 2 : 1);
+    if (nt <= 1) {
+        for (size_t i = 0; i < n; ++i) f(i);
+        return;
+    }
+    std::thread other([&] { for (size_t i = 1; i < n; i += 2) f(i); });
+    for (size_t i = 0; i < n; i += 2) f(i);
+    other.join();
+}
 
 [[noreturn]] void fail(const std::string& what) {
     throw std::runtime_error("codegen/emit/implementation.cpp: " + what);
@@ -76,28 +99,34 @@ struct PathResult {
 // Candidates of one path: the full-order compensator and its reductions, each discretized (for
 // the continuous path) and measured in the sampled loop.
 PathResult add_path(const std::string& path, const StateSpace& hfull, const sd::DesignSpec& ds,
-                    std::vector<Candidate>& out) {
+                    std::vector<Candidate>& out, Stages& st) {
     const sd::LoopSpec& s = ds.loop;
     const bool cont = !hfull.is_discrete();
     const StateSpace g22 = cont ? g22_continuous(s) : g22_sampled(s);
     auto to_d = [&](const StateSpace& h) { return cont ? sd::tustin(h, s.ts_s, ds.impl.prewarp_rad_s) : h; };
     PathResult pr;
     pr.full_order = static_cast<int>(hfull.nx());
+    // reductions first (in order), then every candidate's sampled loop (independent: two threads)
+    std::vector<Candidate> cs;
+    std::vector<char> made;
+    auto t0 = Clock::now();
     auto push = [&](const std::string& method, int order, const std::function<StateSpace()>& make) {
         Candidate c;
         c.path = path;
         c.method = method;
         c.order = order;
+        char ok = 1;
         try {
             c.h = to_d(make());
             c.order = static_cast<int>(c.h.nx());
-            c.fig = sd::evaluate(s, c.h, 2.0);
         } catch (const std::exception& e) {
             c.note = std::string("failed: ") + e.what();
             c.fig.stable = false;
             c.fig.gamma = std::numeric_limits<double>::infinity();
+            ok = 0;
         }
-        out.push_back(c);
+        cs.push_back(c);
+        made.push_back(ok);
     };
     push("full", pr.full_order, [&] { return hfull; });
     red::Split sp;
@@ -121,6 +150,22 @@ PathResult add_path(const std::string& path, const StateSpace& hfull, const sd::
         }
         if (pr.clhsv.size() > 0) push("clbt", r, [&] { return red::closed_loop_reduction(hfull, g22, r); });
     }
+    st.reduction_s += since(t0);
+    t0 = Clock::now();
+    parallel_for(cs.size(), [&](size_t i) {
+        if (!made[i]) return;
+        Candidate& c = cs[i];
+        try {
+            c.fig = sd::evaluate(s, c.h, 2.0);
+        } catch (const std::exception& e) {
+            c.note = std::string("failed: ") + e.what();
+            c.fig = sd::LoopFigures{};
+            c.fig.stable = false;
+            c.fig.gamma = std::numeric_limits<double>::infinity();
+        }
+    });
+    st.verification_s += since(t0);
+    out.insert(out.end(), cs.begin(), cs.end());
     return pr;
 }
 
@@ -138,18 +183,30 @@ double float_error(const StateSpace& h, emit::Coeffs* out) {
     return (y32 - y).cwiseAbs().maxCoeff() / peak;
 }
 
-void run_gnuplot(const std::string& dir, const std::string& name, const std::string& script) {
-    const std::string gp = dir + "/" + name + ".gp";
-    emit::write_file(gp, script);
-    const std::string cmd = "cd '" + dir + "' && gnuplot '" + name + ".gp' >/dev/null 2>'" + name + ".gp.err'";
+// Writes DIR/NAME.gp; the scripts are run together by run_gnuplots.
+void add_gnuplot(const std::string& dir, const std::string& name, const std::string& script,
+                 std::vector<std::string>& names) {
+    emit::write_file(dir + "/" + name + ".gp", script);
+    names.push_back(name);
+}
+
+// One gnuplot process for all the scripts, in order, with `reset` between them (each script
+// sets everything it uses, so every PNG is the one a gnuplot of its own writes: compared byte
+// for byte); one process start instead of three. Messages go to DIR/impl_plots.gp.err.
+void run_gnuplots(const std::string& dir, const std::vector<std::string>& names) {
+    if (names.empty()) return;
+    std::string cmd = "cd '" + dir + "' && gnuplot";
+    for (size_t i = 0; i < names.size(); ++i) cmd += (i ? " -e reset '" : " '") + names[i] + ".gp'";
+    cmd += " >/dev/null 2>impl_plots.gp.err";
     if (std::system(cmd.c_str()) != 0)
-        fail("gnuplot failed on " + gp + ": " + emit::read_file(dir + "/" + name + ".gp.err"));
+        fail("gnuplot failed on " + dir + "/{impl_*.gp}: " + emit::read_file(dir + "/impl_plots.gp.err"));
 }
 
 void write_plots(const std::string& dir, const sd::DesignSpec& ds, const Candidate& chosen, const StateSpace& emitted_h,
                  const Candidate* full, const Candidate* naive, double gamma_ref) {
     const sd::LoopSpec& s = ds.loop;
     const double T = s.ts_s, wn = M_PI / T;
+    std::vector<std::string> gp;
     // Bode of compensators, diagonal entries
     {
         std::ostringstream o;
@@ -170,14 +227,14 @@ void write_plots(const std::string& dir, const sd::DesignSpec& ds, const Candida
             o << "\n";
         }
         emit::write_file(dir + "/impl_bode_compensator.dat", o.str());
-        run_gnuplot(dir, "impl_bode_compensator",
+        add_gnuplot(dir, "impl_bode_compensator",
                     "set terminal pngcairo size 900,600\nset output 'impl_bode_compensator.png'\nset logscale xy\n"
                     "set grid\nset xlabel 'frequency (Hz)'\nset ylabel '|H| (m/s^2 per N)'\n"
                     "set title 'Compensator " + ds.impl.name + ": emitted (" + chosen.path + " " + chosen.method + ", order " +
                         std::to_string(chosen.order) + ") vs full order'\n"
                     "plot 'impl_bode_compensator.dat' u 1:2 w l lw 2 t 'emitted H11', '' u 1:3 w l lw 2 t 'emitted H22', "
                     "'' u 1:4 w l dt 2 t 'sampled full H11', '' u 1:5 w l dt 2 t 'sampled full H22', "
-                    "'' u 1:6 w l dt 3 t 'continuous path (Tustin) H11', '' u 1:7 w l dt 3 t 'continuous path (Tustin) H22'\n");
+                    "'' u 1:6 w l dt 3 t 'continuous path (Tustin) H11', '' u 1:7 w l dt 3 t 'continuous path (Tustin) H22'\n", gp);
     }
     // sensitivities against weights
     {
@@ -195,12 +252,12 @@ void write_plots(const std::string& dir, const sd::DesignSpec& ds, const Candida
               << std::abs(t(sd::kOutFe + 1, sd::kInFdo + 1)) << " " << (af > 0 ? gamma_ref / af : NAN) << "\n";
         }
         emit::write_file(dir + "/impl_sensitivity.dat", o.str());
-        run_gnuplot(dir, "impl_sensitivity",
+        add_gnuplot(dir, "impl_sensitivity",
                     "set terminal pngcairo size 900,600\nset output 'impl_sensitivity.png'\nset logscale xy\nset grid\n"
                     "set xlabel 'frequency (Hz)'\nset title 'Sampled loop (ts " + g6(T) + " s, delay " +
                         std::to_string(s.delay_steps) + ") with the emitted compensator'\n"
                     "plot 'impl_sensitivity.dat' u 1:2 w l lw 2 t '|S_xx,11|', '' u 1:3 w l dt 2 t '1/|W1x,11|', "
-                    "'' u 1:4 w l lw 2 t '|S_ff,22|', '' u 1:5 w l dt 2 t 'gamma/|W1f,22|'\n");
+                    "'' u 1:4 w l lw 2 t '|S_ff,22|', '' u 1:5 w l dt 2 t 'gamma/|W1f,22|'\n", gp);
     }
     // force step: f_s,z and torques, emitted vs naive
     {
@@ -216,15 +273,16 @@ void write_plots(const std::string& dir, const sd::DesignSpec& ds, const Candida
             o << "\n";
         }
         emit::write_file(dir + "/impl_force_step.dat", o.str());
-        run_gnuplot(dir, "impl_force_step",
+        add_gnuplot(dir, "impl_force_step",
                     "set terminal pngcairo size 900,800\nset output 'impl_force_step.png'\nset multiplot layout 2,1\nset grid\n"
                     "set title 'Force step f_d,z = " + g6(chosen.fig.step_force_n) + " N in the sampled loop'\n"
                     "set ylabel 'f_s,z (N)'\nplot 'impl_force_step.dat' u 1:2 w l lw 2 t 'emitted', '' u 1:5 w l dt 2 t 'continuous path'\n"
                     "set title ''\nset xlabel 't (s)'\nset ylabel 'torque (N m)'\n"
                     "plot 'impl_force_step.dat' u 1:3 w l lw 1 t 'tau1 emitted', '' u 1:4 w l lw 1 t 'tau2 emitted', "
                     "'' u 1:6 w l dt 2 t 'tau1 continuous path', '' u 1:7 w l dt 2 t 'tau2 continuous path'\n"
-                    "unset multiplot\n");
+                    "unset multiplot\n", gp);
     }
+    run_gnuplots(dir, gp);
 }
 
 void figures_json(std::vector<std::pair<std::string, std::string>>& j, const std::string& prefix, const Candidate& c) {
@@ -258,33 +316,44 @@ Outcome run_implementation(const Inputs& in) {
     const sd::ImplSpec& im = ds.impl;
     emit::check_name(im.name);
     PathResult ps, pn;
+    Stages st;
     if (im.kind == "constant") {
         Candidate c;
         c.path = "constant";
         c.method = "gain";
         c.order = 0;
         c.h = sd::gain(Eigen::Vector2d(im.gain[0], im.gain[1]).asDiagonal(), s.ts_s);
+        const auto tv = Clock::now();
         c.fig = sd::evaluate(s, c.h, 2.0);
+        st.verification_s += since(tv);
         oc.candidates.push_back(c);
     } else {
         if (in.solver) {
+            auto ts0 = Clock::now();
             const StateSpace pd = sd::generalized_plant(s);
             const StateSpace pw = sd::to_wplane(pd);
             const WplaneSolution sol = in.solver(pw, 2, 2);
             oc.gamma_opt_discrete = sol.gamma_opt;
             StateSpace hd = sd::from_wplane(sol.k, s.ts_s);
-            ps = add_path("sampled", hd, ds, oc.candidates);
+            st.sampled_synthesis_s += since(ts0);
+            ps = add_path("sampled", hd, ds, oc.candidates, st);
             // the same design with the torque weight rho raised 100x: it penalizes the Nyquist
             // component of the command that the force cannot see; judged with the spec's weights
+            bool solved = false;
             try {
                 sd::LoopSpec s2 = s;
                 s2.rho *= 100.0;
+                ts0 = Clock::now();
                 const WplaneSolution sol2 = in.solver(sd::to_wplane(sd::generalized_plant(s2)), 2, 2);
-                add_path("sampled_rho100", sd::from_wplane(sol2.k, s.ts_s), ds, oc.candidates);
+                const StateSpace hd2 = sd::from_wplane(sol2.k, s.ts_s);
+                st.sampled_synthesis_s += since(ts0);
+                solved = true;
+                add_path("sampled_rho100", hd2, ds, oc.candidates, st);
             } catch (const std::exception&) {
+                if (!solved) st.sampled_synthesis_s += since(ts0);
             }
         }
-        if (in.have_continuous) pn = add_path("naive", in.h_continuous, ds, oc.candidates);
+        if (in.have_continuous) pn = add_path("naive", in.h_continuous, ds, oc.candidates, st);
         if (oc.candidates.empty()) fail("no design: neither a sampled-data solver nor a continuous design was given");
     }
     oc.hsv_sampled = ps.hsv;
@@ -346,6 +415,7 @@ Outcome run_implementation(const Inputs& in) {
     const size_t n_pref = pref.size();
     pref.insert(pref.end(), rest.begin(), rest.end());
     if (pref.empty()) pref.push_back(0);
+    const auto tr = Clock::now();  // the realizations and the emitted numbers: verification
     const StateSpace g22 = g22_sampled(s);
     emit::Coeffs co;
     double em = std::numeric_limits<double>::infinity(), eb = em;
@@ -412,6 +482,8 @@ Outcome run_implementation(const Inputs& in) {
     oc.float_err_balanced = eb;
     // --- verification before writing, from the float32 numbers
     const sd::LoopFigures pre = sd::evaluate(s, co.h, 2.0);
+    st.verification_s += since(tr);
+    const auto te = Clock::now();
     if (!pre.stable && !in.force)
         fail("refusing to emit " + im.name + ": the sampled loop with the float32 coefficients is unstable (max |z| = " +
              g6(pre.max_abs_pole) + "); rerun with --force to emit anyway");
@@ -439,7 +511,9 @@ Outcome run_implementation(const Inputs& in) {
     const emit::Coeffs back = emit::read_compensator(in.out_dir + "/compensator.c", im.name);
     if (back.h.A != co.h.A || back.h.B != co.h.B || back.h.C != co.h.C || back.h.D != co.h.D || back.l != co.l)
         fail("re-read coefficients of " + in.out_dir + "/compensator.c differ from those written");
-    oc.emitted = sd::evaluate(s, back.h, 2.0);
+    // back.h is bit for bit co.h (checked above) and evaluate is a function of its inputs: the
+    // figures of the re-read numbers are pre's
+    oc.emitted = pre;
     const emit::GoldenStats gs = emit::write_golden(in.out_dir, dd);
     oc.golden_rel_err = gs.rel_err;
     oc.golden_snr_db = gs.snr_db;
@@ -460,9 +534,14 @@ Outcome run_implementation(const Inputs& in) {
     Candidate em_c = ch;
     em_c.fig = oc.emitted;
     em_c.order = oc.emitted_order;
+    st.emission_s += since(te);
+    const auto tp = Clock::now();
     if (oc.emitted.stable)
         write_plots(in.out_dir, ds, em_c, back.h, fs, nv, oc.emitted.gamma);
+    st.plots_s += since(tp);
     oc.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    oc.stage_s = {{"sampled_synthesis_s", st.sampled_synthesis_s}, {"reduction_s", st.reduction_s},
+                  {"verification_s", st.verification_s}, {"emission_s", st.emission_s}, {"plots_s", st.plots_s}};
     // --- report fields
     auto& j = oc.json;
     j.emplace_back("ts_s", num(s.ts_s));

@@ -66,6 +66,12 @@ struct Outcome {
     int emitted_order = 0, full_order = 0;
     double golden_rel_err = 0, golden_snr_db = 0, golden_tol_rel = 0, golden_tol_snr_db = 0;
     double time_s = 0.0;
+    // wall time per stage (s), in order: sampled_synthesis_s (the w-plane gamma iterations),
+    // reduction_s (splits, Hankel values, balanced/SPA/closed-loop reductions, Tustin),
+    // verification_s (every candidate in the sampled loop, the float32 realizations, the emitted
+    // numbers), emission_s (compensator.{h,c}, re-read, golden vectors, sampled_dc.toml),
+    // plots_s (data and gnuplot). Their sum is time_s less the report formatting.
+    std::vector<std::pair<std::string, double>> stage_s;
     std::vector<std::pair<std::string, std::string>> json;  // report.json fields (JSON values)
     std::string markdown;                                   // report.md section
 };

@@ -16,6 +16,9 @@
 #include <filesystem>
 #include <iostream>
 #include <stdexcept>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "hinfgen/synthesis_stage.hpp"
 #include "codegen/emit/emit.hpp"
@@ -25,6 +28,33 @@
 #include <fstream>
 #include <sstream>
 
+
+namespace {
+
+// A shell command run on its own thread (std::system), started at construction; finish() waits
+// for it and throws if it failed. The destructor waits too, so no exit path leaves it running.
+class AsyncCommand {
+  public:
+    explicit AsyncCommand(std::string cmd) : cmd_(std::move(cmd)) {
+        if (!cmd_.empty()) th_ = std::thread([this] { rc_ = std::system(cmd_.c_str()); });
+    }
+    ~AsyncCommand() {
+        if (th_.joinable()) th_.join();
+    }
+    AsyncCommand(const AsyncCommand&) = delete;
+    AsyncCommand& operator=(const AsyncCommand&) = delete;
+    void finish() {
+        if (th_.joinable()) th_.join();
+        if (rc_ != 0) throw std::runtime_error("gnuplot failed: " + cmd_);
+    }
+
+  private:
+    std::string cmd_;
+    int rc_ = 0;
+    std::thread th_;
+};
+
+}  // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"hinfgen: H-infinity force-compensator design from a TOML spec (Lee and Yae eqs 10-29)"};
@@ -46,7 +76,18 @@ int main(int argc, char** argv) {
         if (out_dir.empty() && out_root.empty()) throw std::runtime_error("one of --out DIR or --out-root ROOT is required");
         if (out_dir.empty()) out_dir = out_root + "/" + spec.name;
         std::filesystem::create_directories(out_dir);
-        const hc::ContinuousDesign design = hc::run_synthesis_stage(spec, out_dir, report, !no_plots);
+        const auto ts = std::chrono::steady_clock::now();
+        // figures 3-4: the stage writes figures.gp; gnuplot renders it on the side while the
+        // implementation stages compute (joined, and its failure reported, before the end)
+        const hc::ContinuousDesign design = hc::run_synthesis_stage(spec, out_dir, report, false);
+        AsyncCommand figures(no_plots ? std::string() : "gnuplot '" + out_dir + "/figures.gp'");
+        // stage wall times (report.json "timings", and one printed line): the gamma iteration,
+        // then the rest of the synthesis stage (checks, report, figures 3-4), then the
+        // implementation stages' own split (codegen/emit/implementation.hpp, Outcome::stage_s)
+        std::vector<std::pair<std::string, double>> stages = {
+            {"synthesis_gamma_iteration_s", design.synthesis_s},
+            {"synthesis_checks_report_plots_s",
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count() - design.synthesis_s}};
         std::printf("hinfgen: %s: gamma_opt %.6g, gamma_achieved %.6g, synthesis %.3f s\n", spec.name.c_str(),
                     design.hinf.gamma_opt, design.hinf.gamma_achieved, design.synthesis_s);
         if (!no_impl) {
@@ -65,6 +106,7 @@ int main(int argc, char** argv) {
                 in.solver = hc::impl::make_wplane_solver(spec.gamma_rel_tol, spec.backoff, &backoff_used);
             }
             const hc::impl::Outcome oc = hc::impl::run_implementation(in);
+            stages.insert(stages.end(), oc.stage_s.begin(), oc.stage_s.end());
             for (const auto& kv : oc.json) report.raw(kv.first, kv.second);
             if (ds.impl.kind == "hinf") report.number("sampled_backoff", backoff_used);
             const double impl_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
@@ -78,7 +120,23 @@ int main(int argc, char** argv) {
                         spec.name.c_str(), ch.path.c_str(), ch.method.c_str(), oc.emitted_order, oc.full_order,
                         oc.emitted.gamma, oc.gamma_opt_discrete, oc.emitted.max_abs_pole, impl_s);
         }
-        report.number("total_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        const auto tf = std::chrono::steady_clock::now();
+        figures.finish();
+        stages.emplace_back("synthesis_figures_wait_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count());
+        const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        report.number("total_s", total_s);
+        stages.emplace_back("total_s", total_s);
+        std::ostringstream tj, tl;
+        tj << "{";
+        for (size_t i = 0; i < stages.size(); ++i) {
+            char b[64];
+            std::snprintf(b, sizeof b, "%.6f", stages[i].second);
+            tj << (i ? ", " : "") << "\"" << stages[i].first << "\": " << b;
+            tl << (i ? ", " : "") << stages[i].first << " " << b;
+        }
+        tj << "}";
+        report.raw("timings", tj.str());
+        std::printf("hinfgen: %s: stages %s\n", spec.name.c_str(), tl.str().c_str());
         report.write(out_dir + "/report.json");
         std::printf("hinfgen: %s -> %s\n", spec.name.c_str(), out_dir.c_str());
         return 0;
