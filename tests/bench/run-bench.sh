@@ -28,7 +28,7 @@ failures=0
 # measured).
 row() { printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" "$5" "$6" >>"$rows"; }
 # met VALUE OP LIMIT: "yes"/"NO" (awk float comparison)
-met() { awk -v v="$1" -v l="$3" -v op="$2" 'BEGIN { ok = (op == "<=") ? v <= l : v >= l; print ok ? "yes" : "NO" }'; }
+met() { awk -v v="$1" -v l="$3" -v op="$2" 'BEGIN { ok = (op == "<=") ? v <= l : (op == "<") ? v < l : v >= l; print ok ? "yes" : "NO" }'; }
 # kv FILE KEY: the value of "KEY VALUE UNIT" lines
 kv() { awk -v k="$2" '$1 == k { print $2; exit }' "$1"; }
 calc() { awk "BEGIN { printf \"$1\", $2 }"; }
@@ -127,27 +127,34 @@ else
 fi
 
 # ---- codegen ---------------------------------------------------------------------------------
-# hinfgen, as `make gen` runs it for a spec: synthesis (gamma iteration, report, plots), then the
-# implementation stages (sampled design, reduction, verification, C emission). Wall time, median
-# of BENCH_CODEGEN_RUNS runs; the stage times are the ones hinfgen prints ("synthesis X s",
-# "implementation X s"; the implementation stages are not split further).
+# hinfgen, as `make gen` runs it for a spec: wall time (and CPU time, user + sys, which a loaded
+# machine inflates less), median of BENCH_CODEGEN_RUNS runs; the split into stages is hinfgen's
+# own "stages" line (report.json "timings"): the continuous gamma iteration, the rest of the
+# synthesis stage, the sampled-data gamma iterations, reduction, verification in the sampled
+# loop (discretization and float32 checks included), emission, plots; medians per stage.
 name=$(basename "$SPEC" .toml)
 cg_cmd="$bin/hinfgen --spec $SPEC --out-root $out/codegen"
 if [[ -x $bin/hinfgen && -f $SPEC ]]; then
   : >"$out/codegen-wall.txt"; : >"$out/codegen-log.txt"
   for ((i = 0; i < cg_runs; i++)); do
-    t0=$(date +%s%N)
-    { "$bin/hinfgen" --spec "$SPEC" --out-root "$out/codegen"; } >>"$out/codegen-log.txt" 2>&1 ||
-      { failures=$((failures + 1)); break; }
-    echo $(( $(date +%s%N) - t0 )) >>"$out/codegen-wall.txt"
+    if { TIMEFORMAT='%R %U %S'; time "$bin/hinfgen" --spec "$SPEC" --out-root "$out/codegen" >>"$out/codegen-log.txt" 2>&1; } 2>>"$out/codegen-wall.txt"; then :
+    else failures=$((failures + 1)); break; fi
   done
   med() { sort -n | awk '{ v[NR] = $1 } END { if (NR) printf "%.3f", v[int((NR + 1) / 2)] }'; }
-  wall=$(awk '{ print $1 / 1e9 }' "$out/codegen-wall.txt" | med)
-  row codegen_wall_s "${wall:-null}" s "< 1" "$([[ -n $wall ]] && met "$wall" '<=' 1 || echo 'codegen failed')" "$cg_cmd (median of $cg_runs; loaded machine)"
-  syn=$(sed -n 's/^hinfgen: .*synthesis \([0-9.]*\) s.*/\1/p' "$out/codegen-log.txt" | med)
+  wall=$(awk '{ print $1 }' "$out/codegen-wall.txt" | med)
+  cpu=$(awk '{ print $2 + $3 }' "$out/codegen-wall.txt" | med)
+  row codegen_wall_s "${wall:-null}" s "< 1" "$([[ -n $wall ]] && met "$wall" '<' 1 || echo 'codegen failed')" "$cg_cmd (median of $cg_runs; load average $(cut -d' ' -f1 /proc/loadavg))"
+  row codegen_cpu_s "${cpu:-null}" s "-" "$([[ -n $cpu ]] && echo - || echo 'codegen failed')" "$cg_cmd (user + sys incl. gnuplot, median of $cg_runs)"
+  stage() { sed -n "s/^hinfgen: $name: stages .*\b$1 \([0-9.]*\).*/\1/p" "$out/codegen-log.txt" | med; }
+  for st in synthesis_gamma_iteration_s synthesis_checks_report_plots_s sampled_synthesis_s reduction_s verification_s emission_s plots_s; do
+    v=$(stage "$st")
+    row "codegen_${st}" "${v:-null}" s "-" "$([[ -n $v ]] && echo - || echo 'hinfgen printed no stage times')" "$cg_cmd (its printed 'stages' line, median)"
+  done
+  # the older two figures, kept: the synthesis gamma iteration and the implementation total
+  syn=$(stage synthesis_gamma_iteration_s)
+  row codegen_synthesis_s "${syn:-null}" s "-" "$([[ -n $syn ]] && echo - || echo 'hinfgen printed no synthesis time')" "$cg_cmd (gamma iteration, median)"
   impl=$(sed -n 's/^hinfgen: .*, implementation \([0-9.]*\) s$/\1/p' "$out/codegen-log.txt" | med)
-  row codegen_synthesis_s "${syn:-null}" s "-" "$([[ -n $syn ]] && echo - || echo 'hinfgen printed no synthesis time')" "$bin/hinfgen --spec $SPEC (its printed synthesis time, median)"
-  row codegen_impl_s "${impl:-null}" s "-" "$([[ -n $impl ]] && echo - || echo 'hinfgen printed no implementation time')" "$bin/hinfgen --spec $SPEC (implementation stages: reduction + discretization/verification + emission, its printed total, median)"
+  row codegen_impl_s "${impl:-null}" s "-" "$([[ -n $impl ]] && echo - || echo 'hinfgen printed no implementation time')" "$cg_cmd (implementation stages: sampled synthesis + reduction + verification + emission + plots, its printed total, median)"
 else
   row codegen_wall_s null s "< 1" "not measurable: $bin/hinfgen or $SPEC missing" "$cg_cmd"
 fi
