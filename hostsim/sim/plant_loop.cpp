@@ -156,7 +156,7 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
         if (opt.max_wall_s > 0.0 && k + 1 < n_steps &&
             static_cast<double>(now_ns() - t0_ns) * 1e-9 >= opt.max_wall_s) {
             res.wall_limited = true;
-            std::fprintf(stderr, "hostsim: wall-time limit %.1f s reached after %ld of %ld steps\n",
+            std::fprintf(stderr, "hostsim: wall-time limit %g s reached after %ld of %ld steps\n",
                          opt.max_wall_s, k + 1, n_steps);
             break;
         }
