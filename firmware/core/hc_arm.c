@@ -33,9 +33,8 @@ int hc_arm_params_check(const hc_arm_params *p)
 /* hc_sincosf, inlined into hc_arm_evaluate */
 static inline void sincos_inline(float x, float *s, float *c)
 {
-    if (!(fabsf(x) <= 64.0f)) {          /* also NaN and inf */
-        *s = sinf(x);
-        *c = cosf(x);
+    if (!(fabsf(x) <= 64.0f)) {          /* also NaN and inf: both NaN (see hc_arm.h) */
+        *s = *c = (x - x) / (x - x);     /* 0/0 for finite x, inf - inf or NaN otherwise */
         return;
     }
     /* k = round(x 2/pi); |k| <= 41, so k * P1 and k * P2 are exact (P1 has 17 significant
@@ -67,9 +66,11 @@ void hc_sincosf(float x, float *s, float *c)
 
 void hc_arm_fk(const hc_arm_params *p, const float q_rad[2], float x_m[2])
 {
-    const float q12 = q_rad[0] + q_rad[1];
-    x_m[0] = p->l_m[0] * cosf(q_rad[0]) + p->l_m[1] * cosf(q12);
-    x_m[1] = p->l_m[0] * sinf(q_rad[0]) + p->l_m[1] * sinf(q12);
+    float s1, c1, s12, c12;
+    hc_sincosf(q_rad[0], &s1, &c1);
+    hc_sincosf(q_rad[0] + q_rad[1], &s12, &c12);
+    x_m[0] = p->l_m[0] * c1 + p->l_m[1] * c12;
+    x_m[1] = p->l_m[0] * s1 + p->l_m[1] * s12;
 }
 
 void hc_arm_evaluate(const hc_arm_params *p, const float q_rad[2], const float qd_rad_s[2],

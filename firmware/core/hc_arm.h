@@ -50,9 +50,12 @@ void hc_arm_evaluate(const hc_arm_params *p, const float q_rad[2], const float q
 /* sin and cos of one angle, sharing one argument reduction: x = k pi/2 + r with |r| <= pi/4
  * (Cody-Waite, pi/2 in three float parts), then the Taylor polynomials of sin r (to r^9) and
  * cos r (to r^10), whose truncation error at |r| = pi/4 is below 2e-9 and 1.2e-10. Measured
- * error against double sin/cos: tests/firmware/test_arm.c. For |x| > 64 rad, NaN and inf it
- * returns newlib/glibc sinf/cosf (the fast reduction is exact only while k pi/2 fits the split).
- * About a quarter of the instructions of libm sinf + cosf on the Cortex-M4F (tests/bench). */
+ * error against double sin/cos (at most 1.5 ulp of 1): tests/firmware/test_arm.c. For |x| > 64
+ * rad, inf and NaN both results are NaN: the reduction is exact only while k pi/2 fits the split,
+ * no joint angle is that large (the guard rejects q outside q_min..q_max, +-pi by default,
+ * before anything evaluates it), and a NaN makes the law's finiteness check latch a fault.
+ * No libm call, so the image carries no sinf/cosf (3.7 KiB of newlib's large-argument
+ * reduction). About a quarter of the instructions of libm sinf + cosf on the Cortex-M4F. */
 void hc_sincosf(float x, float *s, float *c);
 
 /* Forward kinematics only (for tests and setpoint checks). */

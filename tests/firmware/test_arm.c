@@ -196,7 +196,7 @@ static void test_solve_and_params(void **state)
 
 /* hc_sincosf against double sin/cos: on 2e6 + 1 points of [-64, 64] rad (the fast path) the
  * error must stay within 1.5 ulp of 1 (1.8e-7; a correctly rounded float is within 0.5 ulp, and
- * the polynomials' truncation is below 2e-9); outside it and for NaN/inf it is libm's. */
+ * the polynomials' truncation is below 2e-9); outside it and for NaN/inf both are NaN. */
 static void test_sincosf(void **state)
 {
     (void)state;
@@ -214,13 +214,20 @@ static void test_sincosf(void **state)
     }
     print_message("hc_sincosf: max abs error %.3g at x = %.7g\n", maxerr, worst_x);
     EXPECT_NEAR(0, maxerr, 1.5 * 0x1p-23);
-    const float special[] = {0.0f, -0.0f, 0.785398163f, 3.14159274f, -3.14159274f, 64.0f, 64.5f,
-                             -1000.0f, 1e30f};
+    const float special[] = {0.0f, -0.0f, 0.785398163f, 3.14159274f, -3.14159274f, 63.9999962f,
+                             64.0f, -64.0f};
     for (size_t i = 0; i < sizeof special / sizeof special[0]; ++i) {
         float s, c;
         hc_sincosf(special[i], &s, &c);
-        EXPECT_NEAR(sin((double)special[i]), s, fabs(special[i]) > 64.0f ? 1e-6 : 1.8e-7);
-        EXPECT_NEAR(cos((double)special[i]), c, fabs(special[i]) > 64.0f ? 1e-6 : 1.8e-7);
+        EXPECT_NEAR(sin((double)special[i]), s, 1.8e-7);
+        EXPECT_NEAR(cos((double)special[i]), c, 1.8e-7);
+    }
+    /* beyond the fast range, inf and NaN: NaN, never a wrong finite value */
+    const float outside[] = {64.0001f, -100.0f, 1e30f, INFINITY, -INFINITY};
+    for (size_t i = 0; i < sizeof outside / sizeof outside[0]; ++i) {
+        float s, c;
+        hc_sincosf(outside[i], &s, &c);
+        assert_true(isnan(s) && isnan(c));
     }
     float s, c;
     hc_sincosf(NAN, &s, &c);
