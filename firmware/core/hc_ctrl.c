@@ -273,20 +273,25 @@ void hc_ctrl_step(hc_ctrl *c, const hc_ctrl_input *in, hc_ctrl_output *out)
     if (held)
         c->count.held++;
 
-    for (int i = 0; i < 2; ++i) {
-        out->tau_nm[i] = 0.0f;
-        out->x_m[i] = out->x_d_m[i] = out->f_d_n[i] = out->y[i] = 0.0f;
-        out->f_n[i] = c->f_n[i];
-    }
     out->echo_seq = c->last_seq;
     out->held = (uint8_t)held;
 
+    int ran = 0;   /* law() wrote every output field (it writes none when it fails) */
     if (c->mode == HC_CTRL_RUNNING) {
         if (law(c, out, &sat) < 0) {
             hc_comp_reset(&c->comp);
             latch(c, HC_FAULT_OUTPUT_NONFINITE);
             c->last_violation = HC_FAULT_OUTPUT_NONFINITE;
             sat = 0;
+        } else {
+            ran = 1;
+        }
+    }
+    if (!ran) {
+        for (int i = 0; i < 2; ++i) {
+            out->tau_nm[i] = 0.0f;
+            out->x_m[i] = out->x_d_m[i] = out->f_d_n[i] = out->y[i] = 0.0f;
+            out->f_n[i] = c->f_n[i];
         }
     }
     if (c->mode == HC_CTRL_ARMED || c->mode == HC_CTRL_FAULT)

@@ -31,11 +31,13 @@ void hc_ramp_eval(const hc_ramp *r, uint32_t k, float ts_s, float *p, float *v, 
     float s = 1.0f, sd = 0.0f, sdd = 0.0f;
     if (!hc_ramp_done(r, k)) {
         const float rr = (float)(uint32_t)(k - r->k0) / (float)r->n;
-        const float om = 1.0f - rr;
-        const float t_s = (float)r->n * ts_s;
         s = rr * rr * rr * (10.0f - 15.0f * rr + 6.0f * rr * rr);
-        sd = 30.0f * rr * rr * om * om / t_s;
-        sdd = 60.0f * rr * om * (1.0f - 2.0f * rr) / (t_s * t_s);
+        if (v != NULL || a != NULL) {   /* the force ramps ask for p alone */
+            const float om = 1.0f - rr;
+            const float t_s = (float)r->n * ts_s;
+            sd = 30.0f * rr * rr * om * om / t_s;
+            sdd = 60.0f * rr * om * (1.0f - 2.0f * rr) / (t_s * t_s);
+        }
     }
     const float dp = r->p1 - r->p0;
     *p = r->p0 + dp * s;
