@@ -29,13 +29,14 @@ extern "C" {
 #include "figures.hpp"
 #include "plant_loop.hpp"
 #include "scenario.hpp"
+#include "rt_stats.hpp"
 #include "summary.hpp"
 
 namespace {
 
 struct Args {
     std::string scenario, ifname = "vcan0", out, design, sampled_dc, mode = "lockstep", bus_log, lcm_url, controller = "unnamed", key_file;
-    double timeout_s = 2.0, watchdog_s = 0.02, wait_controller_s = 30.0;
+    double timeout_s = 2.0, watchdog_s = 0.02, wait_controller_s = 30.0, max_wall_s = 0.0;
     bool progress = false;
 };
 
@@ -180,6 +181,7 @@ int run(const Args &a) {
     opt.watchdog_s = a.watchdog_s;
     opt.progress = a.progress;
     opt.startup_wait_s = a.wait_controller_s;
+    opt.max_wall_s = a.max_wall_s;
     std::vector<hc::sim::StepRecord> rec;
     rec.reserve(static_cast<size_t>(sc.duration_s / sc.control_step_s) + 1);
     const auto t0 = std::chrono::steady_clock::now();
@@ -246,6 +248,7 @@ int run(const Args &a) {
     j.str("mode", a.mode);
     j.str("controller", a.controller);
     j.boolean("aborted", res.aborted);
+    j.boolean("wall_limited", res.wall_limited);
     j.boolean("controller_answered_step0", res.controller_answered);
     j.str("figures_error", figures_error);
     j.num("stiffness_n_per_m", sc.surface.stiffness_n_per_m);
@@ -280,6 +283,29 @@ int run(const Args &a) {
     j.num("lcm_publish_failures", static_cast<double>(lcm_failed));
     j.num("duration_s", sc.duration_s);
     j.num("wall_time_s", wall_s);
+    // Timing (plant_loop.hpp, rt_stats.hpp): null when there are no samples (period and wake
+    // in lockstep; round trip when nothing was answered).
+    std::string timing_line;
+    auto timing = [&](const char *name, const std::vector<int64_t> &v) {
+        const std::string k(name);
+        if (v.empty()) {
+            for (const char *p : {"_p50", "_p99", "_max"}) j.num(k + p, NAN);
+            j.num(k + "_n", 0);
+            return;
+        }
+        const hc::sim::TimingStats t = hc::sim::timing_stats(v);
+        j.num(k + "_p50", t.p50_us);
+        j.num(k + "_p99", t.p99_us);
+        j.num(k + "_max", t.max_us);
+        j.num(k + "_n", static_cast<double>(t.n));
+        char b[160];
+        std::snprintf(b, sizeof b, "%s%s p50 %.1f p99 %.1f max %.1f (n %ld)", timing_line.empty() ? "" : ", ",
+                      name, t.p50_us, t.p99_us, t.max_us, t.n);
+        timing_line += b;
+    };
+    timing("period_err_us", res.period_err_ns);
+    timing("wake_late_us", res.wake_late_ns);
+    timing("roundtrip_us", res.roundtrip_ns);
     j.write(a.out + "/summary.json");
 
     std::printf("hostsim %s (%s, %s, k = %g N/m): contact %.3f s, bounces %ld, peak %.2f N, "
@@ -291,6 +317,7 @@ int run(const Args &a) {
                 f.x_tracking_rms_m, static_cast<unsigned long long>(port.stats().frames_sent),
                 static_cast<unsigned long long>(lost), static_cast<unsigned long long>(crc),
                 res.deadline_misses, wall_s);
+    if (!timing_line.empty()) std::printf("hostsim timing (%s): %s\n", a.mode.c_str(), timing_line.c_str());
     if (res.aborted || !figures_error.empty()) {
         std::fprintf(stderr, "hostsim: run incomplete%s%s\n", figures_error.empty() ? "" : ": ", figures_error.c_str());
         return 1;
@@ -314,6 +341,8 @@ int main(int argc, char **argv) {
     app.add_option("--timeout-s", a.timeout_s, "lockstep: wait per step before counting a miss")->capture_default_str();
     app.add_option("--watchdog-s", a.watchdog_s, "zero the torque after this long without an answer")->capture_default_str();
     app.add_option("--wait-controller-s", a.wait_controller_s, "re-send step 0 until the controller answers, up to this long")->capture_default_str();
+    app.add_option("--max-wall-s", a.max_wall_s, "end the run after this much wall time from step 0 (0: never); summary.json says wall_limited")
+        ->check(CLI::NonNegativeNumber);
     app.add_option("--controller-label", a.controller, "what answers on the bus (recorded in summary.json)");
     app.add_option("--bus-log", a.bus_log, "write every frame on the bus to this candump log");
     app.add_option("--lcm", a.lcm_url, "publish truth, controller and bus telemetry to this LCM URL");

@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 
 static int all_finite(const float *v, int n)
 {
@@ -38,12 +39,35 @@ int hc_design_check(const hc_design *d)
     return 0;
 }
 
+/* Partition A into 1x1 and 2x2 diagonal blocks (a 2x2 block where a[i][i+1] or a[i+1][i] is
+ * non-zero); HC_COMP_BLOCK_DIAG when every entry outside them is exactly zero. */
+static void find_structure(hc_comp *c, const hc_design *d)
+{
+    const int nx = d->nx;
+    int nb = 0;
+    c->structure = HC_COMP_DENSE;
+    c->nblocks = 0;
+    for (int i = 0; i < nx; ++nb) {
+        const int two = i + 1 < nx && (d->a[i * nx + i + 1] != 0.0f || d->a[(i + 1) * nx + i] != 0.0f);
+        c->block_size[nb] = (uint8_t)(two ? 2 : 1);
+        const int end = i + (two ? 2 : 1);
+        for (int r = i; r < end; ++r)
+            for (int j = 0; j < nx; ++j)
+                if ((j < i || j >= end) && d->a[r * nx + j] != 0.0f)
+                    return;
+        i = end;
+    }
+    c->nblocks = (uint8_t)nb;
+    c->structure = HC_COMP_BLOCK_DIAG;
+}
+
 int hc_comp_init(hc_comp *c, const hc_design *design)
 {
     const int rc = hc_design_check(design);
     if (rc < 0)
         return rc;
     c->design = design;
+    find_structure(c, design);
     hc_comp_reset(c);
     return 0;
 }
@@ -56,15 +80,59 @@ void hc_comp_reset(hc_comp *c)
 
 void hc_comp_output(const hc_comp *c, const float e[HC_AXES], float y[HC_AXES])
 {
+    /* both rows in one pass over x (each row's sum in the same order as row by row) */
     const hc_design *d = c->design;
     const int nx = d->nx;
-    for (int i = 0; i < HC_AXES; ++i) {
-        float acc = 0.0f;
-        for (int j = 0; j < nx; ++j)
-            acc += d->c[i * nx + j] * c->x[j];
-        for (int j = 0; j < HC_AXES; ++j)
-            acc += d->d[i * HC_AXES + j] * e[j];
-        y[i] = acc;
+    const float *c0 = d->c, *c1 = d->c + nx;
+    float acc0 = 0.0f, acc1 = 0.0f;
+    for (int j = 0; j < nx; ++j) {
+        const float xj = c->x[j];
+        acc0 += c0[j] * xj;
+        acc1 += c1[j] * xj;
+    }
+    acc0 += d->d[0] * e[0];
+    acc1 += d->d[2] * e[0];
+    y[0] = acc0 + d->d[1] * e[1];
+    y[1] = acc1 + d->d[3] * e[1];
+}
+
+/* B e + L dy of one row added to acc in the dense loop's order; has_dy = 0 leaves out L
+ * (dy == 0 exactly). */
+static inline float input_terms(const float *b, const float *l, float acc, float e0, float e1,
+                                float dy0, float dy1, int has_dy)
+{
+    if (!has_dy)
+        return (acc + b[0] * e0) + b[1] * e1;
+    return (acc + (b[0] * e0 + l[0] * dy0)) + (b[1] * e1 + l[1] * dy1);
+}
+
+/* x <- A x + B e + L dy for a block-diagonal A, in place, block by block. */
+static void update_blocks(hc_comp *c, const float e[HC_AXES], const float dy[HC_AXES], int has_dy)
+{
+    const hc_design *d = c->design;
+    const int nx = d->nx;
+    const float e0 = e[0], e1 = e[1], dy0 = dy[0], dy1 = dy[1];
+    const float *a = d->a, *b = d->b, *l = d->l;
+    float *x = c->x;
+    for (int k = 0; k < c->nblocks; ++k) {
+        if (c->block_size[k] == 2) {
+            const float x0 = x[0], x1 = x[1];
+            const float n0 = input_terms(b, l, a[0] * x0 + a[1] * x1, e0, e1, dy0, dy1, has_dy);
+            const float n1 = input_terms(b + HC_AXES, l + HC_AXES, a[nx] * x0 + a[nx + 1] * x1,
+                                         e0, e1, dy0, dy1, has_dy);
+            x[0] = n0;
+            x[1] = n1;
+            a += 2 * nx + 2;
+            b += 2 * HC_AXES;
+            l += 2 * HC_AXES;
+            x += 2;
+        } else {
+            x[0] = input_terms(b, l, a[0] * x[0], e0, e1, dy0, dy1, has_dy);
+            a += nx + 1;
+            b += HC_AXES;
+            l += HC_AXES;
+            x += 1;
+        }
     }
 }
 
@@ -77,6 +145,10 @@ void hc_comp_update(hc_comp *c, const float e[HC_AXES], const float y[HC_AXES],
     float xn[HC_COMP_MAX_NX];
     for (int j = 0; j < HC_AXES; ++j)
         dy[j] = y_applied[j] - y[j];
+    if (c->structure == HC_COMP_BLOCK_DIAG) {
+        update_blocks(c, e, dy, dy[0] != 0.0f || dy[1] != 0.0f);
+        return;
+    }
     for (int i = 0; i < nx; ++i) {
         float acc = 0.0f;
         for (int j = 0; j < nx; ++j)
@@ -91,5 +163,10 @@ void hc_comp_update(hc_comp *c, const float e[HC_AXES], const float y[HC_AXES],
 
 int hc_comp_state_finite(const hc_comp *c)
 {
-    return all_finite(c->x, c->design->nx);
+    /* x - x is +0 for every finite x and NaN for inf and NaN, so the sum is 0 exactly when all
+     * are finite: one subtraction and one addition per state instead of a compare and branch */
+    float z = 0.0f;
+    for (int i = 0; i < c->design->nx; ++i)
+        z += c->x[i] - c->x[i];
+    return z == 0.0f;
 }
