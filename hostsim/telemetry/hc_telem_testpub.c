@@ -65,8 +65,9 @@ int main(int argc, char **argv)
     const long steps = (long)llround(duration * rate);
     const double q0[2] = {PI / 3.0, -2.0 * PI / 3.0}; /* (60, -120) deg: tool at (2, 0) */
     const double z_surface = -0.079;
-    struct timespec next;
+    struct timespec next, first = {0, 0}, last = {0, 0};
     clock_gettime(CLOCK_MONOTONIC, &next);
+    long published = 0;
     for (long k = 0; k < steps && !stop; k++) {
         double tk = (double)k * ts;
         double w = 2.0 * PI * 0.5;
@@ -126,6 +127,8 @@ int main(int argc, char **argv)
         b.bus_load = 3.0 * 135.0 * rate / 1e6;
         b.bitrate_bps = 1000000;
         hc_telem_publish_bus(t, &b);
+        clock_gettime(CLOCK_MONOTONIC, published == 0 ? &first : &last);
+        published++;
 
         long ns = (long)llround(ts * 1e9);
         next.tv_nsec += ns % 1000000000L;
@@ -133,6 +136,13 @@ int main(int argc, char **argv)
         next.tv_nsec %= 1000000000L;
         while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL) == EINTR && !stop) {
         }
+    }
+    /* The rate this process achieved, first to last publish: on a loaded machine it is below
+     * --rate, and a recorder of these messages must see the same rate (nothing throttled). */
+    if (published > 1) {
+        double span = (double)(last.tv_sec - first.tv_sec) + 1e-9 * (double)(last.tv_nsec - first.tv_nsec);
+        fprintf(stderr, "hc-telem-testpub: %ld steps, achieved %.1f Hz (asked %.1f Hz)\n", published,
+                span > 0.0 ? (double)(published - 1) / span : 0.0, rate);
     }
     return hc_telem_close(t, stderr) == 0 ? 0 : 1;
 }

@@ -42,9 +42,15 @@ for ch in HC_TRUTH HC_CONTROLLER HC_BUS; do
 done
 "$BIN/lcm2csv" --stats "$log" >"$out/stats.txt"
 expect_eq "no sequence number missing" 0 $?
+# The publisher paces itself at 1000 Hz and prints the rate it achieved (below 1000 Hz only when
+# the machine is loaded: that is the machine, not the telemetry). What the recorder and lcm-spy
+# receive must keep up with it: the logged rate within 2 % of the achieved one.
+achieved=$(sed -n "s/^hc-telem-testpub: .* achieved \([0-9.]*\) Hz.*/\1/p" "$out/check.txt")
+check "the publisher reported its achieved rate (${achieved:-none} Hz of 1000 asked)" test -n "$achieved"
 while read -r ch ev miss rest rate; do
   [[ $ch == HC_* ]] || continue
-  check "$ch rate $rate Hz within 2% of 1000 Hz" awk -v r="$rate" 'BEGIN { exit !(r > 980 && r < 1020) }'
+  check "$ch logged rate $rate Hz within 2% of the published ${achieved:-?} Hz" \
+    awk -v r="$rate" -v a="${achieved:-0}" 'BEGIN { exit !(a > 0 && r > 0.98 * a && r < 1.02 * a) }'
 done <"$out/stats.txt"
 
 # Replay: lcm-logplayer publishes the log again; a second recording must hold the same
