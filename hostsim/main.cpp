@@ -93,6 +93,9 @@ void publish(hc_telem *tm, const hc::sim::Scenario &sc, const hc::sim::StepRecor
     c.loop_time_us = ct.loop_time_us;
     c.fault_code = ct.fault_code;
     c.protocol_version = HC_PROTOCOL_VERSION;
+    c.cmd_fv_frames = static_cast<int64_t>(ct.cmd_fv_frames);
+    c.cmds_forged = ct.cmds_forged;
+    c.cmds_stale = ct.cmds_stale;
     hc_telem_publish_controller(tm, &c);
     hinfcontact_bus_t b{};
     int n = 0;
@@ -119,7 +122,7 @@ int run(const Args &a) {
 
     const std::array<uint8_t, 16> key = hc::can::read_key_file(a.key_file);
     hc_can_link link;
-    const uint32_t ids[] = {HC_CAN_ID_TORQUE, HC_CAN_ID_HEARTBEAT, HC_CAN_ID_TELEM_POS,
+    const uint32_t ids[] = {HC_CAN_ID_TORQUE, HC_CAN_ID_HEARTBEAT, HC_CAN_ID_CMD_FV, HC_CAN_ID_TELEM_POS,
                             HC_CAN_ID_TELEM_FORCE, HC_CAN_ID_TELEM_COMP, HC_CAN_ID_TELEM_COUNTERS};
     const int rc = hc_can_link_open(&link, a.ifname.c_str(), ids, sizeof ids / sizeof ids[0]);
     if (rc == -ENODEV) throw std::runtime_error("no CAN interface " + a.ifname);

@@ -289,6 +289,35 @@ int hc_can_unpack_heartbeat(const hc_can_frame *f, hc_msg_heartbeat *out)
     return 0;
 }
 
+int hc_can_pack_cmd_fv(const hc_msg_cmd_fv *v, hc_can_frame *out)
+{
+    const hc_can_message *m = msg_of(HC_CAN_ID_CMD_FV);
+    if (!v || !out || v->seq > 15u || v->cmd_index >= HC_CMD_FV_N_IDS) {
+        return -EINVAL;
+    }
+    frame_begin(out, m, v->seq);
+    put_raw(m, S_2, out, v->cmd_index);
+    put_raw(m, S_3, out, v->last_fv);
+    put_raw(m, S_4, out, v->forged);
+    put_raw(m, S_5, out, v->stale);
+    return frame_end(out);
+}
+
+int hc_can_unpack_cmd_fv(const hc_can_frame *f, hc_msg_cmd_fv *out)
+{
+    const hc_can_message *m;
+    int err = out ? check(f, HC_CAN_ID_CMD_FV, &m) : -EINVAL;
+    if (err) {
+        return err;
+    }
+    out->seq = get_seq(f);
+    out->cmd_index = (uint8_t)get_raw(m, S_2, f);
+    out->last_fv = (uint32_t)get_raw(m, S_3, f);
+    out->forged = (uint8_t)get_raw(m, S_4, f);
+    out->stale = (uint8_t)get_raw(m, S_5, f);
+    return 0;
+}
+
 int hc_can_pack_telem_pos(const hc_msg_telem_pos *t, hc_can_frame *out)
 {
     const hc_can_message *m = msg_of(HC_CAN_ID_TELEM_POS);

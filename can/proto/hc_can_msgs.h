@@ -50,7 +50,8 @@
 extern "C" {
 #endif
 
-#define HC_PROTOCOL_VERSION 1u
+/* 2: operator commands are authenticated (hc_can_secoc.h) and CMD_FV reports the freshness. */
+#define HC_PROTOCOL_VERSION 2u
 
 typedef struct hc_can_frame {
     uint32_t id;      /* 11-bit standard identifier */
@@ -69,6 +70,8 @@ typedef struct hc_can_frame {
 #define HC_CAN_ID_CMD_FX_D        0x083u /* operator -> controller: f_d x and its ramp time */
 #define HC_CAN_ID_CMD_FZ_D        0x084u /* operator -> controller: f_d z and its ramp time */
 #define HC_CAN_ID_HEARTBEAT       0x100u /* controller -> operator, 10 Hz */
+#define HC_CAN_ID_CMD_FV          0x101u /* controller -> operator, with each heartbeat: last
+                                            accepted command FV of one ID, rejections */
 #define HC_CAN_ID_TELEM_POS       0x110u /* controller -> operator, divided rate: x_e, z_e */
 #define HC_CAN_ID_TELEM_FORCE     0x111u /* controller -> operator: force errors, loop time */
 #define HC_CAN_ID_TELEM_COMP      0x112u /* controller -> operator: compensator output */
@@ -79,6 +82,7 @@ typedef struct hc_can_frame {
 #define HC_CAN_LEN_TORQUE   7u
 #define HC_CAN_LEN_CMD      8u
 #define HC_CAN_LEN_HEARTBEAT 8u
+#define HC_CAN_LEN_CMD_FV 8u
 #define HC_CAN_LEN_TELEM_POS 7u
 #define HC_CAN_LEN_TELEM_FORCE 8u
 #define HC_CAN_LEN_TELEM_COMP 6u
@@ -158,6 +162,20 @@ typedef struct hc_msg_heartbeat {
     uint32_t uptime_ms;       /* since controller start, wraps after 49.7 days */
 } hc_msg_heartbeat;
 
+/* Freshness report (SecOC resynchronisation, hc_can_secoc.h): sent after each heartbeat, for one
+ * command ID at a time in turn (CMD_MODE, CMD_X_D, ..., CMD_FZ_D: each every 5 heartbeats). An
+ * operator that (re)starts sends last_fv + 1 next. Not authenticated: a forged report can only
+ * make an operator's commands be refused (which bus flooding achieves anyway), never make the
+ * controller accept anything. */
+#define HC_CMD_FV_N_IDS 5u   /* command IDs 0x080..0x084 */
+typedef struct hc_msg_cmd_fv {
+    uint8_t seq;
+    uint8_t cmd_index;    /* 0..4: the command ID HC_CAN_ID_CMD_MODE + cmd_index */
+    uint32_t last_fv;     /* last accepted FV of that ID (the floor, 0 by default, if none yet) */
+    uint8_t forged;       /* commands refused as forged (-EACCES), all IDs, saturating at 255 */
+    uint8_t stale;        /* commands refused as replayed/stale (-ESTALE), all IDs, saturating */
+} hc_msg_cmd_fv;
+
 typedef struct hc_msg_telem_pos {
     uint8_t seq;
     float x_e_m[2];       /* position error x_e = x_d - x (eq 2), x and z; 20 bit, 1e-6 m,
@@ -192,6 +210,7 @@ int hc_can_pack_cmd_mode(const hc_msg_cmd_mode *m, hc_can_frame *out);
 int hc_can_pack_cmd_pos(uint32_t id, const hc_msg_cmd_pos *m, hc_can_frame *out);
 int hc_can_pack_cmd_force(uint32_t id, const hc_msg_cmd_force *m, hc_can_frame *out);
 int hc_can_pack_heartbeat(const hc_msg_heartbeat *m, hc_can_frame *out);
+int hc_can_pack_cmd_fv(const hc_msg_cmd_fv *m, hc_can_frame *out);
 int hc_can_pack_telem_pos(const hc_msg_telem_pos *m, hc_can_frame *out);
 int hc_can_pack_telem_force(const hc_msg_telem_force *m, hc_can_frame *out);
 int hc_can_pack_telem_comp(const hc_msg_telem_comp *m, hc_can_frame *out);
@@ -209,6 +228,7 @@ int hc_can_unpack_cmd_mode(const hc_can_frame *f, hc_msg_cmd_mode *out);
 int hc_can_unpack_cmd_pos(const hc_can_frame *f, uint32_t *id_out, hc_msg_cmd_pos *out);
 int hc_can_unpack_cmd_force(const hc_can_frame *f, uint32_t *id_out, hc_msg_cmd_force *out);
 int hc_can_unpack_heartbeat(const hc_can_frame *f, hc_msg_heartbeat *out);
+int hc_can_unpack_cmd_fv(const hc_can_frame *f, hc_msg_cmd_fv *out);
 int hc_can_unpack_telem_pos(const hc_can_frame *f, hc_msg_telem_pos *out);
 int hc_can_unpack_telem_force(const hc_can_frame *f, hc_msg_telem_force *out);
 int hc_can_unpack_telem_comp(const hc_can_frame *f, hc_msg_telem_comp *out);

@@ -13,7 +13,8 @@
  * the smallest value > last with those low bits (at most 16 ahead); the MAC is checked with
  * it. A frame whose MAC matches an FV not newer than the last accepted one is a replay
  * (-ESTALE, recognised up to 16 values back); any other mismatch is -EACCES, including a sender
- * more than 16 values ahead (lost sync: the operator re-sends after reading the heartbeat).
+ * more than 16 values ahead (lost sync: the operator reads the last accepted FV from the
+ * controller's CMD_FV report, hc_can_msgs.h, and continues at last_fv + 1).
  * Only a verified frame advances the FV.
  */
 #ifndef HC_CAN_SECOC_H

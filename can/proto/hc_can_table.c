@@ -112,6 +112,21 @@ static const hc_can_signal sig_heartbeat[] = {
     { "uptime", 32, 32, 0, HC_SIG_DATA, 1, 1, 0, 0, 0xFFFFFFFFll, "ms",
       "Time since controller start", NULL, 0 },
 };
+static const hc_can_value_name cmd_index_values[] = {
+    { 0, "CMD_MODE" }, { 1, "CMD_X_D" }, { 2, "CMD_Z_D" }, { 3, "CMD_FX_D" }, { 4, "CMD_FZ_D" }
+};
+static const hc_can_signal sig_cmd_fv[] = {
+    SIG_CRC, SIG_SEQ,
+    { "cmd_index", 12, 4, 0, HC_SIG_DATA, 1, 1, 0, 0, 4, "",
+      "Command ID reported: 0x080 + cmd_index", cmd_index_values, 5 },
+    { "last_fv", 16, 32, 0, HC_SIG_DATA, 1, 1, 0, 0, 0xFFFFFFFFll, "",
+      "Last accepted freshness value of that command ID; the operator sends last_fv + 1", NULL,
+      0 },
+    { "forged", 48, 8, 0, HC_SIG_DATA, 1, 1, 0, 0, 255, "",
+      "Commands refused for a wrong MAC (all IDs), saturating", NULL, 0 },
+    { "stale", 56, 8, 0, HC_SIG_DATA, 1, 1, 0, 0, 255, "",
+      "Commands refused as replayed or stale (all IDs), saturating", NULL, 0 },
+};
 static const hc_can_signal sig_telem_pos[] = {
     SIG_CRC, SIG_SEQ,
     { "x_e", 12, 20, 1, HC_SIG_DATA, 1, 1000000, 0, -524287, 524287, "m",
@@ -170,6 +185,9 @@ static const hc_can_message table[HC_CAN_N_MESSAGES] = {
         "Operator force setpoint f_d z with ramp time", sig_cmd_fz_d),
     MSG(HC_CAN_ID_HEARTBEAT, "HEARTBEAT", HC_CAN_LEN_HEARTBEAT, C, O | P,
         HC_CAN_HEARTBEAT_PERIOD_MS, "Controller heartbeat", sig_heartbeat),
+    MSG(HC_CAN_ID_CMD_FV, "CMD_FV", HC_CAN_LEN_CMD_FV, C, O, HC_CAN_HEARTBEAT_PERIOD_MS,
+        "Command freshness (SecOC resync): last accepted FV of one command ID, rejections",
+        sig_cmd_fv),
     MSG(HC_CAN_ID_TELEM_POS, "TELEM_POS", HC_CAN_LEN_TELEM_POS, C, O, HC_CAN_TELEM_PERIOD_MS,
         "Telemetry: position errors", sig_telem_pos),
     MSG(HC_CAN_ID_TELEM_FORCE, "TELEM_FORCE", HC_CAN_LEN_TELEM_FORCE, C, O,

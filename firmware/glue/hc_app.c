@@ -14,6 +14,7 @@ HC_APP_SAME(HC_CTRL_CMD_DISARM, HC_CMD_DISARM);
 HC_APP_SAME(HC_CTRL_CMD_ARM, HC_CMD_ARM);
 HC_APP_SAME(HC_CTRL_CMD_RUN, HC_CMD_RUN);
 HC_APP_SAME(HC_CTRL_CMD_CLEAR_FAULT, HC_CMD_CLEAR_FAULT);
+HC_APP_SAME(HC_SECOC_N_IDS, HC_CMD_FV_N_IDS);
 
 void hc_app_config_default(hc_app_config *cfg, const hc_design *design)
 {
@@ -199,6 +200,16 @@ static void send_heartbeat(hc_app *app, uint64_t now_us)
     send(app, hc_can_pack_heartbeat(&hb, &f), &f);
     app->t_last_heartbeat_us = now_us;
     app->since_heartbeat = 0;
+
+    /* the freshness report of one command ID, the IDs in turn (resynchronisation) */
+    hc_msg_cmd_fv v;
+    v.seq = next_seq(app, HC_APP_TX_CMD_FV);
+    v.cmd_index = app->fv_report;
+    v.last_fv = app->secoc.last_fv[app->fv_report];
+    v.forged = (uint8_t)(app->count.cmds_forged > 255u ? 255u : app->count.cmds_forged);
+    v.stale = (uint8_t)(app->count.cmds_stale > 255u ? 255u : app->count.cmds_stale);
+    app->fv_report = (uint8_t)((app->fv_report + 1u) % HC_SECOC_N_IDS);
+    send(app, hc_can_pack_cmd_fv(&v, &f), &f);
 }
 
 static uint16_t sat16(uint32_t v)

@@ -19,7 +19,9 @@
  * keep CRC + counter only (firmware/glue/README.md says why).
  *
  * Sent: TORQUE once per step; HEARTBEAT every heartbeat_div steps (and from hc_app_idle when no
- * step ran for a heartbeat period); TELEM_POS/FORCE/COMP/COUNTERS every telem_div steps.
+ * step ran for a heartbeat period), each followed by one CMD_FV (the last accepted FV of one
+ * command ID, the IDs in turn, and the rejection counts: how an operator resynchronises);
+ * TELEM_POS/FORCE/COMP/COUNTERS every telem_div steps.
  */
 #ifndef HC_APP_H
 #define HC_APP_H
@@ -60,7 +62,7 @@ typedef struct hc_app_counters {
 
 /* Index of each transmitted message in hc_app.tx_seq */
 enum { HC_APP_TX_TORQUE, HC_APP_TX_HEARTBEAT, HC_APP_TX_POS, HC_APP_TX_FORCE, HC_APP_TX_COMP,
-       HC_APP_TX_COUNTERS, HC_APP_TX_N };
+       HC_APP_TX_COUNTERS, HC_APP_TX_CMD_FV, HC_APP_TX_N };
 
 typedef struct hc_app {
     hc_port port;

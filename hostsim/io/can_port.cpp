@@ -158,6 +158,20 @@ bool CanPort::handle(const hc_can_frame &f, uint8_t seq, hc::sim::TorqueAnswer *
         }
         return false;
     }
+    case HC_CAN_ID_CMD_FV: {
+        hc_msg_cmd_fv m;
+        if (hc_can_unpack_cmd_fv(&f, &m) == 0) {
+            ++tm_.cmd_fv_frames;
+            tm_.cmds_forged = m.forged;
+            tm_.cmds_stale = m.stale;
+            uint32_t &next = next_fv_[m.cmd_index];
+            if (m.last_fv != UINT32_MAX && (next <= m.last_fv || next - m.last_fv > 16u)) {
+                next = m.last_fv + 1u;
+                ++st_.fv_resyncs;
+            }
+        }
+        return false;
+    }
     case HC_CAN_ID_TELEM_POS: {
         hc_msg_telem_pos m;
         if (hc_can_unpack_telem_pos(&f, &m) == 0) {

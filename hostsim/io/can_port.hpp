@@ -26,6 +26,7 @@ struct PortStats {
     uint64_t torque_ok = 0;         // torque frames that answered their step in time
     uint64_t torque_stale = 0;      // valid torque frames echoing another step (late)
     uint64_t dropped = 0;           // frames the E2E checker refused
+    uint64_t fv_resyncs = 0;        // command FVs moved to a CMD_FV report's last_fv + 1
 };
 
 // Latest controller telemetry (CAN telemetry frames, divided rate).
@@ -36,12 +37,16 @@ struct ControllerTelemetry {
     double h_out_m_s2[2] = {0, 0};
     uint16_t loop_time_us = 0;
     uint8_t mode = 0, fault_code = 0;
+    uint64_t cmd_fv_frames = 0;     // CMD_FV reports seen
+    uint8_t cmds_forged = 0, cmds_stale = 0;  // the firmware's SecOC rejections (saturating)
 };
 
 class CanPort : public hc::sim::ControllerPort {
   public:
     // key: the operator-command key (HC_KEY_FILE); every command frame is signed with it
-    // (hc_can_secoc_sign), with per-ID freshness values starting at 1.
+    // (hc_can_secoc_sign), with per-ID freshness values starting at 1. Resynchronisation: a
+    // CMD_FV report whose last_fv is not behind us, or is more than the controller's window of
+    // 16 behind our next FV (a controller that restarted), moves our next FV to last_fv + 1.
     CanPort(hc_can_link *link, const std::array<uint8_t, 16> &key);
     ~CanPort();
     CanPort(const CanPort &) = delete;

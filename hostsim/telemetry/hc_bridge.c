@@ -165,6 +165,14 @@ static void decode(hc_bridge *b, const hc_can_frame *f, int64_t t_us, int *due)
         c->mode = (int8_t)m.mode;
         break;
     }
+    case HC_CAN_ID_CMD_FV: {
+        hc_msg_cmd_fv m;
+        if (hc_can_unpack_cmd_fv(f, &m) != 0) break;
+        c->cmd_fv_frames++;
+        c->cmds_forged = m.forged;
+        c->cmds_stale = m.stale;
+        break;
+    }
     case HC_CAN_ID_TELEM_POS: {
         hc_msg_telem_pos m;
         if (hc_can_unpack_telem_pos(f, &m) != 0) break;

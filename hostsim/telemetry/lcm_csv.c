@@ -68,6 +68,9 @@ static const column controller_cols[] = {
     COL(hinfcontact_controller_t, fault_code, K_I32, 1),
     COL(hinfcontact_controller_t, protocol_version, K_I32, 1),
     COL(hinfcontact_controller_t, uptime_s, K_F64, 1),
+    COL(hinfcontact_controller_t, cmd_fv_frames, K_I64, 1),
+    COL(hinfcontact_controller_t, cmds_forged, K_I32, 1),
+    COL(hinfcontact_controller_t, cmds_stale, K_I32, 1),
 };
 
 /* Field order as in hostsim/lcmtypes/bus_t.lcm. */

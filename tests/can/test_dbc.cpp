@@ -351,5 +351,5 @@ TEST(Dbc, DecodesGoldenFrames)
               "RUNNING");
     EXPECT_NEAR(dbc_decode(*tq.find("echo_seq"), ft), 5, 0);
     EXPECT_NEAR(dbc_decode(*hb.find("uptime"), fh), 123456789, 0);
-    EXPECT_NEAR(dbc_decode(*hb.find("protocol_version"), fh), HC_PROTOCOL_VERSION, 0);
+    EXPECT_NEAR(dbc_decode(*hb.find("protocol_version"), fh), 1, 0);  // the golden frame's byte 3
 }

@@ -244,7 +244,32 @@ static void test_golden_heartbeat(void **st)
     assert_int_equal(r.fault_code, 0x2A);
     assert_int_equal(r.protocol_version, 1);
     assert_int_equal(r.uptime_ms, 123456789u);
-    assert_int_equal(HC_PROTOCOL_VERSION, 1);
+    /* 2 since the operator commands are authenticated and CMD_FV exists */
+    assert_int_equal(HC_PROTOCOL_VERSION, 2);
+}
+
+static void test_golden_cmd_fv(void **st)
+{
+    /* seq 3, cmd_index 2 (CMD_Z_D): byte1 = 3 | 2 << 4 = 0x23; last_fv 0x12345678 at 16..47:
+     * 78 56 34 12; forged 10 = 0x0A at 48..55; stale 255 at 56..63. CRC-8/SAE-J1850 over
+     * 01 01 23 78 56 34 12 0A FF (bitwise, by hand in Python) = 0x84. */
+    hc_msg_cmd_fv v = { 3, 2, 0x12345678u, 10, 255 }, r;
+    hc_can_frame out, w = F("101#8423785634120AFF"), bad;
+    (void)st;
+    assert_int_equal(hc_can_pack_cmd_fv(&v, &out), 8);
+    assert_frame_eq(&w, &out);
+    assert_int_equal(hc_can_unpack_cmd_fv(&w, &r), 0);
+    assert_int_equal(r.seq, 3);
+    assert_int_equal(r.cmd_index, 2);
+    assert_int_equal(r.last_fv, 0x12345678u);
+    assert_int_equal(r.forged, 10);
+    assert_int_equal(r.stale, 255);
+    v.cmd_index = 5;                       /* only the five command IDs */
+    assert_int_equal(hc_can_pack_cmd_fv(&v, &out), -EINVAL);
+    bad = w;
+    bad.data[1] = 0x53;                    /* cmd_index 5 on the wire: out of range */
+    bad.data[0] = hc_can_frame_crc(&bad);
+    assert_int_equal(hc_can_unpack_cmd_fv(&bad, &r), -ERANGE);
 }
 
 static void test_golden_telemetry(void **st)
@@ -747,6 +772,7 @@ int main(void)
         cmocka_unit_test(test_golden_torque),
         cmocka_unit_test(test_golden_commands),
         cmocka_unit_test(test_golden_heartbeat),
+        cmocka_unit_test(test_golden_cmd_fv),
         cmocka_unit_test(test_golden_telemetry),
         cmocka_unit_test(test_unpack_errors_torque),
         cmocka_unit_test(test_unpack_errors_sensor),

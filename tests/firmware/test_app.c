@@ -269,9 +269,11 @@ static void test_heartbeat_and_telemetry(void **state)
             hc_app_idle(&app);   /* a heartbeat was sent less than 100 ms ago: nothing */
         }
     }
-    /* 200 steps: 2 heartbeats (every 100), 10 bursts of 4 telemetry frames (every 20) */
-    EXPECT_EQ(200 + 2 + 40, app.count.tx_frames);
+    /* 200 steps: 2 heartbeats (every 100) each with a CMD_FV, 10 bursts of 4 telemetry frames
+     * (every 20) */
+    EXPECT_EQ(200 + 2 * 2 + 40, app.count.tx_frames);
     EXPECT_EQ(2, count_tx(HC_CAN_ID_HEARTBEAT));
+    EXPECT_EQ(2, count_tx(HC_CAN_ID_CMD_FV));
     EXPECT_EQ(10, count_tx(HC_CAN_ID_TELEM_POS));
     EXPECT_EQ(10, count_tx(HC_CAN_ID_TELEM_COMP));
     EXPECT_EQ(0, app.count.tx_drops);
@@ -289,7 +291,7 @@ static void test_heartbeat_and_telemetry(void **state)
     const uint32_t before = app.count.tx_frames;
     fp.now_us += 100000;
     hc_app_idle(&app);
-    EXPECT_EQ(before + 1, app.count.tx_frames);
+    EXPECT_EQ(before + 2, app.count.tx_frames);
     hc_msg_heartbeat hb;
     assert_int_equal(0, hc_can_unpack_heartbeat(last_tx(HC_CAN_ID_HEARTBEAT), &hb));
     EXPECT_EQ(300, hb.uptime_ms);
@@ -509,6 +511,52 @@ static void test_secoc_floor(void **state)
     EXPECT_EQ(HC_CTRL_ARMED, app.ctrl.mode);
 }
 
+/* Resynchronisation of a restarted operator: the CMD_FV frames after the heartbeats report the
+ * last accepted FV of each command ID in turn (and the rejection counts); an operator that lost
+ * its counters sends last_fv + 1 and is accepted. */
+static void test_secoc_fv_report_resync(void **state)
+{
+    (void)state;
+    arm_once();                                           /* mode FV 1 */
+    for (int i = 0; i < 7; ++i) {                         /* z FVs 1..7 */
+        hc_can_frame z = zd_frame(1.0f);
+        sign_next(&z);
+        EXPECT_EQ(0, hc_app_rx(&app, &z));
+    }
+    hc_can_frame replay = zd_frame(1.0f);                 /* a stale one (FV 7 again) */
+    op_fv[HC_CAN_ID_CMD_Z_D - HC_CAN_ID_CMD_MODE] = 7;
+    sign_next(&replay);
+    EXPECT_EQ(-ESTALE, hc_app_rx(&app, &replay));
+    hc_msg_cmd_mode m = {2, HC_CMD_RUN};                  /* and a forged one */
+    hc_can_frame forged;
+    assert_true(hc_can_pack_cmd_mode(&m, &forged) > 0);
+    EXPECT_EQ(-EACCES, hc_app_rx(&app, &forged));
+    uint32_t seen[HC_SECOC_N_IDS];
+    for (unsigned i = 0; i < HC_SECOC_N_IDS; ++i) {       /* 5 heartbeats: every ID once */
+        fp.now_us += 100000;
+        hc_app_idle(&app);
+        const hc_can_frame *f = last_tx(HC_CAN_ID_CMD_FV);
+        assert_non_null(f);
+        hc_msg_cmd_fv v;
+        assert_int_equal(0, hc_can_unpack_cmd_fv(f, &v));
+        EXPECT_EQ(i, v.cmd_index);
+        EXPECT_EQ(1, v.forged);
+        EXPECT_EQ(1, v.stale);
+        seen[v.cmd_index] = v.last_fv;
+    }
+    EXPECT_EQ(1, seen[0]);
+    EXPECT_EQ(0, seen[HC_CAN_ID_CMD_X_D - HC_CAN_ID_CMD_MODE]);
+    EXPECT_EQ(7, seen[HC_CAN_ID_CMD_Z_D - HC_CAN_ID_CMD_MODE]);
+    /* the operator restarts with its counters lost: it resumes at the reported FV + 1 */
+    for (unsigned i = 0; i < HC_SECOC_N_IDS; ++i)
+        op_fv[i] = seen[i] + 1;
+    EXPECT_EQ(0, mode_cmd(HC_CMD_RUN));
+    EXPECT_EQ(HC_CTRL_RUNNING, app.ctrl.mode);
+    hc_can_frame z = zd_frame(1.2f);
+    EXPECT_EQ(8, sign_next(&z));
+    EXPECT_EQ(0, hc_app_rx(&app, &z));
+}
+
 static void test_init_rejects(void **state)
 {
     (void)state;
@@ -538,6 +586,7 @@ int main(void)
         cmocka_unit_test_setup(test_secoc_forged_rejected, setup),
         cmocka_unit_test_setup(test_secoc_replay_and_stale_rejected, setup),
         cmocka_unit_test_setup(test_secoc_floor, setup),
+        cmocka_unit_test_setup(test_secoc_fv_report_resync, setup),
         cmocka_unit_test_setup(test_init_rejects, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -185,10 +185,10 @@ static void controller_and_bus_columns(void **state)
     char *text = convert(HC_TELEM_CHANNEL_CONTROLLER, 0, &err);
     table t;
     parse(text, &t);
-    /* log_utime + 24: utime seq torque_frames torque_seq echo_seq tau x2 mode saturated fault
+    /* log_utime + 27: utime seq torque_frames torque_seq echo_seq tau x2 mode saturated fault
      * telemetry_frames x_e f_e comp_y x2 loop_time rx_errors overruns heartbeat_frames
-     * fault_code protocol_version uptime */
-    assert_int_equal(t.ncols, 25);
+     * fault_code protocol_version uptime cmd_fv_frames cmds_forged cmds_stale */
+    assert_int_equal(t.ncols, 28);
     assert_int_equal(t.nrows, 2);
     assert_string_equal(get(&t, 1, "echo_seq"), "15");
     assert_string_equal(get(&t, 1, "mode"), "3");

@@ -47,7 +47,8 @@ enum {
                       2 * 8 /* tau */ + 1 + 1 + 1 /* mode saturated fault */ +
                       8 /* telemetry_frames */ + 3 * 2 * 8 /* x_e f_e comp_y */ +
                       8 /* loop_time */ + 4 + 4 /* rx_errors overruns */ +
-                      8 /* heartbeat_frames */ + 4 + 4 /* fault_code version */ + 8 /* uptime */,
+                      8 /* heartbeat_frames */ + 4 + 4 /* fault_code version */ + 8 /* uptime */ +
+                      8 /* cmd_fv_frames */ + 4 + 4 /* cmds_forged cmds_stale */,
     BUS_SIZE = 8 + 2 * 8 + 8 /* window */ + 4 /* n_ids */ + 16 * 4 /* id */ +
                16 * 8 * 4 /* frames_per_s frames lost crc_errors */ + 3 * 8 /* bad late ovfl */ +
                8 /* load */ + 4 /* bitrate */
@@ -117,6 +118,8 @@ static void controller_round_trip(void **state)
     fill(&in.heartbeat_frames, 8, 3);
     in.fault_code = 9; in.protocol_version = 1;
     in.uptime_s = 3600.25;
+    fill(&in.cmd_fv_frames, 8, 4);
+    in.cmds_forged = 255; in.cmds_stale = -1;
 
     int size = hinfcontact_controller_t_encoded_size(&in);
     assert_int_equal(size, CONTROLLER_SIZE);

@@ -1,7 +1,7 @@
 /* fw_linux.c: the Linux (HIL) platform: the portable core and glue over a SocketCAN link.
  *
  *   fw-linux --if vcan0 [--lockstep | --realtime] [--period-us 1000] [--design NAME]
- *            [--auto-run] [--target X,Z,FX,FZ [--ramp-s S]] [--max-steps N]
+ *            [--auto-run] [--target X,Z,FX,FZ [--ramp-s S]] [--max-steps N] [--fv-floor N]
  *
  * Lockstep (default): one control step per complete sensor step (both sensor frames with the same
  * counter), answered at once by the torque frame echoing that counter. Deterministic; never
@@ -10,6 +10,8 @@
  * sample has arrived; SCHED_FIFO and mlockall when permitted (it says so when not); overruns
  * (a step finishing after its period) and late samples (more than one complete sample in one
  * period) are counted; 10 consecutive overruns latch HC_FAULT_OVERRUN.
+ * Operator commands are authenticated with the build-time key (hc_secoc_key.h); --fv-floor N
+ * makes command freshness values <= N stale from the start (default 0: fresh start).
  * SIGINT/SIGTERM end the loop; the counters are printed to stdout. Errors go to stderr with a
  * non-zero exit: a missing interface is "no CAN interface NAME".
  */

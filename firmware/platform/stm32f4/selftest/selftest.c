@@ -2,9 +2,12 @@
 #include "selftest.h"
 #include "selftest_internal.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdint.h>
 #include <string.h>
+
+#include "hc_can_secoc.h"
 
 #define LINE_MAX_CHARS 160
 
@@ -142,11 +145,68 @@ static void selftest_libm(void)
     st_value("libm.region", 0, s + c);
 }
 
+/* Operator-command authentication on the target (can/proto/hc_can_secoc.h): RFC 4493's
+ * example 2 MAC, then the cost of hc_can_secoc_verify per command: genuine (one CMAC, 16 fresh
+ * commands), forged (a flipped MAC bit: the CMAC of the candidate FV and of the one 16 back)
+ * and replayed (the last genuine frame again). */
+static void selftest_secoc(void)
+{
+    static const uint8_t key[16] = {0x2b, 0x7e, 0x15, 0x16, 0x28, 0xae, 0xd2, 0xa6,
+                                    0xab, 0xf7, 0x15, 0x88, 0x09, 0xcf, 0x4f, 0x3c};
+    static const uint8_t msg[16] = {0x6b, 0xc1, 0xbe, 0xe2, 0x2e, 0x40, 0x9f, 0x96,
+                                    0xe9, 0x3d, 0x7e, 0x11, 0x73, 0x93, 0x17, 0x2a};
+    static const uint8_t want[16] = {0x07, 0x0a, 0x16, 0xb4, 0x6b, 0x4d, 0x41, 0x44,
+                                     0xf7, 0x9b, 0xdd, 0x9d, 0xd0, 0x4a, 0x28, 0x7c};
+    static hc_cmac_key k;
+    static hc_can_secoc_rx rx;
+    uint8_t mac[16];
+    hc_st_region_name(HC_ST_REGION_CMAC_INIT, "secoc.cmac_init(once)");
+    hc_st_region_name(HC_ST_REGION_VERIFY_OK, "secoc.verify(genuine)");
+    hc_st_region_name(HC_ST_REGION_VERIFY_FORGED, "secoc.verify(forged)");
+    hc_st_region_name(HC_ST_REGION_VERIFY_REPLAY, "secoc.verify(replay)");
+    hc_probe(2u * HC_ST_REGION_CMAC_INIT);
+    hc_cmac_init(&k, key);
+    hc_probe(2u * HC_ST_REGION_CMAC_INIT + 1u);
+    hc_cmac(&k, msg, sizeof msg, mac);
+    st_check("secoc.rfc4493_example2", memcmp(mac, want, sizeof want) == 0,
+             "AES-CMAC(K, 16 bytes) differs from RFC 4493 section 4 example 2");
+    hc_can_secoc_rx_init(&rx);
+    hc_can_frame f = {HC_CAN_ID_CMD_MODE, HC_CAN_LEN_CMD, {0}};
+    int ok = 1;
+    for (uint32_t fv = 1; fv <= 16u; ++fv) {
+        hc_msg_cmd_mode m = {(uint8_t)(fv & 15u), HC_CMD_ARM};
+        ok &= hc_can_pack_cmd_mode(&m, &f) == HC_CAN_LEN_CMD;
+        ok &= hc_can_secoc_sign(&k, fv, &f) == HC_CAN_LEN_CMD;
+        hc_probe(2u * HC_ST_REGION_VERIFY_OK);
+        const int rc = hc_can_secoc_verify(&k, &rx, &f, NULL);
+        hc_probe(2u * HC_ST_REGION_VERIFY_OK + 1u);
+        ok &= rc == 0;
+    }
+    st_check("secoc.genuine_accepted", ok && rx.last_fv[0] == 16u, "a genuine command refused");
+    ok = 1;
+    for (unsigned i = 0; i < 16u; ++i) {
+        hc_can_frame g = f;
+        g.data[5 + i % 3u] ^= (uint8_t)(1u << (i % 8u));
+        hc_probe(2u * HC_ST_REGION_VERIFY_FORGED);
+        const int rc = hc_can_secoc_verify(&k, &rx, &g, NULL);
+        hc_probe(2u * HC_ST_REGION_VERIFY_FORGED + 1u);
+        ok &= rc == -EACCES;
+        hc_probe(2u * HC_ST_REGION_VERIFY_REPLAY);
+        const int rr = hc_can_secoc_verify(&k, &rx, &f, NULL);
+        hc_probe(2u * HC_ST_REGION_VERIFY_REPLAY + 1u);
+        ok &= rr == -ESTALE;
+    }
+    st_check("secoc.forged_and_replayed_refused", ok && rx.last_fv[0] == 16u,
+             "a forged or replayed command accepted");
+    hc_cmac_wipe(&k);
+}
+
 int hc_selftest_run(void)
 {
     g_failures = 0;
     hc_st_info("hinfcontact selftest v1");
     selftest_libm();
+    selftest_secoc();
     hc_selftest_core();
     hc_st_uint("selftest.failures", (unsigned long)g_failures);
     return g_failures;

@@ -29,6 +29,10 @@ enum hc_selftest_region {
     HC_ST_REGION_UNPACK = 8,      /* can/proto: the step's two sensor frames */
     HC_ST_REGION_PACK = 9,        /* can/proto: the torque frame */
     HC_ST_REGION_FULL = 10,       /* unpack + hc_ctrl_step + pack: the whole step */
+    HC_ST_REGION_CMAC_INIT = 11,  /* hc_cmac_init: AES key schedule + CMAC subkeys (once) */
+    HC_ST_REGION_VERIFY_OK = 12,  /* hc_can_secoc_verify of a genuine command (1 CMAC) */
+    HC_ST_REGION_VERIFY_FORGED = 13, /* ... of a forged one (MAC wrong: 2 CMACs) */
+    HC_ST_REGION_VERIFY_REPLAY = 14, /* ... of a replayed one (2 CMACs, the 2nd matches) */
     HC_ST_REGION_COUNT = 16
 };
 
