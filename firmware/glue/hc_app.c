@@ -23,6 +23,7 @@ void hc_app_config_default(hc_app_config *cfg, const hc_design *design)
     cfg->telem_div = 20;
     cfg->secoc_key = NULL;
     cfg->secoc_fv_floor = 0;
+    cfg->max_cmd_failures_per_ms = 2;
 }
 
 int hc_app_init(hc_app *app, const hc_app_config *cfg, const hc_port *port)
@@ -41,6 +42,9 @@ int hc_app_init(hc_app *app, const hc_app_config *cfg, const hc_port *port)
     for (unsigned i = 0; i < HC_SECOC_N_IDS; ++i)
         app->secoc.last_fv[i] = cfg->secoc_fv_floor;
     app->fv_report = 0;
+    app->max_cmd_failures_per_ms = cfg->max_cmd_failures_per_ms;
+    app->cmd_failures = 0;
+    app->cmd_window_us = port->time_us(port->ctx);
     app->heartbeat_div = cfg->heartbeat_div;
     app->telem_div = cfg->telem_div;
     app->have_s1 = app->have_s2 = 0;
@@ -97,6 +101,32 @@ static int command_result(hc_app *app, int rc)
     return rc < 0 ? rc : 0;
 }
 
+/* hc_can_secoc_verify with a CPU bound: a failed verification costs two AES blocks (about 8900
+ * instructions on the M4F, firmware/glue/README.md), so at most max_cmd_failures_per_ms of them
+ * run per millisecond; past that, command frames are dropped unverified until the next one. */
+static int verify_command(hc_app *app, const hc_can_frame *f)
+{
+    if (app->max_cmd_failures_per_ms != 0) {
+        const uint64_t now = app->port.time_us(app->port.ctx);
+        if (now - app->cmd_window_us >= 1000u) {
+            app->cmd_window_us = now;
+            app->cmd_failures = 0;
+        }
+        if (app->cmd_failures >= app->max_cmd_failures_per_ms) {
+            app->count.cmds_throttled++;
+            return -EBUSY;
+        }
+    }
+    const int rc = hc_can_secoc_verify(&app->cmac, &app->secoc, f, NULL);
+    if (rc == -EACCES)
+        app->count.cmds_forged++;
+    else if (rc == -ESTALE)
+        app->count.cmds_stale++;
+    if (rc < 0 && app->cmd_failures < 0xffffu)
+        app->cmd_failures++;
+    return rc;
+}
+
 int hc_app_rx(hc_app *app, const hc_can_frame *f)
 {
     app->count.rx_frames++;
@@ -119,11 +149,7 @@ int hc_app_rx(hc_app *app, const hc_can_frame *f)
         rc = hc_can_e2e_check_data(&app->e2e, f);
         if (rc < 0)
             break;
-        rc = hc_can_secoc_verify(&app->cmac, &app->secoc, f, NULL);
-        if (rc == -EACCES)
-            app->count.cmds_forged++;
-        else if (rc == -ESTALE)
-            app->count.cmds_stale++;
+        rc = verify_command(app, f);
         break;
     default:
         app->count.rx_dropped++;

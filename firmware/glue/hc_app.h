@@ -44,6 +44,11 @@ typedef struct hc_app_config {
     uint32_t secoc_fv_floor;  /* every command FV <= this is stale from the start; 0 (default)
                                  is the fresh-start rule: the first command of each ID may carry
                                  FV 1..16. See firmware/glue/README.md, "Resynchronisation". */
+    uint16_t max_cmd_failures_per_ms; /* failed verifications (forged or stale, two AES blocks
+                                 each) allowed per millisecond; further command frames in that
+                                 millisecond are dropped unverified (-EBUSY, cmds_throttled), so
+                                 a flood of forged commands costs a bounded CPU share. Default 2;
+                                 0: no limit. Genuine commands never use up the budget. */
 } hc_app_config;
 
 typedef struct hc_app_counters {
@@ -54,6 +59,7 @@ typedef struct hc_app_counters {
     uint32_t cmds_rejected;   /* refused by the core (mode or range) */
     uint32_t cmds_forged;     /* failed the MAC (-EACCES): wrong key, tampered, lost sync */
     uint32_t cmds_stale;      /* authentic but not fresh (-ESTALE): replayed or old FV */
+    uint32_t cmds_throttled;  /* dropped unverified (-EBUSY): failure budget of the ms used */
     uint32_t tx_frames;
     uint32_t tx_drops;        /* port->can_send failed */
     uint32_t overruns;        /* reported by the platform */
@@ -71,6 +77,9 @@ typedef struct hc_app {
     hc_cmac_key cmac;          /* CMAC subkeys of the command key */
     hc_can_secoc_rx secoc;     /* last accepted FV per command ID */
     uint8_t fv_report;         /* command index of the next CMD_FV frame */
+    uint16_t max_cmd_failures_per_ms;
+    uint16_t cmd_failures;     /* failed verifications in the window starting at cmd_window_us */
+    uint64_t cmd_window_us;
     uint16_t heartbeat_div, telem_div;
     hc_can_frame s1, s2;
     uint8_t have_s1, have_s2;
@@ -93,7 +102,8 @@ int hc_app_init(hc_app *app, const hc_app_config *cfg, const hc_port *port);
 /* One received frame. 1: a complete sensor sample is now ready (hc_app_sample_ready); 0: taken
  * (command, setpoint, or half a sample); < 0: dropped (the E2E/unpack errno, -ENOMSG for an ID
  * the controller does not receive, -EACCES for a command whose MAC fails, -ESTALE for an
- * authentic command that is not fresh, or the core's refusal of a command). */
+ * authentic command that is not fresh, -EBUSY for a command dropped unverified because this
+ * millisecond's budget of failed verifications is used up, or the core's refusal). */
 int hc_app_rx(hc_app *app, const hc_can_frame *f);
 
 int hc_app_sample_ready(const hc_app *app);

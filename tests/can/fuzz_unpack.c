@@ -120,6 +120,22 @@ int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n)
         }
     }
     {
+        hc_msg_cmd_fv m;
+        r = hc_can_unpack_cmd_fv(&f, &m);
+        if (r == 0 && (hc_can_pack_cmd_fv(&m, &out[0]) != f.len || (same(&f, &out[0]), 0))) {
+            abort();
+        }
+    }
+    /* the authenticated commands' data check agrees with the stateless validation */
+    {
+        hc_can_e2e_rx drx;
+        hc_can_e2e_init(&drx);
+        r = hc_can_e2e_check_data(&drx, &f);
+        if (r != hc_can_validate(&f, NULL)) {
+            abort();
+        }
+    }
+    {
         hc_msg_cmd_mode m;
         r = hc_can_unpack_cmd_mode(&f, &m);
         /* the MAC bits are not part of the plain message */

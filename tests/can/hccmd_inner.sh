@@ -48,9 +48,9 @@ kill -TERM "$fw"
 wait "$fw"
 fwrc=$?
 expect_eq "fw-linux ends cleanly on SIGTERM" 0 "$fwrc"
-line=$(grep -o 'cmds [0-9]* cmds_rejected [0-9]* cmds_forged [0-9]* cmds_stale [0-9]*' "$tmp/fw.out")
+line=$(grep -o 'cmds [0-9]* cmds_rejected [0-9]* cmds_forged [0-9]* cmds_stale [0-9]* cmds_throttled [0-9]*' "$tmp/fw.out")
 expect_eq "fw-linux: 3 accepted, 2 forged (wrong key, out of window), 2 stale (replay, old FV)" \
-  "cmds 3 cmds_rejected 0 cmds_forged 2 cmds_stale 2" "$line"
+  "cmds 3 cmds_rejected 0 cmds_forged 2 cmds_stale 2 cmds_throttled 0" "$line"
 check "fw-linux: the rejected commands left it DISABLED without a fault" grep -q '^fw-linux: mode 0 fault 0' "$tmp/fw.out"
 
 # errors: clear messages, non-zero exits, the key never printed

@@ -376,6 +376,7 @@ static void test_secoc_genuine_accepted(void **state)
 /* Every rejection: the frame's errno, the counter it lands in, nothing else changed. */
 static void expect_rejected(const hc_can_frame *f, int err, const char *what)
 {
+    fp.now_us += 1000;   /* a new millisecond: the failure budget (2 per ms) is not what is tested */
     const hc_app_counters c0 = app.count;
     snapshot();
     const int rc = hc_app_rx(&app, f);
@@ -507,8 +508,55 @@ static void test_secoc_floor(void **state)
     assert_true(hc_app_rx(&app, &f) < 0);
     EXPECT_EQ(HC_CTRL_DISABLED, app.ctrl.mode);
     op_fv[0] = 1001;
+    fp.now_us += 1000;                                    /* a fresh failure budget */
     EXPECT_EQ(0, mode_cmd(HC_CMD_ARM));
     EXPECT_EQ(HC_CTRL_ARMED, app.ctrl.mode);
+}
+
+/* A flood of forged commands: at most 2 failed verifications per millisecond; the rest of that
+ * millisecond's command frames are dropped unverified (-EBUSY), a genuine one included, and
+ * counted; the next millisecond verifies again. Genuine commands do not use the budget. */
+static void test_secoc_flood_throttled(void **state)
+{
+    (void)state;
+    feed(0);
+    hc_app_step(&app);
+    fp.now_us += 5000;
+    hc_msg_cmd_mode m = {1, HC_CMD_ARM};
+    hc_can_frame forged;
+    assert_true(hc_can_pack_cmd_mode(&m, &forged) > 0);
+    for (int i = 0; i < 4; ++i) {                         /* genuine ones: no budget used */
+        hc_can_frame z = zd_frame(1.0f);
+        sign_next(&z);
+        EXPECT_EQ(0, hc_app_rx(&app, &z));
+    }
+    snapshot();
+    EXPECT_EQ(-EACCES, hc_app_rx(&app, &forged));
+    EXPECT_EQ(-EACCES, hc_app_rx(&app, &forged));
+    for (int i = 0; i < 100; ++i)
+        EXPECT_EQ(-EBUSY, hc_app_rx(&app, &forged));
+    const hc_can_frame good = mode_frame(HC_CMD_ARM);
+    EXPECT_EQ(-EBUSY, hc_app_rx(&app, &good));            /* the flood denies service... */
+    assert_unchanged("a throttled flood");
+    EXPECT_EQ(2, app.count.cmds_forged);
+    EXPECT_EQ(101, app.count.cmds_throttled);
+    EXPECT_EQ(2 + 101, app.count.rx_dropped);
+    fp.now_us += 999;                                     /* still the same millisecond */
+    EXPECT_EQ(-EBUSY, hc_app_rx(&app, &good));
+    fp.now_us += 1;                                       /* ...for the rest of that millisecond */
+    EXPECT_EQ(0, hc_app_rx(&app, &good));
+    EXPECT_EQ(HC_CTRL_ARMED, app.ctrl.mode);
+    /* 0 = no limit */
+    hc_app_config cfg;
+    hc_app_config_default(&cfg, &td.d);
+    EXPECT_EQ(2, cfg.max_cmd_failures_per_ms);
+    cfg.secoc_key = test_key;
+    cfg.max_cmd_failures_per_ms = 0;
+    const hc_port port = {&fp, fake_send, fake_time, fake_panic};
+    assert_int_equal(0, hc_app_init(&app, &cfg, &port));
+    for (int i = 0; i < 50; ++i)
+        EXPECT_EQ(-EACCES, hc_app_rx(&app, &forged));
+    EXPECT_EQ(0, app.count.cmds_throttled);
 }
 
 /* Resynchronisation of a restarted operator: the CMD_FV frames after the heartbeats report the
@@ -587,6 +635,7 @@ int main(void)
         cmocka_unit_test_setup(test_secoc_replay_and_stale_rejected, setup),
         cmocka_unit_test_setup(test_secoc_floor, setup),
         cmocka_unit_test_setup(test_secoc_fv_report_resync, setup),
+        cmocka_unit_test_setup(test_secoc_flood_throttled, setup),
         cmocka_unit_test_setup(test_init_rejects, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
