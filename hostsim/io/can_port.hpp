@@ -63,6 +63,17 @@ class CanPort : public hc::sim::ControllerPort {
     // Sends a mode command (hc_mode_cmd).
     void send_mode(uint8_t cmd);
 
+    // Attacks on the operator commands, for fault injection (the firmware must refuse and count
+    // each one, firmware/glue/README.md). None of them moves this port's own FVs.
+    // A mode command signed with a wrong key (every key byte inverted) at the next FV: -EACCES.
+    void send_forged_mode(uint8_t cmd);
+    // The last command frame this port sent, re-sent unchanged: -ESTALE once it was accepted.
+    // Throws when no command was sent yet.
+    void replay_last_command();
+    // A mode command correctly signed with the FV of the last CMD_MODE sent (already used):
+    // -ESTALE. Throws when no mode command was sent yet.
+    void send_stale_mode(uint8_t cmd);
+
     const PortStats &stats() const { return st_; }
     const hc_can_e2e_rx &e2e() const { return rx_; }
     const ControllerTelemetry &telemetry() const { return tm_; }
@@ -73,6 +84,9 @@ class CanPort : public hc::sim::ControllerPort {
     PortStats st_;
     ControllerTelemetry tm_;
     hc_cmac_key key_;
+    hc_cmac_key wrong_key_;   // the key with every byte inverted (send_forged_mode)
+    hc_can_frame last_cmd_{};
+    bool have_last_cmd_ = false;
     uint32_t next_fv_[HC_SECOC_N_IDS] = {1, 1, 1, 1, 1};  // mode, x, z, fx, fz
     void send(const hc_can_frame &f);
     // The next FV of a command ID, advanced; its low 4 bits are the frame counter.
