@@ -99,9 +99,13 @@ void hc_ctrl_report_fault(hc_ctrl *c, hc_fault_code code)
 /* Value checks of one sample; HC_FAULT_NONE when it may be used. */
 static int check_values(const hc_ctrl_config *cfg, const hc_ctrl_input *in)
 {
+    /* all six finite <=> the sum of v - v (+0 when finite, NaN for inf/NaN) is 0 */
+    float z = 0.0f;
     for (int i = 0; i < 2; ++i)
-        if (!isfinite(in->q_rad[i]) || !isfinite(in->qd_rad_s[i]) || !isfinite(in->f_n[i]))
-            return HC_FAULT_SENSOR_NONFINITE;
+        z += (in->q_rad[i] - in->q_rad[i]) + (in->qd_rad_s[i] - in->qd_rad_s[i]) +
+             (in->f_n[i] - in->f_n[i]);
+    if (!(z == 0.0f))
+        return HC_FAULT_SENSOR_NONFINITE;
     for (int i = 0; i < 2; ++i)
         if (in->q_rad[i] < cfg->q_min_rad[i] || in->q_rad[i] > cfg->q_max_rad[i])
             return HC_FAULT_Q_RANGE;
@@ -111,7 +115,9 @@ static int check_values(const hc_ctrl_config *cfg, const hc_ctrl_input *in)
     for (int i = 0; i < 2; ++i)
         if (fabsf(in->f_n[i]) > cfg->f_max_n)
             return HC_FAULT_F_RANGE;
-    if (fabsf(sinf(in->q_rad[1])) < cfg->sin_q2_min)
+    float s2, c2;
+    hc_sincosf(in->q_rad[1], &s2, &c2);
+    if (fabsf(s2) < cfg->sin_q2_min)
         return HC_FAULT_SINGULAR;
     return HC_FAULT_NONE;
 }
@@ -267,20 +273,25 @@ void hc_ctrl_step(hc_ctrl *c, const hc_ctrl_input *in, hc_ctrl_output *out)
     if (held)
         c->count.held++;
 
-    for (int i = 0; i < 2; ++i) {
-        out->tau_nm[i] = 0.0f;
-        out->x_m[i] = out->x_d_m[i] = out->f_d_n[i] = out->y[i] = 0.0f;
-        out->f_n[i] = c->f_n[i];
-    }
     out->echo_seq = c->last_seq;
     out->held = (uint8_t)held;
 
+    int ran = 0;   /* law() wrote every output field (it writes none when it fails) */
     if (c->mode == HC_CTRL_RUNNING) {
         if (law(c, out, &sat) < 0) {
             hc_comp_reset(&c->comp);
             latch(c, HC_FAULT_OUTPUT_NONFINITE);
             c->last_violation = HC_FAULT_OUTPUT_NONFINITE;
             sat = 0;
+        } else {
+            ran = 1;
+        }
+    }
+    if (!ran) {
+        for (int i = 0; i < 2; ++i) {
+            out->tau_nm[i] = 0.0f;
+            out->x_m[i] = out->x_d_m[i] = out->f_d_n[i] = out->y[i] = 0.0f;
+            out->f_n[i] = c->f_n[i];
         }
     }
     if (c->mode == HC_CTRL_ARMED || c->mode == HC_CTRL_FAULT)
