@@ -26,6 +26,7 @@ struct PortStats {
     uint64_t torque_ok = 0;         // torque frames that answered their step in time
     uint64_t torque_stale = 0;      // valid torque frames echoing another step (late)
     uint64_t dropped = 0;           // frames the E2E checker refused
+    uint64_t fv_resyncs = 0;        // command FVs moved to a CMD_FV report's last_fv + 1
 };
 
 // Latest controller telemetry (CAN telemetry frames, divided rate).
@@ -36,12 +37,16 @@ struct ControllerTelemetry {
     double h_out_m_s2[2] = {0, 0};
     uint16_t loop_time_us = 0;
     uint8_t mode = 0, fault_code = 0;
+    uint64_t cmd_fv_frames = 0;     // CMD_FV reports seen
+    uint8_t cmds_forged = 0, cmds_stale = 0;  // the firmware's SecOC rejections (saturating)
 };
 
 class CanPort : public hc::sim::ControllerPort {
   public:
     // key: the operator-command key (HC_KEY_FILE); every command frame is signed with it
-    // (hc_can_secoc_sign), with per-ID freshness values starting at 1.
+    // (hc_can_secoc_sign), with per-ID freshness values starting at 1. Resynchronisation: a
+    // CMD_FV report whose last_fv is not behind us, or is more than the controller's window of
+    // 16 behind our next FV (a controller that restarted), moves our next FV to last_fv + 1.
     CanPort(hc_can_link *link, const std::array<uint8_t, 16> &key);
     ~CanPort();
     CanPort(const CanPort &) = delete;
@@ -58,6 +63,17 @@ class CanPort : public hc::sim::ControllerPort {
     // Sends a mode command (hc_mode_cmd).
     void send_mode(uint8_t cmd);
 
+    // Attacks on the operator commands, for fault injection (the firmware must refuse and count
+    // each one, firmware/glue/README.md). None of them moves this port's own FVs.
+    // A mode command signed with a wrong key (every key byte inverted) at the next FV: -EACCES.
+    void send_forged_mode(uint8_t cmd);
+    // The last command frame this port sent, re-sent unchanged: -ESTALE once it was accepted.
+    // Throws when no command was sent yet.
+    void replay_last_command();
+    // A mode command correctly signed with the FV of the last CMD_MODE sent (already used):
+    // -ESTALE. Throws when no mode command was sent yet.
+    void send_stale_mode(uint8_t cmd);
+
     const PortStats &stats() const { return st_; }
     const hc_can_e2e_rx &e2e() const { return rx_; }
     const ControllerTelemetry &telemetry() const { return tm_; }
@@ -68,6 +84,9 @@ class CanPort : public hc::sim::ControllerPort {
     PortStats st_;
     ControllerTelemetry tm_;
     hc_cmac_key key_;
+    hc_cmac_key wrong_key_;   // the key with every byte inverted (send_forged_mode)
+    hc_can_frame last_cmd_{};
+    bool have_last_cmd_ = false;
     uint32_t next_fv_[HC_SECOC_N_IDS] = {1, 1, 1, 1, 1};  // mode, x, z, fx, fz
     void send(const hc_can_frame &f);
     // The next FV of a command ID, advanced; its low 4 bits are the frame counter.

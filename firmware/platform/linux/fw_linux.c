@@ -1,7 +1,7 @@
 /* fw_linux.c: the Linux (HIL) platform: the portable core and glue over a SocketCAN link.
  *
  *   fw-linux --if vcan0 [--lockstep | --realtime] [--period-us 1000] [--design NAME]
- *            [--auto-run] [--target X,Z,FX,FZ [--ramp-s S]] [--max-steps N]
+ *            [--auto-run] [--target X,Z,FX,FZ [--ramp-s S]] [--max-steps N] [--fv-floor N]
  *
  * Lockstep (default): one control step per complete sensor step (both sensor frames with the same
  * counter), answered at once by the torque frame echoing that counter. Deterministic; never
@@ -14,6 +14,8 @@
  * wake-up times w_k, the wake lateness w_k - deadline_k, and the compute time (sample read
  * to torque sent), each p50/p99/max in us:
  *   fw-linux: timing period_err_us p50 A p99 B max C wake_late_us p50 ... compute_us ... n N
+ * Operator commands are authenticated with the build-time key (hc_secoc_key.h); --fv-floor N
+ * makes command freshness values <= N stale from the start (default 0: fresh start).
  * SIGINT/SIGTERM end the loop; the counters are printed to stdout. Errors go to stderr with a
  * non-zero exit: a missing interface is "no CAN interface NAME".
  */
@@ -370,9 +372,9 @@ static void print_counters(const hc_app *app, const hc_can_link *link)
            c->steps, a->samples, c->missed, c->held, c->saturated, c->faults);
     printf("fw-linux: rx %" PRIu32 " rx_dropped %" PRIu32 " e2e_errors %" PRIu32
            " cmds %" PRIu32 " cmds_rejected %" PRIu32 " cmds_forged %" PRIu32
-           " cmds_stale %" PRIu32 "\n",
+           " cmds_stale %" PRIu32 " cmds_throttled %" PRIu32 "\n",
            a->rx_frames, a->rx_dropped, hc_can_e2e_total_errors(&app->e2e), a->cmds, c->rejected,
-           a->cmds_forged, a->cmds_stale);
+           a->cmds_forged, a->cmds_stale, a->cmds_throttled);
     printf("fw-linux: tx %" PRIu32 " tx_drops %" PRIu32 " overruns %" PRIu32 " late %" PRIu32
            " kernel_rx_drops %" PRIu64 "\n",
            a->tx_frames, a->tx_drops, a->overruns, a->late, link->stats.rx_kernel_drops);
