@@ -148,12 +148,21 @@ static int from_if(run *r, const char *ifname)
             fprintf(stderr, "can2lcm: %s: cannot open: %s\n", ifname, strerror(-rc));
         return rc;
     }
-    /* A deeper receive queue than the default ~200 KiB: a busy host (or a VM) must not drop
-     * frames the kernel already has; drops still show as rx_overflow (SO_RXQ_OVFL). */
-    int rcvbuf = 4 << 20;
-    if (setsockopt(hc_can_link_fd(&link), SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf) != 0)
+    /* A deeper receive queue than the default ~200 KiB (about 250 CAN frames: each costs a
+     * whole socket buffer): a busy host (or a VM) must not drop frames the kernel already has
+     * while this thread writes the log; drops still show as rx_overflow (SO_RXQ_OVFL).
+     * SO_RCVBUF is capped at net.core.rmem_max (212992 by default), so as root (CAP_NET_ADMIN)
+     * SO_RCVBUFFORCE sets the 4 MiB regardless; otherwise the capped value stays. */
+    int rcvbuf = 4 << 20, fd = hc_can_link_fd(&link);
+    if (setsockopt(fd, SOL_SOCKET, SO_RCVBUFFORCE, &rcvbuf, sizeof rcvbuf) != 0 &&
+        setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof rcvbuf) != 0)
         fprintf(stderr, "can2lcm: %s: SO_RCVBUF: %s (keeping the default)\n", ifname,
                 strerror(errno));
+    int got = 0;
+    socklen_t glen = sizeof got;
+    if (getsockopt(fd, SOL_SOCKET, SO_RCVBUF, &got, &glen) == 0 && got < rcvbuf)
+        fprintf(stderr, "can2lcm: %s: receive buffer %d bytes (net.core.rmem_max caps it; as "
+                        "root it would be %d)\n", ifname, got, 2 * rcvbuf);
     fprintf(stderr, "can2lcm: reading %s\n", ifname);
     while (!stop) {
         hc_can_frame f;
