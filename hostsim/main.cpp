@@ -143,13 +143,17 @@ int run(const Args &a) {
     uint64_t logged = 0;
     // Drains what is queued, waiting at most linger_ms in all for frames still on their way
     // (bounded: the controller keeps sending heartbeats while idle).
+    // drain(0) (every step): what is queued, but at most 256 frames, so a controller that keeps
+    // sending faster than this host logs (realtime on a slow host) cannot hold the loop here; the
+    // socket keeps the rest for the next step. drain(ms) (the end): until ms have passed.
     auto drain = [&](int linger_ms) {
         if (!logging) return;
         const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(linger_ms);
         hc_can_frame f;
         int64_t t_ns;
-        for (;;) {
+        for (int n = 0; linger_ms > 0 || n < 256; ++n) {
             const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now()).count();
+            if (linger_ms > 0 && left <= 0) break;
             if (hc_can_link_recv(&logl, &f, &t_ns, left > 0 ? static_cast<int>(left) : 0) != 1) break;
             hc_candump_write(&blog, t_ns, &f);
             ++logged;
