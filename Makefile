@@ -10,6 +10,7 @@
 #   SCENARIO HIL scenario that `make hil` runs                           [paper_contact]
 #   VM_ACCEL QEMU accelerator for the vcan runner's VM (tcg; kvm hangs here) [tcg]
 #   CC, CXX  host compilers                                              [gcc, g++]
+#   SANITIZE 1 builds host code with ASan + UBSan (use with its own BUILD, tests/sanitize.mk) [0]
 #
 # Targets: see `make help`.
 
@@ -47,9 +48,16 @@ CSTD     := -std=c99 -pedantic
 CXXSTD   := -std=c++17
 DEPFLAGS  = -MMD -MP
 OPT      ?= -O2 -g
-CFLAGS   := $(CSTD) $(OPT) $(WARN) $(DEPFLAGS) -ffunction-sections -fdata-sections
-CXXFLAGS := $(CXXSTD) $(OPT) -Wall -Wextra -Werror -Wshadow $(DEPFLAGS)
-LDFLAGS  := -Wl,--gc-sections
+# SANITIZE=1: every host object and link gets ASan + UBSan, at -O1 (Eigen-heavy codegen tests);
+# `make test` drives it in a separate tree through tests/sanitize.mk.
+SANITIZE ?= 0
+ifeq ($(SANITIZE),1)
+  SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+  OPT := -O1 -g
+endif
+CFLAGS   := $(CSTD) $(OPT) $(WARN) $(DEPFLAGS) -ffunction-sections -fdata-sections $(SAN_FLAGS)
+CXXFLAGS := $(CXXSTD) $(OPT) -Wall -Wextra -Werror -Wshadow $(DEPFLAGS) $(SAN_FLAGS)
+LDFLAGS  := -Wl,--gc-sections $(SAN_FLAGS)
 
 BIN := $(BUILD)/bin
 

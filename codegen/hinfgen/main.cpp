@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         hc::Report report;
         const hc::Spec spec = hc::parse_spec(spec_path);
+        if (!no_impl) hc::check_implementation_scope(spec);  // before synthesis, not after it
         if (out_dir.empty() && out_root.empty()) throw std::runtime_error("one of --out DIR or --out-root ROOT is required");
         if (out_dir.empty()) out_dir = out_root + "/" + spec.name;
         std::filesystem::create_directories(out_dir);

@@ -1,11 +1,16 @@
-// spec.cpp: TOML spec parsing with toml++; see spec.hpp for the schema and the error format.
+// spec.cpp: TOML spec parsing with toml++; see spec.hpp for the schema, the validation and the
+// error format.
 #include "spec.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <toml++/toml.h>
+
+#include "model_matching.hpp"
 
 namespace hc {
 
@@ -17,14 +22,46 @@ bool TransferFunction::is_zero() const {
 
 namespace {
 
+constexpr int kMaxAxes = 6;  // a manipulator's Cartesian space has at most 6 axes
+
+std::string fmt(double v) {
+    std::ostringstream s;
+    s.precision(6);
+    s << v;
+    return s.str();
+}
+
+// Roots of a polynomial (descending powers, leading coefficient nonzero, all finite) from its
+// companion matrix; false when they cannot be computed (non-finite companion, no convergence).
+bool poly_roots(const std::vector<double>& p, std::vector<cplx>& roots) {
+    roots.clear();
+    const size_t deg = p.size() - 1;
+    if (deg == 0) return true;
+    Mat Cm = Mat::Zero(static_cast<long>(deg), static_cast<long>(deg));
+    for (size_t k = 0; k < deg; ++k) Cm(0, static_cast<long>(k)) = -p[k + 1] / p[0];
+    for (size_t k = 1; k < deg; ++k) Cm(static_cast<long>(k), static_cast<long>(k - 1)) = 1.0;
+    if (!Cm.allFinite()) return false;
+    Eigen::EigenSolver<Mat> es(Cm, false);
+    if (es.info() != Eigen::Success) return false;
+    for (long k = 0; k < es.eigenvalues().size(); ++k) roots.push_back(es.eigenvalues()(k));
+    return true;
+}
+
+std::string root_str(const cplx& r) {
+    std::ostringstream m;
+    m << r.real() << (r.imag() >= 0 ? "+" : "") << r.imag() << "i";
+    return m.str();
+}
+
 class Reader {
   public:
-    Reader(const toml::table& root, std::string path) : root_(root), path_(std::move(path)) {}
+    Reader(const toml::table& root, std::string path, Spec& spec) : root_(root), path_(std::move(path)), spec_(spec) {}
 
-    [[noreturn]] void fail(const toml::node* at, const std::string& key, const std::string& what) const {
+    [[noreturn]] void fail(const toml::node* at, const std::string& key, const std::string& what,
+                           const std::string& kind) const {
         std::ostringstream m;
         m << path_ << ":" << (at ? at->source().begin.line : 1) << ": key '" << key << "': " << what;
-        throw SpecError(m.str());
+        throw SpecError(m.str(), kind);
     }
 
     static std::string type_name(const toml::node& n) {
@@ -39,13 +76,29 @@ class Reader {
         }
     }
 
+    // Every key of t must be in known (typos are errors, never silently ignored).
+    void known_keys(const toml::table& t, const std::string& tname, std::initializer_list<const char*> known) const {
+        for (auto&& [k, v] : t) {
+            const std::string key(k.str());
+            if (std::find_if(known.begin(), known.end(), [&](const char* c) { return key == c; }) == known.end()) {
+                std::string list;
+                for (const char* c : known) list += std::string(list.empty() ? "" : ", ") + c;
+                fail(&v, tname.empty() ? key : tname + "." + key,
+                     "unknown key (known " + (tname.empty() ? std::string("at the top level") : "in [" + tname + "]") +
+                         ": " + list + ")",
+                     "unknown_key");
+            }
+        }
+    }
+
     const toml::table* table(const std::string& name, bool required) const {
         const toml::node* n = root_.get(name);
         if (!n) {
-            if (required) fail(nullptr, name, "missing table [" + name + "]");
+            if (required) fail(nullptr, name, "missing table [" + name + "]", "missing_key");
             return nullptr;
         }
-        if (!n->is_table()) fail(n, name, "expected a table, got " + type_name(*n));
+        if (!n->is_table()) fail(n, name, "expected a table, got " + type_name(*n), "wrong_type");
+        spec_.key_lines[name] = static_cast<int>(n->source().begin.line);
         return n->as_table();
     }
 
@@ -53,32 +106,35 @@ class Reader {
                           const std::string& expect) const {
         const std::string full = tname.empty() ? key : tname + "." + key;
         const toml::node* n = t ? t->get(key) : nullptr;
-        if (!n && required) fail(t, full, "missing, expected " + expect);
+        if (!n && required) fail(t, full, "missing, expected " + expect, "missing_key");
+        if (n) spec_.key_lines[full] = static_cast<int>(n->source().begin.line);
         return n;
     }
 
     double number(const toml::node* n, const std::string& full) const {
-        if (!n->is_number()) fail(n, full, "expected a number, got " + type_name(*n));
+        if (!n->is_number()) fail(n, full, "expected a number, got " + type_name(*n), "wrong_type");
         const double v = n->value<double>().value();
-        if (!std::isfinite(v)) fail(n, full, "expected a finite number, got " + std::to_string(v));
+        if (!std::isfinite(v)) fail(n, full, "expected a finite number, got " + fmt(v), "non_finite");
         return v;
     }
 
     std::vector<double> numbers(const toml::node* n, const std::string& full, int len) const {
-        if (!n->is_array()) fail(n, full, "expected an array of numbers, got " + type_name(*n));
+        if (!n->is_array()) fail(n, full, "expected an array of numbers, got " + type_name(*n), "wrong_type");
         const toml::array& a = *n->as_array();
         if (len >= 0 && static_cast<int>(a.size()) != len)
-            fail(n, full, "expected " + std::to_string(len) + " entries (one per axis), got " + std::to_string(a.size()));
+            fail(n, full, "expected " + std::to_string(len) + " entries (one per axis), got " + std::to_string(a.size()),
+                 "wrong_dimension");
         std::vector<double> v;
         for (size_t i = 0; i < a.size(); ++i) v.push_back(number(a.get(i), full + "[" + std::to_string(i) + "]"));
         return v;
     }
 
     Mat matrix(const toml::node* n, const std::string& full, int dim) const {
-        if (!n->is_array()) fail(n, full, "expected an array of " + std::to_string(dim) + " rows, got " + type_name(*n));
+        if (!n->is_array())
+            fail(n, full, "expected an array of " + std::to_string(dim) + " rows, got " + type_name(*n), "wrong_type");
         const toml::array& a = *n->as_array();
         if (static_cast<int>(a.size()) != dim)
-            fail(n, full, "expected " + std::to_string(dim) + " rows, got " + std::to_string(a.size()));
+            fail(n, full, "expected " + std::to_string(dim) + " rows, got " + std::to_string(a.size()), "wrong_dimension");
         Mat M(dim, dim);
         for (int i = 0; i < dim; ++i) {
             const std::vector<double> r = numbers(a.get(static_cast<size_t>(i)), full + "[" + std::to_string(i) + "]", dim);
@@ -88,90 +144,213 @@ class Reader {
     }
 
     std::string string(const toml::node* n, const std::string& full) const {
-        if (!n->is_string()) fail(n, full, "expected a string, got " + type_name(*n));
+        if (!n->is_string()) fail(n, full, "expected a string, got " + type_name(*n), "wrong_type");
         return n->value<std::string>().value();
     }
 
+    // One diagonal weight entry: proper, stable and minimum phase (paper sec IV, after eq 23:
+    // "stable, proper, real-rational, and minimum phase"); num = [0.0] is a zero entry.
     TransferFunction tf(const toml::node* n, const std::string& full) const {
-        if (!n->is_table()) fail(n, full, "expected a table { num = [...], den = [...] }, got " + type_name(*n));
+        if (!n->is_table())
+            fail(n, full, "expected a table { num = [...], den = [...] }, got " + type_name(*n), "wrong_type");
         const toml::table* t = n->as_table();
+        known_keys(*t, full, {"num", "den"});
         TransferFunction f;
         const toml::node* nn = t->get("num");
         const toml::node* nd = t->get("den");
-        if (!nn) fail(n, full + ".num", "missing, expected an array of numbers (descending powers of s)");
-        if (!nd) fail(n, full + ".den", "missing, expected an array of numbers (descending powers of s)");
+        if (!nn) fail(n, full + ".num", "missing, expected an array of numbers (descending powers of s)", "missing_key");
+        if (!nd) fail(n, full + ".den", "missing, expected an array of numbers (descending powers of s)", "missing_key");
         f.num = numbers(nn, full + ".num", -1);
         f.den = numbers(nd, full + ".den", -1);
-        if (f.num.empty()) fail(nn, full + ".num", "expected at least one coefficient");
-        // Strip leading zeros of the denominator, check properness and stability.
-        size_t i = 0;
-        while (i < f.den.size() && f.den[i] == 0.0) ++i;
-        if (i == f.den.size()) fail(nd, full + ".den", "expected a nonzero denominator");
-        f.den.erase(f.den.begin(), f.den.begin() + static_cast<long>(i));
+        if (f.num.empty()) fail(nn, full + ".num", "expected at least one coefficient", "wrong_dimension");
+        if (f.den.empty() || f.den[0] == 0.0)
+            fail(nd, full + ".den", "expected a nonzero leading coefficient (descending powers of s)", "out_of_range");
+        // The degrees as written (codegen/sampled reads the arrays as they are).
+        if (f.num.size() > f.den.size())
+            fail(n, full,
+                 "expected a proper transfer function (numerator degree <= denominator degree), got degrees " +
+                     std::to_string(f.num.size() - 1) + " > " + std::to_string(f.den.size() - 1),
+                 "improper_weight");
         if (f.is_zero()) return f;
-        size_t j = 0;
-        while (j < f.num.size() && f.num[j] == 0.0) ++j;
-        const size_t num_deg = f.num.size() - j - 1, den_deg = f.den.size() - 1;
-        if (num_deg > den_deg)
-            fail(n, full, "expected a proper transfer function (numerator degree <= denominator degree), got degrees " +
-                              std::to_string(num_deg) + " > " + std::to_string(den_deg));
-        if (den_deg > 0) {
-            Mat Cm = Mat::Zero(static_cast<long>(den_deg), static_cast<long>(den_deg));
-            for (size_t k = 0; k < den_deg; ++k) Cm(0, static_cast<long>(k)) = -f.den[k + 1] / f.den[0];
-            for (size_t k = 1; k < den_deg; ++k) Cm(static_cast<long>(k), static_cast<long>(k - 1)) = 1.0;
-            Eigen::EigenSolver<Mat> es(Cm, false);
-            for (long k = 0; k < es.eigenvalues().size(); ++k) {
-                const cplx r = es.eigenvalues()(k);
-                if (!(r.real() < 0.0)) {
-                    std::ostringstream m;
-                    m << "expected a stable weight (all denominator roots in the open left half plane, paper sec IV), "
-                         "got a root at "
-                      << r.real() << (r.imag() >= 0 ? "+" : "") << r.imag() << "i";
-                    fail(nd, full + ".den", m.str());
-                }
-            }
-        }
+        if (f.num[0] == 0.0)
+            fail(nn, full + ".num", "expected a nonzero leading coefficient (or num = [0.0] for a zero entry)", "out_of_range");
+        std::vector<cplx> r;
+        if (!poly_roots(f.den, r))
+            fail(nd, full + ".den", "the denominator's roots cannot be computed (coefficients out of range)", "out_of_range");
+        for (const cplx& p : r)
+            if (!(p.real() < 0.0))
+                fail(nd, full + ".den",
+                     "expected a stable weight (all denominator roots in the open left half plane, paper sec IV), "
+                     "got a root at " + root_str(p),
+                     "unstable_weight");
+        if (!poly_roots(f.num, r))
+            fail(nn, full + ".num", "the numerator's roots cannot be computed (coefficients out of range)", "out_of_range");
+        for (const cplx& z : r)
+            if (!(z.real() < 0.0))
+                fail(nn, full + ".num",
+                     "expected a minimum-phase weight (all numerator roots in the open left half plane, paper sec IV), "
+                     "got a zero at " + root_str(z),
+                     "nonminimum_phase_weight");
         return f;
     }
 
     std::vector<TransferFunction> diag_tfs(const toml::node* n, const std::string& full, int dim) const {
-        if (!n->is_array()) fail(n, full, "expected an array of " + std::to_string(dim) + " transfer functions, got " + type_name(*n));
+        if (!n->is_array())
+            fail(n, full, "expected an array of " + std::to_string(dim) + " transfer functions, got " + type_name(*n),
+                 "wrong_type");
         const toml::array& a = *n->as_array();
         if (static_cast<int>(a.size()) != dim)
-            fail(n, full, "expected " + std::to_string(dim) + " entries (one per axis), got " + std::to_string(a.size()));
+            fail(n, full, "expected " + std::to_string(dim) + " entries (one per axis), got " + std::to_string(a.size()),
+                 "wrong_dimension");
         std::vector<TransferFunction> v;
         for (size_t i = 0; i < a.size(); ++i) v.push_back(tf(a.get(i), full + "[" + std::to_string(i) + "]"));
         return v;
     }
 
-    void positive(const std::vector<double>& v, const toml::node* n, const std::string& full, bool strict) const {
+    void positive(const std::vector<double>& v, const toml::node* n, const std::string& full, bool strict,
+                  const std::string& why = "", const std::string& kind = "out_of_range") const {
         for (size_t i = 0; i < v.size(); ++i)
             if (strict ? !(v[i] > 0.0) : !(v[i] >= 0.0))
                 fail(n, full + "[" + std::to_string(i) + "]",
-                     std::string("expected ") + (strict ? "> 0" : ">= 0") + ", got " + std::to_string(v[i]));
+                     std::string("expected ") + (strict ? "> 0" : ">= 0") + why + ", got " + fmt(v[i]), kind);
     }
+
+    void range(double v, double lo, double hi, bool lo_open, bool hi_open, const toml::node* n, const std::string& full) const {
+        if ((lo_open ? !(v > lo) : !(v >= lo)) || (hi_open ? !(v < hi) : !(v <= hi)))
+            fail(n, full,
+                 "expected a number in " + std::string(lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]") +
+                     ", got " + fmt(v),
+                 "out_of_range");
+    }
+
+    const std::string& path() const { return path_; }
 
   private:
     const toml::table& root_;
     std::string path_;
+    Spec& spec_;
 };
 
+// ---- validation of the design problem (after parsing; see spec.hpp) ---------------------------
+
+// D12 of the model-matching plant and the rank test of hinf_synthesize (hinf.cpp, normalize():
+// relative 1e-12 and absolute 1e-15 of the plant scale), so that a rank-deficient D12 is a named
+// spec error before any synthesis. Also: every matrix of the plant finite.
+void check_plant(const Reader& r, const Spec& s, const toml::node* nrho) {
+    ModelMatching mm;
+    try {
+        mm = build_model_matching(s);
+    } catch (const std::exception& e) {
+        r.fail(nrho, "weights.rho", std::string("the model-matching plant (eqs 22-23) cannot be formed: ") + e.what(),
+               "out_of_range");
+    }
+    const StateSpace& P = mm.P;
+    if (!(P.A.allFinite() && P.B.allFinite() && P.C.allFinite() && P.D.allFinite()))
+        r.fail(nrho, "weights.rho",
+               "the model-matching plant (eqs 22-23) has non-finite entries: the spec's numbers are out of range",
+               "out_of_range");
+    const int n = s.n;
+    const Mat D12 = P.D.block(0, 2 * n, P.D.rows() - n, n);
+    Eigen::JacobiSVD<Mat> svd(D12);
+    const Vec sv = svd.singularValues();
+    const double pscale = std::max({1.0, P.A.norm(), P.B.norm(), P.C.norm(), P.D.norm()});
+    if (!(sv(0) > 0.0) || sv(n - 1) <= 1e-12 * sv(0) || sv(n - 1) <= 1e-15 * pscale)
+        r.fail(nrho, "weights.rho",
+               "D12 = [0; -W1f(inf) M_E; -rho J^T (Lambda + M_E)] of the model-matching plant (eqs 22-23, 28) does not "
+               "have full column rank (singular values " + fmt(sv(0)) + " ... " + fmt(sv(n - 1)) + ", plant scale " +
+                   fmt(pscale) + "): the H-infinity problem is singular; increase rho",
+               "d12_rank_deficient");
+}
+
+// The sampling step against the environment and the target dynamics (codegen/README.md, "Bad
+// specs: ts_too_coarse"):
+//  1. the contact mode omega_E = sqrt(lambda_max((Lambda + M_E)^-1 E)), where the inertial and the
+//     contact term of the linearized torque tau = J^T (Lambda a + f_s) (eq 3; eqs 16-18; the
+//     sampled plant of codegen/sampled) balance, must lie below the Nyquist frequency pi/ts_s;
+//  2. the target dynamics G (eq 25) as they run, a PD loop on a unit double integrator with
+//     zero-order hold and delay_steps of delay (codegen/sampled/README.md, "The sampled plant"),
+//     must be Schur stable: the sampled design relies on it (its Youla set is eq 10's, discrete).
+void check_sampling(const Reader& r, const Spec& s, const toml::node* nts) {
+    const double ts = s.implementation.ts_s;
+    const int d = s.implementation.delay_steps;
+    const std::string tskey = "implementation.ts_s";
+    const std::string tsval = "ts_s = " + fmt(ts) + " s" + (nts ? "" : " (the default)");
+    Mat E = Mat::Zero(s.n, s.n), ME = Mat::Zero(s.n, s.n);
+    for (int i = 0; i < s.n; ++i) {
+        E(i, i) = s.stiffness_n_per_m[static_cast<size_t>(i)];
+        ME(i, i) = s.mass_kg[static_cast<size_t>(i)];
+    }
+    const Mat Lm = 0.5 * (s.lambda + s.lambda.transpose()) + ME;
+    Eigen::GeneralizedSelfAdjointEigenSolver<Mat> ge(E, Lm, Eigen::EigenvaluesOnly);
+    if (ge.info() != Eigen::Success || !ge.eigenvalues().allFinite())
+        r.fail(nts, tskey, "the contact modes of E and Lambda cannot be computed (numbers out of range)", "out_of_range");
+    const double w_e = std::sqrt(std::max(0.0, ge.eigenvalues().maxCoeff()));
+    const double w_nyq = M_PI / ts;
+    if (!(w_e < w_nyq))
+        r.fail(nts, tskey,
+               tsval + " is too coarse for the environment: the contact mode sqrt(lambda_max(Lambda^-1 E)) = " + fmt(w_e) +
+                   " rad/s is not below the Nyquist frequency pi/ts_s = " + fmt(w_nyq) + " rad/s (need ts_s < " +
+                   fmt(M_PI / w_e) + " s)",
+               "ts_too_coarse");
+    for (int i = 0; i < s.n; ++i) {
+        const double kp = s.kp[static_cast<size_t>(i)], kv = s.kv[static_cast<size_t>(i)];
+        // state [x_e, xd_e, q_1..q_d] with q_1 = a_k-1, ..., q_d = a_k-d and a = kp x_e + kv xd_e
+        const int m = 2 + d;
+        Mat A = Mat::Zero(m, m);
+        Eigen::RowVectorXd a = Eigen::RowVectorXd::Zero(m);
+        a(0) = kp;
+        a(1) = kv;
+        Eigen::RowVectorXd applied = a;  // the acceleration applied this step: a_k-d
+        if (d > 0) {
+            applied.setZero();
+            applied(1 + d) = 1.0;
+        }
+        A(0, 0) = 1.0;
+        A(0, 1) = ts;
+        A.row(0) -= 0.5 * ts * ts * applied;
+        A(1, 1) = 1.0;
+        A.row(1) -= ts * applied;
+        if (d > 0) {
+            A.row(2) = a;
+            for (int k = 1; k < d; ++k) A(2 + k, 1 + k) = 1.0;
+        }
+        if (!A.allFinite())
+            r.fail(nts, tskey, "the sampled target dynamics cannot be formed (numbers out of range)", "out_of_range");
+        Eigen::EigenSolver<Mat> es(A, false);
+        if (es.info() != Eigen::Success)
+            r.fail(nts, tskey, "the poles of the sampled target dynamics cannot be computed", "out_of_range");
+        const double rho_max = es.eigenvalues().cwiseAbs().maxCoeff();
+        if (!(rho_max < 1.0))
+            r.fail(nts, tskey,
+                   tsval + " is too coarse for the target dynamics of axis " + std::to_string(i) + ": G = s^2 + " +
+                       fmt(kv) + " s + " + fmt(kp) + " (eq 25) with zero-order hold and " + std::to_string(d) +
+                       " step(s) of delay has a pole at |z| = " + fmt(rho_max) + " >= 1 (unstable sampled loop)",
+                   "ts_too_coarse");
+    }
+}
+
 Spec parse_root(const toml::table& root, const std::string& path) {
-    Reader r(root, path);
     Spec s;
+    Reader r(root, path, s);
     s.path = path;
+    r.known_keys(root, "", {"name", "environment", "target", "arm", "weights", "synthesis", "implementation", "compensator"});
     const toml::node* nn = r.get(&root, "", "name", true, "a string");
     s.name = r.string(nn, "name");
-    if (s.name.empty()) r.fail(nn, "name", "expected a non-empty name of letters, digits, '_' or '-'");
+    if (s.name.empty()) r.fail(nn, "name", "expected a non-empty name of letters, digits, '_' or '-'", "bad_name");
     for (char c : s.name)
         if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'))
-            r.fail(nn, "name", "expected letters, digits, '_' or '-' only (it names a folder), got \"" + s.name + "\"");
+            r.fail(nn, "name", "expected letters, digits, '_' or '-' only (it names a folder), got \"" + s.name + "\"",
+                   "bad_name");
 
     const toml::table* env = r.table("environment", true);
+    r.known_keys(*env, "environment", {"mass_kg", "damping_ns_per_m", "stiffness_n_per_m"});
     const toml::node* nk = r.get(env, "environment", "stiffness_n_per_m", true, "an array of numbers, one per axis");
     s.stiffness_n_per_m = r.numbers(nk, "environment.stiffness_n_per_m", -1);
     s.n = static_cast<int>(s.stiffness_n_per_m.size());
-    if (s.n < 1) r.fail(nk, "environment.stiffness_n_per_m", "expected at least one axis, got 0 entries");
+    if (s.n < 1 || s.n > kMaxAxes)
+        r.fail(nk, "environment.stiffness_n_per_m",
+               "expected 1 to " + std::to_string(kMaxAxes) + " axes, got " + std::to_string(s.n) + " entries",
+               "wrong_dimension");
     r.positive(s.stiffness_n_per_m, nk, "environment.stiffness_n_per_m", true);
     const std::string per_axis = "an array of " + std::to_string(s.n) + " numbers";
     const toml::node* nm = r.get(env, "environment", "mass_kg", true, per_axis);
@@ -182,95 +361,142 @@ Spec parse_root(const toml::table& root, const std::string& path) {
     r.positive(s.damping_ns_per_m, nc, "environment.damping_ns_per_m", false);
 
     const toml::table* tg = r.table("target", true);
+    r.known_keys(*tg, "target", {"kv", "kp"});
+    const std::string hurwitz =
+        " (G(s) = s^2 + kv s + kp, eq 25, must have its roots in the open left half plane so that G^-1 and E G^-1 are "
+        "stable and proper, the Lemma of eq 10)";
     const toml::node* nkv = r.get(tg, "target", "kv", true, per_axis);
     s.kv = r.numbers(nkv, "target.kv", s.n);
-    r.positive(s.kv, nkv, "target.kv", true);
+    r.positive(s.kv, nkv, "target.kv", true, hurwitz, "unstable_G");
     const toml::node* nkp = r.get(tg, "target", "kp", true, per_axis);
     s.kp = r.numbers(nkp, "target.kp", s.n);
-    r.positive(s.kp, nkp, "target.kp", true);
+    r.positive(s.kp, nkp, "target.kp", true, hurwitz, "unstable_G");
 
     const toml::table* arm = r.table("arm", true);
+    r.known_keys(*arm, "arm", {"jacobian", "lambda"});
     const std::string sq = "a " + std::to_string(s.n) + "x" + std::to_string(s.n) + " array of arrays";
     const toml::node* nj = r.get(arm, "arm", "jacobian", true, sq);
     s.jacobian = r.matrix(nj, "arm.jacobian", s.n);
-    if (std::abs(s.jacobian.determinant()) < 1e-9 * std::pow(std::max(1e-300, s.jacobian.norm()), s.n))
-        r.fail(nj, "arm.jacobian", "expected a nonsingular Jacobian (the design configuration is singular)");
+    {
+        const double det = s.jacobian.determinant();
+        if (!std::isfinite(det) || std::abs(det) < 1e-9 * std::pow(std::max(1e-300, s.jacobian.norm()), s.n))
+            r.fail(nj, "arm.jacobian", "expected a nonsingular Jacobian (the design configuration is singular)",
+                   "singular_jacobian");
+    }
     const toml::node* nl = r.get(arm, "arm", "lambda", true, sq);
     s.lambda = r.matrix(nl, "arm.lambda", s.n);
     {
-        if ((s.lambda - s.lambda.transpose()).norm() > 1e-3 * s.lambda.norm())
-            r.fail(nl, "arm.lambda", "expected a symmetric matrix (Lambda = J^-T M J^-1, eq 20)");
-        Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (s.lambda + s.lambda.transpose()));
-        if (!(es.eigenvalues().minCoeff() > 0.0))
-            r.fail(nl, "arm.lambda", "expected a positive definite matrix (Lambda = J^-T M J^-1, eq 20)");
+        if (!std::isfinite(s.lambda.norm()) || (s.lambda - s.lambda.transpose()).norm() > 1e-3 * s.lambda.norm())
+            r.fail(nl, "arm.lambda", "expected a symmetric matrix (Lambda = J^-T M J^-1, eq 20)", "lambda_not_pd");
+        Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (s.lambda + s.lambda.transpose()), Eigen::EigenvaluesOnly);
+        if (es.info() != Eigen::Success || !(es.eigenvalues().minCoeff() > 0.0))
+            r.fail(nl, "arm.lambda", "expected a positive definite matrix (Lambda = J^-T M J^-1, eq 20)", "lambda_not_pd");
     }
 
     const toml::table* w = r.table("weights", true);
+    r.known_keys(*w, "weights", {"w1x", "w1f", "w2x", "w2f", "rho"});
     const std::string tfs = "an array of " + std::to_string(s.n) + " tables { num = [...], den = [...] }";
     s.w1x = r.diag_tfs(r.get(w, "weights", "w1x", true, tfs), "weights.w1x", s.n);
     s.w1f = r.diag_tfs(r.get(w, "weights", "w1f", true, tfs), "weights.w1f", s.n);
     const toml::node* n2x = r.get(w, "weights", "w2x", true, "\"inverse_stiffness\"");
     s.w2x = r.string(n2x, "weights.w2x");
     if (s.w2x != "inverse_stiffness")
-        r.fail(n2x, "weights.w2x", "expected \"inverse_stiffness\" (eq 27: W2x = E^-1), got \"" + s.w2x + "\"");
+        r.fail(n2x, "weights.w2x", "expected \"inverse_stiffness\" (eq 27: W2x = E^-1), got \"" + s.w2x + "\"",
+               "bad_option");
     const toml::node* n2f = r.get(w, "weights", "w2f", true, "\"zero\"");
     s.w2f = r.string(n2f, "weights.w2f");
     if (s.w2f != "zero")
         r.fail(n2f, "weights.w2f",
                "expected \"zero\" (eq 27; with W2f != 0 eq 21 has the repeated block Q2n = diag(Q, Q), which is not a "
-               "standard problem), got \"" + s.w2f + "\"");
+               "standard problem), got \"" + s.w2f + "\"",
+               "bad_option");
     const toml::node* nr = r.get(w, "weights", "rho", true, "a number > 0");
     s.rho = r.number(nr, "weights.rho");
-    if (!(s.rho > 0.0)) r.fail(nr, "weights.rho", "expected > 0 (eq 28; rho = 0 makes D12 rank deficient), got " + std::to_string(s.rho));
+    if (!(s.rho > 0.0))
+        r.fail(nr, "weights.rho", "expected > 0 (eq 28; rho = 0 makes D12 rank deficient), got " + fmt(s.rho),
+               "d12_rank_deficient");
 
     if (const toml::table* sy = r.table("synthesis", false)) {
+        r.known_keys(*sy, "synthesis", {"gamma_rel_tol", "backoff"});
         if (const toml::node* n = r.get(sy, "synthesis", "gamma_rel_tol", false, "")) {
             s.gamma_rel_tol = r.number(n, "synthesis.gamma_rel_tol");
-            if (!(s.gamma_rel_tol > 0.0 && s.gamma_rel_tol <= 0.1))
-                r.fail(n, "synthesis.gamma_rel_tol", "expected a number in (0, 0.1], got " + std::to_string(s.gamma_rel_tol));
+            r.range(s.gamma_rel_tol, 0.0, 0.1, true, false, n, "synthesis.gamma_rel_tol");
         }
         if (const toml::node* n = r.get(sy, "synthesis", "backoff", false, "")) {
             s.backoff = r.number(n, "synthesis.backoff");
-            if (!(s.backoff >= 0.0 && s.backoff < 1.0))
-                r.fail(n, "synthesis.backoff", "expected a number in [0, 1), got " + std::to_string(s.backoff));
+            r.range(s.backoff, 0.0, 1.0, false, true, n, "synthesis.backoff");
         }
     }
     s.implementation.tau_max_nm.assign(static_cast<size_t>(s.n), 150.0);
+    const toml::node* nts = nullptr;
     if (const toml::table* im = r.table("implementation", false)) {
+        r.known_keys(*im, "implementation",
+                     {"ts_s", "delay_steps", "reduction_tol", "order", "tau_max_nm", "prewarp_rad_s", "chatter_limit"});
         s.implementation.present = true;
-        if (const toml::node* n = r.get(im, "implementation", "ts_s", false, "")) {
-            s.implementation.ts_s = r.number(n, "implementation.ts_s");
-            if (!(s.implementation.ts_s > 0.0)) r.fail(n, "implementation.ts_s", "expected > 0, got " + std::to_string(s.implementation.ts_s));
+        if ((nts = r.get(im, "implementation", "ts_s", false, ""))) {
+            s.implementation.ts_s = r.number(nts, "implementation.ts_s");
+            r.range(s.implementation.ts_s, 0.0, 0.1, true, false, nts, "implementation.ts_s");
         }
-        auto integer = [&](const char* key, int& out) {
+        auto integer = [&](const char* key, int& out, int hi) {
             const std::string full = std::string("implementation.") + key;
             if (const toml::node* n = r.get(im, "implementation", key, false, "")) {
-                if (!n->is_integer()) r.fail(n, full, "expected an integer >= 0, got " + Reader::type_name(*n));
+                if (!n->is_integer())
+                    r.fail(n, full, "expected an integer in [0, " + std::to_string(hi) + "], got " + Reader::type_name(*n),
+                           "wrong_type");
                 const int64_t v = n->value<int64_t>().value();
-                if (v < 0 || v > 1000) r.fail(n, full, "expected an integer in [0, 1000], got " + std::to_string(v));
+                if (v < 0 || v > hi)
+                    r.fail(n, full, "expected an integer in [0, " + std::to_string(hi) + "], got " + std::to_string(v),
+                           "out_of_range");
                 out = static_cast<int>(v);
             }
         };
-        integer("delay_steps", s.implementation.delay_steps);
+        integer("delay_steps", s.implementation.delay_steps, 20);
         // order: an integer >= 0 or "auto" (= 0, chosen by reduction_tol), as the emit stage writes it.
         if (const toml::node* n = r.get(im, "implementation", "order", false, "")) {
             if (n->is_string()) {
                 if (r.string(n, "implementation.order") != "auto")
-                    r.fail(n, "implementation.order", "expected an integer >= 0 or \"auto\", got \"" + r.string(n, "implementation.order") + "\"");
+                    r.fail(n, "implementation.order",
+                           "expected an integer in [0, 16] or \"auto\", got \"" + r.string(n, "implementation.order") + "\"",
+                           "bad_option");
             } else {
-                integer("order", s.implementation.order);
+                integer("order", s.implementation.order, 16);
             }
         }
         if (const toml::node* n = r.get(im, "implementation", "reduction_tol", false, "")) {
             s.implementation.reduction_tol = r.number(n, "implementation.reduction_tol");
-            if (!(s.implementation.reduction_tol >= 0.0))
-                r.fail(n, "implementation.reduction_tol", "expected >= 0, got " + std::to_string(s.implementation.reduction_tol));
+            r.range(s.implementation.reduction_tol, 0.0, 10.0, false, true, n, "implementation.reduction_tol");
         }
         if (const toml::node* n = r.get(im, "implementation", "tau_max_nm", false, "")) {
             s.implementation.tau_max_nm = r.numbers(n, "implementation.tau_max_nm", s.n);
             r.positive(s.implementation.tau_max_nm, n, "implementation.tau_max_nm", true);
         }
+        if (const toml::node* n = r.get(im, "implementation", "prewarp_rad_s", false, "")) {
+            s.implementation.prewarp_rad_s = r.number(n, "implementation.prewarp_rad_s");
+            r.range(s.implementation.prewarp_rad_s, 0.0, M_PI / s.implementation.ts_s, false, true, n,
+                    "implementation.prewarp_rad_s");
+        }
+        if (const toml::node* n = r.get(im, "implementation", "chatter_limit", false, "")) {
+            s.implementation.chatter_limit = r.number(n, "implementation.chatter_limit");
+            if (!(s.implementation.chatter_limit > 0.0))
+                r.fail(n, "implementation.chatter_limit", "expected > 0, got " + fmt(s.implementation.chatter_limit),
+                       "out_of_range");
+        }
     }
+    if (const toml::table* cm = r.table("compensator", false)) {
+        r.known_keys(*cm, "compensator", {"kind", "gain_m_per_s2_per_n"});
+        if (const toml::node* n = r.get(cm, "compensator", "kind", false, "")) {
+            s.compensator_kind = r.string(n, "compensator.kind");
+            if (s.compensator_kind != "hinf" && s.compensator_kind != "constant")
+                r.fail(n, "compensator.kind", "expected \"hinf\" or \"constant\", got \"" + s.compensator_kind + "\"",
+                       "bad_option");
+        }
+        const toml::node* ng = r.get(cm, "compensator", "gain_m_per_s2_per_n", s.compensator_kind == "constant",
+                                     per_axis + " (required for kind = \"constant\")");
+        if (ng) s.compensator_gain = r.numbers(ng, "compensator.gain_m_per_s2_per_n", s.n);
+    }
+
+    check_plant(r, s, nr);
+    check_sampling(r, s, nts);
     return s;
 }
 
@@ -283,17 +509,39 @@ Spec parse_spec_text(const std::string& text, const std::string& path) {
     } catch (const toml::parse_error& e) {
         std::ostringstream m;
         m << path << ":" << e.source().begin.line << ": TOML syntax error: " << e.description();
-        throw SpecError(m.str());
+        throw SpecError(m.str(), "syntax");
     }
     return parse_root(root, path);
 }
 
 Spec parse_spec(const std::string& path) {
     std::ifstream f(path, std::ios::binary);
-    if (!f) throw SpecError(path + ":0: cannot open the spec file");
+    if (!f) throw SpecError(path + ":0: cannot open the spec file", "io");
     std::ostringstream ss;
     ss << f.rdbuf();
+    if (!f.good() && !f.eof()) throw SpecError(path + ":0: cannot read the spec file", "io");
     return parse_spec_text(ss.str(), path);
+}
+
+void check_implementation_scope(const Spec& s) {
+    auto fail = [&](const std::string& key, const std::string& what) {
+        const auto it = s.key_lines.find(key);
+        throw SpecError(s.path + ":" + std::to_string(it == s.key_lines.end() ? 1 : it->second) + ": key '" + key +
+                            "': " + what + " (or run hinfgen --no-implementation for the continuous synthesis only)",
+                        "unsupported");
+    };
+    if (s.n != 2)
+        fail("environment.stiffness_n_per_m",
+             "the implementation stages model 2 Cartesian axes (x, z), got " + std::to_string(s.n));
+    for (const char* k : {"environment.mass_kg", "environment.damping_ns_per_m"}) {
+        const std::vector<double>& v = std::string(k) == "environment.mass_kg" ? s.mass_kg : s.damping_ns_per_m;
+        for (double x : v)
+            if (x != 0.0)
+                fail(k, "the sampled loop models a stiffness-only environment (eq 24): expected all 0.0, got " + fmt(x));
+    }
+    if (std::abs(s.jacobian.determinant()) < 1e-9)
+        fail("arm.jacobian", "|det J| = " + fmt(std::abs(s.jacobian.determinant())) +
+                                 " is below the 1e-9 the sampled loop accepts (codegen/sampled/impl_spec.cpp)");
 }
 
 }  // namespace hc

@@ -14,13 +14,33 @@
 //                  w2f = "zero" (eq 27; see codegen/README.md for why only zero is supported)
 //                  rho > 0 (eq 28: W3tau = rho I)
 //   [synthesis]    gamma_rel_tol in (0, 0.1], backoff in [0, 1)            (optional, defaults)
-//   [implementation]  ts_s > 0, delay_steps >= 0, reduction_tol >= 0, order >= 0 (0: automatic),
-//                  (order may also be "auto"), tau_max_nm: n numbers > 0      (optional, defaults)
-//                  -- parsed and kept for the implementation stages (branch emit)
+//   [implementation]  ts_s in (0, 0.1], delay_steps in 0..20, reduction_tol in [0, 10), order in
+//                  0..16 (0: automatic; may also be "auto"), tau_max_nm: n numbers > 0,
+//                  prewarp_rad_s in [0, pi/ts_s), chatter_limit > 0            (optional, defaults)
+//                  -- parsed and kept for the implementation stages (codegen/sampled/impl_spec.hpp
+//                  reads the same keys; the ranges here are the same, so a spec that passes here
+//                  is accepted there)
+//   [compensator]  kind = "hinf" (default) or "constant"; gain_m_per_s2_per_n: n finite numbers,
+//                  required for "constant"                                     (optional)
+// n <= 6. Any other key, in any table, is an error (a typo is never silently ignored).
 //
-// Errors: hc::SpecError, what() = "FILE:LINE: key 'table.key': expected ..., got ...".
+// Validation after parsing, before any synthesis (each a named error, see SpecError::kind):
+//   weights stable, proper and minimum phase (paper sec IV, after eqs 15 and 23);
+//   G(s) = s^2 + kv s + kp Hurwitz, so that G^-1 and E G^-1 are stable and proper (the Lemma of
+//   eq 10); D12 of the model-matching plant (eqs 22-23) of full column rank by the rank test
+//   hinf_synthesize applies (codegen/synth/hinf.hpp, step 3), and every matrix of that plant
+//   finite; the sampling step fine enough for the environment (ts_too_coarse, see
+//   codegen/README.md "Bad specs"): the contact mode below Nyquist and the sampled target
+//   dynamics Schur stable.
+//
+// Errors: hc::SpecError, what() = "FILE:LINE: key 'table.key': expected ..., got ... [kind]",
+// where kind (also SpecError::kind) names the class of error: io, syntax, missing_key,
+// unknown_key, wrong_type, wrong_dimension, non_finite, out_of_range, bad_option, bad_name,
+// improper_weight, unstable_weight, nonminimum_phase_weight, unstable_G, singular_jacobian,
+// lambda_not_pd, d12_rank_deficient, ts_too_coarse, unsupported (implementation scope).
 #pragma once
 
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -30,7 +50,8 @@
 namespace hc {
 
 struct SpecError : std::runtime_error {
-    explicit SpecError(const std::string& m) : std::runtime_error(m) {}
+    SpecError(const std::string& m, std::string k) : std::runtime_error(m + " [" + k + "]"), kind(std::move(k)) {}
+    std::string kind;  // the class of error (list above)
 };
 
 struct TransferFunction {
@@ -58,11 +79,23 @@ struct Spec {
         double reduction_tol = 0.02;
         int order = 0;                 // 0: chosen by reduction_tol
         std::vector<double> tau_max_nm;  // default 150 N m per joint
+        double prewarp_rad_s = 0.0;
+        double chatter_limit = 0.1;
     } implementation;
+    std::string compensator_kind = "hinf";  // or "constant"
+    std::vector<double> compensator_gain;    // m/s^2 per N, for "constant"
+    // Line of every key read ("table.key" -> line), for errors of later stages.
+    std::map<std::string, int> key_lines;
 };
 
 Spec parse_spec(const std::string& path);
 // Same, from text; `path` is used in messages only.
 Spec parse_spec_text(const std::string& text, const std::string& path);
+
+// What the implementation stages (codegen/sampled, codegen/emit) support beyond the spec itself:
+// n = 2 axes (x, z), a stiffness-only environment (eq 24: mass_kg = damping_ns_per_m = 0) and
+// |det J| >= 1e-9. Throws SpecError [unsupported] naming the key; hinfgen calls it before
+// synthesis unless --no-implementation.
+void check_implementation_scope(const Spec& spec);
 
 }  // namespace hc

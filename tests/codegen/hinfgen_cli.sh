@@ -32,9 +32,27 @@ line=$(grep -n '^rho = -1.0' "$out/bad.toml" | cut -d: -f1)
 check "bad spec message names file:line and key" grep -q "bad.toml:$line: key 'weights.rho': expected > 0" "$out/badlog"
 check "bad spec writes no report" test ! -e "$out/bad/report.json"
 
-# Standard-assumption violation diagnosed by name: rho so small that D12 loses rank.
+# Standard-assumption violation diagnosed by name, before synthesis: rho so small that D12 loses rank.
 sed 's/^rho = 1.0e-6.*/rho = 1.0e-300/' codegen/specs/lee_yae_example.toml >"$out/rank.toml"
 "$bin" --spec "$out/rank.toml" --out "$out/rank" >"$out/ranklog" 2>&1
 check "D12 rank violation exits non-zero" test $? -ne 0
-check "D12 rank violation is named" grep -q "D12 does not have full column rank" "$out/ranklog"
+check "D12 rank violation is named" grep -q "does not have full column rank.*\[d12_rank_deficient\]" "$out/ranklog"
+check "D12 rank violation stops before synthesis" bash -c "! grep -q gamma_opt '$out/ranklog'"
+
+# Every bad spec of tests/codegen/bad_specs/: exit status 1, one line "hinfgen: FILE:LINE: key 'KEY': ...
+# [KIND]" naming the line marked #<- in the file, no synthesis run and no report written.
+for f in tests/codegen/bad_specs/*.toml; do
+  b=$(basename "$f" .toml)
+  kind=$(sed -n 's/^# expect-kind: //p' "$f")
+  key=$(sed -n 's/^# expect-key: //p' "$f")
+  line=$(grep -n '#<-' "$f" | head -n 1 | cut -d: -f1)
+  "$bin" --spec "$f" --out "$out/bad_$b" --no-plots >"$out/$b.log" 2>&1
+  rc=$?
+  expect_eq "$b: exit status" 1 "$rc"
+  if [[ $kind == syntax ]]; then head="hinfgen: $f:$line: TOML syntax error"; else head="hinfgen: $f:$line: key '$key': "; fi
+  got=$(grep -F "hinfgen: $f:" "$out/$b.log" | head -n 1)
+  check "$b: message '$head... [$kind]' (got: $got)" \
+    bash -c '[[ "$1" == "$2"* && "$1" == *" [$3]" ]]' _ "$got" "$head" "$kind"
+  check "$b: nothing synthesized or written" bash -c "! grep -q gamma_opt '$out/$b.log' && test ! -e '$out/bad_$b/report.json'"
+done
 finish

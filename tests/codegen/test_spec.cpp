@@ -61,7 +61,8 @@ TEST(SpecErrors, MissingFile) {
         parse_spec("no/such/spec.toml");
         FAIL();
     } catch (const SpecError& e) {
-        EXPECT_STREQ(e.what(), "no/such/spec.toml:0: cannot open the spec file");
+        EXPECT_STREQ(e.what(), "no/such/spec.toml:0: cannot open the spec file [io]");
+        EXPECT_EQ(e.kind, "io");
     }
 }
 
@@ -77,8 +78,15 @@ TEST(SpecErrors, MissingKey) {
 }
 
 TEST(SpecErrors, MissingTable) {
-    std::string t = replace(paper_text(), "[target]", "[targets]");
-    expect_error(t, "bad.toml:1: key 'target': missing table [target]");
+    std::string t = replace(paper_text(), "[target]", "");
+    t = replace(t, "kv = [40.0, 40.0]", "");
+    t = replace(t, "kp = [400.0, 400.0]", "");
+    expect_error(t, "bad.toml:1: key 'target': missing table [target] [missing_key]");
+}
+
+TEST(SpecErrors, MisspelledTableIsUnknown) {
+    const std::string t = replace(paper_text(), "[target]", "[targets]");
+    expect_error(t, "bad.toml:" + std::to_string(line_of(t, "[targets]")) + ": key 'targets': unknown key (known at the top level: name, environment, target, arm, weights, synthesis, implementation, compensator) [unknown_key]");
 }
 
 TEST(SpecErrors, WrongType) {
@@ -128,5 +136,5 @@ TEST(Spec, OrderAutoAccepted) {
     EXPECT_NE(t.find("order = \"auto\""), std::string::npos) << "the default spec should say order = \"auto\"";
     EXPECT_EQ(parse_spec_text(t, "x.toml").implementation.order, 0);
     EXPECT_EQ(parse_spec_text(replace(t, "order = \"auto\"", "order = 3"), "x.toml").implementation.order, 3);
-    expect_error(replace(paper_text(), "order = \"auto\"", "order = \"big\""), "key 'implementation.order': expected an integer >= 0 or \"auto\"");
+    expect_error(replace(paper_text(), "order = \"auto\"", "order = \"big\""), "key 'implementation.order': expected an integer in [0, 16] or \"auto\", got \"big\" [bad_option]");
 }
