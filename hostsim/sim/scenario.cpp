@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -111,6 +112,10 @@ toml::table parse_table(const std::string &text, const std::string &path) {
 }
 
 std::string read_text(const std::string &path) {
+    // Regular files only: `base = "/dev/zero"` (or a FIFO, a folder) would read forever or block.
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec))
+        throw std::runtime_error(path + ": cannot open scenario file (not a regular file)");
     std::ifstream in(path);
     if (!in) throw std::runtime_error(path + ": cannot open scenario file");
     std::ostringstream ss;
