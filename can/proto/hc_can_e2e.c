@@ -135,6 +135,10 @@ int hc_can_e2e_check(hc_can_e2e_rx *rx, const hc_can_frame *f)
             c->repeats++;
             return -EALREADY;
         }
+        if (d > HC_CAN_E2E_MAX_LOST) {
+            c->stale++;
+            return -ESTALE;
+        }
     }
     rx->have_last[idx] = 1;
     rx->last_seq[idx] = (uint8_t)seq;
@@ -161,7 +165,8 @@ uint32_t hc_can_e2e_total_errors(const hc_can_e2e_rx *rx)
     size_t i;
     for (i = 0; i < HC_CAN_N_MESSAGES; ++i) {
         const hc_can_e2e_counts *c = &rx->msg[i];
-        t += c->crc_errors + c->len_errors + c->reserved_errors + c->range_errors + c->repeats;
+        t += c->crc_errors + c->len_errors + c->reserved_errors + c->range_errors + c->repeats +
+             c->stale;
     }
     return t;
 }

@@ -60,9 +60,12 @@ typedef struct hc_can_e2e_counts {
     uint32_t reserved_errors; /* -EILSEQ */
     uint32_t range_errors; /* -ERANGE */
     uint32_t repeats;      /* -EALREADY: same counter as the last accepted frame */
+    uint32_t stale;        /* -ESTALE: counter 1..7 steps behind the last accepted frame */
     uint32_t gaps;         /* accepted frames that followed at least one lost frame */
     uint32_t lost;         /* sum of gap sizes: frames missing between accepted ones */
 } hc_can_e2e_counts;
+
+#define HC_CAN_E2E_MAX_LOST 7u
 
 typedef struct hc_can_e2e_rx {
     hc_can_e2e_counts msg[HC_CAN_N_MESSAGES]; /* indexed like hc_can_message_at() */
@@ -75,8 +78,14 @@ void hc_can_e2e_init(hc_can_e2e_rx *rx);
 /* Check one received frame (hc_can_validate(), then the counter against the last accepted one
  * of the same ID) and count the outcome. Returns the number of frames lost just before this one
  * (>= 0; the frame is accepted) or a negative errno (the frame is counted and must be dropped).
- * A gap of d = (seq - last - 1) mod 16 counts as d lost frames; d = 15 is a repeat (seq == last).
- * The first frame of an ID after init is accepted with 0 lost. */
+ * With d = (seq - last - 1) mod 16: d <= HC_CAN_E2E_MAX_LOST (7) is accepted as d lost frames;
+ * d = 15 is a repeat (seq == last, -EALREADY); d in 8..14 is a counter 1..7 steps BEHIND the
+ * last accepted one (a delayed, replayed or reordered frame: -ESTALE, the last counter is kept),
+ * AUTOSAR E2E's MaxDeltaCounter. A 4-bit counter cannot tell 8..14 lost frames from a stale one;
+ * such a loss shows as steps without data, which the receiver's timeout catches (the firmware's
+ * guard: HC_FAULT_SENSOR_TIMEOUT). The first frame of an ID after init is accepted, 0 lost.
+ * Worked example: last 14; 15 -> 0 (accepted); 15 again -> -EALREADY; 2 -> 2 (lost 0 and 1);
+ * then 0 -> -ESTALE; 3 -> 0. */
 int hc_can_e2e_check(hc_can_e2e_rx *rx, const hc_can_frame *f);
 /* Counters of one ID, or NULL when the ID is not in the table. */
 const hc_can_e2e_counts *hc_can_e2e_counts_of(const hc_can_e2e_rx *rx, uint32_t id);

@@ -46,7 +46,7 @@ int hc_app_init(hc_app *app, const hc_app_config *cfg, const hc_port *port)
     app->loop_time_us = 0;
     app->out = (hc_ctrl_output){{0, 0}, HC_CTRL_DISABLED, 0, 0, 0, 0, {0, 0}, {0, 0}, {0, 0},
                                 {0, 0}, {0, 0}};
-    app->count = (hc_app_counters){0, 0, 0, 0, 0, 0, 0, 0, 0};
+    app->count = (hc_app_counters){0, 0, 0, 0, 0, 0, 0, 0, 0, 0};
     return 0;
 }
 
@@ -106,6 +106,7 @@ int hc_app_rx(hc_app *app, const hc_can_frame *f)
         break;
     default:
         app->count.rx_dropped++;
+        app->count.rx_unknown++;
         return -ENOMSG;   /* our own transmissions or another node's traffic */
     }
     if (rc < 0) {

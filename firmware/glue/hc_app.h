@@ -34,6 +34,7 @@ typedef struct hc_app_config {
 typedef struct hc_app_counters {
     uint32_t rx_frames;       /* frames offered to hc_app_rx */
     uint32_t rx_dropped;      /* failed E2E/unpack, or an ID the controller does not take */
+    uint32_t rx_unknown;      /* of those: IDs the controller does not take (-ENOMSG) */
     uint32_t samples;         /* complete sensor steps assembled */
     uint32_t cmds;            /* operator commands and setpoints accepted */
     uint32_t cmds_rejected;   /* refused by the core (mode or range) */

@@ -657,6 +657,41 @@ static void test_e2e_counts(void **st)
     assert_int_equal(c->ok, 0);
 }
 
+/* The counter window (MaxDeltaCounter 7): a frame 1..7 steps behind the last accepted one is
+ * stale and refused without moving the window; 7 lost is the largest accepted gap. */
+static void test_e2e_stale_window(void **st)
+{
+    hc_can_e2e_rx rx;
+    hc_msg_torque t = { 0, 0, HC_MODE_ARMED, 0, 0, { 0.0f, 0.0f } };
+    hc_can_frame f;
+    const hc_can_e2e_counts *c;
+    unsigned back;
+    (void)st;
+    hc_can_e2e_init(&rx);
+    t.seq = 10;
+    hc_can_pack_torque(&t, &f);
+    assert_int_equal(hc_can_e2e_check(&rx, &f), 0);
+    for (back = 1; back <= 7; ++back) {          /* 9, 8, ..., 3: all behind 10 */
+        t.seq = (uint8_t)((10u - back) & 15u);
+        hc_can_pack_torque(&t, &f);
+        assert_int_equal(hc_can_e2e_check(&rx, &f), -ESTALE);
+    }
+    t.seq = 11;                                  /* the window did not move: 10 -> 11 */
+    hc_can_pack_torque(&t, &f);
+    assert_int_equal(hc_can_e2e_check(&rx, &f), 0);
+    t.seq = (uint8_t)((11u + 8u) & 15u);         /* 7 lost: accepted */
+    hc_can_pack_torque(&t, &f);
+    assert_int_equal(hc_can_e2e_check(&rx, &f), 7);
+    t.seq = 12;                                  /* 9 ahead of 3 (8 lost) = 7 behind: stale */
+    hc_can_pack_torque(&t, &f);
+    assert_int_equal(hc_can_e2e_check(&rx, &f), -ESTALE);
+    c = hc_can_e2e_counts_of(&rx, HC_CAN_ID_TORQUE);
+    assert_int_equal(c->stale, 8);
+    assert_int_equal(c->ok, 3);
+    assert_int_equal(c->lost, 7);
+    assert_int_equal(hc_can_e2e_total_errors(&rx), 8);
+}
+
 static void test_sensor_pairing(void **st)
 {
     hc_can_frame w1 = F("010#19056A180CFED204"), w2 = F("011#5205DECCFA0018FC"), f;
@@ -756,6 +791,7 @@ int main(void)
         cmocka_unit_test(test_round_trips),
         cmocka_unit_test(test_round_trips_slow_messages),
         cmocka_unit_test(test_e2e_counts),
+        cmocka_unit_test(test_e2e_stale_window),
         cmocka_unit_test(test_sensor_pairing),
         cmocka_unit_test(test_table_invariants),
     };

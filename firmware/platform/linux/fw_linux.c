@@ -2,10 +2,17 @@
  *
  *   fw-linux --if vcan0 [--lockstep | --realtime] [--period-us 1000] [--design NAME]
  *            [--auto-run] [--target X,Z,FX,FZ [--ramp-s S]] [--max-steps N]
+ *            [--lockstep-miss-ms MS]
  *
  * Lockstep (default): one control step per complete sensor step (both sensor frames with the same
  * counter), answered at once by the torque frame echoing that counter. Deterministic; never
- * reads the clock for control (heartbeats while waiting use it). Realtime: a step every period
+ * reads the clock for control (heartbeats while waiting use it), except the plant watchdog:
+ * while ARMED or RUNNING, every --lockstep-miss-ms (default 1000 ms) of wall time without a
+ * complete sensor step runs one step without data (a missed step, as a realtime period without
+ * a sample would), so a dead or silent plant latches HC_FAULT_SENSOR_TIMEOUT after
+ * max_missed_steps + 1 such periods and the hold output is sent. Lockstep has no time base but
+ * the plant's counter; the fault runs set the period equal to hostsim's per-step timeout
+ * (hostsim/faults/README.md) so both count the same missed steps. Realtime: a step every period
  * at absolute deadlines (clock_nanosleep TIMER_ABSTIME on CLOCK_MONOTONIC), with whatever
  * sample has arrived; SCHED_FIFO and mlockall when permitted (it says so when not); overruns
  * (a step finishing after its period) and late samples (more than one complete sample in one
@@ -41,6 +48,7 @@ typedef struct fw_opts {
     float target[4];        /* x, z, fx, fz */
     float ramp_s;
     long max_steps;         /* 0: unlimited */
+    long miss_ms;           /* lockstep plant watchdog period; 0: off */
 } fw_opts;
 
 static volatile sig_atomic_t g_stop;   /* platform code: the one signal flag */
@@ -76,14 +84,16 @@ static void usage(FILE *to)
     fprintf(to,
             "usage: fw-linux --if IFNAME [--lockstep | --realtime] [--period-us US] [--design NAME]\n"
             "                [--auto-run] [--target X,Z,FX,FZ] [--ramp-s S] [--max-steps N]\n"
-            "                [--list-designs]\n"
+            "                [--lockstep-miss-ms MS] [--list-designs]\n"
             "  --lockstep     one step per complete sensor step (default; deterministic)\n"
             "  --realtime     a step every period at absolute deadlines\n"
             "  --period-us    step period (default: the design's ts; must equal it)\n"
             "  --design       compensator to run (default lee_yae_example)\n"
             "  --auto-run     arm and run without operator frames (faults still latch)\n"
             "  --target       setpoint x_d, z_d (m), f_d x, z (N), ramped over --ramp-s (2 s)\n"
-            "  --max-steps    stop after N control steps\n");
+            "  --max-steps    stop after N control steps\n"
+            "  --lockstep-miss-ms  lockstep: a step without data after MS ms without a sensor\n"
+            "                 step while armed or running (default 1000; 0: off)\n");
 }
 
 static void list_designs(FILE *to)
@@ -123,8 +133,9 @@ static int parse_args(int argc, char **argv, fw_opts *o)
         {"auto-run", no_argument, 0, 'a'},        {"target", required_argument, 0, 't'},
         {"ramp-s", required_argument, 0, 'R'},    {"max-steps", required_argument, 0, 'm'},
         {"list-designs", no_argument, 0, 'L'},    {"help", no_argument, 0, 'h'},
+        {"lockstep-miss-ms", required_argument, 0, 'M'},
         {0, 0, 0, 0}};
-    *o = (fw_opts){NULL, -1, 0, 0, "lee_yae_example", 0, 0, {0, 0, 0, 0}, 2.0f, 0};
+    *o = (fw_opts){NULL, -1, 0, 0, "lee_yae_example", 0, 0, {0, 0, 0, 0}, 2.0f, 0, 1000};
     int c, modes = 0;
     long v;
     while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -159,6 +170,10 @@ static int parse_args(int argc, char **argv, fw_opts *o)
         case 'm':
             if (parse_long(optarg, 1, 2000000000L, &v) < 0) goto bad_value;
             o->max_steps = v;
+            break;
+        case 'M':
+            if (parse_long(optarg, 0, 600000, &v) < 0) goto bad_value;
+            o->miss_ms = v;
             break;
         case 'L': list_designs(stdout); return 1;
         case 'h': usage(stdout); return 1;
@@ -201,6 +216,19 @@ static void auto_run(hc_app *app, int *done)
         *done = 1;
 }
 
+/* One line on stderr when a step latched a fault: which, after how many missed steps, and the
+ * safe output it commands (hostsim/faults reads it as the controller's reaction). */
+static void report_fault(const hc_app *app, uint8_t *mode_before)
+{
+    if (app->ctrl.mode == HC_CTRL_FAULT && *mode_before != HC_CTRL_FAULT)
+        fprintf(stderr, "fw-linux: FAULT %s latched at step %" PRIu32 " after %u missed step(s); "
+                        "hold torque %.4f %.4f N m\n",
+                hc_fault_name(app->ctrl.fault), app->ctrl.count.steps,
+                (unsigned)app->ctrl.missed_run, (double)app->out.tau_nm[0],
+                (double)app->out.tau_nm[1]);
+    *mode_before = app->ctrl.mode;
+}
+
 static int fatal_link(const fw_opts *o, int rc)
 {
     fprintf(stderr, "fw-linux: CAN receive on %s failed: %s\n", o->ifname ? o->ifname : "fd",
@@ -213,19 +241,46 @@ static int run_lockstep(const fw_opts *o, hc_app *app, hc_can_link *link)
     int auto_done = !o->auto_run;
     long steps = 0;
     int down_reported = 0;
+    uint8_t mode = app->ctrl.mode;
+    uint64_t t_last_us = now_us(NULL);
     while (!g_stop && (o->max_steps == 0 || steps < o->max_steps)) {
         hc_can_frame f;
         int64_t t_ns;
-        const int rc = hc_can_link_recv(link, &f, &t_ns, 100);
+        int wait_ms = 100;
+        if (o->miss_ms > 0) {
+            const uint64_t due = t_last_us + (uint64_t)o->miss_ms * 1000u, now = now_us(NULL);
+            const int64_t left_ms = now >= due ? 0 : (int64_t)((due - now + 999u) / 1000u);
+            if (left_ms < wait_ms)
+                wait_ms = (int)left_ms;
+        }
+        const int rc = hc_can_link_recv(link, &f, &t_ns, wait_ms);
+        int stepped = 0;
         if (rc == 1) {
             down_reported = 0;
             if (hc_app_rx(app, &f) == 1) {
                 hc_app_step(app);
                 steps++;
+                stepped = 1;
+                report_fault(app, &mode);
                 auto_run(app, &auto_done);
+                mode = app->ctrl.mode;
+                t_last_us = now_us(NULL);
             }
-        } else if (rc == 0) {
-            hc_app_idle(app);
+        }
+        if (!stepped && o->miss_ms > 0 &&
+            now_us(NULL) >= t_last_us + (uint64_t)o->miss_ms * 1000u) {
+            /* the plant watchdog (also under a flood of other frames): a step without data
+             * while the arm is energized or held */
+            if (app->ctrl.mode != HC_CTRL_DISABLED) {
+                hc_app_step(app);
+                steps++;
+                report_fault(app, &mode);
+            }
+            t_last_us = now_us(NULL);
+        }
+        if (rc >= 0) {
+            if (!stepped)
+                hc_app_idle(app);   /* heartbeats keep coming, also under a flood */
         } else if (rc == -EINTR) {
             continue;
         } else if (rc == -ENETDOWN) {
@@ -277,6 +332,7 @@ static int run_realtime(const fw_opts *o, hc_app *app, hc_can_link *link, long p
     int auto_done = !o->auto_run;
     long steps = 0;
     int overrun_run = 0;
+    uint8_t mode = app->ctrl.mode;
     struct timespec next;
     clock_gettime(CLOCK_MONOTONIC, &next);
     ts_add_ns(&next, period_ns);
@@ -296,7 +352,9 @@ static int run_realtime(const fw_opts *o, hc_app *app, hc_can_link *link, long p
             hc_app_report_late(app);
         hc_app_step(app);
         steps++;
+        report_fault(app, &mode);
         auto_run(app, &auto_done);
+        mode = app->ctrl.mode;
         ts_add_ns(&next, period_ns);
         struct timespec now;
         clock_gettime(CLOCK_MONOTONIC, &now);
@@ -329,6 +387,26 @@ static void print_counters(const hc_app *app, const hc_can_link *link)
     printf("fw-linux: tx %" PRIu32 " tx_drops %" PRIu32 " overruns %" PRIu32 " late %" PRIu32
            " kernel_rx_drops %" PRIu64 "\n",
            a->tx_frames, a->tx_drops, a->overruns, a->late, link->stats.rx_kernel_drops);
+    /* The E2E checker's counts of the two sensor IDs (summed), for hostsim/faults. */
+    hc_can_e2e_counts s = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    const uint32_t sid[2] = {HC_CAN_ID_SENSOR_1, HC_CAN_ID_SENSOR_2};
+    for (int i = 0; i < 2; ++i) {
+        const hc_can_e2e_counts *e = hc_can_e2e_counts_of(&app->e2e, sid[i]);
+        s.ok += e->ok;
+        s.crc_errors += e->crc_errors;
+        s.len_errors += e->len_errors;
+        s.reserved_errors += e->reserved_errors;
+        s.range_errors += e->range_errors;
+        s.repeats += e->repeats;
+        s.stale += e->stale;
+        s.gaps += e->gaps;
+        s.lost += e->lost;
+    }
+    printf("fw-linux: sensor_e2e ok %" PRIu32 " crc %" PRIu32 " len %" PRIu32 " reserved %" PRIu32
+           " range %" PRIu32 " repeats %" PRIu32 " stale %" PRIu32 " gaps %" PRIu32
+           " lost %" PRIu32 " unknown_id %" PRIu32 "\n",
+           s.ok, s.crc_errors, s.len_errors, s.reserved_errors, s.range_errors, s.repeats, s.stale,
+           s.gaps, s.lost, a->rx_unknown);
 }
 
 int main(int argc, char **argv)
@@ -355,8 +433,11 @@ int main(int argc, char **argv)
     }
 
     hc_can_link link;
+    /* No kernel filter: every standard frame reaches hc_app_rx, so foreign and unknown IDs are
+     * counted (rx_unknown) instead of vanishing in the filter; rx_ids documents what is used. */
+    (void)rx_ids;
     int rc = o.fd >= 0 ? hc_can_link_adopt_fd(&link, o.fd, "fd")
-                       : hc_can_link_open(&link, o.ifname, rx_ids, sizeof rx_ids / sizeof rx_ids[0]);
+                       : hc_can_link_open(&link, o.ifname, NULL, 0);
     if (rc == -ENODEV) {
         fprintf(stderr, "fw-linux: no CAN interface %s (create one: ip link add dev %s type vcan "
                         "&& ip link set up %s)\n", o.ifname, o.ifname, o.ifname);
