@@ -23,6 +23,7 @@ extern "C" {
 #endif
 
 #include "can_port.hpp"
+#include "fault_injector.hpp"
 #include "figures.hpp"
 #include "plant_loop.hpp"
 #include "scenario.hpp"
@@ -33,6 +34,8 @@ namespace {
 struct Args {
     std::string scenario, ifname = "vcan0", out, design, sampled_dc, mode = "lockstep", bus_log, lcm_url, controller = "unnamed";
     double timeout_s = 2.0, watchdog_s = 0.02, wait_controller_s = 30.0;
+    long max_misses = 50;
+    int controller_pid = 0;
     bool progress = false;
 };
 
@@ -110,6 +113,58 @@ void publish(hc_telem *tm, const hc::sim::Scenario &sc, const hc::sim::StepRecor
 }
 #endif
 
+// The fault run's figures (hostsim/faults/README.md), from this run's own records: what the
+// injector did, when the first torque frame flagging FAULT came, the force excursion after the
+// onset against the mean f_z of the 50 steps before it, whether contact held, and the step at
+// which the plant applied zero torque (its watchdog) after the onset.
+void add_fault_figures(hc::io::FlatJson &j, const hc::sim::Scenario &sc, const hc::io::FaultInjector &inj,
+                       const hc::io::CanPort &port, const std::vector<hc::sim::StepRecord> &rec) {
+    std::string kinds;
+    for (size_t i = 0; i < inj.size(); ++i) {
+        kinds += (kinds.empty() ? "" : "+") + inj.spec(i).kind;
+        j.str("fault_" + std::to_string(i) + "_kind", inj.spec(i).kind);
+        j.num("fault_" + std::to_string(i) + "_injected", static_cast<double>(inj.injected(i)));
+        j.num("fault_" + std::to_string(i) + "_hit_steps", static_cast<double>(inj.hit_steps(i)));
+    }
+    const long onset = inj.onset_step();
+    j.str("fault_kinds", kinds);
+    j.num("fault_count", static_cast<double>(inj.size()));
+    j.num("fault_onset_step", static_cast<double>(onset));
+    j.num("fault_frames_injected", static_cast<double>(inj.total_injected()));
+    j.num("torque_frames_injected_lost", static_cast<double>(port.stats().torque_injected_lost));
+    const long ff = port.stats().first_fault_frame_step;
+    j.num("first_fault_frame_step", ff >= 0 ? static_cast<double>(ff) : NAN);
+    j.num("reaction_steps", ff >= onset && onset >= 0 ? static_cast<double>(ff - onset + 1) : NAN);
+    j.num("last_torque_mode", static_cast<double>(port.stats().last_torque_mode));
+    j.num("last_torque_fault_flag", static_cast<double>(port.stats().last_torque_fault));
+    double ref = 0.0;
+    long nref = 0;
+    for (const auto &r : rec)
+        if (r.k >= onset - 50 && r.k < onset) {
+            ref += r.truth.f_n[1];
+            ++nref;
+        }
+    ref = nref ? ref / static_cast<double>(nref) : 0.0;
+    double exc = 0.0;
+    bool held = true, contact_before = nref > 0;
+    long zero_step = -1, last_k = -1;
+    for (const auto &r : rec) {
+        if (r.k >= onset - 50 && r.k < onset && !r.truth.in_contact) contact_before = false;
+        if (r.k < onset) continue;
+        exc = std::max(exc, std::fabs(r.truth.f_n[1] - ref));
+        exc = std::max(exc, std::fabs(r.fz_peak_n - std::fabs(ref)));
+        if (!r.truth.in_contact || r.contact_losses > 0) held = false;
+        if (zero_step < 0 && r.tau_applied_nm[0] == 0.0 && r.tau_applied_nm[1] == 0.0) zero_step = r.k;
+        last_k = r.k;
+    }
+    j.num("fault_ref_fz_n", ref);
+    j.num("peak_force_excursion_n", exc);
+    j.boolean("contact_before_onset", contact_before);
+    j.boolean("contact_held", contact_before && held && last_k >= onset);
+    j.num("plant_zero_torque_step", zero_step >= 0 ? static_cast<double>(zero_step) : NAN);
+    j.num("scenario_steps", std::round(sc.duration_s / sc.control_step_s));
+}
+
 int run(const Args &a) {
     const hc::sim::Scenario sc = hc::sim::load_scenario(a.scenario);
     const std::string design = a.design.empty() ? sc.design : a.design;
@@ -124,6 +179,9 @@ int run(const Args &a) {
     if (rc == -EAFNOSUPPORT) throw std::runtime_error("this kernel has no CAN support (run inside tests/vm/with-vcan)");
     if (rc < 0) throw std::runtime_error("opening CAN interface " + a.ifname + ": " + std::strerror(-rc));
     hc::io::CanPort port(&link);
+    // The scenario's [[fault]] entries (hostsim/faults/README.md), between packer and link.
+    hc::io::FaultInjector injector(sc.faults, sc.control_step_s);
+    if (!sc.faults.empty()) port.set_injector(&injector, a.controller_pid);
 
     // Bus log: a second socket on the interface receives every frame on the bus (ours too:
     // SocketCAN loops sent frames back to the host's other sockets) in bus order, written in
@@ -166,6 +224,7 @@ int run(const Args &a) {
     opt.watchdog_s = a.watchdog_s;
     opt.progress = a.progress;
     opt.startup_wait_s = a.wait_controller_s;
+    opt.max_consecutive_misses = a.max_misses;
     std::vector<hc::sim::StepRecord> rec;
     rec.reserve(static_cast<size_t>(sc.duration_s / sc.control_step_s) + 1);
     const auto t0 = std::chrono::steady_clock::now();
@@ -263,6 +322,7 @@ int run(const Args &a) {
     j.num("lcm_publish_failures", static_cast<double>(lcm_failed));
     j.num("duration_s", sc.duration_s);
     j.num("wall_time_s", wall_s);
+    if (!sc.faults.empty()) add_fault_figures(j, sc, injector, port, rec);
     j.write(a.out + "/summary.json");
 
     std::printf("hostsim %s (%s, %s, k = %g N/m): contact %.3f s, bounces %ld, peak %.2f N, "
@@ -301,6 +361,8 @@ int main(int argc, char **argv) {
     app.add_option("--bus-log", a.bus_log, "write every frame on the bus to this candump log");
     app.add_option("--lcm", a.lcm_url, "publish truth, controller and bus telemetry to this LCM URL");
     app.add_flag("--progress", a.progress, "print progress on stderr");
+    app.add_option("--max-misses", a.max_misses, "lockstep: end the run after this many consecutive unanswered steps (0: never)")->capture_default_str();
+    app.add_option("--controller-pid", a.controller_pid, "the controller's process, for kill_controller faults");
     CLI11_PARSE(app, argc, argv);
     if (rt->count()) a.mode = "realtime";
     try {

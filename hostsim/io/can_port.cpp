@@ -3,7 +3,10 @@
 
 #include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <ctime>
+#include <cstdio>
+#include <cstring>
 #include <sstream>
 #include <stdexcept>
 
@@ -93,10 +96,13 @@ hc::sim::SensorSample CanPort::as_received(const hc::sim::SensorSample &s) const
     return r;
 }
 
-void CanPort::send_sensors(uint8_t seq, const hc::sim::SensorSample &s) {
+void CanPort::send_sensors(uint8_t seq, const hc::sim::SensorSample &s0) {
     hc_msg_sensor_a a{};
     hc_msg_sensor_b b{};
     a.seq = b.seq = seq;
+    hc::sim::SensorSample v = s0;
+    if (inj_) inj_->apply_values(k_, &v);
+    const hc::sim::SensorSample &s = v;
     for (int i = 0; i < 2; ++i) {
         a.q_rad[i] = static_cast<float>(s.q_rad[i]);
         a.f_n[i] = static_cast<float>(s.f_n[i]);
@@ -104,11 +110,35 @@ void CanPort::send_sensors(uint8_t seq, const hc::sim::SensorSample &s) {
     }
     hc_can_frame f[2];
     check_pack(hc_can_pack_sensor(&a, &b, f), "the sensor step");
-    send(f[0]);
-    send(f[1]);
+    if (!inj_) {
+        send(f[0]);
+        send(f[1]);
+        return;
+    }
+    for (const hc_can_frame &g : inj_->sensor_frames(k_, f)) send(g);
+}
+
+void CanPort::begin_step(long k) {
+    k_ = k;
+    if (!inj_) return;
+    const FaultActions a = inj_->begin_step(k);
+    for (uint8_t c : a.mode_cmds) send_mode(c);
+    if (a.kill_controller) {
+        if (controller_pid_ <= 0) throw std::runtime_error("can_port: a kill_controller fault needs --controller-pid");
+        if (::kill(controller_pid_, SIGKILL) != 0)
+            throw std::runtime_error(std::string("can_port: killing the controller failed: ") + std::strerror(errno));
+    }
+    if (a.kill_plant) {
+        std::fprintf(stderr, "hostsim: kill_plant fault at step %ld: SIGKILL to myself\n", k);
+        std::raise(SIGKILL);   // nothing is flushed on purpose: the logs must survive this
+    }
 }
 
 bool CanPort::handle(const hc_can_frame &f, uint8_t seq, hc::sim::TorqueAnswer *out) {
+    if (inj_ && f.id == HC_CAN_ID_TORQUE && inj_->drop_torque(k_)) {
+        ++st_.torque_injected_lost;   // lost on the way: never seen by the plant
+        return false;
+    }
     ++st_.frames_received;
     if (hc_can_e2e_check(&rx_, &f) < 0) {
         ++st_.dropped;
@@ -121,6 +151,9 @@ bool CanPort::handle(const hc_can_frame &f, uint8_t seq, hc::sim::TorqueAnswer *
             ++st_.dropped;
             return false;
         }
+        st_.last_torque_mode = m.mode;
+        st_.last_torque_fault = m.fault;
+        if (m.fault && st_.first_fault_frame_step < 0) st_.first_fault_frame_step = k_;
         if (m.echo_seq != seq) {
             ++st_.torque_stale;
             return false;

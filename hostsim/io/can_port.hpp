@@ -12,6 +12,7 @@ extern "C" {
 #include "hc_can_msgs.h"
 }
 
+#include "fault_injector.hpp"
 #include "plant_loop.hpp"
 
 namespace hc::io {
@@ -23,6 +24,10 @@ struct PortStats {
     uint64_t torque_ok = 0;         // torque frames that answered their step in time
     uint64_t torque_stale = 0;      // valid torque frames echoing another step (late)
     uint64_t dropped = 0;           // frames the E2E checker refused
+    uint64_t torque_injected_lost = 0;  // torque frames the fault injector took off the bus
+    long first_fault_frame_step = -1;   // step during which the first torque frame flagged FAULT came
+    int last_torque_mode = -1;          // mode in the last valid torque frame (any echo)
+    int last_torque_fault = 0;
 };
 
 // Latest controller telemetry (CAN telemetry frames, divided rate).
@@ -49,6 +54,10 @@ class CanPort : public hc::sim::ControllerPort {
     hc::sim::SensorSample as_received(const hc::sim::SensorSample &s) const override;
     // Sends a mode command (hc_mode_cmd).
     void send_mode(uint8_t cmd);
+    // Fault injection (optional, not owned): every sensor frame and received torque frame goes
+    // through it; controller_pid is killed by a kill_controller fault (0: none given).
+    void set_injector(FaultInjector *inj, int controller_pid) { inj_ = inj; controller_pid_ = controller_pid; }
+    void begin_step(long k) override;
 
     const PortStats &stats() const { return st_; }
     const hc_can_e2e_rx &e2e() const { return rx_; }
@@ -60,6 +69,9 @@ class CanPort : public hc::sim::ControllerPort {
     PortStats st_;
     ControllerTelemetry tm_;
     uint8_t cmd_seq_[5] = {0, 0, 0, 0, 0};  // mode, x, z, fx, fz
+    FaultInjector *inj_ = nullptr;
+    int controller_pid_ = 0;
+    long k_ = 0;
     void send(const hc_can_frame &f);
     // Handles one received frame; returns true (and fills out) for the torque answering seq.
     bool handle(const hc_can_frame &f, uint8_t seq, hc::sim::TorqueAnswer *out);

@@ -42,6 +42,7 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
     first.tip_seen_m = forward_kinematics(sc.arm, port.as_received(first.sensed).q_rad);
     TorqueAnswer first_ans;
     TorqueWait first_wait = TorqueWait::kMissed;
+    port.begin_step(0);
     {
         const int64_t end = now_ns() + static_cast<int64_t>(opt.startup_wait_s * 1e9);
         for (;;) {
@@ -82,6 +83,7 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
             ans = first_ans;
             w = first_wait;
         } else {
+            port.begin_step(k);
             while (next_cmd < sc.setpoints.size() && timeline.step_of(next_cmd) <= k)
                 port.send_command(sc.setpoints[next_cmd++]);
             r.truth = world.state();

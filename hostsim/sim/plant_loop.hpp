@@ -36,6 +36,9 @@ struct TorqueAnswer {
 class ControllerPort {
   public:
     virtual ~ControllerPort() = default;
+    // Called once at the start of control step k, before its commands and sensor frames (the
+    // fault injector's clock; hostsim/io/fault_injector.hpp).
+    virtual void begin_step(long k) { (void)k; }
     virtual void send_command(const SetpointCmd &cmd) = 0;
     virtual void send_sensors(uint8_t seq, const SensorSample &s) = 0;
     // Lockstep: wait up to timeout_s of wall time for the torque echoing seq.

@@ -140,14 +140,66 @@ toml::table resolve(const std::string &text, const std::string &path, int depth)
     return merged;
 }
 
+void parse_faults(const Ctx &c, const toml::table &t, Scenario &s) {
+    const toml::node *fn = t.get("fault");
+    if (!fn) return;
+    const toml::array *arr = fn->as_array();
+    if (!arr || !arr->is_array_of_tables()) c.fail(fn->source(), "'fault' must be an array of tables [[fault]]");
+    for (const toml::node &n : *arr) {
+        const toml::table &e = *n.as_table();
+        check_keys(c, e, "[[fault]]", {"kind", "t_s", "duration_s", "count", "probability", "steps",
+                                       "per_step", "value", "frame", "seed"});
+        FaultSpec f;
+        f.line = static_cast<int>(e.source().begin.line);
+        if (!e.get("kind")) c.fail(e.source(), "missing key 'kind' in [[fault]]");
+        f.kind = get_str(c, e, "kind", "");
+        const auto &kinds = fault_kinds();
+        if (std::find(kinds.begin(), kinds.end(), f.kind) == kinds.end()) {
+            std::string list;
+            for (const auto &k : kinds) list += (list.empty() ? "" : ", ") + k;
+            c.fail(e.get("kind")->source(), "unknown fault kind '" + f.kind + "' (known: " + list + ")");
+        }
+        f.t_s = req_num(c, e, "t_s", "[[fault]]", 0.0, s.duration_s);
+        if (e.get("duration_s") && e.get("count"))
+            c.fail(e.source(), "[[fault]] takes 'duration_s' or 'count', not both");
+        f.duration_s = get_num(c, e, "duration_s", 0.0, 0.0, s.duration_s);
+        f.count = static_cast<long>(get_num(c, e, "count", 1.0, 1.0, 1e6));
+        if (e.get("count") && f.count != get_num(c, e, "count", 1.0))
+            c.fail(e.get("count")->source(), "'count' must be a whole number");
+        f.probability = get_num(c, e, "probability", 1.0, 0.0, 1.0);
+        f.steps = static_cast<long>(get_num(c, e, "steps", 1.0, 1.0, 50.0));
+        f.per_step = static_cast<long>(get_num(c, e, "per_step", 1.0, 1.0, 64.0));
+        f.value = get_num(c, e, "value", 0.0);
+        f.frame = get_str(c, e, "frame", "both");
+        if (f.frame != "both" && f.frame != "s1" && f.frame != "s2")
+            c.fail(e.get("frame")->source(), "'frame' must be \"both\", \"s1\" or \"s2\"");
+        f.seed = static_cast<unsigned long long>(get_num(c, e, "seed", 1.0, 0.0, 9007199254740992.0));
+        if ((f.kind == "spike" || f.kind == "range") && !e.get("value"))
+            c.fail(e.source(), "[[fault]] kind '" + f.kind + "' needs 'value'");
+        if (f.kind == "range" && std::fabs(f.value) <= 3.14159265358979)
+            c.fail(e.get("value")->source(), "[[fault]] range: 'value' (q2 in rad) must be outside [-pi, pi]");
+        if (f.kind == "stale_counter" && f.steps > 7)
+            c.fail(e.get("steps")->source(), "[[fault]] stale_counter: 'steps' must be 1..7 (a 4-bit counter)");
+        s.faults.push_back(f);
+    }
+}
+
 }  // namespace
+
+const std::vector<std::string> &fault_kinds() {
+    static const std::vector<std::string> k = {
+        "sensor_loss", "sensor_burst", "torque_loss", "delay", "jitter", "duplicate", "reorder",
+        "crc", "length", "stale_counter", "jump_counter", "unknown_id", "flood", "nan", "inf",
+        "range", "spike", "frozen", "kill_controller", "kill_plant", "recover"};
+    return k;
+}
 
 Scenario parse_scenario(const std::string &text, const std::string &path) {
     const Ctx c{path};
     const toml::table t = resolve(text, path, 0);
     check_keys(c, t, "the top level",
                {"name", "description", "design", "duration_s", "sim", "arm", "tool", "surface",
-                "sensors", "setpoint", "figures"});
+                "sensors", "setpoint", "figures", "fault"});
     Scenario s;
     s.source_path = path;
     s.name = get_str(c, t, "name", "");
@@ -230,6 +282,8 @@ Scenario parse_scenario(const std::string &text, const std::string &path) {
     s.figures.slide_end_s = slide[1];
     s.figures.contact_end_s = req_num(c, *fig, "contact_end_s", "[figures]", 0.0, s.duration_s);
     s.figures.ss_fraction = get_num(c, *fig, "ss_fraction", 0.25, 0.0, 1.0, true);
+
+    parse_faults(c, t, s);
 
     // The start pose must be reachable and above the surface.
     try {

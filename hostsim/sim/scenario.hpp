@@ -38,6 +38,27 @@ struct FigureWindows {
     double ss_fraction = 0.25;                     // last part of the hold averaged for ss error
 };
 
+// One injected fault (hostsim/faults/README.md): `[[fault]]` entries, applied by
+// hostsim/io/fault_injector on the plant's side of the bus. The window is the control steps
+// k with t_s <= k Ts < t_s + duration_s (or `count` steps from t_s; default one step); within it
+// each step is hit with `probability` (seeded: runs are reproducible).
+struct FaultSpec {
+    std::string kind;            // one of fault_kinds()
+    double t_s = 0.0;
+    double duration_s = 0.0;     // 0: `count` steps
+    long count = 1;
+    double probability = 1.0;
+    long steps = 1;              // delay / jitter bound / counter jump / stale age
+    long per_step = 1;           // extra frames per step (unknown_id, flood)
+    double value = 0.0;          // spike [N], range [rad]
+    std::string frame = "both";  // sensor frames hit: "both", "s1" (SENSOR_1), "s2" (SENSOR_2)
+    unsigned long long seed = 1;
+    int line = 0;                // in the scenario file, for messages
+};
+
+// The fault kinds [[fault]] accepts.
+const std::vector<std::string> &fault_kinds();
+
 struct Scenario {
     std::string name;
     std::string description;
@@ -53,6 +74,7 @@ struct Scenario {
     SensorModel sensors;
     std::vector<SetpointCmd> setpoints;  // sorted by t_s
     FigureWindows figures;
+    std::vector<FaultSpec> faults;       // [[fault]], in file order
 };
 
 // Reads a scenario file. A scenario may name `base = "other.toml"` (relative to its own folder);
