@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# faults-inner.sh OUT_ROOT CASE_FILE...: the fault cases as lockstep HIL runs on vcan0, one after
+# the other in ONE vcan runner (inside tests/vm/with-vcan; called by hostsim/faults/faults.sh).
+# Per case OUT_ROOT/<case>/: controller.log (fw-linux's stderr and exit counters), hostsim.log,
+# hostsim.rc, summary.json and timeseries.csv (hostsim; not for kill_plant, which kills it),
+# bus.log (candump, every frame), run.lcm (when hostsim has LCM).
+# Timing (lockstep has no clock but the plant's counter): hostsim waits --timeout-s 0.2 for each
+# answer (FAULT_STEP_TIMEOUT_S), so a lost step costs 0.2 s of wall time; fw-linux's plant
+# watchdog runs a step without data after --lockstep-miss-ms 600 (FAULT_MISS_MS) without a
+# sensor step. 600 ms is above the VM's stalls under load (100 ms latched spurious faults on a
+# loaded machine) and 3 x 600 ms is below 16 x 0.2 s, so an outage the 4-bit counter cannot
+# show (16 steps) is still caught; losses of up to 7 steps show as counter gaps.
+set -uo pipefail
+root=$1
+shift
+bin=${BIN:-build/bin}
+miss_ms=${FAULT_MISS_MS:-600}
+timeout_s=${FAULT_STEP_TIMEOUT_S:-0.2}
+lcm=0
+ldd "$bin/hostsim" 2>/dev/null | grep -q liblcm && lcm=1
+n=$# i=0
+for scen in "$@"; do
+  i=$((i + 1))
+  name=$(basename "$scen" .toml)
+  out=$root/$name
+  rm -rf "$out"
+  mkdir -p "$out"
+  absout=$(cd "$out" && pwd -P)
+  echo "faults: [$i/$n] $name" >&2
+  t0=$(date +%s.%N)
+  "$bin/fw-linux" --if vcan0 --lockstep --design lee_yae_example --auto-run \
+    --lockstep-miss-ms "$miss_ms" >"$out/controller.log" 2>&1 &
+  pid=$!
+  lcm_args=()
+  ((lcm)) && lcm_args=(--lcm "file://$absout/run.lcm?mode=w")
+  "$bin/hostsim" --scenario "$scen" --if vcan0 --lockstep --out "$out" \
+    --controller-label fw-linux --bus-log "$out/bus.log" "${lcm_args[@]}" \
+    --wait-controller-s 60 --timeout-s "$timeout_s" --max-misses 0 --controller-pid "$pid" \
+    >"$out/hostsim.log" 2>&1
+  rc=$?
+  echo "$rc" >"$out/hostsim.rc"
+  # The firmware's own reaction to a dead plant takes max_missed_steps + 1 watchdog periods.
+  [[ $name == kill_plant* ]] && sleep "$(awk -v m="$miss_ms" 'BEGIN { printf "%.3f", 6 * m / 1000 }')"
+  kill -TERM "$pid" 2>/dev/null
+  wait "$pid" 2>/dev/null
+  echo "faults: $name done in $(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }') s (hostsim exit $rc)" >&2
+done
+exit 0

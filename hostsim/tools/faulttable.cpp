@@ -1,0 +1,440 @@
+// faulttable: the fault-injection table (hostsim/faults/README.md) from the runs themselves.
+//   faulttable [--check] [--json OUT.json] ROOT CASE.toml...
+// For each case file (its `name` is the run folder ROOT/<name>/) it reads what the injector did
+// (hostsim's summary.json: fault_*_injected), what the firmware counted and did (controller.log:
+// fw-linux's "FAULT ... latched" line and its exit counters, sensor_e2e), what the plant saw
+// (summary.json) and every frame on the bus (bus.log, candump), and prints one row per case:
+// frames injected, detected (%), reaction (steps), peak force excursion (N), final state,
+// contact held. --json writes the same rows as a JSON array of objects. --check also checks the
+// issue's required behaviour per fault kind and prints PASS/FAIL lines; exit 1 if any failed.
+// Definitions (README): reaction_steps = steps from the onset to the step whose torque frame
+// first carries FAULT (0: the answer to the faulty step itself); for kill_controller, to the
+// plant's zero-torque watchdog; for kill_plant, the firmware's missed steps when it latched.
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+extern "C" {
+#include "hc_can_msgs.h"
+#include "hc_candump.h"
+}
+
+#include "scenario.hpp"
+#include "summary.hpp"
+
+namespace {
+
+using Kv = std::map<std::string, std::string>;
+
+std::string read_text(const std::string &path, bool required) {
+    std::ifstream in(path);
+    if (!in) {
+        if (required) throw std::runtime_error(path + ": cannot open");
+        return "";
+    }
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+double num(const Kv &s, const std::string &k, double def = NAN) {
+    auto it = s.find(k);
+    if (it == s.end() || it->second == "null") return def;
+    char *end = nullptr;
+    const double v = std::strtod(it->second.c_str(), &end);
+    return (end == it->second.c_str() || *end) ? def : v;
+}
+
+// The firmware's log (fw_linux.c): the first FAULT line and the exit counters.
+struct FwLog {
+    bool have_exit = false, have_fault = false;
+    std::string fault_name;        // first latched
+    long fault_step = -1, fault_missed = -1;
+    double hold_tau[2] = {NAN, NAN};
+    int exit_mode = -1, exit_fault = -1;
+    std::map<std::string, double> e2e;  // sensor_e2e counters
+    double held = NAN;
+};
+
+FwLog read_fw(const std::string &path) {
+    FwLog f;
+    std::istringstream in(read_text(path, false));
+    std::string line;
+    while (std::getline(in, line)) {
+        char name[40];
+        long step, missed;
+        double t0, t1;
+        int mode, fault;
+        if (!f.have_fault && std::sscanf(line.c_str(), "fw-linux: FAULT %39s latched at step %ld after %ld missed step(s); hold torque %lf %lf",
+                                         name, &step, &missed, &t0, &t1) == 5) {
+            f.have_fault = true;
+            f.fault_name = name;
+            f.fault_step = step;
+            f.fault_missed = missed;
+            f.hold_tau[0] = t0;
+            f.hold_tau[1] = t1;
+        } else if (std::sscanf(line.c_str(), "fw-linux: mode %d fault %d", &mode, &fault) == 2) {
+            f.have_exit = true;
+            f.exit_mode = mode;
+            f.exit_fault = fault;
+        } else if (line.rfind("fw-linux: sensor_e2e ", 0) == 0) {
+            std::istringstream w(line.substr(std::strlen("fw-linux: sensor_e2e ")));
+            std::string k;
+            double v;
+            while (w >> k >> v) f.e2e[k] = v;
+        } else if (line.rfind("fw-linux: steps ", 0) == 0) {
+            const char *p = std::strstr(line.c_str(), " held ");
+            if (p) f.held = std::strtod(p + 6, nullptr);
+        }
+    }
+    return f;
+}
+
+// The gravity torque g(q) of the paper's arm (links 2 m, 1 kg, centres at 1 m; g = 9.81): the
+// hold output's closed form, independent of the firmware's code.
+void gravity(const double q[2], double g[2]) {
+    const double m = 1.0, l1 = 2.0, lc = 1.0, grav = 9.81;
+    const double c1 = std::cos(q[0]), c12 = std::cos(q[0] + q[1]);
+    g[1] = m * lc * grav * c12;
+    g[0] = (m * lc + m * l1) * grav * c1 + g[1];
+}
+
+// Every frame on the bus: torque frames all valid and finite, the first with the fault flag
+// (its torque and the joint angles of the sensor step before it), sensor steps seen.
+struct BusLog {
+    bool present = false;
+    long lines = 0, bad_lines = 0, torque = 0, torque_bad = 0, torque_nonfinite = 0, sensor = 0;
+    bool last_line_complete = true;
+    bool have_fault_frame = false;
+    double fault_tau[2] = {NAN, NAN}, fault_q[2] = {NAN, NAN};
+};
+
+BusLog read_bus(const std::string &path) {
+    BusLog b;
+    const std::string text = read_text(path, false);
+    if (text.empty()) return b;
+    b.present = true;
+    b.last_line_complete = text.back() == '\n';
+    std::istringstream in(text);
+    std::string line;
+    double q[2] = {NAN, NAN};
+    while (std::getline(in, line)) {
+        ++b.lines;
+        hc_candump_rec r;
+        if (hc_candump_parse(line.c_str(), line.size(), &r) != 0) {
+            ++b.bad_lines;
+            continue;
+        }
+        const hc_can_frame &f = r.frame;
+        if (f.id == HC_CAN_ID_SENSOR_1 || f.id == HC_CAN_ID_SENSOR_2) {
+            // q of the genuine frames (range checked through the table's unpack of a pair is not
+            // possible one frame at a time: take the raw 20-bit field, 1e-5 rad)
+            int32_t raw = static_cast<int32_t>((f.data[1] >> 4) | (f.data[2] << 4) | (f.data[3] << 12));
+            if (raw & 0x80000) raw -= 0x100000;
+            // only angles the controller would take (|q| <= pi): an injected out-of-range q
+            // never becomes its hold pose
+            if (f.len == 8 && std::abs(raw) <= 314159) q[f.id == HC_CAN_ID_SENSOR_1 ? 0 : 1] = raw * 1e-5;
+            ++b.sensor;
+        } else if (f.id == HC_CAN_ID_TORQUE) {
+            ++b.torque;
+            hc_msg_torque m;
+            if (hc_can_unpack_torque(&f, &m) != 0) {
+                ++b.torque_bad;
+                continue;
+            }
+            if (!std::isfinite(m.tau_nm[0]) || !std::isfinite(m.tau_nm[1])) ++b.torque_nonfinite;
+            if (m.fault && !b.have_fault_frame) {
+                b.have_fault_frame = true;
+                b.fault_tau[0] = m.tau_nm[0];
+                b.fault_tau[1] = m.tau_nm[1];
+                b.fault_q[0] = q[0];
+                b.fault_q[1] = q[1];
+            }
+        }
+    }
+    return b;
+}
+
+const char *mode_name(int m) {
+    switch (m) {
+    case HC_MODE_DISABLED: return "DISABLED";
+    case HC_MODE_ARMED: return "ARMED";
+    case HC_MODE_RUNNING: return "RUNNING";
+    case HC_MODE_FAULT: return "FAULT";
+    default: return "?";
+    }
+}
+
+struct Row {
+    std::string name, kinds, primary, final_state, fault_name, note;
+    double injected = NAN, detected_frames = NAN, detected_pct = NAN, reaction = NAN, excursion = NAN;
+    int contact_held = -1;   // -1: not applicable
+    bool recover = false;
+    int final_mode = -1;
+    int hostsim_rc = -1;
+    FwLog fw;
+    BusLog bus;
+    Kv sum;
+    double fault_injected_of(const std::string &k) const {
+        double n = 0;
+        for (int i = 0; i < 8; ++i) {
+            auto it = sum.find("fault_" + std::to_string(i) + "_kind");
+            if (it == sum.end()) break;
+            if (it->second == k || it->second == "\"" + k + "\"") n += num(sum, "fault_" + std::to_string(i) + "_injected", 0);
+        }
+        return n;
+    }
+};
+
+double e2e(const FwLog &f, const char *k) {
+    auto it = f.e2e.find(k);
+    return it == f.e2e.end() ? NAN : it->second;
+}
+
+Row build(const std::string &root, const std::string &case_file) {
+    const hc::sim::Scenario sc = hc::sim::load_scenario(case_file);
+    if (sc.faults.empty()) throw std::runtime_error(case_file + ": no [[fault]] entries");
+    Row r;
+    r.name = sc.name;
+    const std::string dir = root + "/" + sc.name;
+    for (const auto &f : sc.faults) {
+        r.kinds += (r.kinds.empty() ? "" : "+") + f.kind;
+        if (f.kind == "recover") r.recover = true;
+        else if (r.primary.empty()) r.primary = f.kind;
+    }
+    const std::string sj = read_text(dir + "/summary.json", false);
+    if (!sj.empty()) r.sum = hc::io::FlatJson::parse(sj, dir + "/summary.json");
+    r.fw = read_fw(dir + "/controller.log");
+    r.bus = read_bus(dir + "/bus.log");
+    const std::string rc = read_text(dir + "/hostsim.rc", false);
+    r.hostsim_rc = rc.empty() ? -1 : std::atoi(rc.c_str());
+    const std::string &k = r.primary;
+    const FwLog &fw = r.fw;
+    r.fault_name = fw.have_fault ? fw.fault_name : "-";
+
+    if (k == "kill_plant") {
+        // hostsim is dead: the firmware's own record is the evidence.
+        r.injected = 1;
+        r.detected_frames = fw.have_fault && fw.fault_name == "SENSOR_TIMEOUT" ? 1 : 0;
+        r.reaction = fw.have_fault ? static_cast<double>(fw.fault_missed) : NAN;
+        r.final_mode = fw.exit_mode;
+        r.final_state = fw.have_exit ? std::string(mode_name(fw.exit_mode)) + (fw.exit_mode == HC_MODE_FAULT ? " " + r.fault_name : "")
+                                     : "no exit summary";
+        r.note = "plant dead: no force after the kill";
+    } else {
+        if (r.sum.empty()) throw std::runtime_error(dir + "/summary.json: missing (the run did not finish)");
+        r.injected = num(r.sum, "fault_frames_injected", 0) - r.fault_injected_of("recover");
+        const double onset = num(r.sum, "fault_onset_step");
+        r.excursion = num(r.sum, "peak_force_excursion_n");
+        r.contact_held = r.sum.count("contact_held") ? (r.sum.at("contact_held") == "true") : -1;
+        r.final_mode = static_cast<int>(num(r.sum, "last_torque_mode", -1));
+        const double ff = num(r.sum, "first_fault_frame_step");
+        r.reaction = std::isfinite(ff) ? ff - onset : NAN;
+        const double lost = e2e(fw, "lost"), stale = e2e(fw, "stale"), rep = e2e(fw, "repeats");
+        const bool timeout = fw.have_fault && fw.fault_name == "SENSOR_TIMEOUT";
+        if (k == "sensor_loss" || k == "sensor_burst") {
+            // Losses show as counter gaps; an outage of 8+ steps is beyond the 4-bit window
+            // (hc_can_e2e.h) and is detected as a whole by the timeout.
+            r.detected_frames = std::min(r.injected, lost);
+            if (r.detected_frames < r.injected && timeout) r.detected_frames = r.injected;
+        } else if (k == "torque_loss") {
+            r.detected_frames = num(r.sum, "torque_frames_lost", 0);   // the plant's E2E
+            r.note = "detected by the plant";
+        } else if (k == "delay" || k == "jitter" || k == "reorder") {
+            r.detected_frames = stale + rep;
+        } else if (k == "duplicate") {
+            r.detected_frames = rep;
+        } else if (k == "crc") {
+            r.detected_frames = e2e(fw, "crc");
+        } else if (k == "length") {
+            r.detected_frames = e2e(fw, "len");
+        } else if (k == "stale_counter") {
+            r.detected_frames = stale;
+        } else if (k == "jump_counter") {
+            r.detected_frames = e2e(fw, "gaps");
+        } else if (k == "unknown_id" || k == "flood") {
+            r.detected_frames = e2e(fw, "unknown_id");
+        } else if (k == "nan" || k == "inf") {
+            r.detected_frames = e2e(fw, "range");
+        } else if (k == "range") {
+            r.detected_frames = fw.have_fault && fw.fault_name == "Q_RANGE" ? r.injected : 0;
+        } else if (k == "kill_controller") {
+            r.injected = 1;
+            const double z = num(r.sum, "plant_zero_torque_step");
+            r.detected_frames = std::isfinite(z) ? 1 : 0;
+            r.reaction = std::isfinite(z) ? z - onset : NAN;
+            r.note = "robot-side watchdog";
+        } else {
+            r.note = "plausible values: no frame check can see it";   // spike, frozen
+        }
+        if (k == "kill_controller") r.final_state = "controller dead; plant zero torque";
+        else r.final_state = std::string(mode_name(r.final_mode)) + (r.final_mode == HC_MODE_FAULT ? " " + r.fault_name : "");
+        if (r.recover) r.final_state += " (after clear)";
+    }
+    if (std::isfinite(r.detected_frames) && r.injected > 0)
+        r.detected_pct = 100.0 * std::min(r.detected_frames, r.injected) / r.injected;
+    return r;
+}
+
+std::string fmt(double v, const char *f) {
+    if (!std::isfinite(v)) return "-";
+    char b[64];
+    std::snprintf(b, sizeof b, f, v);
+    return b;
+}
+
+std::string jnum(double v) {
+    if (!std::isfinite(v)) return "null";
+    char b[64];
+    std::snprintf(b, sizeof b, "%.9g", v);
+    return b;
+}
+
+std::string jstr(const std::string &s) {
+    std::string o = "\"";
+    for (char c : s) {
+        if (c == '"' || c == '\\') o += '\\';
+        o += c;
+    }
+    return o + "\"";
+}
+
+int checks_failed = 0;
+void check(bool ok, const Row &r, const std::string &what, const std::string &got) {
+    std::printf("%s %s: %s (got %s)\n", ok ? "PASS" : "FAIL", r.name.c_str(), what.c_str(), got.c_str());
+    if (!ok) ++checks_failed;
+}
+
+// The issue's required behaviour, per kind (README "What the controller does under each fault").
+void check_row(const Row &r) {
+    const std::string &k = r.primary;
+    const bool killed_plant = k == "kill_plant";
+    // Every run: the bus log parses line by line, every torque frame is valid and finite.
+    check(r.bus.present && r.bus.bad_lines == 0 && r.bus.last_line_complete, r, "bus.log readable line by line",
+          std::to_string(r.bus.lines) + " lines, " + std::to_string(r.bus.bad_lines) + " bad");
+    check(r.bus.torque > 0 && r.bus.torque_bad == 0 && r.bus.torque_nonfinite == 0, r,
+          "every torque frame valid and finite", std::to_string(r.bus.torque) + " frames, " +
+              std::to_string(r.bus.torque_bad + r.bus.torque_nonfinite) + " bad");
+    check(killed_plant ? r.hostsim_rc == 137 : r.hostsim_rc == 0, r, "hostsim exit status",
+          std::to_string(r.hostsim_rc));
+    if (k != "kill_controller" && k != "kill_plant" && k != "spike" && k != "frozen")
+        check(r.injected > 0 && r.detected_pct == 100.0, r, "every injected fault detected and counted",
+              fmt(r.detected_frames, "%.0f") + " of " + fmt(r.injected, "%.0f"));
+    const bool e2e_only = k == "crc" || k == "length" || k == "stale_counter" || k == "duplicate" ||
+                          k == "unknown_id" || k == "flood";
+    const bool bridged = k == "nan" || k == "inf" || k == "delay" || k == "jitter" || k == "reorder" ||
+                         k == "torque_loss" || k == "sensor_loss" || (k == "sensor_burst" && r.injected <= 4);
+    if (e2e_only)
+        check(r.final_mode == HC_MODE_RUNNING && !r.fw.have_fault && r.excursion <= 0.5, r,
+              "bad frames change nothing: RUNNING, no fault, |excursion| <= 0.5 N",
+              r.final_state + ", " + fmt(r.excursion, "%.3f") + " N");
+    if (bridged && !r.recover)
+        check(r.final_mode == HC_MODE_RUNNING && !r.fw.have_fault && r.excursion <= 3.0 && r.contact_held == 1, r,
+              "isolated losses bridged: RUNNING, no fault, contact held, excursion <= 3 N",
+              r.final_state + ", " + fmt(r.excursion, "%.3f") + " N, contact " + (r.contact_held == 1 ? "y" : "n"));
+    if (k == "sensor_burst" && r.injected >= 6) {   // 3 or more steps
+        const double n = r.injected / 2;
+        check(r.fw.have_fault && r.fw.fault_name == "SENSOR_TIMEOUT", r, "burst of >= 3 steps latches SENSOR_TIMEOUT", r.fault_name);
+        // Lockstep sees a loss when the next sample comes (gap, up to 7 steps) or through the
+        // plant watchdog (3 x 600 ms, at 0.2 s a step: about 9 steps).
+        const double limit = n <= 7 ? n : 10;
+        check(r.reaction >= 0 && r.reaction <= limit, r, "FAULT on the bus within " + fmt(limit, "%.0f") + " steps of the onset", fmt(r.reaction, "%.0f"));
+    }
+    if (k == "range")
+        check(r.fault_name == "Q_RANGE" && r.reaction == 0, r, "out-of-range q latches Q_RANGE in the same step",
+              r.fault_name + ", " + fmt(r.reaction, "%.0f") + " steps");
+    if (k == "jump_counter")
+        check(r.fault_name == "SENSOR_TIMEOUT", r, "a counter jump of 5 is 4+ lost steps: SENSOR_TIMEOUT", r.fault_name);
+    if (r.fw.have_fault && !killed_plant) {
+        // Safe output in the FAULT frame: gravity hold of the joint angles of the step before.
+        double g[2];
+        gravity(r.bus.fault_q, g);
+        const double e = std::max(std::fabs(g[0] - r.bus.fault_tau[0]), std::fabs(g[1] - r.bus.fault_tau[1]));
+        check(r.bus.have_fault_frame && e <= 0.5, r, "the first FAULT torque frame is the gravity hold g(q) (closed form, 0.5 N m)",
+              fmt(r.bus.fault_tau[0], "%.3f") + ", " + fmt(r.bus.fault_tau[1], "%.3f") + " vs " + fmt(g[0], "%.3f") + ", " + fmt(g[1], "%.3f"));
+    }
+    if (killed_plant) {
+        check(r.fw.have_fault && r.fw.fault_name == "SENSOR_TIMEOUT" && r.fw.fault_missed == 3, r,
+              "dead plant: the firmware latches SENSOR_TIMEOUT at the 3rd missed step", r.fault_name + " after " + fmt(r.fw.fault_missed, "%.0f"));
+        check(r.fw.exit_mode == HC_MODE_FAULT, r, "the firmware stays in FAULT", mode_name(r.fw.exit_mode));
+        // The hold output it commanded: gravity hold at the last pose on the bus.
+        double g[2];
+        const double q[2] = {r.bus.fault_q[0], r.bus.fault_q[1]};
+        gravity(q, g);
+        const double e = std::max(std::fabs(g[0] - r.fw.hold_tau[0]), std::fabs(g[1] - r.fw.hold_tau[1]));
+        check(std::isfinite(e) && e <= 0.5, r, "its hold torque is g(q) at the last sensed pose (0.5 N m)",
+              fmt(r.fw.hold_tau[0], "%.3f") + ", " + fmt(r.fw.hold_tau[1], "%.3f") + " vs " + fmt(g[0], "%.3f") + ", " + fmt(g[1], "%.3f"));
+    }
+    if (k == "kill_controller")
+        check(r.reaction >= 1 && r.reaction <= 21, r, "plant zeroes the torque within its 20 ms watchdog", fmt(r.reaction, "%.0f") + " steps");
+    if (r.recover)
+        check(r.fw.have_fault && r.final_mode == HC_MODE_RUNNING, r, "FAULT, then RUNNING again after clear + arm + run",
+              r.fault_name + " -> " + r.final_state);
+}
+
+}  // namespace
+
+int main(int argc, char **argv) {
+    try {
+        bool do_check = false;
+        std::string json, root;
+        std::vector<std::string> cases;
+        for (int i = 1; i < argc; ++i) {
+            const std::string a = argv[i];
+            if (a == "--check") do_check = true;
+            else if (a == "--json" && i + 1 < argc) json = argv[++i];
+            else if (a == "-h" || a == "--help") {
+                std::puts("usage: faulttable [--check] [--json OUT.json] ROOT CASE.toml...");
+                return 0;
+            } else if (root.empty()) root = a;
+            else cases.push_back(a);
+        }
+        if (root.empty() || cases.empty()) {
+            std::fputs("usage: faulttable [--check] [--json OUT.json] ROOT CASE.toml...\n", stderr);
+            return 2;
+        }
+        std::vector<Row> rows;
+        for (const auto &c : cases) rows.push_back(build(root, c));
+        std::printf("| case | fault | frames injected | detected (%%) | reaction (steps) | peak force excursion (N) | final state | contact held |\n");
+        std::printf("|---|---|---|---|---|---|---|---|\n");
+        for (const auto &r : rows)
+            std::printf("| %s | %s | %s | %s | %s | %s | %s | %s |\n", r.name.c_str(), r.kinds.c_str(),
+                        fmt(r.injected, "%.0f").c_str(),
+                        std::isfinite(r.detected_pct) ? fmt(r.detected_pct, "%.0f").c_str() : ("n/a (" + r.note + ")").c_str(),
+                        fmt(r.reaction, "%.0f").c_str(), fmt(r.excursion, "%.2f").c_str(), r.final_state.c_str(),
+                        r.contact_held < 0 ? "-" : (r.contact_held ? "y" : "n"));
+        if (!json.empty()) {
+            std::ofstream o(json);
+            if (!o) throw std::runtime_error(json + ": cannot write");
+            o << "[\n";
+            for (size_t i = 0; i < rows.size(); ++i) {
+                const Row &r = rows[i];
+                o << "  {\"case\": " << jstr(r.name) << ", \"fault\": " << jstr(r.kinds)
+                  << ", \"frames_injected\": " << jnum(r.injected) << ", \"detected_pct\": " << jnum(r.detected_pct)
+                  << ", \"reaction_steps\": " << jnum(r.reaction) << ", \"peak_force_excursion_n\": " << jnum(r.excursion)
+                  << ", \"final_state\": " << jstr(r.final_state) << ", \"contact_held\": "
+                  << (r.contact_held < 0 ? "null" : (r.contact_held ? "true" : "false"))
+                  << ", \"fault_latched\": " << jstr(r.fault_name) << ", \"note\": " << jstr(r.note) << "}"
+                  << (i + 1 < rows.size() ? "," : "") << "\n";
+            }
+            o << "]\n";
+            if (!o) throw std::runtime_error(json + ": write failed");
+        }
+        if (do_check) {
+            std::printf("\n");
+            for (const auto &r : rows) check_row(r);
+            return checks_failed ? 1 : 0;
+        }
+        return 0;
+    } catch (const std::exception &e) {
+        std::fprintf(stderr, "faulttable: error: %s\n", e.what());
+        return 1;
+    }
+}
