@@ -97,3 +97,54 @@ TEST(Scenario, ErrorsNameFileLineAndCondition) {
     expect_error(replace(kGood, "[figures]", "[figurs]"), {"unknown key 'figurs'"});
     expect_error("base = \"does_not_exist.toml\"\n", {"does_not_exist.toml: cannot open scenario file"});
 }
+
+// [[fault]] entries (hostsim/faults/README.md): parsed with the same strictness.
+TEST(Scenario, FaultEntriesParseAndBadOnesNameLineAndCondition) {
+    const std::string good = std::string(kGood) + R"(
+[[fault]]
+kind = "sensor_loss"
+t_s = 0.6
+duration_s = 0.2
+probability = 0.05
+frame = "s2"
+seed = 7
+[[fault]]
+kind = "sensor_burst"
+t_s = 0.7
+count = 3
+)";
+    const Scenario s = parse_scenario(good, "x.toml");
+    ASSERT_EQ(s.faults.size(), 2u);
+    EXPECT_EQ(s.faults[0].kind, "sensor_loss");
+    EXPECT_DOUBLE_EQ(s.faults[0].t_s, 0.6);
+    EXPECT_DOUBLE_EQ(s.faults[0].duration_s, 0.2);
+    EXPECT_DOUBLE_EQ(s.faults[0].probability, 0.05);
+    EXPECT_EQ(s.faults[0].frame, "s2");
+    EXPECT_EQ(s.faults[0].seed, 7u);
+    EXPECT_EQ(s.faults[1].count, 3);
+    EXPECT_EQ(s.faults[1].line, 29);
+    const std::string base = std::string(kGood) + "\n[[fault]]\nkind = \"sensor_burst\"\nt_s = 0.6\n";
+    expect_error(replace(base, "sensor_burst", "sensor_lost"), {"x.toml:23", "unknown fault kind 'sensor_lost'", "sensor_burst"});
+    expect_error(base + "probabilty = 0.1\n", {"x.toml:25", "unknown key 'probabilty' in [[fault]]"});
+    expect_error(base + "count = 2\nduration_s = 0.1\n", {"x.toml:22", "'duration_s' or 'count', not both"});
+    expect_error(base + "count = 2.5\n", {"x.toml:25", "'count' must be a whole number"});
+    expect_error(base + "probability = 1.5\n", {"x.toml:25", "'probability' = 1.5 is out of range [0, 1]"});
+    expect_error(base + "frame = \"s3\"\n", {"x.toml:25", "'frame' must be"});
+    expect_error(replace(base, "t_s = 0.6\n", "t_s = 2.0\n"), {"x.toml:24", "'t_s' = 2 is out of range [0, 1]"});
+    expect_error(replace(base, "t_s = 0.6\n", ""), {"missing key 't_s' in [[fault]]"});
+    expect_error(replace(base, "sensor_burst", "spike"), {"kind 'spike' needs 'value'"});
+    expect_error(replace(base, "sensor_burst", "range") + "value = 3.0\n", {"x.toml:25", "outside [-pi, pi]"});
+    expect_error(std::string(kGood) + "\n[fault]\nkind = \"crc\"\n", {"'fault' must be an array of tables"});
+}
+
+// Every shipped fault case loads (their kinds and windows are what the table reports).
+TEST(Scenario, ShippedFaultCasesLoad) {
+    const char *names[] = {"burst_3", "loss_10pct", "kill_plant", "recover", "flood", "nan"};
+    for (const char *n : names) {
+        const Scenario s = hc::sim::load_scenario(std::string("hostsim/faults/cases/") + n + ".toml");
+        EXPECT_EQ(s.name, n);
+        ASSERT_FALSE(s.faults.empty()) << n;
+        EXPECT_DOUBLE_EQ(s.faults[0].t_s, 0.6) << n;
+        EXPECT_DOUBLE_EQ(s.duration_s, 0.9) << n;
+    }
+}
