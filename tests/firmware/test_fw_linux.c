@@ -227,6 +227,72 @@ static void test_realtime_runs(void **state)
     assert_non_null(strstr(out, "fw-linux: mode 0 fault 0 (NONE)"));
 }
 
+/* The lockstep plant watchdog (--lockstep-miss-ms): the plant sends 200 steps with the arm at
+ * rest at q0, then goes silent. Every 50 ms without a sensor step fw-linux runs a step without
+ * data: the first two are bridged (max_missed_steps = 2), the third latches SENSOR_TIMEOUT, and
+ * that same step's torque frame carries FAULT and the hold output, the gravity torque g(q0)
+ * (closed form in fw_test_plant.c), within the frame's 0.005 N m resolution. */
+static void test_lockstep_plant_watchdog(void **state)
+{
+    (void)state;
+    int sv[2];
+    assert_int_equal(0, socketpair(AF_UNIX, SOCK_SEQPACKET, 0, sv));
+    hc_can_link plink;
+    assert_int_equal(0, hc_can_link_adopt_fd(&plink, sv[0], "plant"));
+    char fdarg[16];
+    snprintf(fdarg, sizeof fdarg, "%d", sv[1]);
+    char *argv[] = {prog, "--fd", fdarg, "--lockstep", "--auto-run", "--design", "test_gain",
+                    "--target", "2.0,0.0,0,0", "--lockstep-miss-ms", "50", NULL};
+    pid_t pid;
+    int ofd;
+    run_capture(argv, sv[1], NULL, 0, &pid, &ofd);
+    close(sv[1]);
+    const double q0[2] = {60 * 3.14159265358979 / 180, -120 * 3.14159265358979 / 180};
+    for (int k = 0; k < 200; ++k) {
+        hc_msg_sensor_a a = {(uint8_t)(k & 15), {(float)q0[0], (float)q0[1]}, {0.0f, 0.0f}};
+        hc_msg_sensor_b b = {(uint8_t)(k & 15), {0.0f, 0.0f}};
+        hc_can_frame fr[2], tf;
+        assert_int_equal(2, hc_can_pack_sensor(&a, &b, fr));
+        assert_int_equal(0, hc_can_link_send(&plink, &fr[0]));
+        assert_int_equal(0, hc_can_link_send(&plink, &fr[1]));
+        if (!recv_id(&plink, HC_CAN_ID_TORQUE, &tf))
+            fail_msg("no torque frame for step %d", k);
+    }
+    /* silent plant: the watchdog's steps */
+    hc_msg_torque t[3];
+    for (int i = 0; i < 3; ++i) {
+        hc_can_frame tf;
+        if (!recv_id(&plink, HC_CAN_ID_TORQUE, &tf))
+            fail_msg("no torque frame from watchdog step %d", i + 1);
+        assert_int_equal(0, hc_can_unpack_torque(&tf, &t[i]));
+        EXPECT_EQ(199 & 15, t[i].echo_seq);   /* it answers no new step */
+    }
+    EXPECT_EQ(0, t[0].fault);
+    EXPECT_EQ(HC_MODE_RUNNING, t[1].mode);
+    EXPECT_EQ(0, t[1].fault);
+    EXPECT_EQ(1, t[2].fault);
+    EXPECT_EQ(HC_MODE_FAULT, t[2].mode);
+    double g[2];
+    fw_plant_gravity(q0, g);
+    print_message("hold torque %.4f %.4f N m, g(q0) %.4f %.4f N m\n", (double)t[2].tau_nm[0],
+                  (double)t[2].tau_nm[1], g[0], g[1]);
+    EXPECT_NEAR(g[0], t[2].tau_nm[0], 0.005);
+    EXPECT_NEAR(g[1], t[2].tau_nm[1], 0.005);
+    kill(pid, SIGTERM);
+    int st;
+    waitpid(pid, &st, 0);
+    char out[8192];
+    const ssize_t r = pread(ofd, out, sizeof out - 1, 0);
+    out[r > 0 ? r : 0] = '\0';
+    close(ofd);
+    hc_can_link_close(&plink);
+    print_message("%s", out);
+    assert_true(WIFEXITED(st));
+    EXPECT_EQ(0, WEXITSTATUS(st));
+    assert_non_null(strstr(out, "fw-linux: FAULT SENSOR_TIMEOUT latched at step 203 after 3 missed step(s)"));
+    assert_non_null(strstr(out, "fw-linux: mode 3 fault 5 (SENSOR_TIMEOUT)"));
+}
+
 static void test_lockstep_closed_loop(void **state)
 {
     (void)state;
@@ -259,6 +325,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_cli_errors),
         cmocka_unit_test(test_realtime_runs),
         cmocka_unit_test(test_lockstep_closed_loop),
+        cmocka_unit_test(test_lockstep_plant_watchdog),
         cmocka_unit_test(test_lockstep_closed_loop_vcan),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
