@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # faults-inner.sh OUT_ROOT CASE_FILE...: the fault cases as lockstep HIL runs on vcan0, one after
-# the other in ONE vcan runner (inside tests/vm/with-vcan; called by hostsim/faults/faults.sh).
+# the other in ONE vcan runner (inside tests/vm/with-vcan; called by hostsim/faults/faults.sh),
+# after the fault-free run of hostsim/faults/fault_base.toml (OUT_ROOT/fault_base/: the
+# reference the force excursions are measured against).
 # Per case OUT_ROOT/<case>/: controller.log (fw-linux's stderr and exit counters), hostsim.log,
 # hostsim.rc, summary.json and timeseries.csv (hostsim; not for kill_plant, which kills it),
 # bus.log (candump, every frame), run.lcm (when hostsim has LCM).
@@ -18,6 +20,7 @@ miss_ms=${FAULT_MISS_MS:-600}
 timeout_s=${FAULT_STEP_TIMEOUT_S:-0.2}
 lcm=0
 ldd "$bin/hostsim" 2>/dev/null | grep -q liblcm && lcm=1
+set -- hostsim/faults/fault_base.toml "$@"
 n=$# i=0
 for scen in "$@"; do
   i=$((i + 1))

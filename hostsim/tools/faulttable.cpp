@@ -7,6 +7,8 @@
 // frames injected, detected (%), reaction (steps), peak force excursion (N), final state,
 // contact held. --json writes the same rows as a JSON array of objects. --check also checks the
 // issue's required behaviour per fault kind and prints PASS/FAIL lines; exit 1 if any failed.
+// Peak force excursion: the largest |f_z - f_z of the fault-free run| (ROOT/fault_base/, same
+// scenario without faults, lockstep hence step-for-step comparable) from the onset on.
 // Definitions (README): reaction_steps = steps from the onset to the step whose torque frame
 // first carries FAULT (0: the answer to the faulty step itself); for kill_controller, to the
 // plant's zero-torque watchdog; for kill_plant, the firmware's missed steps when it latched.
@@ -114,6 +116,7 @@ struct BusLog {
     bool last_line_complete = true;
     bool have_fault_frame = false;
     double fault_tau[2] = {NAN, NAN}, fault_q[2] = {NAN, NAN};
+    double last_q[2] = {NAN, NAN};   // of the last sensor frames on the bus
 };
 
 BusLog read_bus(const std::string &path) {
@@ -159,7 +162,32 @@ BusLog read_bus(const std::string &path) {
             }
         }
     }
+    b.last_q[0] = q[0];
+    b.last_q[1] = q[1];
     return b;
+}
+
+// f_z (truth, column fz_n) per step of a run's timeseries.csv; empty when there is none.
+std::vector<double> read_fz(const std::string &path) {
+    std::vector<double> fz;
+    std::istringstream in(read_text(path, false));
+    std::string line;
+    int col = -1;
+    while (std::getline(in, line)) {
+        std::vector<std::string> cells;
+        std::stringstream ls(line);
+        std::string c;
+        while (std::getline(ls, c, ',')) cells.push_back(c);
+        if (col < 0) {
+            for (size_t i = 0; i < cells.size(); ++i)
+                if (cells[i] == "fz_n") col = static_cast<int>(i);
+            if (col < 0) throw std::runtime_error(path + ": no fz_n column");
+            continue;
+        }
+        if (static_cast<int>(cells.size()) <= col) throw std::runtime_error(path + ": short row");
+        fz.push_back(std::strtod(cells[col].c_str(), nullptr));
+    }
+    return fz;
 }
 
 const char *mode_name(int m) {
@@ -198,6 +226,10 @@ double e2e(const FwLog &f, const char *k) {
     return it == f.e2e.end() ? NAN : it->second;
 }
 
+// The fault-free run of fault_base.toml (faults-inner.sh runs it first): lockstep is
+// deterministic, so a fault case's force is compared with it step by step.
+std::vector<double> g_base_fz;
+
 Row build(const std::string &root, const std::string &case_file) {
     const hc::sim::Scenario sc = hc::sim::load_scenario(case_file);
     if (sc.faults.empty()) throw std::runtime_error(case_file + ": no [[fault]] entries");
@@ -232,7 +264,12 @@ Row build(const std::string &root, const std::string &case_file) {
         if (r.sum.empty()) throw std::runtime_error(dir + "/summary.json: missing (the run did not finish)");
         r.injected = num(r.sum, "fault_frames_injected", 0) - r.fault_injected_of("recover");
         const double onset = num(r.sum, "fault_onset_step");
-        r.excursion = num(r.sum, "peak_force_excursion_n");
+        // Peak force excursion: max |f_z(k) - f_z,baseline(k)| over the steps from the onset.
+        const std::vector<double> fz = read_fz(dir + "/timeseries.csv");
+        if (g_base_fz.empty()) throw std::runtime_error(root + "/fault_base/timeseries.csv: the fault-free run is missing");
+        r.excursion = 0.0;
+        for (size_t i = static_cast<size_t>(std::max(0.0, onset)); i < fz.size() && i < g_base_fz.size(); ++i)
+            r.excursion = std::max(r.excursion, std::fabs(fz[i] - g_base_fz[i]));
         r.contact_held = r.sum.count("contact_held") ? (r.sum.at("contact_held") == "true") : -1;
         r.final_mode = static_cast<int>(num(r.sum, "last_torque_mode", -1));
         const double ff = num(r.sum, "first_fault_frame_step");
@@ -332,8 +369,8 @@ void check_row(const Row &r) {
     const bool bridged = k == "nan" || k == "inf" || k == "delay" || k == "jitter" || k == "reorder" ||
                          k == "torque_loss" || k == "sensor_loss" || (k == "sensor_burst" && r.injected <= 4);
     if (e2e_only)
-        check(r.final_mode == HC_MODE_RUNNING && !r.fw.have_fault && r.excursion <= 0.5, r,
-              "bad frames change nothing: RUNNING, no fault, |excursion| <= 0.5 N",
+        check(r.final_mode == HC_MODE_RUNNING && !r.fw.have_fault && r.excursion <= 0.01, r,
+              "bad frames change nothing: RUNNING, no fault, f_z as in the fault-free run (0.01 N)",
               r.final_state + ", " + fmt(r.excursion, "%.3f") + " N");
     if (bridged && !r.recover)
         check(r.final_mode == HC_MODE_RUNNING && !r.fw.have_fault && r.excursion <= 3.0 && r.contact_held == 1, r,
@@ -366,7 +403,7 @@ void check_row(const Row &r) {
         check(r.fw.exit_mode == HC_MODE_FAULT, r, "the firmware stays in FAULT", mode_name(r.fw.exit_mode));
         // The hold output it commanded: gravity hold at the last pose on the bus.
         double g[2];
-        const double q[2] = {r.bus.fault_q[0], r.bus.fault_q[1]};
+        const double q[2] = {r.bus.last_q[0], r.bus.last_q[1]};
         gravity(q, g);
         const double e = std::max(std::fabs(g[0] - r.fw.hold_tau[0]), std::fabs(g[1] - r.fw.hold_tau[1]));
         check(std::isfinite(e) && e <= 0.5, r, "its hold torque is g(q) at the last sensed pose (0.5 N m)",
@@ -400,6 +437,7 @@ int main(int argc, char **argv) {
             std::fputs("usage: faulttable [--check] [--json OUT.json] ROOT CASE.toml...\n", stderr);
             return 2;
         }
+        g_base_fz = read_fz(root + "/fault_base/timeseries.csv");
         std::vector<Row> rows;
         for (const auto &c : cases) rows.push_back(build(root, c));
         std::printf("| case | fault | frames injected | detected (%%) | reaction (steps) | peak force excursion (N) | final state | contact held |\n");
