@@ -140,6 +140,13 @@ std::vector<hc_can_frame> FaultInjector::sensor_frames(long k, const hc_can_fram
                     ++x.injected;
                 }
         } else if (is(s, "delay") || is(s, "jitter") || is(s, "reorder")) {
+            // reorder swaps two steps: the step after a swapped one is never held itself (it
+            // would carry the held frames along in order, late but not reordered)
+            if (is(s, "reorder") && active(x, k - 1) && x.last_drawn == k - 1 && x.hit_now) {
+                x.last_drawn = k;
+                x.hit_now = false;
+                continue;
+            }
             if (!hit(x, k)) continue;
             long d = s.steps;
             if (is(s, "reorder")) d = 1;

@@ -228,10 +228,10 @@ static void test_realtime_runs(void **state)
 }
 
 /* The lockstep plant watchdog (--lockstep-miss-ms): the plant sends 200 steps with the arm at
- * rest at q0, then goes silent. Every 50 ms without a sensor step fw-linux runs a step without
- * data: the first two are bridged (max_missed_steps = 2), the third latches SENSOR_TIMEOUT, and
- * that same step's torque frame carries FAULT and the hold output, the gravity torque g(q0)
- * (closed form in fw_test_plant.c), within the frame's 0.005 N m resolution. */
+ * rest at q0, then goes silent. After 3 periods of 50 ms (max_missed_steps + 1) without a
+ * sensor step, and not before, fw-linux latches SENSOR_TIMEOUT and sends one torque frame with
+ * FAULT and the hold output, the gravity torque g(q0) (closed form in fw_test_plant.c), within
+ * the frame's 0.005 N m resolution; then one such frame each further period. */
 static void test_lockstep_plant_watchdog(void **state)
 {
     (void)state;
@@ -258,26 +258,30 @@ static void test_lockstep_plant_watchdog(void **state)
         if (!recv_id(&plink, HC_CAN_ID_TORQUE, &tf))
             fail_msg("no torque frame for step %d", k);
     }
-    /* silent plant: the watchdog's steps */
-    hc_msg_torque t[3];
-    for (int i = 0; i < 3; ++i) {
+    /* silent plant: nothing for 3 periods, then the FAULT frames */
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    hc_msg_torque t[2];
+    for (int i = 0; i < 2; ++i) {
         hc_can_frame tf;
         if (!recv_id(&plink, HC_CAN_ID_TORQUE, &tf))
-            fail_msg("no torque frame from watchdog step %d", i + 1);
+            fail_msg("no torque frame from the watchdog (%d)", i + 1);
+        if (i == 0)
+            clock_gettime(CLOCK_MONOTONIC, &t1);
         assert_int_equal(0, hc_can_unpack_torque(&tf, &t[i]));
         EXPECT_EQ(199 & 15, t[i].echo_seq);   /* it answers no new step */
+        EXPECT_EQ(1, t[i].fault);
+        EXPECT_EQ(HC_MODE_FAULT, t[i].mode);
     }
-    EXPECT_EQ(0, t[0].fault);
-    EXPECT_EQ(HC_MODE_RUNNING, t[1].mode);
-    EXPECT_EQ(0, t[1].fault);
-    EXPECT_EQ(1, t[2].fault);
-    EXPECT_EQ(HC_MODE_FAULT, t[2].mode);
+    const double waited_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    print_message("first FAULT frame %.3f s after the last step\n", waited_s);
+    assert_true(waited_s >= 0.140 && waited_s < 2.0);   /* 3 x 50 ms, less the last step's time */
     double g[2];
     fw_plant_gravity(q0, g);
-    print_message("hold torque %.4f %.4f N m, g(q0) %.4f %.4f N m\n", (double)t[2].tau_nm[0],
-                  (double)t[2].tau_nm[1], g[0], g[1]);
-    EXPECT_NEAR(g[0], t[2].tau_nm[0], 0.005);
-    EXPECT_NEAR(g[1], t[2].tau_nm[1], 0.005);
+    print_message("hold torque %.4f %.4f N m, g(q0) %.4f %.4f N m\n", (double)t[0].tau_nm[0],
+                  (double)t[0].tau_nm[1], g[0], g[1]);
+    EXPECT_NEAR(g[0], t[0].tau_nm[0], 0.005);
+    EXPECT_NEAR(g[1], t[0].tau_nm[1], 0.005);
     kill(pid, SIGTERM);
     int st;
     waitpid(pid, &st, 0);
@@ -289,7 +293,7 @@ static void test_lockstep_plant_watchdog(void **state)
     print_message("%s", out);
     assert_true(WIFEXITED(st));
     EXPECT_EQ(0, WEXITSTATUS(st));
-    assert_non_null(strstr(out, "fw-linux: FAULT SENSOR_TIMEOUT latched at step 203 after 3 missed step(s)"));
+    assert_non_null(strstr(out, "fw-linux: FAULT SENSOR_TIMEOUT latched at step 201 after 3 missed step(s)"));
     assert_non_null(strstr(out, "fw-linux: mode 3 fault 5 (SENSOR_TIMEOUT)"));
 }
 

@@ -241,3 +241,19 @@ TEST(FaultInjector, ActionsAtTheirSteps) {
         EXPECT_EQ(a.mode_cmds, want) << k;
     }
 }
+
+// Reorder swaps pairs of steps: with probability 1 every other step is held, so every held pair
+// arrives after a newer one (out of order), never carried along in order by the next hold.
+TEST(FaultInjector, ReorderAtEveryStepSwapsPairs) {
+    FaultInjector inj({spec("reorder", 0.002, 8)}, kTs);
+    auto bus = run(inj, 12);
+    for (long k = 2; k < 10; ++k) EXPECT_EQ(bus[k].size(), (k % 2 == 0) ? 0u : 4u) << "step " << k;
+    hc_can_e2e_rx rx;
+    hc_can_e2e_init(&rx);
+    int stale = 0;
+    for (const auto &step : bus)
+        for (const auto &f : step)
+            if (hc_can_e2e_check(&rx, &f) == -ESTALE) ++stale;
+    EXPECT_EQ(stale, inj.injected(0));
+    EXPECT_EQ(inj.injected(0), 8);
+}

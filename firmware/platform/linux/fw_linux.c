@@ -7,12 +7,14 @@
  * Lockstep (default): one control step per complete sensor step (both sensor frames with the same
  * counter), answered at once by the torque frame echoing that counter. Deterministic; never
  * reads the clock for control (heartbeats while waiting use it), except the plant watchdog:
- * while ARMED or RUNNING, every --lockstep-miss-ms (default 1000 ms) of wall time without a
- * complete sensor step runs one step without data (a missed step, as a realtime period without
- * a sample would), so a dead or silent plant latches HC_FAULT_SENSOR_TIMEOUT after
- * max_missed_steps + 1 such periods and the hold output is sent. Lockstep has no time base but
- * the plant's counter; the fault runs set the period equal to hostsim's per-step timeout
- * (hostsim/faults/README.md) so both count the same missed steps. Realtime: a step every period
+ * while not DISABLED, max_missed_steps + 1 (3) periods of --lockstep-miss-ms (default 1000 ms)
+ * of wall time without a complete sensor step latch HC_FAULT_SENSOR_TIMEOUT and run one step
+ * without data, whose torque frame carries the hold output (then one more each period). The
+ * periods before that change nothing, so a slow plant (a stalled VM) leaves the loop
+ * deterministic; lost steps the plant's counter shows are the core's business (counter gaps).
+ * Lockstep has no time base but that counter, which cannot show outages of 16 steps or of
+ * 8..15 (the E2E window refuses them as stale): the watchdog catches those
+ * (hostsim/faults/README.md). Realtime: a step every period
  * at absolute deadlines (clock_nanosleep TIMER_ABSTIME on CLOCK_MONOTONIC), with whatever
  * sample has arrived; SCHED_FIFO and mlockall when permitted (it says so when not); overruns
  * (a step finishing after its period) and late samples (more than one complete sample in one
@@ -218,14 +220,13 @@ static void auto_run(hc_app *app, int *done)
 
 /* One line on stderr when a step latched a fault: which, after how many missed steps, and the
  * safe output it commands (hostsim/faults reads it as the controller's reaction). */
-static void report_fault(const hc_app *app, uint8_t *mode_before)
+static void report_fault(const hc_app *app, uint8_t *mode_before, uint32_t missed)
 {
     if (app->ctrl.mode == HC_CTRL_FAULT && *mode_before != HC_CTRL_FAULT)
-        fprintf(stderr, "fw-linux: FAULT %s latched at step %" PRIu32 " after %u missed step(s); "
-                        "hold torque %.4f %.4f N m\n",
-                hc_fault_name(app->ctrl.fault), app->ctrl.count.steps,
-                (unsigned)app->ctrl.missed_run, (double)app->out.tau_nm[0],
-                (double)app->out.tau_nm[1]);
+        fprintf(stderr, "fw-linux: FAULT %s latched at step %" PRIu32 " after %" PRIu32
+                        " missed step(s); hold torque %.4f %.4f N m\n",
+                hc_fault_name(app->ctrl.fault), app->ctrl.count.steps, missed,
+                (double)app->out.tau_nm[0], (double)app->out.tau_nm[1]);
     *mode_before = app->ctrl.mode;
 }
 
@@ -243,6 +244,7 @@ static int run_lockstep(const fw_opts *o, hc_app *app, hc_can_link *link)
     int down_reported = 0;
     uint8_t mode = app->ctrl.mode;
     uint64_t t_last_us = now_us(NULL);
+    uint32_t silent = 0;   /* watchdog periods without a sensor step */
     while (!g_stop && (o->max_steps == 0 || steps < o->max_steps)) {
         hc_can_frame f;
         int64_t t_ns;
@@ -258,25 +260,29 @@ static int run_lockstep(const fw_opts *o, hc_app *app, hc_can_link *link)
         if (rc == 1) {
             down_reported = 0;
             if (hc_app_rx(app, &f) == 1) {
+                const uint32_t missed0 = app->ctrl.count.missed;
                 hc_app_step(app);
                 steps++;
                 stepped = 1;
-                report_fault(app, &mode);
+                report_fault(app, &mode, app->ctrl.count.missed - missed0);
                 auto_run(app, &auto_done);
                 mode = app->ctrl.mode;
                 t_last_us = now_us(NULL);
+                silent = 0;
             }
         }
         if (!stepped && o->miss_ms > 0 &&
             now_us(NULL) >= t_last_us + (uint64_t)o->miss_ms * 1000u) {
-            /* the plant watchdog (also under a flood of other frames): a step without data
-             * while the arm is energized or held */
-            if (app->ctrl.mode != HC_CTRL_DISABLED) {
-                hc_app_step(app);
-                steps++;
-                report_fault(app, &mode);
-            }
+            /* the plant watchdog (also under a flood of other frames) */
             t_last_us = now_us(NULL);
+            if (app->ctrl.mode != HC_CTRL_DISABLED &&
+                ++silent > app->ctrl.cfg.max_missed_steps) {
+                if (app->ctrl.mode != HC_CTRL_FAULT)
+                    hc_ctrl_report_fault(&app->ctrl, HC_FAULT_SENSOR_TIMEOUT);
+                hc_app_step(app);   /* the hold output, on the bus now */
+                steps++;
+                report_fault(app, &mode, silent);
+            }
         }
         if (rc >= 0) {
             if (!stepped)
@@ -350,9 +356,11 @@ static int run_realtime(const fw_opts *o, hc_app *app, hc_can_link *link, long p
             return fatal_link(o, rc);
         for (int i = 1; i < samples; ++i)
             hc_app_report_late(app);
+        const uint32_t missed0 = app->ctrl.count.missed;
         hc_app_step(app);
         steps++;
-        report_fault(app, &mode);
+        const uint32_t lost = app->ctrl.count.missed - missed0;
+        report_fault(app, &mode, lost > app->ctrl.missed_run ? lost : app->ctrl.missed_run);
         auto_run(app, &auto_done);
         mode = app->ctrl.mode;
         ts_add_ns(&next, period_ns);
