@@ -24,6 +24,7 @@ extern "C" {
 
 #include "can_port.hpp"
 #include "fault_injector.hpp"
+#include "hc_key_file.hpp"
 #include "figures.hpp"
 #include "plant_loop.hpp"
 #include "scenario.hpp"
@@ -32,9 +33,10 @@ extern "C" {
 namespace {
 
 struct Args {
-    std::string scenario, ifname = "vcan0", out, design, sampled_dc, mode = "lockstep", bus_log, lcm_url, controller = "unnamed";
+    std::string scenario, ifname = "vcan0", out, design, sampled_dc, mode = "lockstep", bus_log, lcm_url, controller = "unnamed", key_file;
     double timeout_s = 2.0, watchdog_s = 0.02, wait_controller_s = 30.0;
     long max_misses = 50;
+    double fault_wait_s = 0.25;
     int controller_pid = 0;
     bool progress = false;
 };
@@ -171,6 +173,7 @@ int run(const Args &a) {
     if (mkdir(a.out.c_str(), 0777) != 0 && errno != EEXIST)
         throw std::runtime_error(a.out + ": cannot create output folder: " + std::strerror(errno));
 
+    const std::array<uint8_t, 16> key = hc::can::read_key_file(a.key_file);
     hc_can_link link;
     const uint32_t ids[] = {HC_CAN_ID_TORQUE, HC_CAN_ID_HEARTBEAT, HC_CAN_ID_TELEM_POS,
                             HC_CAN_ID_TELEM_FORCE, HC_CAN_ID_TELEM_COMP, HC_CAN_ID_TELEM_COUNTERS};
@@ -178,10 +181,10 @@ int run(const Args &a) {
     if (rc == -ENODEV) throw std::runtime_error("no CAN interface " + a.ifname);
     if (rc == -EAFNOSUPPORT) throw std::runtime_error("this kernel has no CAN support (run inside tests/vm/with-vcan)");
     if (rc < 0) throw std::runtime_error("opening CAN interface " + a.ifname + ": " + std::strerror(-rc));
-    hc::io::CanPort port(&link);
+    hc::io::CanPort port(&link, key);
     // The scenario's [[fault]] entries (hostsim/faults/README.md), between packer and link.
     hc::io::FaultInjector injector(sc.faults, sc.control_step_s);
-    if (!sc.faults.empty()) port.set_injector(&injector, a.controller_pid);
+    if (!sc.faults.empty()) port.set_injector(&injector, a.controller_pid, a.fault_wait_s);
 
     // Bus log: a second socket on the interface receives every frame on the bus (ours too:
     // SocketCAN loops sent frames back to the host's other sockets) in bus order, written in
@@ -362,7 +365,9 @@ int main(int argc, char **argv) {
     app.add_option("--lcm", a.lcm_url, "publish truth, controller and bus telemetry to this LCM URL");
     app.add_flag("--progress", a.progress, "print progress on stderr");
     app.add_option("--max-misses", a.max_misses, "lockstep: end the run after this many consecutive unanswered steps (0: never)")->capture_default_str();
+    app.add_option("--fault-wait-s", a.fault_wait_s, "lockstep: wait for a step the fault injector made unanswerable")->capture_default_str();
     app.add_option("--controller-pid", a.controller_pid, "the controller's process, for kill_controller faults");
+    app.add_option("--key-file", a.key_file, "operator-command key (16 raw bytes, HC_KEY_FILE; make creates build/keys/hc_cmac.key): every command is signed with it")->required();
     CLI11_PARSE(app, argc, argv);
     if (rt->count()) a.mode = "realtime";
     try {

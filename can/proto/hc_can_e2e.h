@@ -87,6 +87,12 @@ void hc_can_e2e_init(hc_can_e2e_rx *rx);
  * Worked example: last 14; 15 -> 0 (accepted); 15 again -> -EALREADY; 2 -> 2 (lost 0 and 1);
  * then 0 -> -ESTALE; 3 -> 0. */
 int hc_can_e2e_check(hc_can_e2e_rx *rx, const hc_can_frame *f);
+/* The same checks and counts without the counter rule (no repeat, gap or lost counting, the
+ * last counter untouched): for authenticated frames (operator commands), whose 4-bit counter is
+ * the truncated SecOC freshness value that hc_can_secoc_verify() checks; a repeat there is a
+ * replay, refused as -ESTALE, and an unauthenticated frame must not move the receiver's counter
+ * state. 0 (accepted) or the errno of hc_can_e2e_check(). */
+int hc_can_e2e_check_data(hc_can_e2e_rx *rx, const hc_can_frame *f);
 /* Counters of one ID, or NULL when the ID is not in the table. */
 const hc_can_e2e_counts *hc_can_e2e_counts_of(const hc_can_e2e_rx *rx, uint32_t id);
 /* Frames dropped by the checker: unknown IDs plus every per-ID error counter (not ok, gaps or

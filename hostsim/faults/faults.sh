@@ -44,6 +44,6 @@ rc=$?
 set -e
 echo "faults: ${#cases[@]} cases took $(( $(date +%s) - t0 )) s (runner exit $rc)" >&2
 ((rc == 0)) || { echo "faults.sh: the vcan runner failed (exit $rc)" >&2; exit 1; }
-args=(--json "$root/summary.json")
+args=(--json "$root/summary.json" --miss-ms "${FAULT_MISS_MS:-1000}" --fault-wait-s "${FAULT_WAIT_S:-0.25}")
 ((check)) && args+=(--check)
 "$bin/faulttable" "${args[@]}" "$root" "${cases[@]}"

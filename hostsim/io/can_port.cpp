@@ -1,6 +1,7 @@
 // can_port.cpp: see can_port.hpp.
 #include "can_port.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
@@ -29,6 +30,25 @@ void check_pack(int rc, const char *what) {
 
 }  // namespace
 
+CanPort::CanPort(hc_can_link *link, const std::array<uint8_t, 16> &key) : link_(link) {
+    hc_can_e2e_init(&rx_);
+    hc_cmac_init(&key_, key.data());
+}
+
+CanPort::~CanPort() { hc_cmac_wipe(&key_); }
+
+uint32_t CanPort::take_fv(uint32_t id) {
+    uint32_t &fv = next_fv_[id - HC_CAN_ID_CMD_MODE];
+    if (fv == 0) throw std::runtime_error("can_port: the 32-bit freshness counter is exhausted: rekey");
+    return fv++;
+}
+
+void CanPort::sign_and_send(uint32_t fv, hc_can_frame &f) {
+    check_pack(hc_can_secoc_sign(&key_, fv, &f), "the MAC of a command");
+    if (inj_) inj_->note_command(f);   // genuine commands, for replay/stale/forged faults
+    send(f);
+}
+
 void CanPort::send(const hc_can_frame &f) {
     const int rc = hc_can_link_send(link_, &f);
     if (rc < 0) {
@@ -40,11 +60,11 @@ void CanPort::send(const hc_can_frame &f) {
 }
 
 void CanPort::send_mode(uint8_t cmd) {
-    hc_msg_cmd_mode m{cmd_seq_[0], cmd};
-    cmd_seq_[0] = static_cast<uint8_t>((cmd_seq_[0] + 1) & 15);
+    const uint32_t fv = take_fv(HC_CAN_ID_CMD_MODE);
+    hc_msg_cmd_mode m{static_cast<uint8_t>(fv & 15), cmd};
     hc_can_frame f;
     check_pack(hc_can_pack_cmd_mode(&m, &f), "a mode command");
-    send(f);
+    sign_and_send(fv, f);
 }
 
 void CanPort::send_command(const hc::sim::SetpointCmd &c) {
@@ -59,11 +79,12 @@ void CanPort::send_command(const hc::sim::SetpointCmd &c) {
     }
     const float ramp = static_cast<float>(std::round(tenths) / 10.0);
     hc_can_frame f;
-    const struct { uint32_t id; double v; int slot; bool pos; } items[] = {
-        {HC_CAN_ID_CMD_X_D, c.x_m, 1, true}, {HC_CAN_ID_CMD_Z_D, c.z_m, 2, true},
-        {HC_CAN_ID_CMD_FX_D, c.fx_n, 3, false}, {HC_CAN_ID_CMD_FZ_D, c.fz_n, 4, false}};
+    const struct { uint32_t id; double v; bool pos; } items[] = {
+        {HC_CAN_ID_CMD_X_D, c.x_m, true}, {HC_CAN_ID_CMD_Z_D, c.z_m, true},
+        {HC_CAN_ID_CMD_FX_D, c.fx_n, false}, {HC_CAN_ID_CMD_FZ_D, c.fz_n, false}};
     for (const auto &it : items) {
-        uint8_t &seq = cmd_seq_[it.slot];
+        const uint32_t fv = take_fv(it.id);
+        const auto seq = static_cast<uint8_t>(fv & 15);
         if (it.pos) {
             hc_msg_cmd_pos m{seq, static_cast<float>(it.v), ramp};
             check_pack(hc_can_pack_cmd_pos(it.id, &m, &f), "a position command");
@@ -71,8 +92,7 @@ void CanPort::send_command(const hc::sim::SetpointCmd &c) {
             hc_msg_cmd_force m{seq, static_cast<float>(it.v), ramp};
             check_pack(hc_can_pack_cmd_force(it.id, &m, &f), "a force command");
         }
-        seq = static_cast<uint8_t>((seq + 1) & 15);
-        send(f);
+        sign_and_send(fv, f);
     }
 }
 
@@ -206,6 +226,7 @@ bool CanPort::handle(const hc_can_frame &f, uint8_t seq, hc::sim::TorqueAnswer *
 
 hc::sim::TorqueWait CanPort::wait_torque(uint8_t seq, bool lockstep, double timeout_s,
                                          int64_t deadline_ns, hc::sim::TorqueAnswer *out) {
+    if (lockstep && inj_ && !inj_->answer_expected(k_)) timeout_s = std::min(timeout_s, fault_wait_s_);
     const int64_t end = lockstep ? mono_ns() + static_cast<int64_t>(timeout_s * 1e9) : deadline_ns;
     for (;;) {
         const int64_t left = end - mono_ns();

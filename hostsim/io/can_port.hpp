@@ -10,7 +10,10 @@ extern "C" {
 #include "hc_can_e2e.h"
 #include "hc_can_link.h"
 #include "hc_can_msgs.h"
+#include "hc_can_secoc.h"
 }
+
+#include <array>
 
 #include "fault_injector.hpp"
 #include "plant_loop.hpp"
@@ -42,7 +45,12 @@ struct ControllerTelemetry {
 
 class CanPort : public hc::sim::ControllerPort {
   public:
-    explicit CanPort(hc_can_link *link) : link_(link) { hc_can_e2e_init(&rx_); }
+    // key: the operator-command key (HC_KEY_FILE); every command frame is signed with it
+    // (hc_can_secoc_sign), with per-ID freshness values starting at 1.
+    CanPort(hc_can_link *link, const std::array<uint8_t, 16> &key);
+    ~CanPort();
+    CanPort(const CanPort &) = delete;
+    CanPort &operator=(const CanPort &) = delete;
     void send_command(const hc::sim::SetpointCmd &cmd) override;
     void send_sensors(uint8_t seq, const hc::sim::SensorSample &s) override;
     hc::sim::TorqueWait wait_torque(uint8_t seq, bool lockstep, double timeout_s,
@@ -56,7 +64,12 @@ class CanPort : public hc::sim::ControllerPort {
     void send_mode(uint8_t cmd);
     // Fault injection (optional, not owned): every sensor frame and received torque frame goes
     // through it; controller_pid is killed by a kill_controller fault (0: none given).
-    void set_injector(FaultInjector *inj, int controller_pid) { inj_ = inj; controller_pid_ = controller_pid; }
+    // fault_wait_s: lockstep wait for a step the injector made unanswerable (answer_expected).
+    void set_injector(FaultInjector *inj, int controller_pid, double fault_wait_s) {
+        inj_ = inj;
+        controller_pid_ = controller_pid;
+        fault_wait_s_ = fault_wait_s;
+    }
     void begin_step(long k) override;
 
     const PortStats &stats() const { return st_; }
@@ -68,11 +81,16 @@ class CanPort : public hc::sim::ControllerPort {
     hc_can_e2e_rx rx_;
     PortStats st_;
     ControllerTelemetry tm_;
-    uint8_t cmd_seq_[5] = {0, 0, 0, 0, 0};  // mode, x, z, fx, fz
     FaultInjector *inj_ = nullptr;
     int controller_pid_ = 0;
+    double fault_wait_s_ = 0.25;
     long k_ = 0;
+    hc_cmac_key key_;
+    uint32_t next_fv_[HC_SECOC_N_IDS] = {1, 1, 1, 1, 1};  // mode, x, z, fx, fz
     void send(const hc_can_frame &f);
+    // The next FV of a command ID, advanced; its low 4 bits are the frame counter.
+    uint32_t take_fv(uint32_t id);
+    void sign_and_send(uint32_t fv, hc_can_frame &f);
     // Handles one received frame; returns true (and fills out) for the torque answering seq.
     bool handle(const hc_can_frame &f, uint8_t seq, hc::sim::TorqueAnswer *out);
 };

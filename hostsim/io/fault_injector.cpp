@@ -80,6 +80,7 @@ FaultActions FaultInjector::begin_step(long k) {
     for (auto &x : e_) {
         if (is(x.spec, "kill_controller") && k == x.k0) {
             a.kill_controller = true;
+            controller_dead_ = true;
             ++x.injected;
             ++x.hits;
         } else if (is(x.spec, "kill_plant") && k == x.k0) {
@@ -200,6 +201,22 @@ std::vector<hc_can_frame> FaultInjector::sensor_frames(long k, const hc_can_fram
                 before.push_back(f);
                 ++x.injected;
             }
+        } else if (is(s, "stale_cmd") || is(s, "replayed_cmd") || is(s, "forged_cmd")) {
+            if (!hit(x, k)) continue;
+            for (size_t i = 0; i < cmd_first_.size(); ++i) {
+                hc_can_frame f = is(s, "replayed_cmd") ? cmd_last_[i] : cmd_first_[i];
+                if (is(s, "forged_cmd")) {
+                    // the first command again (the start pose: it would lift the tool), with
+                    // the counter the next genuine one will carry and a MAC made without key
+                    set_counter(&f, static_cast<uint8_t>((cmd_last_[i].data[1] + 1u) & 15u));
+                    const uint64_t r = x.rng() | 1u;
+                    for (int b = 5; b < 8; ++b) f.data[b] ^= static_cast<uint8_t>(r >> (8 * (b - 5)));
+                    if (f.data[5] == cmd_first_[i].data[5]) f.data[5] ^= 0x80u;
+                    fix_crc(&f);
+                }
+                before.push_back(f);
+                ++x.injected;
+            }
         } else if (is(s, "nan") || is(s, "inf")) {
             if (!hit(x, k)) continue;
             // The wire's fixed-point force field (bits 48..63, 0.01 N, declared +-320 N) has no
@@ -216,8 +233,12 @@ std::vector<hc_can_frame> FaultInjector::sensor_frames(long k, const hc_can_fram
         }
     }
     std::vector<hc_can_frame> bus = before;
-    for (int i = 0; i < 2; ++i)
+    for (int i = 0; i < 2; ++i) {
         if (keep[i]) bus.push_back(out[i]);
+        if (!keep[i] || !(out[i].id == pair[i].id && out[i].len == pair[i].len &&
+                          std::equal(out[i].data, out[i].data + 8, pair[i].data)))
+            pair_touched_k_ = k;
+    }
     bus.insert(bus.end(), after.begin(), after.end());
     // Delayed frames due now follow this step's frames (so they arrive out of order).
     for (auto it = held_.begin(); it != held_.end();) {
@@ -229,6 +250,23 @@ std::vector<hc_can_frame> FaultInjector::sensor_frames(long k, const hc_can_fram
         }
     }
     return bus;
+}
+
+bool FaultInjector::answer_expected(long k) {
+    if (controller_dead_ || pair_touched_k_ == k) return false;
+    for (auto &x : e_)
+        if (is(x.spec, "torque_loss") && hit(x, k)) return false;
+    return true;
+}
+
+void FaultInjector::note_command(const hc_can_frame &f) {
+    for (size_t i = 0; i < cmd_last_.size(); ++i)
+        if (cmd_last_[i].id == f.id) {
+            cmd_last_[i] = f;
+            return;
+        }
+    cmd_first_.push_back(f);
+    cmd_last_.push_back(f);
 }
 
 bool FaultInjector::drop_torque(long k) {

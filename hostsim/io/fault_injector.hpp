@@ -42,6 +42,16 @@ class FaultInjector {
     void apply_values(long k, hc::sim::SensorSample *s);
     std::vector<hc_can_frame> sensor_frames(long k, const hc_can_frame pair[2]);
     bool drop_torque(long k);
+    // False when the injector made step k's answer impossible or late: a genuine sensor frame
+    // of k removed, held or altered, its torque frame to be lost, or the controller killed.
+    // Lockstep waits only briefly for such a step (hostsim --fault-wait-s); call it after
+    // sensor_frames(k).
+    bool answer_expected(long k);
+    // Every genuine (signed) operator command frame hostsim sends, for the command faults:
+    // stale_cmd re-sends the first of each ID, replayed_cmd the latest, forged_cmd the first
+    // with the next counter and a wrong MAC (AUTOSAR SecOC: the receiver rebuilds the FV from
+    // the counter, so only the key could make that MAC).
+    void note_command(const hc_can_frame &f);
 
     size_t size() const { return e_.size(); }
     const hc::sim::FaultSpec &spec(size_t i) const { return e_[i].spec; }
@@ -72,6 +82,9 @@ class FaultInjector {
     std::vector<Held> held_;
     hc_can_frame history_[16][2]{};   // the genuine pairs of the last 16 steps, by k mod 16
     long have_history_ = 0;           // steps recorded
+    std::vector<hc_can_frame> cmd_first_, cmd_last_;   // per command ID, in first-seen order
+    long pair_touched_k_ = -1;        // last step whose genuine pair was removed/held/altered
+    bool controller_dead_ = false;
 
     bool active(const Entry &x, long k) const { return k >= x.k0 && k < x.k0 + x.n; }
     // The entry's draw for step k (one per step, cached): true when it hits this step.

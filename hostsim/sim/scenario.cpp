@@ -190,7 +190,8 @@ const std::vector<std::string> &fault_kinds() {
     static const std::vector<std::string> k = {
         "sensor_loss", "sensor_burst", "torque_loss", "delay", "jitter", "duplicate", "reorder",
         "crc", "length", "stale_counter", "jump_counter", "unknown_id", "flood", "nan", "inf",
-        "range", "spike", "frozen", "kill_controller", "kill_plant", "recover"};
+        "range", "spike", "frozen", "kill_controller", "kill_plant", "recover", "stale_cmd",
+        "replayed_cmd", "forged_cmd"};
     return k;
 }
 

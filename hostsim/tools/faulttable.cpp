@@ -1,5 +1,5 @@
 // faulttable: the fault-injection table (hostsim/faults/README.md) from the runs themselves.
-//   faulttable [--check] [--json OUT.json] ROOT CASE.toml...
+//   faulttable [--check] [--json OUT.json] [--miss-ms MS] [--fault-wait-s S] ROOT CASE.toml...
 // For each case file (its `name` is the run folder ROOT/<name>/) it reads what the injector did
 // (hostsim's summary.json: fault_*_injected), what the firmware counted and did (controller.log:
 // fw-linux's "FAULT ... latched" line and its exit counters, sensor_e2e), what the plant saw
@@ -91,6 +91,11 @@ FwLog read_fw(const std::string &path) {
             std::string k;
             double v;
             while (w >> k >> v) f.e2e[k] = v;
+        } else if (line.rfind("fw-linux: rx ", 0) == 0) {
+            for (const char *k : {"cmds_forged", "cmds_stale", "rx_dropped"}) {
+                const char *p = std::strstr(line.c_str(), (std::string(" ") + k + " ").c_str());
+                if (p) f.e2e[k] = std::strtod(p + std::strlen(k) + 2, nullptr);
+            }
         } else if (line.rfind("fw-linux: steps ", 0) == 0) {
             const char *p = std::strstr(line.c_str(), " held ");
             if (p) f.held = std::strtod(p + 6, nullptr);
@@ -204,7 +209,7 @@ struct Row {
     std::string name, kinds, primary, final_state, fault_name, note;
     double injected = NAN, detected_frames = NAN, detected_pct = NAN, reaction = NAN, excursion = NAN;
     int contact_held = -1;   // -1: not applicable
-    bool recover = false;
+    bool recover = false, fault_in_run = false;
     int final_mode = -1;
     int hostsim_rc = -1;
     FwLog fw;
@@ -225,6 +230,10 @@ double e2e(const FwLog &f, const char *k) {
     auto it = f.e2e.find(k);
     return it == f.e2e.end() ? NAN : it->second;
 }
+
+// The timing of the runs (faults-inner.sh): the firmware's plant watchdog period and hostsim's
+// wait for a step the injector made unanswerable.
+double g_miss_ms = 1000, g_fault_wait_s = 0.25;
 
 // The fault-free run of fault_base.toml (faults-inner.sh runs it first): lockstep is
 // deterministic, so a fault case's force is compared with it step by step.
@@ -249,7 +258,11 @@ Row build(const std::string &root, const std::string &case_file) {
     r.hostsim_rc = rc.empty() ? -1 : std::atoi(rc.c_str());
     const std::string &k = r.primary;
     const FwLog &fw = r.fw;
-    r.fault_name = fw.have_fault ? fw.fault_name : "-";
+    // A fault counts when a torque frame carrying it was on the bus during the run (the bus log
+    // closes with hostsim); the firmware's own line names it. A latch after the run (its plant
+    // watchdog, once hostsim stopped) is not this case's reaction. kill_plant: the firmware's line.
+    r.fault_in_run = r.primary == "kill_plant" ? fw.have_fault : (fw.have_fault && r.bus.have_fault_frame);
+    r.fault_name = r.fault_in_run ? fw.fault_name : "-";
 
     if (k == "kill_plant") {
         // hostsim is dead: the firmware's own record is the evidence.
@@ -275,7 +288,7 @@ Row build(const std::string &root, const std::string &case_file) {
         const double ff = num(r.sum, "first_fault_frame_step");
         r.reaction = std::isfinite(ff) ? ff - onset : NAN;
         const double lost = e2e(fw, "lost"), stale = e2e(fw, "stale"), rep = e2e(fw, "repeats");
-        const bool timeout = fw.have_fault && fw.fault_name == "SENSOR_TIMEOUT";
+        const bool timeout = r.fault_in_run && fw.fault_name == "SENSOR_TIMEOUT";
         if (k == "sensor_loss" || k == "sensor_burst") {
             // Losses show as counter gaps; an outage of 8+ steps is beyond the 4-bit window
             // (hc_can_e2e.h) and is detected as a whole by the timeout.
@@ -300,8 +313,12 @@ Row build(const std::string &root, const std::string &case_file) {
             r.detected_frames = e2e(fw, "unknown_id");
         } else if (k == "nan" || k == "inf") {
             r.detected_frames = e2e(fw, "range");
+        } else if (k == "forged_cmd" || k == "stale_cmd" || k == "replayed_cmd") {
+            // refused by SecOC: the MAC failed (forged; also a stale FV whose counter wrapped
+            // past the window) or authentic but not fresh (stale, replayed)
+            r.detected_frames = e2e(fw, "cmds_forged") + e2e(fw, "cmds_stale");
         } else if (k == "range") {
-            r.detected_frames = fw.have_fault && fw.fault_name == "Q_RANGE" ? r.injected : 0;
+            r.detected_frames = r.fault_in_run && fw.fault_name == "Q_RANGE" ? r.injected : 0;
         } else if (k == "kill_controller") {
             r.injected = 1;
             const double z = num(r.sum, "plant_zero_torque_step");
@@ -365,23 +382,24 @@ void check_row(const Row &r) {
         check(r.injected > 0 && r.detected_pct == 100.0, r, "every injected fault detected and counted",
               fmt(r.detected_frames, "%.0f") + " of " + fmt(r.injected, "%.0f"));
     const bool e2e_only = k == "crc" || k == "length" || k == "stale_counter" || k == "duplicate" ||
-                          k == "unknown_id" || k == "flood";
+                          k == "unknown_id" || k == "flood" || k == "forged_cmd" || k == "stale_cmd" ||
+                          k == "replayed_cmd";
     const bool bridged = k == "nan" || k == "inf" || k == "delay" || k == "jitter" || k == "reorder" ||
                          k == "torque_loss" || k == "sensor_loss" || (k == "sensor_burst" && r.injected <= 4);
     if (e2e_only)
-        check(r.final_mode == HC_MODE_RUNNING && !r.fw.have_fault && r.excursion <= 0.01, r,
-              "bad frames change nothing: RUNNING, no fault, f_z as in the fault-free run (0.01 N)",
+        check(r.final_mode == HC_MODE_RUNNING && !r.fault_in_run && r.excursion <= 0.01, r,
+              "bad frames and commands change nothing: RUNNING, no fault, f_z as in the fault-free run (0.01 N)",
               r.final_state + ", " + fmt(r.excursion, "%.3f") + " N");
     if (bridged && !r.recover)
-        check(r.final_mode == HC_MODE_RUNNING && !r.fw.have_fault && r.excursion <= 3.0 && r.contact_held == 1, r,
+        check(r.final_mode == HC_MODE_RUNNING && !r.fault_in_run && r.excursion <= 3.0 && r.contact_held == 1, r,
               "isolated losses bridged: RUNNING, no fault, contact held, excursion <= 3 N",
               r.final_state + ", " + fmt(r.excursion, "%.3f") + " N, contact " + (r.contact_held == 1 ? "y" : "n"));
     if (k == "sensor_burst" && r.injected >= 6) {   // 3 or more steps
         const double n = r.injected / 2;
-        check(r.fw.have_fault && r.fw.fault_name == "SENSOR_TIMEOUT", r, "burst of >= 3 steps latches SENSOR_TIMEOUT", r.fault_name);
+        check(r.fault_name == "SENSOR_TIMEOUT", r, "burst of >= 3 steps latches SENSOR_TIMEOUT", r.fault_name);
         // Lockstep sees a loss when the next sample comes (gap, up to 7 steps) or through the
-        // plant watchdog (3 x 600 ms, at 0.2 s a step: about 9 steps).
-        const double limit = n <= 7 ? n : 10;
+        // plant watchdog (3 periods of --miss-ms at --fault-wait-s a lost step), plus 2 steps.
+        const double limit = n <= 7 ? n : std::ceil(3e-3 * g_miss_ms / g_fault_wait_s) + 2;
         check(r.reaction >= 0 && r.reaction <= limit, r, "FAULT on the bus within " + fmt(limit, "%.0f") + " steps of the onset", fmt(r.reaction, "%.0f"));
     }
     if (k == "range")
@@ -389,7 +407,7 @@ void check_row(const Row &r) {
               r.fault_name + ", " + fmt(r.reaction, "%.0f") + " steps");
     if (k == "jump_counter")
         check(r.fault_name == "SENSOR_TIMEOUT", r, "a counter jump of 5 is 4+ lost steps: SENSOR_TIMEOUT", r.fault_name);
-    if (r.fw.have_fault && !killed_plant) {
+    if (r.fault_in_run && !killed_plant) {
         // Safe output in the FAULT frame: gravity hold of the joint angles of the step before.
         double g[2];
         gravity(r.bus.fault_q, g);
@@ -412,7 +430,7 @@ void check_row(const Row &r) {
     if (k == "kill_controller")
         check(r.reaction >= 1 && r.reaction <= 21, r, "plant zeroes the torque within its 20 ms watchdog", fmt(r.reaction, "%.0f") + " steps");
     if (r.recover)
-        check(r.fw.have_fault && r.final_mode == HC_MODE_RUNNING, r, "FAULT, then RUNNING again after clear + arm + run",
+        check(r.fault_in_run && r.final_mode == HC_MODE_RUNNING, r, "FAULT, then RUNNING again after clear + arm + run",
               r.fault_name + " -> " + r.final_state);
 }
 
@@ -427,6 +445,8 @@ int main(int argc, char **argv) {
             const std::string a = argv[i];
             if (a == "--check") do_check = true;
             else if (a == "--json" && i + 1 < argc) json = argv[++i];
+            else if (a == "--miss-ms" && i + 1 < argc) g_miss_ms = std::atof(argv[++i]);
+            else if (a == "--fault-wait-s" && i + 1 < argc) g_fault_wait_s = std::atof(argv[++i]);
             else if (a == "-h" || a == "--help") {
                 std::puts("usage: faulttable [--check] [--json OUT.json] ROOT CASE.toml...");
                 return 0;

@@ -257,3 +257,39 @@ TEST(FaultInjector, ReorderAtEveryStepSwapsPairs) {
     EXPECT_EQ(stale, inj.injected(0));
     EXPECT_EQ(inj.injected(0), 8);
 }
+
+// Command faults, from genuine signed frames noted as hostsim sends them: stale_cmd re-sends
+// the first of each ID byte for byte, replayed_cmd the latest, forged_cmd the first with the
+// next counter and a changed MAC, its CRC right (so only the MAC check can refuse it).
+TEST(FaultInjector, CommandFaultsFromGenuineFrames) {
+    auto cmd = [](uint8_t seq, uint8_t mac0) {
+        hc_can_frame f{};
+        f.id = HC_CAN_ID_CMD_Z_D;
+        f.len = 8;
+        f.data[1] = seq;
+        f.data[5] = mac0;
+        hc::io::fix_crc(&f);
+        return f;
+    };
+    const hc_can_frame first = cmd(1, 0x11), last = cmd(2, 0x22);
+    for (const char *k : {"stale_cmd", "replayed_cmd", "forged_cmd"}) {
+        FaultInjector inj({spec(k, 0.003)}, kTs);
+        inj.note_command(first);
+        inj.note_command(last);
+        auto bus = run(inj, 5);
+        ASSERT_EQ(bus[3].size(), 3u) << k;
+        const hc_can_frame &f = bus[3][0];
+        EXPECT_EQ(hc_can_frame_crc(&f), f.data[0]) << k;
+        if (std::string(k) == "stale_cmd") {
+            EXPECT_TRUE(same(f, first));
+        }
+        if (std::string(k) == "replayed_cmd") {
+            EXPECT_TRUE(same(f, last));
+        }
+        if (std::string(k) == "forged_cmd") {
+            EXPECT_EQ(f.data[1] & 15, 3);   // the next counter after the latest genuine one
+            EXPECT_NE(f.data[5], first.data[5]);
+        }
+        EXPECT_EQ(inj.injected(0), 1) << k;
+    }
+}

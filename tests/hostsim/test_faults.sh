@@ -34,6 +34,7 @@ expect_eq "summary.json has one object per case" "$ncases" "$(grep -c '"case":' 
 # of the steps before the kill present; run.lcm readable up to its last complete event.
 kp=$root/kill_plant
 if [[ -s $kp/bus.log ]]; then
+  mkdir -p "$root/kill_plant-csv"
   check "kill_plant: bus.log decodes (candecode)" "${BIN:-build/bin}/candecode" -o "$root/kill_plant-csv" "$kp/bus.log"
   # the kill comes at step 600 (t = 0.6 s): the sensor frames of step 599 (seq 599 mod 16 = 7)
   # and the torque answering them were logged by the drain before the kill
