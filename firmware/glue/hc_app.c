@@ -153,6 +153,7 @@ int hc_app_rx(hc_app *app, const hc_can_frame *f)
         break;
     default:
         app->count.rx_dropped++;
+        app->count.rx_unknown++;
         return -ENOMSG;   /* our own transmissions or another node's traffic */
     }
     if (rc < 0) {

@@ -15,6 +15,7 @@ extern "C" {
 
 #include <array>
 
+#include "fault_injector.hpp"
 #include "plant_loop.hpp"
 
 namespace hc::io {
@@ -27,6 +28,10 @@ struct PortStats {
     uint64_t torque_stale = 0;      // valid torque frames echoing another step (late)
     uint64_t dropped = 0;           // frames the E2E checker refused
     uint64_t fv_resyncs = 0;        // command FVs moved to a CMD_FV report's last_fv + 1
+    uint64_t torque_injected_lost = 0;  // torque frames the fault injector took off the bus
+    long first_fault_frame_step = -1;   // step during which the first torque frame flagged FAULT came
+    int last_torque_mode = -1;          // mode in the last valid torque frame (any echo)
+    int last_torque_fault = 0;
 };
 
 // Latest controller telemetry (CAN telemetry frames, divided rate).
@@ -62,6 +67,15 @@ class CanPort : public hc::sim::ControllerPort {
     hc::sim::SensorSample as_received(const hc::sim::SensorSample &s) const override;
     // Sends a mode command (hc_mode_cmd).
     void send_mode(uint8_t cmd);
+    // Fault injection (optional, not owned): every sensor frame and received torque frame goes
+    // through it; controller_pid is killed by a kill_controller fault (0: none given).
+    // fault_wait_s: lockstep wait for a step the injector made unanswerable (answer_expected).
+    void set_injector(FaultInjector *inj, int controller_pid, double fault_wait_s) {
+        inj_ = inj;
+        controller_pid_ = controller_pid;
+        fault_wait_s_ = fault_wait_s;
+    }
+    void begin_step(long k) override;
 
     // Attacks on the operator commands, for fault injection (the firmware must refuse and count
     // each one, firmware/glue/README.md). None of them moves this port's own FVs.
@@ -83,6 +97,10 @@ class CanPort : public hc::sim::ControllerPort {
     hc_can_e2e_rx rx_;
     PortStats st_;
     ControllerTelemetry tm_;
+    FaultInjector *inj_ = nullptr;
+    int controller_pid_ = 0;
+    double fault_wait_s_ = 0.25;
+    long k_ = 0;
     hc_cmac_key key_;
     hc_cmac_key wrong_key_;   // the key with every byte inverted (send_forged_mode)
     hc_can_frame last_cmd_{};

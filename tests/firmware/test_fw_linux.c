@@ -242,6 +242,76 @@ static void test_realtime_runs(void **state)
     assert_true(v[0] < 1000.0);
 }
 
+/* The lockstep plant watchdog (--lockstep-miss-ms): the plant sends 200 steps with the arm at
+ * rest at q0, then goes silent. After 3 periods of 50 ms (max_missed_steps + 1) without a
+ * sensor step, and not before, fw-linux latches SENSOR_TIMEOUT and sends one torque frame with
+ * FAULT and the hold output, the gravity torque g(q0) (closed form in fw_test_plant.c), within
+ * the frame's 0.005 N m resolution; then one such frame each further period. */
+static void test_lockstep_plant_watchdog(void **state)
+{
+    (void)state;
+    int sv[2];
+    assert_int_equal(0, socketpair(AF_UNIX, SOCK_SEQPACKET, 0, sv));
+    hc_can_link plink;
+    assert_int_equal(0, hc_can_link_adopt_fd(&plink, sv[0], "plant"));
+    char fdarg[16];
+    snprintf(fdarg, sizeof fdarg, "%d", sv[1]);
+    char *argv[] = {prog, "--fd", fdarg, "--lockstep", "--auto-run", "--design", "test_gain",
+                    "--target", "2.0,0.0,0,0", "--lockstep-miss-ms", "50", NULL};
+    pid_t pid;
+    int ofd;
+    run_capture(argv, sv[1], NULL, 0, &pid, &ofd);
+    close(sv[1]);
+    const double q0[2] = {60 * 3.14159265358979 / 180, -120 * 3.14159265358979 / 180};
+    for (int k = 0; k < 200; ++k) {
+        hc_msg_sensor_a a = {(uint8_t)(k & 15), {(float)q0[0], (float)q0[1]}, {0.0f, 0.0f}};
+        hc_msg_sensor_b b = {(uint8_t)(k & 15), {0.0f, 0.0f}};
+        hc_can_frame fr[2], tf;
+        assert_int_equal(2, hc_can_pack_sensor(&a, &b, fr));
+        assert_int_equal(0, hc_can_link_send(&plink, &fr[0]));
+        assert_int_equal(0, hc_can_link_send(&plink, &fr[1]));
+        if (!recv_id(&plink, HC_CAN_ID_TORQUE, &tf))
+            fail_msg("no torque frame for step %d", k);
+    }
+    /* silent plant: nothing for 3 periods, then the FAULT frames */
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    hc_msg_torque t[2];
+    for (int i = 0; i < 2; ++i) {
+        hc_can_frame tf;
+        if (!recv_id(&plink, HC_CAN_ID_TORQUE, &tf))
+            fail_msg("no torque frame from the watchdog (%d)", i + 1);
+        if (i == 0)
+            clock_gettime(CLOCK_MONOTONIC, &t1);
+        assert_int_equal(0, hc_can_unpack_torque(&tf, &t[i]));
+        EXPECT_EQ(199 & 15, t[i].echo_seq);   /* it answers no new step */
+        EXPECT_EQ(1, t[i].fault);
+        EXPECT_EQ(HC_MODE_FAULT, t[i].mode);
+    }
+    const double waited_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    print_message("first FAULT frame %.3f s after the last step\n", waited_s);
+    assert_true(waited_s >= 0.140 && waited_s < 2.0);   /* 3 x 50 ms, less the last step's time */
+    double g[2];
+    fw_plant_gravity(q0, g);
+    print_message("hold torque %.4f %.4f N m, g(q0) %.4f %.4f N m\n", (double)t[0].tau_nm[0],
+                  (double)t[0].tau_nm[1], g[0], g[1]);
+    EXPECT_NEAR(g[0], t[0].tau_nm[0], 0.005);
+    EXPECT_NEAR(g[1], t[0].tau_nm[1], 0.005);
+    kill(pid, SIGTERM);
+    int st;
+    waitpid(pid, &st, 0);
+    char out[8192];
+    const ssize_t r = pread(ofd, out, sizeof out - 1, 0);
+    out[r > 0 ? r : 0] = '\0';
+    close(ofd);
+    hc_can_link_close(&plink);
+    print_message("%s", out);
+    assert_true(WIFEXITED(st));
+    EXPECT_EQ(0, WEXITSTATUS(st));
+    assert_non_null(strstr(out, "fw-linux: FAULT SENSOR_TIMEOUT latched at step 201 after 3 missed step(s)"));
+    assert_non_null(strstr(out, "fw-linux: mode 3 fault 5 (SENSOR_TIMEOUT)"));
+}
+
 static void test_lockstep_closed_loop(void **state)
 {
     (void)state;
@@ -274,6 +344,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_cli_errors),
         cmocka_unit_test(test_realtime_runs),
         cmocka_unit_test(test_lockstep_closed_loop),
+        cmocka_unit_test(test_lockstep_plant_watchdog),
         cmocka_unit_test(test_lockstep_closed_loop_vcan),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -2,10 +2,19 @@
  *
  *   fw-linux --if vcan0 [--lockstep | --realtime] [--period-us 1000] [--design NAME]
  *            [--auto-run] [--target X,Z,FX,FZ [--ramp-s S]] [--max-steps N] [--fv-floor N]
+ *            [--lockstep-miss-ms MS]
  *
  * Lockstep (default): one control step per complete sensor step (both sensor frames with the same
  * counter), answered at once by the torque frame echoing that counter. Deterministic; never
- * reads the clock for control (heartbeats while waiting use it). Realtime: a step every period
+ * reads the clock for control (heartbeats while waiting use it), except the plant watchdog:
+ * while not DISABLED, max_missed_steps + 1 (3) periods of --lockstep-miss-ms (default 1000 ms)
+ * of wall time without a complete sensor step latch HC_FAULT_SENSOR_TIMEOUT and run one step
+ * without data, whose torque frame carries the hold output (then one more each period). The
+ * periods before that change nothing, so a slow plant (a stalled VM) leaves the loop
+ * deterministic; lost steps the plant's counter shows are the core's business (counter gaps).
+ * Lockstep has no time base but that counter, which cannot show outages of 16 steps or of
+ * 8..15 (the E2E window refuses them as stale): the watchdog catches those
+ * (hostsim/faults/README.md). Realtime: a step every period
  * at absolute deadlines (clock_nanosleep TIMER_ABSTIME on CLOCK_MONOTONIC), with whatever
  * sample has arrived; SCHED_FIFO and mlockall when permitted (it says so when not); overruns
  * (a step finishing after its period) and late samples (more than one complete sample in one
@@ -49,6 +58,7 @@ typedef struct fw_opts {
     float target[4];        /* x, z, fx, fz */
     float ramp_s;
     long max_steps;         /* 0: unlimited */
+    long miss_ms;           /* lockstep plant watchdog period; 0: off */
     long fv_floor;          /* --fv-floor: command FVs <= this are stale from the start */
 } fw_opts;
 
@@ -85,7 +95,7 @@ static void usage(FILE *to)
     fprintf(to,
             "usage: fw-linux --if IFNAME [--lockstep | --realtime] [--period-us US] [--design NAME]\n"
             "                [--auto-run] [--target X,Z,FX,FZ] [--ramp-s S] [--max-steps N]\n"
-            "                [--fv-floor N] [--list-designs]\n"
+            "                [--lockstep-miss-ms MS] [--fv-floor N] [--list-designs]\n"
             "  --lockstep     one step per complete sensor step (default; deterministic)\n"
             "  --realtime     a step every period at absolute deadlines\n"
             "  --period-us    step period (default: the design's ts; must equal it)\n"
@@ -93,6 +103,8 @@ static void usage(FILE *to)
             "  --auto-run     arm and run without operator frames (faults still latch)\n"
             "  --target       setpoint x_d, z_d (m), f_d x, z (N), ramped over --ramp-s (2 s)\n"
             "  --max-steps    stop after N control steps\n"
+            "  --lockstep-miss-ms  lockstep: a step without data after MS ms without a sensor\n"
+            "                 step while armed or running (default 1000; 0: off)\n"
             "  --fv-floor     operator commands with a freshness value <= N are stale (default 0:\n"
             "                 fresh start; set it above every FV of earlier sessions)\n");
 }
@@ -134,9 +146,9 @@ static int parse_args(int argc, char **argv, fw_opts *o)
         {"auto-run", no_argument, 0, 'a'},        {"target", required_argument, 0, 't'},
         {"ramp-s", required_argument, 0, 'R'},    {"max-steps", required_argument, 0, 'm'},
         {"list-designs", no_argument, 0, 'L'},    {"help", no_argument, 0, 'h'},
-        {"fv-floor", required_argument, 0, 'V'},
+        {"lockstep-miss-ms", required_argument, 0, 'M'}, {"fv-floor", required_argument, 0, 'V'},
         {0, 0, 0, 0}};
-    *o = (fw_opts){NULL, -1, 0, 0, "lee_yae_example", 0, 0, {0, 0, 0, 0}, 2.0f, 0, 0};
+    *o = (fw_opts){NULL, -1, 0, 0, "lee_yae_example", 0, 0, {0, 0, 0, 0}, 2.0f, 0, 1000, 0};
     int c, modes = 0;
     long v;
     while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -171,6 +183,10 @@ static int parse_args(int argc, char **argv, fw_opts *o)
         case 'm':
             if (parse_long(optarg, 1, 2000000000L, &v) < 0) goto bad_value;
             o->max_steps = v;
+            break;
+        case 'M':
+            if (parse_long(optarg, 0, 600000, &v) < 0) goto bad_value;
+            o->miss_ms = v;
             break;
         case 'V':
             if (parse_long(optarg, 0, 0x7fffffffL, &v) < 0) goto bad_value;
@@ -217,6 +233,18 @@ static void auto_run(hc_app *app, int *done)
         *done = 1;
 }
 
+/* One line on stderr when a step latched a fault: which, after how many missed steps, and the
+ * safe output it commands (hostsim/faults reads it as the controller's reaction). */
+static void report_fault(const hc_app *app, uint8_t *mode_before, uint32_t missed)
+{
+    if (app->ctrl.mode == HC_CTRL_FAULT && *mode_before != HC_CTRL_FAULT)
+        fprintf(stderr, "fw-linux: FAULT %s latched at step %" PRIu32 " after %" PRIu32
+                        " missed step(s); hold torque %.4f %.4f N m\n",
+                hc_fault_name(app->ctrl.fault), app->ctrl.count.steps, missed,
+                (double)app->out.tau_nm[0], (double)app->out.tau_nm[1]);
+    *mode_before = app->ctrl.mode;
+}
+
 static int fatal_link(const fw_opts *o, int rc)
 {
     fprintf(stderr, "fw-linux: CAN receive on %s failed: %s\n", o->ifname ? o->ifname : "fd",
@@ -229,19 +257,51 @@ static int run_lockstep(const fw_opts *o, hc_app *app, hc_can_link *link)
     int auto_done = !o->auto_run;
     long steps = 0;
     int down_reported = 0;
+    uint8_t mode = app->ctrl.mode;
+    uint64_t t_last_us = now_us(NULL);
+    uint32_t silent = 0;   /* watchdog periods without a sensor step */
     while (!g_stop && (o->max_steps == 0 || steps < o->max_steps)) {
         hc_can_frame f;
         int64_t t_ns;
-        const int rc = hc_can_link_recv(link, &f, &t_ns, 100);
+        int wait_ms = 100;
+        if (o->miss_ms > 0) {
+            const uint64_t due = t_last_us + (uint64_t)o->miss_ms * 1000u, now = now_us(NULL);
+            const int64_t left_ms = now >= due ? 0 : (int64_t)((due - now + 999u) / 1000u);
+            if (left_ms < wait_ms)
+                wait_ms = (int)left_ms;
+        }
+        const int rc = hc_can_link_recv(link, &f, &t_ns, wait_ms);
+        int stepped = 0;
         if (rc == 1) {
             down_reported = 0;
             if (hc_app_rx(app, &f) == 1) {
+                const uint32_t missed0 = app->ctrl.count.missed;
                 hc_app_step(app);
                 steps++;
+                stepped = 1;
+                report_fault(app, &mode, app->ctrl.count.missed - missed0);
                 auto_run(app, &auto_done);
+                mode = app->ctrl.mode;
+                t_last_us = now_us(NULL);
+                silent = 0;
             }
-        } else if (rc == 0) {
-            hc_app_idle(app);
+        }
+        if (!stepped && o->miss_ms > 0 &&
+            now_us(NULL) >= t_last_us + (uint64_t)o->miss_ms * 1000u) {
+            /* the plant watchdog (also under a flood of other frames) */
+            t_last_us = now_us(NULL);
+            if (app->ctrl.mode != HC_CTRL_DISABLED &&
+                ++silent > app->ctrl.cfg.max_missed_steps) {
+                if (app->ctrl.mode != HC_CTRL_FAULT)
+                    hc_ctrl_report_fault(&app->ctrl, HC_FAULT_SENSOR_TIMEOUT);
+                hc_app_step(app);   /* the hold output, on the bus now */
+                steps++;
+                report_fault(app, &mode, silent);
+            }
+        }
+        if (rc >= 0) {
+            if (!stepped)
+                hc_app_idle(app);   /* heartbeats keep coming, also under a flood */
         } else if (rc == -EINTR) {
             continue;
         } else if (rc == -ENETDOWN) {
@@ -316,6 +376,7 @@ static int run_realtime(const fw_opts *o, hc_app *app, hc_can_link *link, long p
     int auto_done = !o->auto_run;
     long steps = 0;
     int overrun_run = 0;
+    uint8_t mode = app->ctrl.mode;
     struct timespec next;
     clock_gettime(CLOCK_MONOTONIC, &next);
     ts_add_ns(&next, period_ns);
@@ -340,9 +401,13 @@ static int run_realtime(const fw_opts *o, hc_app *app, hc_can_link *link, long p
             return fatal_link(o, rc);
         for (int i = 1; i < samples; ++i)
             hc_app_report_late(app);
+        const uint32_t missed0 = app->ctrl.count.missed;
         hc_app_step(app);
         steps++;
+        const uint32_t lost = app->ctrl.count.missed - missed0;
+        report_fault(app, &mode, lost > app->ctrl.missed_run ? lost : app->ctrl.missed_run);
         auto_run(app, &auto_done);
+        mode = app->ctrl.mode;
         ts_add_ns(&next, period_ns);
         struct timespec now;
         clock_gettime(CLOCK_MONOTONIC, &now);
@@ -378,6 +443,26 @@ static void print_counters(const hc_app *app, const hc_can_link *link)
     printf("fw-linux: tx %" PRIu32 " tx_drops %" PRIu32 " overruns %" PRIu32 " late %" PRIu32
            " kernel_rx_drops %" PRIu64 "\n",
            a->tx_frames, a->tx_drops, a->overruns, a->late, link->stats.rx_kernel_drops);
+    /* The E2E checker's counts of the two sensor IDs (summed), for hostsim/faults. */
+    hc_can_e2e_counts s = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    const uint32_t sid[2] = {HC_CAN_ID_SENSOR_1, HC_CAN_ID_SENSOR_2};
+    for (int i = 0; i < 2; ++i) {
+        const hc_can_e2e_counts *e = hc_can_e2e_counts_of(&app->e2e, sid[i]);
+        s.ok += e->ok;
+        s.crc_errors += e->crc_errors;
+        s.len_errors += e->len_errors;
+        s.reserved_errors += e->reserved_errors;
+        s.range_errors += e->range_errors;
+        s.repeats += e->repeats;
+        s.stale += e->stale;
+        s.gaps += e->gaps;
+        s.lost += e->lost;
+    }
+    printf("fw-linux: sensor_e2e ok %" PRIu32 " crc %" PRIu32 " len %" PRIu32 " reserved %" PRIu32
+           " range %" PRIu32 " repeats %" PRIu32 " stale %" PRIu32 " gaps %" PRIu32
+           " lost %" PRIu32 " unknown_id %" PRIu32 "\n",
+           s.ok, s.crc_errors, s.len_errors, s.reserved_errors, s.range_errors, s.repeats, s.stale,
+           s.gaps, s.lost, a->rx_unknown);
 }
 
 int main(int argc, char **argv)
@@ -406,8 +491,11 @@ int main(int argc, char **argv)
     }
 
     hc_can_link link;
+    /* No kernel filter: every standard frame reaches hc_app_rx, so foreign and unknown IDs are
+     * counted (rx_unknown) instead of vanishing in the filter; rx_ids documents what is used. */
+    (void)rx_ids;
     int rc = o.fd >= 0 ? hc_can_link_adopt_fd(&link, o.fd, "fd")
-                       : hc_can_link_open(&link, o.ifname, rx_ids, sizeof rx_ids / sizeof rx_ids[0]);
+                       : hc_can_link_open(&link, o.ifname, NULL, 0);
     if (rc == -ENODEV) {
         fprintf(stderr, "fw-linux: no CAN interface %s (create one: ip link add dev %s type vcan "
                         "&& ip link set up %s)\n", o.ifname, o.ifname, o.ifname);
