@@ -76,7 +76,7 @@ struct PathResult {
 // Candidates of one path: the full-order compensator and its reductions, each discretized (for
 // the continuous path) and measured in the sampled loop.
 PathResult add_path(const std::string& path, const StateSpace& hfull, const sd::DesignSpec& ds,
-                    std::vector<Candidate>& out) {
+                    std::vector<Candidate>& out, bool closed_loop_only = false) {
     const sd::LoopSpec& s = ds.loop;
     const bool cont = !hfull.is_discrete();
     const StateSpace g22 = cont ? g22_continuous(s) : g22_sampled(s);
@@ -115,7 +115,7 @@ PathResult add_path(const std::string& path, const StateSpace& hfull, const sd::
     }
     const int nu = split_ok ? static_cast<int>(sp.unstable.nx()) : 0;
     for (int r = 0; r < pr.full_order; ++r) {
-        if (split_ok && r >= nu && r - nu < sp.stable.nx()) {
+        if (!closed_loop_only && split_ok && r >= nu && r - nu < sp.stable.nx()) {
             push("bt", r, [&] { return red::add(red::balanced_truncation(sp.stable, r - nu), sp.unstable); });
             push("bsp", r, [&] { return red::add(red::balanced_spa(sp.stable, r - nu), sp.unstable); });
         }
@@ -283,6 +283,22 @@ Outcome run_implementation(const Inputs& in) {
                 add_path("sampled_rho100", sd::from_wplane(sol2.k, s.ts_s), ds, oc.candidates);
             } catch (const std::exception&) {
             }
+            // the rho x100 design at force_lowpass_backoff with a low-pass on the z force error
+            // ahead of it: rolls off H where a stiffer surface's contact mode sits
+            // (codegen/sampled/README.md, "Stiffness robustness"); full order and closed-loop
+            // balanced reductions only (the open-loop ones of the filtered H were all unstable)
+            if (!im.force_lowpass_hz.empty()) try {
+                sd::LoopSpec s2 = s;
+                s2.rho *= 100.0;
+                double used = im.force_lowpass_backoff;
+                const WplaneSolution sol3 = in.solver_at ? in.solver_at(sd::to_wplane(sd::generalized_plant(s2)), im.force_lowpass_backoff, &used)
+                                                         : in.solver(sd::to_wplane(sd::generalized_plant(s2)), 2, 2);
+                const StateSpace h3 = sd::from_wplane(sol3.k, s.ts_s);
+                for (double fc : im.force_lowpass_hz)
+                    add_path("sampled_rho100_b" + g6(used) + "_lp" + g6(fc) + "hz", sd::with_force_lowpass(h3, fc), ds,
+                             oc.candidates, true);
+            } catch (const std::exception&) {
+            }
         }
         if (in.have_continuous) pn = add_path("naive", in.h_continuous, ds, oc.candidates);
         if (oc.candidates.empty()) fail("no design: neither a sampled-data solver nor a continuous design was given");
@@ -291,6 +307,19 @@ Outcome run_implementation(const Inputs& in) {
     oc.hsv_naive = pn.hsv;
     oc.clhsv_sampled = ps.clhsv;
     oc.clhsv_naive = pn.clhsv;
+    // --- the stiffness range: every stable candidate on the contact plant over the grid
+    const bool ranged = im.has_stiffness_range();
+    if (ranged)
+        for (Candidate& c : oc.candidates) {
+            if (!c.fig.stable || !c.note.empty()) continue;
+            const sd::StiffnessCheck k = sd::stiffness_check(s, c.h, im.stiffness_range[0], im.stiffness_range[1], im.stiffness_grid_points);
+            c.stiffness_checked = true;
+            c.stiffness_stable = k.stable;
+            c.stiffness_worst_max_abs_pole = k.worst_max_abs_pole;
+            c.stiffness_worst_n_per_m = k.worst_stiffness;
+            c.stiffness_worst_ex = k.worst_ex;
+        }
+    auto range_ok = [&](const Candidate& c) { return !ranged || c.stiffness_stable; };
     // --- the choice
     auto full_of = [&](const std::string& path) -> const Candidate* {
         for (const Candidate& c : oc.candidates)
@@ -299,13 +328,16 @@ Outcome run_implementation(const Inputs& in) {
     };
     double best_full = std::numeric_limits<double>::infinity();
     for (const Candidate& c : oc.candidates)
-        if ((c.method == "full" || c.method == "gain") && c.fig.stable) best_full = std::min(best_full, c.fig.gamma);
+        if ((c.method == "full" || c.method == "gain") && c.fig.stable && range_ok(c)) best_full = std::min(best_full, c.fig.gamma);
     const double tol = im.reduction_tol;
     for (Candidate& c : oc.candidates) {
         const Candidate* f = full_of(c.path);
         std::string why;
         if (!c.note.empty()) why = c.note;
         else if (!c.fig.stable) why = "unstable sampled loop (max |z| " + g6(c.fig.max_abs_pole) + ")";
+        else if (!range_ok(c))
+            why = "unstable on the stiffness range (max |z| " + g6(c.stiffness_worst_max_abs_pole) + " at E_z = " +
+                  g6(c.stiffness_worst_n_per_m) + " N/m, E_x = " + g6(c.stiffness_worst_ex) + " N/m)";
         else if (im.order >= 0 && c.order != im.order) why = "order fixed at " + std::to_string(im.order);
         else if (im.order < 0 && f && c.fig.gamma > (1 + tol) * f->fig.gamma) why = "gamma above its full order by more than reduction_tol";
         else if (im.order < 0 && c.fig.gamma > (1 + tol) * best_full) why = "gamma above the sampled-data optimum by more than reduction_tol";
@@ -330,9 +362,10 @@ Outcome run_implementation(const Inputs& in) {
     const double tmax = std::max(im.tau_max_nm[0], im.tau_max_nm[1]);
     double best_feasible = std::numeric_limits<double>::infinity();
     for (int i : rest)
-        if (oc.candidates[i].fig.step_peak_torque_nm <= tmax) best_feasible = std::min(best_feasible, oc.candidates[i].fig.gamma);
+        if (oc.candidates[i].fig.step_peak_torque_nm <= tmax && range_ok(oc.candidates[i])) best_feasible = std::min(best_feasible, oc.candidates[i].fig.gamma);
     auto tier = [&](int i) {
         const Candidate& c = oc.candidates[i];
+        if (!range_ok(c)) return 3;
         if (c.fig.step_peak_torque_nm > tmax) return 2;
         return c.fig.gamma <= (1 + tol) * best_feasible ? 0 : 1;
     };
@@ -369,7 +402,9 @@ Outcome run_implementation(const Inputs& in) {
             if (bal.nx() == c.h.nx()) e2 = float_error(bal, &cb);
         } catch (const std::exception&) {}
         auto loop_ok = [&](const emit::Coeffs& k, double e) {
-            return std::isfinite(e) && sd::max_abs_pole(sd::closed_loop_analysis(s, k.h).A) < 1.0;
+            return std::isfinite(e) && sd::max_abs_pole(sd::closed_loop_analysis(s, k.h).A) < 1.0 &&
+                   (!ranged || !c.stiffness_stable ||
+                    sd::stiffness_check(s, k.h, im.stiffness_range[0], im.stiffness_range[1], im.stiffness_grid_points).stable);
         };
         const bool ok1 = loop_ok(cm, e1), ok2 = loop_ok(cb, e2);
         em = e1;
@@ -440,6 +475,8 @@ Outcome run_implementation(const Inputs& in) {
     if (back.h.A != co.h.A || back.h.B != co.h.B || back.h.C != co.h.C || back.h.D != co.h.D || back.l != co.l)
         fail("re-read coefficients of " + in.out_dir + "/compensator.c differ from those written");
     oc.emitted = sd::evaluate(s, back.h, 2.0);
+    if (ranged && oc.emitted.stable)
+        oc.emitted_stiffness = sd::stiffness_check(s, back.h, im.stiffness_range[0], im.stiffness_range[1], im.stiffness_grid_points);
     const emit::GoldenStats gs = emit::write_golden(in.out_dir, dd);
     oc.golden_rel_err = gs.rel_err;
     oc.golden_snr_db = gs.snr_db;
@@ -488,6 +525,21 @@ Outcome run_implementation(const Inputs& in) {
     j.emplace_back("step_settling_s", num(oc.emitted.stable ? oc.emitted.step_settling_s : NAN));
     j.emplace_back("nyquist_chatter", num(oc.emitted.stable ? oc.emitted.nyquist_chatter : NAN));
     j.emplace_back("nyquist_chatter_torque_nm", num(oc.emitted.stable ? oc.emitted.nyquist_chatter_torque_nm : NAN));
+    if (ranged) {
+        const sd::StiffnessCheck& k = oc.emitted_stiffness;
+        std::string ks = "[", a0 = "[", a1 = "[";
+        for (size_t i = 0; i < k.x_free.size(); ++i) {
+            ks += std::string(i ? ", " : "") + num(k.x_free[i].stiffness_n_per_m);
+            a0 += std::string(i ? ", " : "") + num(k.x_free[i].max_abs_pole);
+            a1 += std::string(i ? ", " : "") + num(k.x_spec[i].max_abs_pole);
+        }
+        j.emplace_back("stiffness_range_n_per_m", "[" + num(im.stiffness_range[0]) + ", " + num(im.stiffness_range[1]) + "]");
+        j.emplace_back("stiffness_grid_n_per_m", ks + "]");
+        j.emplace_back("emitted_stiffness_max_abs_pole_x_free", a0 + "]");
+        j.emplace_back("emitted_stiffness_max_abs_pole_x_spec", a1 + "]");
+        j.emplace_back("emitted_stiffness_stable", oc.emitted.stable && k.stable ? "true" : "false");
+        j.emplace_back("emitted_stiffness_worst_max_abs_pole", num(k.worst_max_abs_pole));
+    }
     j.emplace_back("golden_rel_err", num(gs.rel_err));
     j.emplace_back("golden_snr_db", num(gs.snr_db));
     j.emplace_back("hsv_sampled", vec_json(ps.hsv));
@@ -508,6 +560,7 @@ Outcome run_implementation(const Inputs& in) {
                  ", \"step_settling_s\": " + num(c.fig.stable ? c.fig.step_settling_s : NAN) +
                  ", \"nyquist_chatter\": " + num(c.fig.stable ? c.fig.nyquist_chatter : NAN) +
                  ", \"nyquist_chatter_torque_nm\": " + num(c.fig.stable ? c.fig.nyquist_chatter_torque_nm : NAN) +
+                 (c.stiffness_checked ? ", \"stiffness_worst_max_abs_pole\": " + num(c.stiffness_worst_max_abs_pole) : std::string()) +
                  ", \"admissible\": " + (c.admissible ? "true" : "false") + ", \"chosen\": " +
                  (static_cast<int>(i) == pick ? "true" : "false") + "}";
         }
@@ -534,6 +587,22 @@ Outcome run_implementation(const Inputs& in) {
     md << "\n**Emitted:** " << ch.path << " / " << ch.method << " / order " << oc.emitted_order << ", realization "
        << oc.realization << " (float32 relative error: modal " << g6(em) << ", balanced " << g6(eb)
        << "; the smaller is emitted). Why: " << oc.reason << ".\n\n";
+    if (ranged) {
+        const sd::StiffnessCheck& k = oc.emitted_stiffness;
+        md << "**Stiffness range** " << g6(im.stiffness_range[0]) << " ... " << g6(im.stiffness_range[1])
+           << " N/m: the emitted float32 compensator in the contact plant (the contact force acting on the arm between "
+              "samples, its J^T f_s cancellation delayed with the torque; codegen/sampled/contact_plant.hpp), max |z| of "
+              "the closed loop per surface stiffness E_z, with the x axis free (E_x = 0, the HIL's frictionless surface) "
+              "and with E_x = "
+           << g6(s.stiffness(0, 0)) << " N/m (eq 24). Stable on the whole range: " << (k.stable ? "yes" : "**no**")
+           << "; worst max |z| " << g6(k.worst_max_abs_pole) << " (margin " << g6(1.0 - k.worst_max_abs_pole)
+           << ") at E_z = " << g6(k.worst_stiffness) << " N/m.\n\n| E_z (N/m) | max abs z, E_x = 0 | max abs z, E_x = "
+           << g6(s.stiffness(0, 0)) << " | S_ff,22(1), E_x = 0 |\n|---|---|---|---|\n";
+        for (size_t i = 0; i < k.x_free.size(); ++i)
+            md << "| " << g6(k.x_free[i].stiffness_n_per_m) << " | " << g6(k.x_free[i].max_abs_pole) << " | "
+               << g6(k.x_spec[i].max_abs_pole) << " | " << (k.x_free[i].stable ? g6(k.x_free[i].sff22_dc) : "-") << " |\n";
+        md << "\n";
+    }
     auto hsv_md = [&](const char* label, const VectorXd& v) {
         if (v.size() == 0) return;
         md << "- " << label << ":";

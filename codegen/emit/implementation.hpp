@@ -5,6 +5,10 @@
 //   2. the paper's continuous path: the continuous H, reduced, Tustin, in the same sampled loop;
 //   3. order reduction of both (balanced truncation, DC-matched balanced SPA, closed-loop
 //      balancing), each candidate measured in the sampled loop;
+//   3b. with [implementation] stiffness_range_n_per_m: extra candidates with a low-pass on the z
+//      force error (force_lowpass_hz), and every candidate checked on the contact plant
+//      (codegen/sampled/contact_plant.hpp) over that stiffness range; failing ones are not
+//      admissible;
 //   4. the choice: lowest order that is stable, within reduction_tol of its path's full-order
 //      gamma and of the sampled optimum, whose force-step torque stays under tau_max and whose
 //      Nyquist torque component stays under chatter_limit of the peak torque;
@@ -20,6 +24,7 @@
 #include <vector>
 
 #include "codegen/lib/state_space.hpp"
+#include "codegen/sampled/contact_plant.hpp"
 #include "codegen/sampled/impl_spec.hpp"
 #include "codegen/sampled/sampled_loop.hpp"
 
@@ -40,6 +45,8 @@ struct Inputs {
     StateSpace h_continuous;       // H(s) of eq 10 (e -> y), may be unstable
     double gamma_opt_continuous = 0.0;
     WplaneSolver solver;           // empty: no sampled design (continuous path only)
+    // the same solver at a given backoff (used: the backoff it settled on); empty: `solver`
+    std::function<WplaneSolution(const StateSpace& pw, double backoff, double* used)> solver_at;
 };
 
 struct Candidate {
@@ -50,6 +57,9 @@ struct Candidate {
     sd::LoopFigures fig;
     bool admissible = false;
     std::string note;    // why not admissible
+    // [implementation] stiffness_range_n_per_m set: the contact-plant check (sd::stiffness_check)
+    bool stiffness_checked = false, stiffness_stable = false;
+    double stiffness_worst_max_abs_pole = 0.0, stiffness_worst_n_per_m = 0.0, stiffness_worst_ex = 0.0;
 };
 
 struct Outcome {
@@ -63,6 +73,7 @@ struct Outcome {
     std::string realization;           // "modal" or "balanced"
     double float_err_modal = 0, float_err_balanced = 0;
     sd::LoopFigures emitted;           // from the re-read float32 coefficients
+    sd::StiffnessCheck emitted_stiffness;  // the same, on the stiffness range (if set)
     int emitted_order = 0, full_order = 0;
     double golden_rel_err = 0, golden_snr_db = 0, golden_tol_rel = 0, golden_tol_snr_db = 0;
     double time_s = 0.0;

@@ -63,6 +63,10 @@ int main(int argc, char** argv) {
                 in.h_continuous = design.H;  // eq 10, the paper's compensator
                 in.gamma_opt_continuous = design.hinf.gamma_opt;
                 in.solver = hc::impl::make_wplane_solver(spec.gamma_rel_tol, spec.backoff, &backoff_used);
+                const double tol = spec.gamma_rel_tol;
+                in.solver_at = [tol](const hc::StateSpace& pw, double b, double* used) {
+                    return hc::impl::make_wplane_solver(tol, b, used)(pw, 2, 2);
+                };
             }
             const hc::impl::Outcome oc = hc::impl::run_implementation(in);
             for (const auto& kv : oc.json) report.raw(kv.first, kv.second);

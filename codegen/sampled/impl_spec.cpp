@@ -146,6 +146,33 @@ DesignSpec read_design_spec(const std::string& path) {
         im.chatter_limit = num(c, n, "implementation.chatter_limit");
         if (!(im.chatter_limit > 0)) c.fail(n, "implementation.chatter_limit", "expected a positive ratio");
     }
+    if (const toml::node* n = get(t, "implementation.stiffness_range_n_per_m")) {
+        const auto r = pair(c, n, "implementation.stiffness_range_n_per_m");
+        if (!(r[0] > 0 && r[1] >= r[0] && r[1] <= 1e9))
+            c.fail(n, "implementation.stiffness_range_n_per_m", "expected [lo, hi] with 0 < lo <= hi <= 1e9 N/m");
+        im.stiffness_range = r;
+    }
+    if (const toml::node* n = get(t, "implementation.stiffness_grid_points")) {
+        auto v = n->value<int64_t>();
+        if (!v || !n->is_integer() || *v < 2 || *v > 64)
+            c.fail(n, "implementation.stiffness_grid_points", "expected an integer in 2..64");
+        im.stiffness_grid_points = static_cast<int>(*v);
+    }
+    if (const toml::node* n = get(t, "implementation.force_lowpass_hz")) {
+        const toml::array* a = n->as_array();
+        if (!a || a->size() > 8) c.fail(n, "implementation.force_lowpass_hz", "expected an array of at most 8 frequencies");
+        for (size_t i = 0; i < a->size(); ++i) {
+            const double f = num(c, a->get(i), "implementation.force_lowpass_hz");
+            if (!(f > 0 && f < 0.5 / im.ts_s))
+                c.fail(a->get(i), "implementation.force_lowpass_hz", "expected 0 < f < 1/(2 ts_s) (below Nyquist)");
+            im.force_lowpass_hz.push_back(f);
+        }
+    }
+    if (const toml::node* n = get(t, "implementation.force_lowpass_backoff")) {
+        im.force_lowpass_backoff = num(c, n, "implementation.force_lowpass_backoff");
+        if (!(im.force_lowpass_backoff > 0 && im.force_lowpass_backoff <= 0.05))
+            c.fail(n, "implementation.force_lowpass_backoff", "expected 0 < backoff <= 0.05");
+    }
     // [compensator]
     if (const toml::node* n = get(t, "compensator.kind")) {
         if (!n->value<std::string>() || (*n->value<std::string>() != "hinf" && *n->value<std::string>() != "constant"))

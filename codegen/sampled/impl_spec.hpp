@@ -10,6 +10,13 @@
 //   tau_max_nm = [150.0, 150.0]           joint torque limits (clipping; anti-windup)
 //   prewarp_rad_s = 0.0                   Tustin prewarp of weights and of the continuous path
 //   chatter_limit = 0.1                   admissible Nyquist torque component / step peak torque
+//   stiffness_range_n_per_m = [lo, hi]    optional: every admissible candidate must keep the
+//                                         contact-plant loop (contact_plant.hpp) stable on a log
+//                                         grid of surface stiffness over [lo, hi] (none: no check)
+//   stiffness_grid_points = 9             points of that grid
+//   force_lowpass_hz = []                 extra candidates: the sampled designs with a 2nd-order
+//                                         low-pass (Butterworth) on the z force error, one per f
+//   force_lowpass_backoff = 0.01          gamma backoff of the rho x100 design those filter
 // [compensator]
 //   kind = "hinf"                         or "constant": H = diag(gain), no synthesis
 //   gain_m_per_s2_per_n = [g_x, g_z]      for kind = "constant"
@@ -18,6 +25,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "codegen/sampled/sampled_loop.hpp"
 
@@ -32,6 +40,11 @@ struct ImplSpec {
     std::array<double, 2> tau_max_nm{150.0, 150.0};
     double prewarp_rad_s = 0.0;
     double chatter_limit = 0.1;
+    std::array<double, 2> stiffness_range{0.0, 0.0};  // {0, 0}: no stiffness-range check
+    int stiffness_grid_points = 9;
+    std::vector<double> force_lowpass_hz;
+    double force_lowpass_backoff = 0.01;
+    bool has_stiffness_range() const { return stiffness_range[1] > 0.0; }
     std::string kind = "hinf";
     std::array<double, 2> gain{0.0, 0.0};
 };

@@ -139,6 +139,12 @@ StateSpace generalized_plant(const LoopSpec& s) {
     return weighted_plant(s, analysis_plant(s), s.ts_s);
 }
 
+StateSpace generalized_plant_of(const LoopSpec& s, const StateSpace& analysis) {
+    if (analysis.nu() != kNumAnalysisIn || analysis.ny() != kNumAnalysisOut || !analysis.is_discrete())
+        fail("generalized_plant_of: plant must be discrete with the analysis plant's inputs and outputs");
+    return weighted_plant(s, analysis, s.ts_s);
+}
+
 static void check_h(const LoopSpec& s, const StateSpace& h) {
     if (h.nu() != 2 || h.ny() != 2) fail("compensator must have 2 inputs and 2 outputs");
     if (!h.is_discrete() || std::abs(h.ts - s.ts_s) > 1e-6 * s.ts_s)  // float32 ts allowed

@@ -55,6 +55,9 @@ StateSpace analysis_plant(const LoopSpec& s);
 // Generalized plant for synthesis and for the weighted norm: inputs [d; y], outputs [z; e],
 // nmeas = ncon = 2.
 StateSpace generalized_plant(const LoopSpec& s);
+// The same weighting around any plant with the analysis plant's inputs and outputs (e.g.
+// contact_plant() of codegen/sampled/contact_plant.hpp), discrete at s.ts_s.
+StateSpace generalized_plant_of(const LoopSpec& s, const StateSpace& analysis);
 
 // Figures of one compensator H (discrete, same ts) in the sampled loop.
 struct LoopFigures {

@@ -1,0 +1,158 @@
+// contact_plant.cpp: see contact_plant.hpp (derivation there and in README.md).
+#include "codegen/sampled/contact_plant.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "codegen/sampled/dsys.hpp"
+
+namespace hc::sd {
+
+namespace {
+[[noreturn]] void fail(const std::string& what) {
+    throw std::runtime_error("codegen/sampled/contact_plant.cpp: " + what);
+}
+}  // namespace
+
+StateSpace contact_plant(const LoopSpec& s, const Eigen::Matrix2d& e_true) {
+    if (!(s.ts_s > 0.0)) fail("ts_s must be > 0");
+    if (s.delay_steps < 0 || s.delay_steps > 20) fail("delay_steps must be in [0, 20]");
+    if (!e_true.allFinite() || e_true(0, 1) != 0.0 || e_true(1, 0) != 0.0 || e_true(0, 0) < 0.0 || e_true(1, 1) < 0.0)
+        fail("surface stiffness must be diagonal, finite and >= 0");
+    const Eigen::FullPivLU<Eigen::Matrix2d> lu(s.lambda);
+    if (!lu.isInvertible()) fail("Cartesian inertia lambda is singular");
+    using Eigen::Matrix2d;
+    const Matrix2d I2 = Matrix2d::Identity(), Li = lu.inverse(), E = e_true;
+    const int d = s.delay_steps, n = 4 + 4 * d;  // [x_e, xd_e] then d pairs (a, f_s) of delay line
+    const double T = s.ts_s;
+    // continuous part: states [x_e; xd_e], held inputs [a; f_ff; r]
+    MatrixXd aug = MatrixXd::Zero(10, 10);
+    aug.block(0, 2, 2, 2) = I2;
+    aug.block(2, 0, 2, 2) = -Li * E;
+    aug.block(2, 4, 2, 2) = -I2;
+    aug.block(2, 6, 2, 2) = -Li;
+    aug.block(2, 8, 2, 2) = Li * E;
+    const MatrixXd ex = (aug * T).exp();
+    const MatrixXd Ad = ex.topLeftCorner(4, 4), Bd = ex.block(0, 4, 4, 6);  // columns a, f_ff, r
+    MatrixXd Ka = MatrixXd::Zero(2, n);  // a_k = Ka x - y (eq 4 feedback part)
+    Ka(0, 0) = s.kp[0];
+    Ka(1, 1) = s.kp[1];
+    Ka(0, 2) = s.kv[0];
+    Ka(1, 3) = s.kv[1];
+    MatrixXd Cx = MatrixXd::Zero(2, n);
+    Cx.leftCols(2) = I2;
+    // f_s,k = E (r_k - x_e,k): map of [x; r]
+    const MatrixXd Fx = -E * Cx;
+    StateSpace p;
+    p.ts = T;
+    p.A = MatrixXd::Zero(n, n);
+    p.B = MatrixXd::Zero(n, kNumAnalysisIn);
+    p.C = MatrixXd::Zero(kNumAnalysisOut, n);
+    p.D = MatrixXd::Zero(kNumAnalysisOut, kNumAnalysisIn);
+    // held a and f_ff as maps of [x; r; y]
+    MatrixXd ha_x = MatrixXd::Zero(2, n), hf_x = MatrixXd::Zero(2, n), ha_y = MatrixXd::Zero(2, 2), hf_r = MatrixXd::Zero(2, 2);
+    if (d == 0) {
+        ha_x = Ka;
+        ha_y = -I2;
+        hf_x = Fx;
+        hf_r = E;
+    } else {
+        ha_x.block(0, 4 + 4 * (d - 1), 2, 2) = I2;
+        hf_x.block(0, 4 + 4 * (d - 1) + 2, 2, 2) = I2;
+    }
+    p.A.topLeftCorner(4, 4) = Ad;
+    p.A.topRows(4) += Bd.leftCols(2) * ha_x + Bd.middleCols(2, 2) * hf_x;
+    p.B.block(0, kInR, 4, 2) = Bd.rightCols(2) + Bd.middleCols(2, 2) * hf_r;
+    p.B.block(0, kInY, 4, 2) = Bd.leftCols(2) * ha_y;
+    if (d >= 1) {
+        p.A.middleRows(4, 2) = Ka;  // newest a
+        p.B.block(4, kInY, 2, 2) = -I2;
+        p.A.middleRows(6, 2) = Fx;  // newest f_s
+        p.B.block(6, kInR, 2, 2) = E;
+        for (int i = 1; i < d; ++i) p.A.block(4 + 4 * i, 4 + 4 * (i - 1), 4, 4) = Eigen::Matrix4d::Identity();
+    }
+    // outputs, as analysis_plant with the surface's stiffness
+    p.C.middleRows(kOutXe, 2) = Cx;
+    p.C.middleRows(kOutE, 2) = Fx;
+    p.D.block(kOutE, kInR, 2, 2) = E;
+    p.D.block(kOutE, kInFdo, 2, 2) = -I2;
+    p.C.middleRows(kOutFe, 2) = -Fx;
+    p.D.block(kOutFe, kInR, 2, 2) = -E;
+    p.D.block(kOutFe, kInFdo, 2, 2) = I2;
+    p.C.middleRows(kOutA, 2) = Ka;
+    p.D.block(kOutA, kInY, 2, 2) = -I2;
+    const Matrix2d JT = s.jacobian.transpose();
+    p.C.middleRows(kOutTau, 2) = JT * (s.lambda * Ka + Fx);
+    p.D.block(kOutTau, kInR, 2, 2) = JT * E;
+    p.D.block(kOutTau, kInY, 2, 2) = -JT * s.lambda;
+    return p;
+}
+
+StateSpace closed_loop_contact(const LoopSpec& s, const Eigen::Matrix2d& e_true, const StateSpace& h) {
+    if (h.nu() != 2 || h.ny() != 2) fail("compensator must have 2 inputs and 2 outputs");
+    if (!h.is_discrete() || std::abs(h.ts - s.ts_s) > 1e-6 * s.ts_s)
+        fail("compensator step does not match the loop step ts_s");
+    return lft_lower(contact_plant(s, e_true), h, 2, 2);
+}
+
+std::vector<StiffnessPoint> stiffness_sweep(const LoopSpec& s, const StateSpace& h, double ex,
+                                            const std::vector<double>& ks) {
+    std::vector<StiffnessPoint> out;
+    for (double k : ks) {
+        StiffnessPoint p;
+        p.stiffness_n_per_m = k;
+        Eigen::Matrix2d e = Eigen::Matrix2d::Zero();
+        e(0, 0) = ex;
+        e(1, 1) = k;
+        const StateSpace cl = closed_loop_contact(s, e, h);
+        p.max_abs_pole = max_abs_pole(cl.A);
+        p.stable = p.max_abs_pole < 1.0;
+        if (p.stable) p.sff22_dc = dc_gain(cl)(kOutFe + 1, kInFdo + 1);
+        out.push_back(p);
+    }
+    return out;
+}
+
+StiffnessCheck stiffness_check(const LoopSpec& s, const StateSpace& h, double lo, double hi, int n) {
+    StiffnessCheck c;
+    const std::vector<double> ks = log_grid(lo, hi, n);
+    c.x_free = stiffness_sweep(s, h, 0.0, ks);
+    c.x_spec = stiffness_sweep(s, h, s.stiffness(0, 0), ks);
+    c.stable = true;
+    c.worst_max_abs_pole = -1.0;
+    for (const auto* set : {&c.x_free, &c.x_spec})
+        for (const StiffnessPoint& p : *set) {
+            c.stable = c.stable && p.stable;
+            if (p.max_abs_pole > c.worst_max_abs_pole) {
+                c.worst_max_abs_pole = p.max_abs_pole;
+                c.worst_stiffness = p.stiffness_n_per_m;
+                c.worst_ex = set == &c.x_free ? 0.0 : s.stiffness(0, 0);
+            }
+        }
+    return c;
+}
+
+StateSpace force_lowpass(double fc_hz, double ts) {
+    if (!(ts > 0.0) || !(fc_hz > 0.0) || !(fc_hz < 0.5 / ts)) fail("force_lowpass: need ts > 0 and 0 < fc < 1/(2 ts)");
+    const double w = 2.0 * M_PI * fc_hz;
+    const StateSpace lp = tustin(tf_to_ss({w * w}, {1.0, std::sqrt(2.0) * w, w * w}), ts, w);
+    return append(gain(MatrixXd::Identity(1, 1), ts), lp);
+}
+
+StateSpace with_force_lowpass(const StateSpace& h, double fc_hz) {
+    if (h.nu() != 2 || !h.is_discrete()) fail("with_force_lowpass: compensator must be discrete with 2 inputs");
+    return series(force_lowpass(fc_hz, h.ts), h);
+}
+
+std::vector<double> log_grid(double lo, double hi, int n) {
+    if (n < 2 || !(lo > 0.0) || !(hi >= lo) || !std::isfinite(hi)) fail("log_grid: need n >= 2 and 0 < lo <= hi");
+    std::vector<double> g(n);
+    for (int i = 0; i < n; ++i) g[i] = lo * std::pow(hi / lo, static_cast<double>(i) / (n - 1));
+    g.back() = hi;
+    return g;
+}
+
+}  // namespace hc::sd

@@ -1,0 +1,72 @@
+// contact_plant.hpp: the sampled loop with the contact force acting on the arm between samples,
+// for checking a compensator against surfaces of other stiffness than the design's.
+//
+// analysis_plant() (sampled_loop.hpp) assumes the computed torque of eq 3 cancels the contact
+// force exactly, so that the arm is a unit-mass double integrator in x_e: the paper's model, used
+// for synthesis. On the robot the cancellation term J^T f_s is computed from the sample of step k
+// and acts, like the rest of the torque, from step k + d, held over each step, while the surface
+// pushes back with f(t) = E_t (x(t) - x_o) continuously. With the computed torque
+// tau = M u + v + J^T f_s,held and the arm M qdd + v = tau - J^T f(t) (f: force BY the tool ON
+// the surface), the Cartesian acceleration is
+//   xdd = a_held + Lambda^-1 (f_s,held - f(t)),     Lambda^-1 = J M^-1 J^T (eq 29's Lambda)
+// so per step the residual Lambda^-1 E_t (x(t - (d + ZOH) Ts) - x(t)) is a stiff, delayed force.
+// In x_e = x_d - x (x_d constant over the step, r = x_d - x_o):
+//   d/dt [x_e; xd_e] = [0 I; -Lambda^-1 E_t 0] [x_e; xd_e] + [0; -I] a_held
+//                      + [0; -Lambda^-1] f_held + [0; Lambda^-1 E_t] r
+//   f_s,k = E_t (r_k - x_e,k)      (f_o = 0: the input fdo is f_d itself)
+// discretized exactly (matrix exponential of the augmented system, inputs held over the step),
+// with the delay line holding a_k and f_s,k for d steps (d = 0: both act at once).
+// Inputs and outputs are those of analysis_plant() (kIn*, kOut*), with the stiffness E_t in the
+// force, error and torque rows, so closed_loop_analysis-style LFTs and evaluate() apply.
+// At DC f_held = f and the plant equals analysis_plant() with stiffness E_t (tested); with
+// E_t = 0 it equals analysis_plant() with E = 0 (tested).
+#pragma once
+
+#include <vector>
+
+#include "codegen/sampled/sampled_loop.hpp"
+
+namespace hc::sd {
+
+// The contact plant of the loop s on a surface of stiffness e_true (diagonal, N/m, per axis x, z).
+StateSpace contact_plant(const LoopSpec& s, const Eigen::Matrix2d& e_true);
+
+// Closed loop of contact_plant(s, e_true) with H (inputs [r; fdo], outputs as analysis_plant).
+StateSpace closed_loop_contact(const LoopSpec& s, const Eigen::Matrix2d& e_true, const StateSpace& h);
+
+// One point of a stiffness sweep: the surface stiffness of the force axis z, the closed loop's
+// largest |eigenvalue| (stable iff < 1), and S_ff,22(1) when stable (the DC force sensitivity
+// on that surface, eq 9 with E_t).
+struct StiffnessPoint {
+    double stiffness_n_per_m = 0.0;
+    double max_abs_pole = 0.0;
+    bool stable = false;
+    double sff22_dc = 0.0;
+};
+
+// E_t = diag(ex, k) for each k in ks: the force axis z takes the swept stiffness, the x axis
+// keeps ex (the HIL surface is frictionless in x: ex = 0 is the physical value).
+std::vector<StiffnessPoint> stiffness_sweep(const LoopSpec& s, const StateSpace& h, double ex,
+                                            const std::vector<double>& ks);
+
+// The stiffness-range check of a compensator: the contact loop on a log grid of n values of the
+// z stiffness over [lo, hi], once with the x axis free (E_x = 0: the frictionless HIL surface)
+// and once with E_x = the spec's (the paper's isotropic environment, eq 24). Stable iff every
+// point is; worst_* name the point with the largest |eigenvalue|.
+struct StiffnessCheck {
+    bool stable = false;
+    double worst_max_abs_pole = 0.0, worst_stiffness = 0.0, worst_ex = 0.0;
+    std::vector<StiffnessPoint> x_free, x_spec;
+};
+StiffnessCheck stiffness_check(const LoopSpec& s, const StateSpace& h, double lo, double hi, int n);
+
+// A 2nd-order Butterworth low-pass at fc_hz on the z force error (x passes unchanged), Tustin
+// prewarped at fc: F(z) = diag(1, LP(z)), a 2 x 2 system with 2 states at step ts.
+StateSpace force_lowpass(double fc_hz, double ts);
+// The compensator fed through that filter: H_f = H(z) diag(1, LP(z)) (e filtered, then H).
+StateSpace with_force_lowpass(const StateSpace& h, double fc_hz);
+
+// n log-spaced stiffness values over [lo, hi] (n >= 2, 0 < lo <= hi), ends included.
+std::vector<double> log_grid(double lo, double hi, int n);
+
+}  // namespace hc::sd
