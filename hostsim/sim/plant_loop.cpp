@@ -64,6 +64,7 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
         }
     }
     long miss_run = 0;
+    double last_sensed_fz_n = first.sensed.f_n[1];
     const int64_t t0_ns = now_ns();
 
     for (long k = 0; k < n_steps; ++k) {
@@ -82,8 +83,15 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
             ans = first_ans;
             w = first_wait;
         } else {
-            while (next_cmd < sc.setpoints.size() && timeline.step_of(next_cmd) <= k)
+            while (next_cmd < sc.setpoints.size() && timeline.step_of(next_cmd) <= k) {
+                const SetpointCmd &c = sc.setpoints[next_cmd];
+                // a contact event waits for the sensed force of the last step to reach its threshold
+                if (c.on_contact_n > 0.0) {
+                    if (!(std::fabs(last_sensed_fz_n) >= c.on_contact_n)) break;
+                    timeline.retime(next_cmd, k);
+                }
                 port.send_command(sc.setpoints[next_cmd++]);
+            }
             r.truth = world.state();
             r.sensed = sensors.sample(r.truth);
             r.targets = timeline.at(k);
@@ -93,6 +101,7 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
             w = port.wait_torque(seq, opt.lockstep, opt.lockstep_timeout_s,
                                  t0_ns + (k + 1) * period_ns, &ans);
         }
+        last_sensed_fz_n = r.sensed.f_n[1];
         r.k = k;
         r.t_s = static_cast<double>(k) * ts;
         r.tau_applied_nm = tau_apply;

@@ -202,7 +202,7 @@ Scenario parse_scenario(const std::string &text, const std::string &path) {
     if (!arr || !arr->is_array_of_tables()) c.fail(sp->source(), "'setpoint' must be an array of tables [[setpoint]]");
     for (const toml::node &n : *arr) {
         const toml::table &e = *n.as_table();
-        check_keys(c, e, "[[setpoint]]", {"t_s", "x_m", "z_m", "fx_n", "fz_n", "ramp_s"});
+        check_keys(c, e, "[[setpoint]]", {"t_s", "x_m", "z_m", "fx_n", "fz_n", "ramp_s", "on_contact_n"});
         SetpointCmd cmd;
         cmd.t_s = req_num(c, e, "t_s", "[[setpoint]]", 0.0, s.duration_s);
         cmd.x_m = req_num(c, e, "x_m", "[[setpoint]]", -4.0, 4.0);
@@ -210,6 +210,7 @@ Scenario parse_scenario(const std::string &text, const std::string &path) {
         cmd.fx_n = get_num(c, e, "fx_n", 0.0, -300.0, 300.0);
         cmd.fz_n = get_num(c, e, "fz_n", 0.0, -300.0, 300.0);
         cmd.ramp_s = get_num(c, e, "ramp_s", 0.0, 0.0, 60.0);
+        cmd.on_contact_n = get_num(c, e, "on_contact_n", 0.0, 0.0, 300.0);
         if (!s.setpoints.empty() && cmd.t_s <= s.setpoints.back().t_s)
             c.fail(e.source(), "[[setpoint]] entries must have strictly increasing t_s");
         s.setpoints.push_back(cmd);

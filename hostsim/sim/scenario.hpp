@@ -18,6 +18,10 @@ struct SetpointCmd {
     double x_m = 0.0, z_m = 0.0;     // x_d
     double fx_n = 0.0, fz_n = 0.0;   // f_d (applied by the tool to the surface; press = fz < 0)
     double ramp_s = 0.0;
+    // > 0: a contact event. The command is held back from t_s until the first control step at
+    // which the sensed |f_z| reaches on_contact_n (the operator switching to force control on
+    // contact), and sent at that step; later commands are sent no earlier than it.
+    double on_contact_n = 0.0;
 };
 
 struct SensorModel {

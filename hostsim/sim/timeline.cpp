@@ -1,6 +1,7 @@
 // timeline.cpp: see timeline.hpp.
 #include "timeline.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hc::sim {
@@ -18,15 +19,32 @@ Targets Timeline::final_of(const SetpointCmd &c) {
 Timeline::Timeline(const std::vector<SetpointCmd> &cmds, double ts, const Vec2 &start) {
     start_.x_m = start;
     start_.f_n = {0.0, 0.0};
-    Targets cur = start_;
     for (const SetpointCmd &c : cmds) {
-        const long k0 = static_cast<long>(std::ceil(c.t_s / ts - 1e-9));
-        const long n = static_cast<long>(std::llround(c.ramp_s / ts));
-        // Value of the previous segment at k0: the new ramp starts from it.
-        if (!segs_.empty()) cur = at(k0);
-        segs_.push_back(Seg{k0, n, cur, final_of(c)});
-        k_of_.push_back(k0);
+        k_of_.push_back(static_cast<long>(std::ceil(c.t_s / ts - 1e-9)));
+        segs_.push_back(Seg{0, static_cast<long>(std::llround(c.ramp_s / ts)), start_, final_of(c)});
     }
+    build();
+}
+
+void Timeline::build() {
+    Targets cur = start_;
+    for (size_t i = 0; i < segs_.size(); ++i) {
+        segs_[i].k0 = k_of_[i];
+        // Value of the previous segments at k0: the new ramp starts from it.
+        if (i > 0) {
+            const std::vector<Seg> keep(segs_.begin() + static_cast<long>(i), segs_.end());
+            segs_.resize(i);
+            cur = at(k_of_[i]);
+            segs_.insert(segs_.end(), keep.begin(), keep.end());
+        }
+        segs_[i].from = cur;
+    }
+}
+
+void Timeline::retime(size_t i, long k0) {
+    if (i >= k_of_.size() || k0 < k_of_[i]) return;
+    for (size_t j = i; j < k_of_.size(); ++j) k_of_[j] = j == i ? k0 : std::max(k_of_[j], k0);
+    build();
 }
 
 long Timeline::step_of(size_t i) const { return k_of_.at(i); }

@@ -22,12 +22,16 @@ class Timeline {
     Timeline(const std::vector<SetpointCmd> &cmds, double control_step_s, const Vec2 &start_m);
     // Index of the first control step at which command i is sent: ceil(t_s / Ts).
     long step_of(size_t i) const;
+    // Contact event: command i is sent at step k0 instead (k0 >= its step); later commands move
+    // to no earlier than k0. The segments are rebuilt, so at() follows what was sent.
+    void retime(size_t i, long k0);
     // Setpoints in force at control step k.
     Targets at(long k) const;
     // The command's final targets (what a hold regulates to).
     static Targets final_of(const SetpointCmd &c);
 
   private:
+    void build();
     struct Seg {
         long k0;
         long n;
