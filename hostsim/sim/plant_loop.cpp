@@ -22,7 +22,7 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
     const Vec2 q0 = inverse_kinematics(sc.arm, sc.start_tip_m);
     ArmWorld world(sc.arm, sc.surface, sc.tool_radius_m, q0, sc.physics_step_s);
     SensorChain sensors(sc.sensors, ts);
-    Timeline timeline(sc.setpoints, ts, sc.start_tip_m);
+    Timeline timeline(sc.setpoints, ts, sc.start_tip_m, true);
     LoopResult res;
     res.contact_tip_z_m = world.contact_tip_z_m();
 
@@ -83,13 +83,14 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
             ans = first_ans;
             w = first_wait;
         } else {
-            while (next_cmd < sc.setpoints.size() && timeline.step_of(next_cmd) <= k) {
+            while (next_cmd < sc.setpoints.size()) {
                 const SetpointCmd &c = sc.setpoints[next_cmd];
                 // a contact event waits for the sensed force of the last step to reach its threshold
-                if (c.on_contact_n > 0.0) {
-                    if (!(std::fabs(last_sensed_fz_n) >= c.on_contact_n)) break;
+                if (c.on_contact_n > 0.0 && timeline.step_of(next_cmd) == Timeline::kNever) {
+                    if (timeline.earliest_of(next_cmd) > k || !(std::fabs(last_sensed_fz_n) >= c.on_contact_n)) break;
                     timeline.retime(next_cmd, k);
                 }
+                if (timeline.step_of(next_cmd) > k) break;
                 port.send_command(sc.setpoints[next_cmd++]);
             }
             r.truth = world.state();

@@ -16,11 +16,13 @@ Targets Timeline::final_of(const SetpointCmd &c) {
     return Targets{{c.x_m, c.z_m}, {c.fx_n, c.fz_n}};
 }
 
-Timeline::Timeline(const std::vector<SetpointCmd> &cmds, double ts, const Vec2 &start) {
+Timeline::Timeline(const std::vector<SetpointCmd> &cmds, double ts, const Vec2 &start, bool events_pending) {
     start_.x_m = start;
     start_.f_n = {0.0, 0.0};
     for (const SetpointCmd &c : cmds) {
-        k_of_.push_back(static_cast<long>(std::ceil(c.t_s / ts - 1e-9)));
+        earliest_.push_back(static_cast<long>(std::ceil(c.t_s / ts - 1e-9)));
+        pending_.push_back(events_pending && c.on_contact_n > 0.0);
+        k_of_.push_back(pending_.back() ? kNever : earliest_.back());
         segs_.push_back(Seg{0, static_cast<long>(std::llround(c.ramp_s / ts)), start_, final_of(c)});
     }
     build();
@@ -29,6 +31,7 @@ Timeline::Timeline(const std::vector<SetpointCmd> &cmds, double ts, const Vec2 &
 void Timeline::build() {
     Targets cur = start_;
     for (size_t i = 0; i < segs_.size(); ++i) {
+        if (i > 0) k_of_[i] = std::max(k_of_[i], k_of_[i - 1]);  // sent in order
         segs_[i].k0 = k_of_[i];
         // Value of the previous segments at k0: the new ramp starts from it.
         if (i > 0) {
@@ -42,9 +45,12 @@ void Timeline::build() {
 }
 
 void Timeline::retime(size_t i, long k0) {
-    if (i >= k_of_.size() || k0 < k_of_[i]) return;
-    for (size_t j = i; j < k_of_.size(); ++j) k_of_[j] = j == i ? k0 : std::max(k_of_[j], k0);
-    build();
+    if (i >= k_of_.size() || !pending_[i] || k0 < earliest_[i]) return;
+    pending_[i] = false;
+    k_of_[i] = k0;
+    // the commands after it get their own times back, up to the next pending event
+    for (size_t j = i + 1; j < k_of_.size() && !pending_[j]; ++j) k_of_[j] = earliest_[j];
+    build();  // and no command before the one ahead of it
 }
 
 long Timeline::step_of(size_t i) const { return k_of_.at(i); }

@@ -19,11 +19,19 @@ struct Targets {
 class Timeline {
   public:
     // start: x_d before the first command (the start pose); f_d starts at 0.
-    Timeline(const std::vector<SetpointCmd> &cmds, double control_step_s, const Vec2 &start_m);
-    // Index of the first control step at which command i is sent: ceil(t_s / Ts).
+    // events_pending: contact events (on_contact_n > 0) are not placed until retime() (the plant
+    // loop); otherwise they are placed at their t_s (what a hold regulates to).
+    Timeline(const std::vector<SetpointCmd> &cmds, double control_step_s, const Vec2 &start_m,
+             bool events_pending = false);
+    // Index of the first control step at which command i is sent: ceil(t_s / Ts); a pending
+    // contact event and the commands after it: kNever.
     long step_of(size_t i) const;
-    // Contact event: command i is sent at step k0 instead (k0 >= its step); later commands move
-    // to no earlier than k0. The segments are rebuilt, so at() follows what was sent.
+    // The earliest step of command i: ceil(t_s / Ts).
+    long earliest_of(size_t i) const { return earliest_.at(i); }
+    static constexpr long kNever = 1L << 40;
+    // Contact event fired: pending command i is sent at step k0 (>= its earliest step); the
+    // commands after it up to the next pending event get their times back, no earlier than k0.
+    // The segments are rebuilt, so at() follows what was sent.
     void retime(size_t i, long k0);
     // Setpoints in force at control step k.
     Targets at(long k) const;
@@ -38,7 +46,8 @@ class Timeline {
         Targets from, to;
     };
     std::vector<Seg> segs_;
-    std::vector<long> k_of_;
+    std::vector<long> k_of_, earliest_;
+    std::vector<bool> pending_;
     Targets start_;
 };
 

@@ -149,3 +149,47 @@ TEST(PlantLoop, NoControllerAtStartUpEndsTheRunAtOnce) {
     EXPECT_FALSE(res.controller_answered);
     EXPECT_EQ(rec.size(), 0u);
 }
+
+// A contact event ([[setpoint]] on_contact_n, paper_contact_event.toml) is sent at the first
+// step after one whose sensed |f_z| reached the threshold, never before, and the recorded f_d
+// follows what was sent: 0 during the approach.
+namespace {
+class EventPort : public hc::test::InProcessPort {
+  public:
+    long steps = 0;
+    std::vector<std::pair<long, double>> sent;  // (step, fz_n) of each command
+    std::vector<double> fz_sensed;
+    void send_command(const SetpointCmd &c) override {
+        sent.emplace_back(steps, c.fz_n);
+        InProcessPort::send_command(c);
+    }
+    void send_sensors(uint8_t seq, const SensorSample &s) override {
+        fz_sensed.push_back(s.f_n[1]);
+        ++steps;
+        InProcessPort::send_sensors(seq, s);
+    }
+};
+}  // namespace
+
+TEST(PlantLoop, ContactEventIsSentWhenTheSensedForceReachesItsThreshold) {
+    Scenario sc = load_scenario("hostsim/scenarios/paper_contact_event.toml");
+    sc.duration_s = 1.2;
+    ASSERT_GT(sc.setpoints[2].on_contact_n, 0.0);
+    const double thr = sc.setpoints[2].on_contact_n;
+    EventPort port;
+    std::vector<StepRecord> rec;
+    run_plant(sc, port, LoopOptions{}, [&](const StepRecord &r) { rec.push_back(r); });
+    ASSERT_GE(port.sent.size(), 3u);
+    const long ke = port.sent[2].first;  // steps of sensor frames sent before it: ke = its step
+    EXPECT_EQ(port.sent[2].second, -10.0);
+    ASSERT_GT(ke, 1);
+    ASSERT_LT(ke, static_cast<long>(port.fz_sensed.size()));
+    EXPECT_GE(std::fabs(port.fz_sensed[ke - 1]), thr) << "sent at step " << ke;
+    for (long k = 0; k + 1 < ke; ++k)
+        ASSERT_LT(std::fabs(port.fz_sensed[k]), thr) << "threshold reached at step " << k << " but sent at " << ke;
+    EXPECT_GT(ke * sc.control_step_s, sc.setpoints[2].t_s);
+    for (long k = 0; k < ke; ++k) ASSERT_EQ(rec[k].targets.f_n[1], 0.0) << "recorded f_d before the event, k = " << k;
+    EXPECT_LT(rec.back().targets.f_n[1], -9.99);
+    // the event is sent once; the next command (t = 2 s) is beyond this run
+    EXPECT_EQ(port.sent.size(), 3u);
+}
