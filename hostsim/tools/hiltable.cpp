@@ -112,10 +112,12 @@ int check(const std::vector<std::string> &files) {
             std::snprintf(b, sizeof b, "%s = %.0f", key, v);
             report(v == 0.0, std::string("no ") + key, b);
         }
-        if (std::fabs(k - 1e5) > 1.0) continue;  // the strict figures are for the default surface
+        // contact kept on every surface (a loop unstable in contact loses it: 489 bounces on 1e6 N/m
+        // before the stiffness-range design, measured)
         const double bounces = num(s, "bounces_after_first_contact", f);
         std::snprintf(b, sizeof b, "%.0f", bounces);
         report(bounces == 0.0, "no bounce after first contact", b);
+        if (std::fabs(k - 1e5) > 1.0) continue;  // the strict figures are for the default surface
         const double os = num(s, "force_overshoot_rel", f);
         std::snprintf(b, sizeof b, "%.1f %% <= 25 %%", 100 * os);
         report(os <= 0.25, "force overshoot at most 25 %", b);

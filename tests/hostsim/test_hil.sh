@@ -4,7 +4,8 @@
 # lee_yae_example and lee_yae_high_dc on the default 1e5 N/m surface, asserting the issue's
 # figures (hiltable --check: no bounce, overshoot <= 25 %, settling <= 0.5 s, ss force error
 # within max(5 %, 0.05 N) of the eq 8 prediction from the codegen's sampled_dc.toml, no deadline
-# miss, lost frame or CRC error), and determinism: two lockstep runs of contact_short give the
+# miss, lost frame or CRC error); both designs on 1e6 N/m with the same compensator (contact
+# made and kept: no bounce, force settles into its 2 % band, no miss/loss/CRC error), and determinism: two lockstep runs of contact_short give the
 # same loop frames (sensor, torque, commands) byte for byte in the same order in their candump
 # logs, apart from timestamps (the controller's heartbeat and telemetry frames carry wall-clock
 # fields, uptime and loop time, and are excluded or compared by ID). Takes 2-5 minutes in the VM.
@@ -17,6 +18,7 @@ log=$root.log
 mkdir -p "$(dirname "$log")"
 BIN=${BIN:-build/bin} hostsim/hil/hil.sh --controller "${HIL_CONTROLLER:-fw}" --out-root "$root" --check \
   paper_contact:lee_yae_example paper_contact:lee_yae_high_dc \
+  stiffness_1e6:lee_yae_example stiffness_1e6:lee_yae_high_dc \
   contact_short:lee_yae_example:a contact_short:lee_yae_example:b >"$log" 2>&1
 rc=$?
 sed -n '/^run /,$p' "$log"
@@ -36,8 +38,8 @@ while IFS= read -r line; do
       echo "[ KNOWN MISS ] $name"; pass "reported (known miss): $name" ;;
     FAIL*) fail "$name" "outside the issue's bound" ;;
   esac
-done < <(grep -E '^(PASS|FAIL) paper_contact/' "$log")
-((n >= 18)) && pass "figures checked for both designs ($n checks)" || fail "figures checked" "expected >= 18 checks, got $n"
+done < <(grep -E '^(PASS|FAIL) (paper_contact|stiffness_1e6)/' "$log")
+((n >= 32)) && pass "figures checked for both designs on 1e5 and 1e6 N/m ($n checks)" || fail "figures checked" "expected >= 32 checks, got $n"
 for d in paper_contact paper_contact-lee_yae_high_dc; do
   for f in summary.json timeseries.csv bus.log force.png position.png contact_zoom.png; do
     check "$d/$f written" test -s "$root/$d/$f"
