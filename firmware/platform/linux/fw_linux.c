@@ -9,7 +9,11 @@
  * at absolute deadlines (clock_nanosleep TIMER_ABSTIME on CLOCK_MONOTONIC), with whatever
  * sample has arrived; SCHED_FIFO and mlockall when permitted (it says so when not); overruns
  * (a step finishing after its period) and late samples (more than one complete sample in one
- * period) are counted; 10 consecutive overruns latch HC_FAULT_OVERRUN.
+ * period) are counted; 10 consecutive overruns latch HC_FAULT_OVERRUN. On exit it prints the
+ * timing of the loop (fw_rt_stats.h): the step period error |w_k - w_k-1 - period| of the
+ * wake-up times w_k, the wake lateness w_k - deadline_k, and the compute time (sample read
+ * to torque sent), each p50/p99/max in us:
+ *   fw-linux: timing period_err_us p50 A p99 B max C wake_late_us p50 ... compute_us ... n N
  * SIGINT/SIGTERM end the loop; the counters are printed to stdout. Errors go to stderr with a
  * non-zero exit: a missing interface is "no CAN interface NAME".
  */
@@ -29,6 +33,8 @@
 #include "hc_app.h"
 #include "hc_can_link.h"
 #include "hc_design_registry.h"
+#include "hc_secoc_key.h"
+#include "fw_rt_stats.h"
 
 typedef struct fw_opts {
     const char *ifname;
@@ -41,6 +47,7 @@ typedef struct fw_opts {
     float target[4];        /* x, z, fx, fz */
     float ramp_s;
     long max_steps;         /* 0: unlimited */
+    long fv_floor;          /* --fv-floor: command FVs <= this are stale from the start */
 } fw_opts;
 
 static volatile sig_atomic_t g_stop;   /* platform code: the one signal flag */
@@ -76,14 +83,16 @@ static void usage(FILE *to)
     fprintf(to,
             "usage: fw-linux --if IFNAME [--lockstep | --realtime] [--period-us US] [--design NAME]\n"
             "                [--auto-run] [--target X,Z,FX,FZ] [--ramp-s S] [--max-steps N]\n"
-            "                [--list-designs]\n"
+            "                [--fv-floor N] [--list-designs]\n"
             "  --lockstep     one step per complete sensor step (default; deterministic)\n"
             "  --realtime     a step every period at absolute deadlines\n"
             "  --period-us    step period (default: the design's ts; must equal it)\n"
             "  --design       compensator to run (default lee_yae_example)\n"
             "  --auto-run     arm and run without operator frames (faults still latch)\n"
             "  --target       setpoint x_d, z_d (m), f_d x, z (N), ramped over --ramp-s (2 s)\n"
-            "  --max-steps    stop after N control steps\n");
+            "  --max-steps    stop after N control steps\n"
+            "  --fv-floor     operator commands with a freshness value <= N are stale (default 0:\n"
+            "                 fresh start; set it above every FV of earlier sessions)\n");
 }
 
 static void list_designs(FILE *to)
@@ -123,8 +132,9 @@ static int parse_args(int argc, char **argv, fw_opts *o)
         {"auto-run", no_argument, 0, 'a'},        {"target", required_argument, 0, 't'},
         {"ramp-s", required_argument, 0, 'R'},    {"max-steps", required_argument, 0, 'm'},
         {"list-designs", no_argument, 0, 'L'},    {"help", no_argument, 0, 'h'},
+        {"fv-floor", required_argument, 0, 'V'},
         {0, 0, 0, 0}};
-    *o = (fw_opts){NULL, -1, 0, 0, "lee_yae_example", 0, 0, {0, 0, 0, 0}, 2.0f, 0};
+    *o = (fw_opts){NULL, -1, 0, 0, "lee_yae_example", 0, 0, {0, 0, 0, 0}, 2.0f, 0, 0};
     int c, modes = 0;
     long v;
     while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -159,6 +169,10 @@ static int parse_args(int argc, char **argv, fw_opts *o)
         case 'm':
             if (parse_long(optarg, 1, 2000000000L, &v) < 0) goto bad_value;
             o->max_steps = v;
+            break;
+        case 'V':
+            if (parse_long(optarg, 0, 0x7fffffffL, &v) < 0) goto bad_value;
+            o->fv_floor = v;
             break;
         case 'L': list_designs(stdout); return 1;
         case 'h': usage(stdout); return 1;
@@ -271,9 +285,32 @@ static void realtime_setup(void)
         fprintf(stderr, "fw-linux: SCHED_FIFO priority %d\n", sp.sched_priority);
 }
 
+static int64_t ts_ns(const struct timespec *t)
+{
+    return (int64_t)t->tv_sec * 1000000000 + t->tv_nsec;
+}
+
+/* the realtime loop's timing (static: 3 x 80 KiB, not on the stack) */
+static fw_rt_hist g_period_err, g_wake_late, g_compute;
+
+static void print_timing(void)
+{
+    const fw_rt_hist *h[3] = {&g_period_err, &g_wake_late, &g_compute};
+    const char *name[3] = {"period_err_us", "wake_late_us", "compute_us"};
+    printf("fw-linux: timing");
+    for (int i = 0; i < 3; ++i)
+        printf(" %s p50 %.0f p99 %.0f max %.1f", name[i], fw_rt_hist_pct_us(h[i], 50),
+               fw_rt_hist_pct_us(h[i], 99), (double)h[i]->max_ns * 1e-3);
+    printf(" n %" PRIu64 "\n", g_period_err.n);
+}
+
 static int run_realtime(const fw_opts *o, hc_app *app, hc_can_link *link, long period_ns)
 {
     realtime_setup();
+    fw_rt_hist_reset(&g_period_err);
+    fw_rt_hist_reset(&g_wake_late);
+    fw_rt_hist_reset(&g_compute);
+    int64_t prev_wake = -1;
     int auto_done = !o->auto_run;
     long steps = 0;
     int overrun_run = 0;
@@ -284,6 +321,13 @@ static int run_realtime(const fw_opts *o, hc_app *app, hc_can_link *link, long p
         const int src = clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL);
         if (src == EINTR)
             continue;
+        struct timespec wake_ts;
+        clock_gettime(CLOCK_MONOTONIC, &wake_ts);
+        const int64_t wake = ts_ns(&wake_ts);
+        fw_rt_hist_add(&g_wake_late, wake - ts_ns(&next));
+        if (prev_wake >= 0)
+            fw_rt_hist_add(&g_period_err, llabs(wake - prev_wake - period_ns));
+        prev_wake = wake;
         int samples = 0, rc;
         hc_can_frame f;
         int64_t t_ns;
@@ -300,6 +344,7 @@ static int run_realtime(const fw_opts *o, hc_app *app, hc_can_link *link, long p
         ts_add_ns(&next, period_ns);
         struct timespec now;
         clock_gettime(CLOCK_MONOTONIC, &now);
+        fw_rt_hist_add(&g_compute, ts_ns(&now) - wake);
         if (ts_before(&next, &now)) {
             /* this step ended after the next deadline: count it and skip the periods missed */
             hc_app_report_overrun(app);
@@ -324,8 +369,10 @@ static void print_counters(const hc_app *app, const hc_can_link *link)
            " saturated %" PRIu32 " faults %" PRIu32 "\n",
            c->steps, a->samples, c->missed, c->held, c->saturated, c->faults);
     printf("fw-linux: rx %" PRIu32 " rx_dropped %" PRIu32 " e2e_errors %" PRIu32
-           " cmds %" PRIu32 " cmds_rejected %" PRIu32 "\n",
-           a->rx_frames, a->rx_dropped, hc_can_e2e_total_errors(&app->e2e), a->cmds, c->rejected);
+           " cmds %" PRIu32 " cmds_rejected %" PRIu32 " cmds_forged %" PRIu32
+           " cmds_stale %" PRIu32 "\n",
+           a->rx_frames, a->rx_dropped, hc_can_e2e_total_errors(&app->e2e), a->cmds, c->rejected,
+           a->cmds_forged, a->cmds_stale);
     printf("fw-linux: tx %" PRIu32 " tx_drops %" PRIu32 " overruns %" PRIu32 " late %" PRIu32
            " kernel_rx_drops %" PRIu64 "\n",
            a->tx_frames, a->tx_drops, a->overruns, a->late, link->stats.rx_kernel_drops);
@@ -345,6 +392,8 @@ int main(int argc, char **argv)
     }
     hc_app_config cfg;
     hc_app_config_default(&cfg, design);
+    cfg.secoc_key = hc_secoc_key;   /* provisioned at build time (firmware/port/hc_secoc_key.h) */
+    cfg.secoc_fv_floor = (uint32_t)o.fv_floor;
     if (o.period_us != 0)
         cfg.ctrl.period_s = (float)o.period_us * 1e-6f;
     const long period_ns = (long)llroundf(cfg.ctrl.period_s * 1e9f);
@@ -403,6 +452,8 @@ int main(int argc, char **argv)
             (unsigned)design->nx, period_ns / 1000, o.auto_run ? ", auto-run" : "");
     rc = o.realtime ? run_realtime(&o, &app, &link, period_ns) : run_lockstep(&o, &app, &link);
     print_counters(&app, &link);
+    if (o.realtime)
+        print_timing();
     hc_can_link_close(&link);
     return rc;
 }
