@@ -39,7 +39,7 @@ while IFS= read -r line; do
     FAIL*) fail "$name" "outside the issue's bound" ;;
   esac
 done < <(grep -E '^(PASS|FAIL) (paper_contact|stiffness_1e6)/' "$log")
-((n >= 32)) && pass "figures checked for both designs on 1e5 and 1e6 N/m ($n checks)" || fail "figures checked" "expected >= 32 checks, got $n"
+((n >= 30)) && pass "figures checked for both designs on 1e5 and 1e6 N/m ($n checks)" || fail "figures checked" "expected >= 30 checks (9 per design on 1e5, 6 on 1e6), got $n"
 for d in paper_contact paper_contact-lee_yae_high_dc; do
   for f in summary.json timeseries.csv bus.log force.png position.png contact_zoom.png; do
     check "$d/$f written" test -s "$root/$d/$f"
