@@ -32,8 +32,9 @@ while IFS= read -r line; do
     PASS*) pass "$name" ;;
     # Known misses, stated in the README ("Known misses"): the high-DC design, with f_d commanded
     # during the approach, turns it into a large free-space offset (H(0) f_d / Kp) and hits the
-    # surface at speed (overshoot ~97 %), and its slow low-frequency weight pole stretches the
-    # settling (~0.66 s). They are reported here, not asserted; every other figure is.
+    # surface at speed (overshoot ~97 %), and its slow 0.1 rad/s weight pole stretches the settling
+    # (~1.06 s). With the force commanded on contact (paper_contact_event, make demo) the overshoot
+    # is 17.6 % but the settling 0.875 s (measured). Reported here, not asserted; every other is.
     "FAIL paper_contact/lee_yae_high_dc: force overshoot"*|"FAIL paper_contact/lee_yae_high_dc: settling"*)
       echo "[ KNOWN MISS ] $name"; pass "reported (known miss): $name" ;;
     FAIL*) fail "$name" "outside the issue's bound" ;;
