@@ -23,7 +23,7 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
     const Vec2 q0 = inverse_kinematics(sc.arm, sc.start_tip_m);
     ArmWorld world(sc.arm, sc.surface, sc.tool_radius_m, q0, sc.physics_step_s);
     SensorChain sensors(sc.sensors, ts);
-    Timeline timeline(sc.setpoints, ts, sc.start_tip_m);
+    Timeline timeline(sc.setpoints, ts, sc.start_tip_m, true);
     LoopResult res;
     res.contact_tip_z_m = world.contact_tip_z_m();
 
@@ -66,6 +66,7 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
         }
     }
     long miss_run = 0;
+    double last_sensed_fz_n = first.sensed.f_n[1];
     res.roundtrip_ns.reserve(static_cast<size_t>(n_steps));
     if (!opt.lockstep) {
         res.period_err_ns.reserve(static_cast<size_t>(n_steps));
@@ -97,8 +98,16 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
             w = first_wait;
         } else {
             port.begin_step(k);
-            while (next_cmd < sc.setpoints.size() && timeline.step_of(next_cmd) <= k)
+            while (next_cmd < sc.setpoints.size()) {
+                const SetpointCmd &c = sc.setpoints[next_cmd];
+                // a contact event waits for the sensed force of the last step to reach its threshold
+                if (c.on_contact_n > 0.0 && timeline.step_of(next_cmd) == Timeline::kNever) {
+                    if (timeline.earliest_of(next_cmd) > k || !(std::fabs(last_sensed_fz_n) >= c.on_contact_n)) break;
+                    timeline.retime(next_cmd, k);
+                }
+                if (timeline.step_of(next_cmd) > k) break;
                 port.send_command(sc.setpoints[next_cmd++]);
+            }
             r.truth = world.state();
             r.sensed = sensors.sample(r.truth);
             r.targets = timeline.at(k);
@@ -110,6 +119,7 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
                                  t0_ns + (k + 1) * period_ns, &ans);
             if (w == TorqueWait::kGot) res.roundtrip_ns.push_back(now_ns() - sent_ns);
         }
+        last_sensed_fz_n = r.sensed.f_n[1];
         r.k = k;
         r.t_s = static_cast<double>(k) * ts;
         r.tau_applied_nm = tau_apply;
