@@ -22,8 +22,10 @@ SANITIZE_EXCLUDE = tests/vm/test_with_vcan.sh $(BUILD)/can/test_vcan tests/hosts
 SANITIZE_EXCLUDE += $(MCU_ST_SUITE) $(MCU_IMAGE_SUITE) $(MCU_LAYERING_SUITE)
 # Object-file checks: the core's symbol check would see the sanitizer runtime's references.
 SANITIZE_EXCLUDE += $(BIN)/tests/firmware/layering
-# lcm-spy under Xvfb (Java); the bench (timings, QEMU instruction counts).
-SANITIZE_EXCLUDE += tests/telemetry/spy_headless.sh $(BENCH_TEST)
+# lcm-spy under Xvfb (Java); the live-view suites (a VM run; a network namespace over the normal
+# build's tools: they take no BIN from the sanitized tree); the bench (timings, QEMU counts).
+SANITIZE_EXCLUDE += tests/telemetry/spy_headless.sh tests/telemetry/hil_live.sh tests/telemetry/lcm_follow.sh \
+  $(BENCH_TEST)
 # Already sanitized: the libFuzzer targets are built with -fsanitize=fuzzer,address,undefined.
 SANITIZE_EXCLUDE += $(BUILD)/can/test_fuzz $(FUZZ_SUITE)
 # Itself.
