@@ -28,6 +28,7 @@ static hc_can_frame F(const char *s)
     memset(&f, 0, sizeof f);
     f.id = (uint32_t)strtoul(s, NULL, 16);
     f.len = (uint8_t)(strlen(h + 1) / 2);
+    assert_true(f.len <= sizeof f.data); /* a CAN frame holds 8 bytes (UBSan found a 9-byte vector) */
     for (i = 0; i < f.len; ++i) {
         char b[3] = { h[1 + 2 * i], h[2 + 2 * i], 0 };
         f.data[i] = (uint8_t)strtoul(b, NULL, 16);
@@ -117,12 +118,16 @@ static void test_crc_autosar_vectors(void **st)
     size_t i;
     (void)st;
     for (i = 0; i < sizeof v / sizeof v[0]; ++i) {
-        hc_can_frame f = F("000#");
-        char buf[40];
-        snprintf(buf, sizeof buf, "000#%s", v[i].hex);
-        f = F(buf);
-        assert_int_equal(hc_can_crc8(f.data, f.len), v[i].crc);
-        assert_int_equal(ref_crc8(f.data, f.len), v[i].crc);
+        /* bytes, not a frame: the 9-byte vector does not fit one (it overflowed f.data before) */
+        uint8_t b[16];
+        size_t n = strlen(v[i].hex) / 2, k;
+        assert_true(n <= sizeof b);
+        for (k = 0; k < n; ++k) {
+            char h[3] = { v[i].hex[2 * k], v[i].hex[2 * k + 1], 0 };
+            b[k] = (uint8_t)strtoul(h, NULL, 16);
+        }
+        assert_int_equal(hc_can_crc8(b, n), v[i].crc);
+        assert_int_equal(ref_crc8(b, n), v[i].crc);
     }
 }
 

@@ -67,9 +67,15 @@ static void publishes_every_channel_over_memq(void **state)
     received r;
     memset(&r, 0, sizeof r);
     lcm_t *lcm = hc_telem_lcm(t);
-    hinfcontact_truth_t_subscribe(lcm, HC_TELEM_CHANNEL_TRUTH, on_truth, &r);
-    hinfcontact_controller_t_subscribe(lcm, HC_TELEM_CHANNEL_CONTROLLER, on_ctl, &r);
-    hinfcontact_bus_t_subscribe(lcm, HC_TELEM_CHANNEL_BUS, on_bus, &r);
+    /* kept and unsubscribed below: lcm_destroy does not free the typed subscriptions (LSan) */
+    hinfcontact_truth_t_subscription_t *s_truth =
+        hinfcontact_truth_t_subscribe(lcm, HC_TELEM_CHANNEL_TRUTH, on_truth, &r);
+    hinfcontact_controller_t_subscription_t *s_ctl =
+        hinfcontact_controller_t_subscribe(lcm, HC_TELEM_CHANNEL_CONTROLLER, on_ctl, &r);
+    hinfcontact_bus_t_subscription_t *s_bus = hinfcontact_bus_t_subscribe(lcm, HC_TELEM_CHANNEL_BUS, on_bus, &r);
+    assert_non_null(s_truth);
+    assert_non_null(s_ctl);
+    assert_non_null(s_bus);
 
     int64_t before = hc_telem_now_us();
     for (int k = 0; k < 3; k++) {
@@ -126,6 +132,9 @@ static void publishes_every_channel_over_memq(void **state)
     size_t len = 0;
     FILE *rep = open_memstream(&text, &len);
     assert_non_null(rep);
+    assert_int_equal(hinfcontact_truth_t_unsubscribe(lcm, s_truth), 0);
+    assert_int_equal(hinfcontact_controller_t_unsubscribe(lcm, s_ctl), 0);
+    assert_int_equal(hinfcontact_bus_t_unsubscribe(lcm, s_bus), 0);
     assert_int_equal(hc_telem_close(t, rep), 0);
     fclose(rep);
     assert_non_null(strstr(text, "telemetry: HC_TRUTH      3 published, 0 failed\n"));
