@@ -10,7 +10,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <lcm/eventlog.h>
 
 #include "hc_telem.h"
 
@@ -151,6 +150,70 @@ static void write_row(const chan_type *ct, int64_t log_utime, const unsigned cha
     fputc('\n', out);
 }
 
+/* The LCM log reader (the format of lcm/eventlog.c: sync word 0xEDA1DA01, then big-endian
+ * int64 event number, int64 timestamp, int32 channel length, int32 data length, the channel, the
+ * data; bytes before a sync word are skipped). Ours instead of lcm_eventlog_read_next_event, which
+ * callocs whatever data length the file claims: the LCM log fuzzer (tests/telemetry/fuzz_lcm_log.c)
+ * made it allocate 1996488705 bytes from a corrupt header. Here an event longer than
+ * HC_LCM_MAX_EVENT_BYTES (no telemetry type comes near it) is reported with its byte offset and
+ * ends the reading, as a channel length outside 1..999 does in LCM's reader; a truncated last
+ * event (a killed run) ends it silently: the log is valid up to the last complete event. */
+#define HC_LCM_MAX_EVENT_BYTES (1 << 20)
+typedef struct log_event {
+    int64_t eventnum, timestamp;
+    int32_t channellen, datalen;
+    char channel[1000];
+    unsigned char *data;
+} log_event;
+
+static int read_be(FILE *f, int n, uint64_t *v)
+{
+    unsigned char b[8];
+    if (fread(b, 1, (size_t)n, f) != (size_t)n) return -1;
+    *v = 0;
+    for (int i = 0; i < n; i++) *v = *v << 8 | b[i];
+    return 0;
+}
+
+/* 1: an event in ev (free ev->data); 0: end of the log; -1: corrupt (reported on err). */
+static int log_read_next(FILE *f, log_event *ev, const char *path, FILE *err)
+{
+    uint32_t magic = 0;
+    uint64_t v;
+    int c;
+    ev->data = NULL;
+    do {
+        if ((c = fgetc(f)) == EOF) return 0;
+        magic = magic << 8 | (uint32_t)c;
+    } while (magic != 0xEDA1DA01u);
+    const long at = ftell(f) - 4;
+    if (read_be(f, 8, &v)) return 0;
+    ev->eventnum = (int64_t)v;
+    if (read_be(f, 8, &v)) return 0;
+    ev->timestamp = (int64_t)v;
+    if (read_be(f, 4, &v)) return 0;
+    ev->channellen = (int32_t)(uint32_t)v;
+    if (read_be(f, 4, &v)) return 0;
+    ev->datalen = (int32_t)(uint32_t)v;
+    if (ev->channellen <= 0 || ev->channellen >= (int32_t)sizeof ev->channel ||
+        ev->datalen < 0 || ev->datalen > HC_LCM_MAX_EVENT_BYTES) {
+        fprintf(err, "lcm2csv: %s: byte %ld: event header with channel length %" PRId32 " (1..999) and data "
+                     "length %" PRId32 " (0..%d): not an LCM log, or corrupt; read stops here\n",
+                path, at, ev->channellen, ev->datalen, HC_LCM_MAX_EVENT_BYTES);
+        return -1;
+    }
+    if (fread(ev->channel, 1, (size_t)ev->channellen, f) != (size_t)ev->channellen) return 0;
+    ev->channel[ev->channellen] = '\0';
+    ev->data = malloc((size_t)ev->datalen + 1);
+    if (ev->data == NULL) return -1;
+    if (fread(ev->data, 1, (size_t)ev->datalen, f) != (size_t)ev->datalen) {
+        free(ev->data);
+        ev->data = NULL;
+        return 0;
+    }
+    return 1;
+}
+
 int hc_lcm_csv_header(const char *channel, FILE *out)
 {
     const chan_type *ct = channel ? find_channel(channel) : NULL;
@@ -171,7 +234,7 @@ int hc_lcm_csv_convert(const char *log_path, const char *channel, FILE *out, con
                 channel);
         return -EINVAL;
     }
-    lcm_eventlog_t *log = lcm_eventlog_create(log_path, "r");
+    FILE *log = fopen(log_path, "rb");
     if (log == NULL) {
         int e = errno ? errno : EIO;
         fprintf(err, "lcm2csv: %s: cannot open as an LCM log: %s\n", log_path, strerror(e));
@@ -190,22 +253,23 @@ int hc_lcm_csv_convert(const char *log_path, const char *channel, FILE *out, con
         hinfcontact_bus_t bus;
     } msg;
 
-    lcm_eventlog_event_t *ev;
-    while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
+    log_event evs, *ev = &evs;
+    int got;
+    while ((got = log_read_next(log, ev, log_path, err)) > 0) {
         const chan_type *ct = find_channel(ev->channel);
         if (ct == NULL) {
             size_t u = 0;
             while (u < n_unknown && strcmp(unknown[u], ev->channel) != 0) u++;
             if (u == n_unknown && n_unknown < 8) {
-                snprintf(unknown[u], sizeof unknown[u], "%s", ev->channel);
+                snprintf(unknown[u], sizeof unknown[u], "%.63s", ev->channel);
                 n_unknown++;
             }
             if (u < n_unknown) unknown_n[u]++; else unknown_more++;
-            lcm_eventlog_free_event(ev);
+            free(ev->data);
             continue;
         }
         if (only != NULL && ct != only) {
-            lcm_eventlog_free_event(ev);
+            free(ev->data);
             continue;
         }
         size_t idx = (size_t)(ct - chan_types);
@@ -216,7 +280,7 @@ int hc_lcm_csv_convert(const char *log_path, const char *channel, FILE *out, con
                          "(another type, or truncated)\n",
                     log_path, ev->eventnum, ev->channel, ev->datalen, ct->type);
             errors++;
-            lcm_eventlog_free_event(ev);
+            free(ev->data);
             continue;
         }
         FILE *f = only ? out : files[idx];
@@ -227,16 +291,17 @@ int hc_lcm_csv_convert(const char *log_path, const char *channel, FILE *out, con
             if (f == NULL) {
                 rc = -errno;
                 fprintf(err, "lcm2csv: %s: cannot write: %s\n", path, strerror(errno));
-                lcm_eventlog_free_event(ev);
+                free(ev->data);
                 break;
             }
         }
         if (rows[idx] == 0) write_header(ct, f);
         write_row(ct, ev->timestamp, (const unsigned char *)&msg, f);
         rows[idx]++;
-        lcm_eventlog_free_event(ev);
+        free(ev->data);
     }
-    lcm_eventlog_destroy(log);
+    if (got < 0) errors++;
+    fclose(log);
     for (size_t i = 0; i < NCHAN; i++) {
         if (files[i] != NULL && fclose(files[i]) != 0 && rc == 0) rc = -EIO;
         if (rows[i]) fprintf(err, "lcm2csv: %s: %" PRIu64 " rows\n", chan_types[i].channel, rows[i]);
@@ -255,7 +320,7 @@ int hc_lcm_csv_convert(const char *log_path, const char *channel, FILE *out, con
 long long hc_lcm_csv_stats(const char *log_path, FILE *out, FILE *err)
 {
     if (log_path == NULL || out == NULL || err == NULL) return -EINVAL;
-    lcm_eventlog_t *log = lcm_eventlog_create(log_path, "r");
+    FILE *log = fopen(log_path, "rb");
     if (log == NULL) {
         int e = errno ? errno : EIO;
         fprintf(err, "lcm2csv: %s: cannot open as an LCM log: %s\n", log_path, strerror(e));
@@ -274,18 +339,18 @@ long long hc_lcm_csv_stats(const char *log_path, FILE *out, FILE *err)
         hinfcontact_controller_t controller;
         hinfcontact_bus_t bus;
     } msg;
-    lcm_eventlog_event_t *ev;
-    while ((ev = lcm_eventlog_read_next_event(log)) != NULL) {
+    log_event evs, *ev = &evs;
+    while (log_read_next(log, ev, log_path, err) > 0) {
         size_t i = 0;
         while (i < n && strcmp(ch[i].name, ev->channel) != 0) i++;
         if (i == n) {
             if (n == MAXCH) {
                 other++;
-                lcm_eventlog_free_event(ev);
+                free(ev->data);
                 continue;
             }
             memset(&ch[i], 0, sizeof ch[i]);
-            snprintf(ch[i].name, sizeof ch[i].name, "%s", ev->channel);
+            snprintf(ch[i].name, sizeof ch[i].name, "%.63s", ev->channel);
             ch[i].first_t = ev->timestamp;
             n++;
         }
@@ -306,9 +371,9 @@ long long hc_lcm_csv_stats(const char *log_path, FILE *out, FILE *err)
         }
         ch[i].events++;
         ch[i].last_t = ev->timestamp;
-        lcm_eventlog_free_event(ev);
+        free(ev->data);
     }
-    lcm_eventlog_destroy(log);
+    fclose(log);
     long long missing = 0;
     fprintf(out, "%-16s %8s %8s %9s %8s\n", "channel", "events", "missing", "restarts", "rate_hz");
     for (size_t i = 0; i < n; i++) {

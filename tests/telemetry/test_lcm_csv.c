@@ -333,6 +333,61 @@ static void stats_count_missing_messages(void **state)
     unlink(log_path);
 }
 
+/* A corrupt header claiming a 2 GB event (found by tests/telemetry/fuzz_lcm_log.c: LCM's own
+ * reader callocs it) is an error naming its byte offset; the events before it convert, nothing
+ * of that size is allocated; a truncated last event (a killed run) ends the log silently. */
+static void corrupt_and_truncated_logs(void **state)
+{
+    (void)state;
+    char p[] = "/tmp/hc_lcm_csv_bad_XXXXXX";
+    int fd = mkstemp(p);
+    assert_true(fd >= 0);
+    close(fd);
+    lcm_eventlog_t *log = lcm_eventlog_create(p, "w");
+    assert_non_null(log);
+    hinfcontact_truth_t t;
+    memset(&t, 0, sizeof t);
+    unsigned char buf[2048];
+    int n = hinfcontact_truth_t_encode(buf, 0, sizeof buf, &t);
+    assert_true(n > 0);
+    write_event(log, 1700000000000000LL, HC_TELEM_CHANNEL_TRUTH, buf, n);
+    lcm_eventlog_destroy(log);
+    long good = 0;
+    FILE *f = fopen(p, "ab");
+    assert_non_null(f);
+    good = ftell(f);
+    /* sync, event number, timestamp, channel length 8, data length 0x7F000000 */
+    static const unsigned char hdr[] = { 0xED, 0xA1, 0xDA, 0x01, 0, 0, 0, 0, 0, 0, 0, 9, 0, 0, 0, 0, 0, 0, 0, 0,
+                                         0, 0, 0, 8, 0x7F, 0, 0, 0 };
+    assert_int_equal(fwrite(hdr, 1, sizeof hdr, f), sizeof hdr);
+    fputs("HC_TRUTH", f);
+    fclose(f);
+    char *out = NULL, *msg = NULL;
+    size_t on = 0, mn = 0;
+    FILE *o = open_memstream(&out, &on), *e = open_memstream(&msg, &mn);
+    assert_int_equal(hc_lcm_csv_convert(p, HC_TELEM_CHANNEL_TRUTH, o, NULL, e), 1);
+    fclose(o);
+    fclose(e);
+    char want[64];
+    snprintf(want, sizeof want, "byte %ld: event header", good);
+    assert_non_null(strstr(msg, want));
+    assert_non_null(strstr(msg, "data length 2130706432"));
+    assert_non_null(strstr(msg, "HC_TRUTH: 1 rows"));
+    free(out);
+    free(msg);
+    /* the same log cut inside its only event: no row, no error */
+    assert_int_equal(truncate(p, good - 3), 0);
+    o = open_memstream(&out, &on);
+    e = open_memstream(&msg, &mn);
+    assert_int_equal(hc_lcm_csv_convert(p, HC_TELEM_CHANNEL_TRUTH, o, NULL, e), 0);
+    fclose(o);
+    fclose(e);
+    assert_null(strstr(msg, "rows"));
+    free(out);
+    free(msg);
+    unlink(p);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -342,6 +397,7 @@ int main(void)
         cmocka_unit_test(bad_arguments),
         cmocka_unit_test(tool_exit_codes),
         cmocka_unit_test(stats_count_missing_messages),
+        cmocka_unit_test(corrupt_and_truncated_logs),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
