@@ -5,6 +5,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -502,7 +503,31 @@ Spec parse_root(const toml::table& root, const std::string& path) {
 
 }  // namespace
 
+// Spec files are ASCII text: tab, CR, LF and the printable characters. toml++ 3.3 aborts on an
+// assertion (parse_key, a NUL after '[') or reaches __builtin_unreachable (is_unicode_whitespace on
+// U+00A1..U+0499) for some others: found by tests/codegen/fuzz_spec.cpp, regression inputs in
+// tests/codegen/fuzz_corpus/. TOML itself forbids the control characters.
+static void check_ascii(const std::string& text, const std::string& path) {
+    int line = 1, col = 1;
+    for (unsigned char c : text) {
+        if (c == '\n') {
+            ++line;
+            col = 1;
+            continue;
+        }
+        if ((c < 0x20 && c != '\t' && c != '\r') || c >= 0x7F) {
+            char b[8];
+            std::snprintf(b, sizeof b, "0x%02X", c);
+            throw SpecError(path + ":" + std::to_string(line) + ": TOML syntax error: byte " + b + " at column " +
+                                std::to_string(col) + ": spec files are ASCII text (tab, newline, printable characters)",
+                            "syntax");
+        }
+        ++col;
+    }
+}
+
 Spec parse_spec_text(const std::string& text, const std::string& path) {
+    check_ascii(text, path);
     toml::table root;
     try {
         root = toml::parse(text, path);

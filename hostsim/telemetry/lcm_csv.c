@@ -317,6 +317,12 @@ int hc_lcm_csv_convert(const char *log_path, const char *channel, FILE *out, con
     return rc < 0 ? rc : errors;
 }
 
+/* a + b for a >= 0, saturated at INT64_MAX */
+static int64_t sat_add(int64_t a, uint64_t b)
+{
+    return b > (uint64_t)(INT64_MAX - a) ? INT64_MAX : a + (int64_t)b;
+}
+
 long long hc_lcm_csv_stats(const char *log_path, FILE *out, FILE *err)
 {
     if (log_path == NULL || out == NULL || err == NULL) return -EINVAL;
@@ -359,10 +365,12 @@ long long hc_lcm_csv_stats(const char *log_path, FILE *out, FILE *err)
         if (ct != NULL && ct->decode(ev->data, ev->datalen, &msg) == ev->datalen) {
             int64_t seq;
             memcpy(&seq, (const unsigned char *)&msg + ct->cols[1].offset, sizeof seq);
+            /* seq comes from the file: differences in uint64, sums saturated (the fuzzer fed
+             * seq = INT64_MIN: 0 - INT64_MIN overflowed, UBSan) */
             if (!ch[i].known) {
-                if (seq > 0) ch[i].missing += seq; /* seq starts at 0: these came before */
+                if (seq > 0) ch[i].missing = sat_add(ch[i].missing, (uint64_t)seq); /* seq starts at 0 */
             } else if (seq > ch[i].last_seq) {
-                ch[i].missing += seq - ch[i].last_seq - 1;
+                ch[i].missing = sat_add(ch[i].missing, (uint64_t)seq - (uint64_t)ch[i].last_seq - 1u);
             } else {
                 ch[i].restarts++;
             }
@@ -377,12 +385,12 @@ long long hc_lcm_csv_stats(const char *log_path, FILE *out, FILE *err)
     long long missing = 0;
     fprintf(out, "%-16s %8s %8s %9s %8s\n", "channel", "events", "missing", "restarts", "rate_hz");
     for (size_t i = 0; i < n; i++) {
-        double span = (double)(ch[i].last_t - ch[i].first_t) * 1e-6;
+        double span = ((double)ch[i].last_t - (double)ch[i].first_t) * 1e-6;
         double rate = (ch[i].events > 1 && span > 0.0) ? (double)(ch[i].events - 1) / span : 0.0;
         if (ch[i].known) {
             fprintf(out, "%-16s %8" PRId64 " %8" PRId64 " %9" PRId64 " %8.1f\n", ch[i].name,
                     ch[i].events, ch[i].missing, ch[i].restarts, rate);
-            missing += ch[i].missing;
+            missing = sat_add(missing, (uint64_t)ch[i].missing);
         } else {
             fprintf(out, "%-16s %8" PRId64 " %8s %9s %8.1f\n", ch[i].name, ch[i].events, "-", "-",
                     rate);

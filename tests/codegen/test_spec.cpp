@@ -138,3 +138,13 @@ TEST(Spec, OrderAutoAccepted) {
     EXPECT_EQ(parse_spec_text(replace(t, "order = \"auto\"", "order = 3"), "x.toml").implementation.order, 3);
     expect_error(replace(paper_text(), "order = \"auto\"", "order = \"big\""), "key 'implementation.order': expected an integer in [0, 16] or \"auto\", got \"big\" [bad_option]");
 }
+
+// Found by tests/codegen/fuzz_spec.cpp: toml++ 3.3 aborts on an assertion for a NUL after '[' (it
+// crashed hinfgen) and reaches __builtin_unreachable for U+023C where it looks for whitespace.
+// Both are now syntax errors naming the line and column, before toml++ sees the text.
+TEST(SpecErrors, ControlAndNonAsciiBytesAreSyntaxErrors) {
+    expect_error(std::string("name = \"x\"\n[\0", 13), "bad.toml:2: TOML syntax error: byte 0x00 at column 2: spec files are ASCII text");
+    expect_error("name\xc8\xbc = \"x\"\n", "bad.toml:1: TOML syntax error: byte 0xC8 at column 5");
+    expect_error("name = \"x\"\x7f\n", "bad.toml:1: TOML syntax error: byte 0x7F at column 11");
+    EXPECT_EQ(parse_spec_text(paper_text() + "\t\r\n", "x.toml").name, "lee_yae_example");  // tab, CR are fine
+}

@@ -4,7 +4,9 @@
 # 10) from those seeds. Any crash, sanitizer report, property abort, timeout (5 s) or memory blow-up
 # (-rss_limit_mb=1024, -malloc_limit_mb=256) fails, and the reproducer is saved under
 # BUILD/fuzz/findings/ with the command to replay it. Prints runs and execs/s per target and the
-# tap.sh summary. Env: BIN (build/bin), FUZZ_SECONDS, FUZZ_FINDINGS (where reproducers go).
+# tap.sh summary. Env: BIN (build/bin), FUZZ_SECONDS, FUZZ_FINDINGS (where reproducers go),
+# FUZZ_REPLAY_ONLY (targets replayed but not fuzzed: `make test` sets spec,scenario while
+# toml++ 3.3's parse_key assertion stands, tests/codegen/fuzz_known/README.md).
 set -uo pipefail
 BIN=${BIN:-build/bin}
 secs=${FUZZ_SECONDS:-10}
@@ -53,6 +55,7 @@ for t in "$@"; do
     fail "fuzz_$t replay" "an input of $seeds fails; last lines:"
     tail -n 30 "$tmp/$t.replay"
   fi
+  if [[ ",${FUZZ_REPLAY_ONLY:-}," == *",$t,"* ]]; then continue; fi
   # 2. fuzz from them for $secs
   mkdir -p "$tmp/$t.corpus"
   d=$(dict_of "$t")
