@@ -432,7 +432,9 @@ Spec parse_root(const toml::table& root, const std::string& path) {
     const toml::node* nts = nullptr;
     if (const toml::table* im = r.table("implementation", false)) {
         r.known_keys(*im, "implementation",
-                     {"ts_s", "delay_steps", "reduction_tol", "order", "tau_max_nm", "prewarp_rad_s", "chatter_limit"});
+                     {"ts_s", "delay_steps", "reduction_tol", "order", "tau_max_nm", "prewarp_rad_s", "chatter_limit",
+                      // read and range-checked by codegen/sampled/impl_spec.cpp (stiffness robustness)
+                      "stiffness_range_n_per_m", "stiffness_grid_points", "force_lowpass_hz", "force_lowpass_backoff"});
         s.implementation.present = true;
         if ((nts = r.get(im, "implementation", "ts_s", false, ""))) {
             s.implementation.ts_s = r.number(nts, "implementation.ts_s");
