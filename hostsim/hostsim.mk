@@ -3,8 +3,10 @@
 
 HOSTSIM_ODE_CFLAGS := $(shell pkg-config --cflags ode) -DdDOUBLE
 HOSTSIM_ODE_LIBS   := $(shell pkg-config --libs ode)
-HOSTSIM_TOML_CFLAGS := $(shell pkg-config --cflags tomlplusplus)
-HOSTSIM_TOML_LIBS   := $(shell pkg-config --libs tomlplusplus)
+# toml++ header-only, never the shared library: codegen/lib/toml_checked.hpp turns the parser's
+# internal checks into exceptions, which the packaged library (NDEBUG) compiles as assumptions.
+HOSTSIM_TOML_CFLAGS := -DTOML_HEADER_ONLY=1
+HOSTSIM_TOML_LIBS   :=
 CPPFLAGS_hostsim   += -Ihostsim/sim -Ican/tools $(HOSTSIM_ODE_CFLAGS) $(HOSTSIM_TOML_CFLAGS)
 
 HOSTSIM_SIM_SRC := $(wildcard hostsim/sim/*.cpp)

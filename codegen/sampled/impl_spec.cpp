@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include <toml++/toml.h>
+#include "toml_checked.hpp"  // toml++ with its internal checks as exceptions
 
 namespace hc::sd {
 
@@ -104,6 +104,8 @@ DesignSpec read_design_spec(const std::string& path) {
     } catch (const toml::parse_error& e) {
         throw std::runtime_error(path + ":" + std::to_string(e.source().begin.line) + ": TOML parse error: " +
                                  std::string(e.description()));
+    } catch (const hc::TomlInternalError& e) {
+        throw std::runtime_error(path + ": TOML parse error: " + e.what());
     }
     DesignSpec d;
     LoopSpec& s = d.loop;

@@ -9,9 +9,10 @@
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
+#include "toml_checked.hpp"  // toml++ with its internal checks as exceptions
 
 #include "model_matching.hpp"
+#include "toml_precheck.hpp"
 
 namespace hc {
 
@@ -530,6 +531,8 @@ static void check_ascii(const std::string& text, const std::string& path) {
 
 Spec parse_spec_text(const std::string& text, const std::string& path) {
     check_ascii(text, path);
+    if (const hc::TomlPrecheckError pe = hc::toml_precheck(text); pe.failed)
+        throw SpecError(path + ":" + std::to_string(pe.line) + ": TOML syntax error: " + pe.message, "syntax");
     toml::table root;
     try {
         root = toml::parse(text, path);
@@ -537,6 +540,8 @@ Spec parse_spec_text(const std::string& text, const std::string& path) {
         std::ostringstream m;
         m << path << ":" << e.source().begin.line << ": TOML syntax error: " << e.description();
         throw SpecError(m.str(), "syntax");
+    } catch (const hc::TomlInternalError& e) {
+        throw SpecError(path + ": TOML syntax error: " + e.what(), "syntax");
     }
     return parse_root(root, path);
 }

@@ -1,7 +1,7 @@
 // figures.cpp: see figures.hpp.
 #include "figures.hpp"
 
-#include <toml++/toml.h>
+#include "../../codegen/lib/toml_checked.hpp"  // toml++ with its internal checks as exceptions
 
 #include <cmath>
 #include <sstream>
@@ -36,6 +36,8 @@ SampledDc load_sampled_dc(const std::string &path) {
         std::ostringstream os;
         os << path << ":" << e.source().begin.line << ": " << e.description();
         throw std::runtime_error(os.str());
+    } catch (const hc::TomlInternalError &e) {
+        throw std::runtime_error(path + ": " + e.what());
     }
     SampledDc dc;
     dc.source = path;

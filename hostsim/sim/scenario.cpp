@@ -2,7 +2,9 @@
 // tables' known keys, so a typo is an error rather than a silently ignored setting.
 #include "scenario.hpp"
 
-#include <toml++/toml.h>
+#include "../../codegen/lib/toml_checked.hpp"  // toml++ with its internal checks as exceptions
+
+#include "../../codegen/lib/toml_precheck.hpp"  // shared with the spec reader
 
 #include <algorithm>
 #include <cmath>
@@ -126,12 +128,16 @@ void check_ascii(const std::string &text, const std::string &path) {
 
 toml::table parse_table(const std::string &text, const std::string &path) {
     check_ascii(text, path);
+    if (const hc::TomlPrecheckError pe = hc::toml_precheck(text); pe.failed)
+        throw std::runtime_error(path + ":" + std::to_string(pe.line) + ": TOML syntax error: " + pe.message);
     try {
         return toml::parse(text, path);
     } catch (const toml::parse_error &e) {
         std::ostringstream os;
         os << path << ":" << e.source().begin.line << ": TOML syntax error: " << e.description();
         throw std::runtime_error(os.str());
+    } catch (const hc::TomlInternalError &e) {
+        throw std::runtime_error(path + ": TOML syntax error: " + e.what());
     }
 }
 

@@ -5,8 +5,7 @@
 # (-rss_limit_mb=1024, -malloc_limit_mb=256) fails, and the reproducer is saved under
 # BUILD/fuzz/findings/ with the command to replay it. Prints runs and execs/s per target and the
 # tap.sh summary. Env: BIN (build/bin), FUZZ_SECONDS, FUZZ_FINDINGS (where reproducers go),
-# FUZZ_REPLAY_ONLY (targets replayed but not fuzzed: `make test` sets spec,scenario while
-# toml++ 3.3's parse_key assertion stands, tests/codegen/fuzz_known/README.md).
+# FUZZ_REPLAY_ONLY (comma-separated targets replayed but not fuzzed).
 set -uo pipefail
 BIN=${BIN:-build/bin}
 secs=${FUZZ_SECONDS:-10}
