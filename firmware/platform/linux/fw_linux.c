@@ -23,6 +23,7 @@
  * wake-up times w_k, the wake lateness w_k - deadline_k, and the compute time (sample read
  * to torque sent), each p50/p99/max in us:
  *   fw-linux: timing period_err_us p50 A p99 B max C wake_late_us p50 ... compute_us ... n N
+ *   (one decimal each: a percentile is a 1 us bin edge clamped to the exact maximum)
  * Operator commands are authenticated with the build-time key (hc_secoc_key.h); --fv-floor N
  * makes command freshness values <= N stale from the start (default 0: fresh start).
  * SIGINT/SIGTERM end the loop; the counters are printed to stdout. Errors go to stderr with a
@@ -361,7 +362,7 @@ static void print_timing(void)
     const char *name[3] = {"period_err_us", "wake_late_us", "compute_us"};
     printf("fw-linux: timing");
     for (int i = 0; i < 3; ++i)
-        printf(" %s p50 %.0f p99 %.0f max %.1f", name[i], fw_rt_hist_pct_us(h[i], 50),
+        printf(" %s p50 %.1f p99 %.1f max %.1f", name[i], fw_rt_hist_pct_us(h[i], 50),
                fw_rt_hist_pct_us(h[i], 99), (double)h[i]->max_ns * 1e-3);
     printf(" n %" PRIu64 "\n", g_period_err.n);
 }
