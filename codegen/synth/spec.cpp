@@ -431,6 +431,8 @@ Spec parse_root(const toml::table& root, const std::string& path) {
     }
     s.implementation.tau_max_nm.assign(static_cast<size_t>(s.n), 150.0);
     const toml::node* nts = nullptr;
+    const toml::node* nlp = nullptr;  // implementation.force_lowpass_hz, checked against Nyquist last
+    std::vector<double> lowpass_hz;
     if (const toml::table* im = r.table("implementation", false)) {
         r.known_keys(*im, "implementation",
                      {"ts_s", "delay_steps", "reduction_tol", "order", "tau_max_nm", "prewarp_rad_s", "chatter_limit",
@@ -485,6 +487,30 @@ Spec parse_root(const toml::table& root, const std::string& path) {
                 r.fail(n, "implementation.chatter_limit", "expected > 0, got " + fmt(s.implementation.chatter_limit),
                        "out_of_range");
         }
+        // Stiffness robustness (codegen/sampled/impl_spec.cpp reads them; the same limits here, so
+        // that a spec this gate accepts is never refused after synthesis)
+        if (const toml::node* n = r.get(im, "implementation", "stiffness_range_n_per_m", false, "")) {
+            const std::vector<double> v = r.numbers(n, "implementation.stiffness_range_n_per_m", 2);
+            if (!(v[0] > 0.0 && v[1] >= v[0] && v[1] <= 1e9))
+                r.fail(n, "implementation.stiffness_range_n_per_m",
+                       "expected [lo, hi] with 0 < lo <= hi <= 1e9 N/m, got [" + fmt(v[0]) + ", " + fmt(v[1]) + "]",
+                       "out_of_range");
+        }
+        int grid_points = 2;
+        integer("stiffness_grid_points", grid_points, 64);
+        if (grid_points < 2)
+            r.fail(r.get(im, "implementation", "stiffness_grid_points", false, ""), "implementation.stiffness_grid_points",
+                   "expected an integer in [2, 64], got " + std::to_string(grid_points), "out_of_range");
+        if ((nlp = r.get(im, "implementation", "force_lowpass_hz", false, ""))) {
+            lowpass_hz = r.numbers(nlp, "implementation.force_lowpass_hz", -1);
+            if (lowpass_hz.size() > 8)
+                r.fail(nlp, "implementation.force_lowpass_hz",
+                       "expected at most 8 frequencies, got " + std::to_string(lowpass_hz.size()), "wrong_dimension");
+        }
+        if (const toml::node* n = r.get(im, "implementation", "force_lowpass_backoff", false, "")) {
+            const double b = r.number(n, "implementation.force_lowpass_backoff");
+            r.range(b, 0.0, 0.05, true, false, n, "implementation.force_lowpass_backoff");
+        }
     }
     if (const toml::table* cm = r.table("compensator", false)) {
         r.known_keys(*cm, "compensator", {"kind", "gain_m_per_s2_per_n"});
@@ -501,6 +527,10 @@ Spec parse_root(const toml::table& root, const std::string& path) {
 
     check_plant(r, s, nr);
     check_sampling(r, s, nts);
+    // after the Ts checks, so that a Ts too coarse is reported as that rather than as a filter
+    // above the Nyquist frequency of that Ts
+    for (double fc : lowpass_hz)
+        r.range(fc, 0.0, 0.5 / s.implementation.ts_s, true, true, nlp, "implementation.force_lowpass_hz");
     return s;
 }
 

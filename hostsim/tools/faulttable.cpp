@@ -92,7 +92,7 @@ FwLog read_fw(const std::string &path) {
             double v;
             while (w >> k >> v) f.e2e[k] = v;
         } else if (line.rfind("fw-linux: rx ", 0) == 0) {
-            for (const char *k : {"cmds_forged", "cmds_stale", "rx_dropped"}) {
+            for (const char *k : {"cmds_forged", "cmds_stale", "cmds_throttled", "rx_dropped"}) {
                 const char *p = std::strstr(line.c_str(), (std::string(" ") + k + " ").c_str());
                 if (p) f.e2e[k] = std::strtod(p + std::strlen(k) + 2, nullptr);
             }
@@ -315,8 +315,10 @@ Row build(const std::string &root, const std::string &case_file) {
             r.detected_frames = e2e(fw, "range");
         } else if (k == "forged_cmd" || k == "stale_cmd" || k == "replayed_cmd") {
             // refused by SecOC: the MAC failed (forged; also a stale FV whose counter wrapped
-            // past the window) or authentic but not fresh (stale, replayed)
-            r.detected_frames = e2e(fw, "cmds_forged") + e2e(fw, "cmds_stale");
+            // past the window), authentic but not fresh (stale, replayed), or dropped unverified
+            // and counted by the glue's flood limit (at most 2 failed verifications per ms: the
+            // injector sends one frame per command ID in the same step, firmware/glue/README.md)
+            r.detected_frames = e2e(fw, "cmds_forged") + e2e(fw, "cmds_stale") + e2e(fw, "cmds_throttled");
         } else if (k == "range") {
             r.detected_frames = r.fault_in_run && fw.fault_name == "Q_RANGE" ? r.injected : 0;
         } else if (k == "kill_controller") {

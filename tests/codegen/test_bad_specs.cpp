@@ -133,7 +133,9 @@ TEST(BadSpecs, ContactModeBoundaryIsNyquist) {
         std::ostringstream l;
         l.precision(17);
         l << "ts_s = " << ts;
-        return set_line(paper_text(), "ts_s", l.str());
+        // the spec's 120 Hz force-error low-pass would be above these Ts' Nyquist frequency (its
+        // own error); this test is about the contact mode, so the filter goes to 1 Hz
+        return set_line(set_line(paper_text(), "force_lowpass_hz", "force_lowpass_hz = [1.0]"), "ts_s", l.str());
     };
     EXPECT_NO_THROW(parse_spec_text(with_ts(0.999 * ts_max), "x.toml"));
     try {
@@ -150,6 +152,7 @@ TEST(BadSpecs, ContactModeBoundaryIsNyquist) {
 // stability iff T kp / 2 < kv < 2 / T. With kv = 40, kp = 400 the bound is T < 0.05 s.
 TEST(BadSpecs, SampledTargetBoundaryIsJury) {
     std::string t = set_line(paper_text(), "stiffness_n_per_m", "stiffness_n_per_m = [100.0, 100.0]");
+    t = set_line(t, "force_lowpass_hz", "force_lowpass_hz = [1.0]");  // below Nyquist at 0.05 s
     t = set_line(t, "delay_steps", "delay_steps = 0");
     EXPECT_NO_THROW(parse_spec_text(set_line(t, "ts_s", "ts_s = 0.0495"), "x.toml"));
     try {
