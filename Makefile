@@ -1,23 +1,24 @@
-# hinfcontact: one non-recursive Makefile. Each folder contributes a <folder>/<folder>.mk
-# (or several *.mk files) that appends to the variables below; nothing recurses.
+# hinfcontact: one non-recursive Makefile. Each folder contributes .mk files (the include list
+# below) that append to the variables of this file; nothing recurses.
 #
-# Variables (override on the command line, e.g. `make test V=1 BUILD=/tmp/b`):
-#   BUILD    out-of-tree output folder                                   [build]
-#   V        1 prints every command; default is quiet                    [0]
-#   CROSS    cross toolchain prefix for the MCU target                   [arm-none-eabi-]
-#   CAN_IF   CAN interface used by HIL runs and tools                    [vcan0]
-#   SPEC     design spec that `make gen` synthesizes                     [codegen/specs/lee_yae_example.toml]
-#   SCENARIO HIL scenario that `make hil` runs                           [paper_contact]
-#   VM_ACCEL QEMU accelerator for the vcan runner's VM (tcg; kvm hangs here) [tcg]
-#   CC, CXX  host compilers                                              [gcc, g++]
-#   SANITIZE 1 builds host code with ASan + UBSan (use with its own BUILD, tests/sanitize.mk) [0]
-#
-# Targets: see `make help`.
+# `make help` lists every target and variable: it prints the "##" lines of this file and of
+# every .mk file, in include order. A target or variable gets one where it is defined:
+#   ## make NAME [ARGS]   what it does
+#   ## VAR   what it sets [default]
+# (tests/tools/test_help.sh fails when a .PHONY target or a ?= variable has none).
 
+## BUILD     out-of-tree output folder [build]
+## V         1 prints every command; default is quiet [0]
+## CROSS     cross toolchain prefix for the MCU target [arm-none-eabi-]
+## SPEC      design spec that `make gen` synthesizes [codegen/specs/lee_yae_example.toml]
+## SCENARIO  HIL scenario that `make hil` runs [paper_contact]
+## VM_ACCEL  QEMU accelerator of the vcan runner's VM (kvm hangs here) [tcg]
+## SANITIZE  1 builds host code with ASan + UBSan, by clang (with its own BUILD; tests/sanitize.mk) [0]
+## OPT       optimization and debug flags of the host build [-O2 -g; -O1 -g with SANITIZE=1]
+## TEST_JOBS parallel jobs of the builds of test, check and demo (unless make was given -j) [CPU count]
 BUILD    ?= build
 V        ?= 0
 CROSS    ?= arm-none-eabi-
-CAN_IF   ?= vcan0
 SPEC     ?= codegen/specs/lee_yae_example.toml
 SCENARIO ?= paper_contact
 VM_ACCEL ?= tcg
@@ -32,8 +33,8 @@ DEB_PACKAGES := build-essential pkg-config libeigen3-dev libtomlplusplus-dev lib
   libcmocka-dev googletest libgtest-dev libode-dev liblcm-dev liblcm-java liblcm-bin \
   libglib2.0-dev libjchart2d-java default-jre-headless can-utils gcc-arm-none-eabi \
   libnewlib-arm-none-eabi qemu-system-arm qemu-system-x86 gnuplot-nox xvfb imagemagick \
-  x11-apps busybox-static cpio kmod iproute2 clang libfuzzer-14-dev libclang-rt-14-dev \
-  valgrind xdotool default-jdk-headless default-jre
+  busybox-static cpio kmod iproute2 clang libfuzzer-14-dev libclang-rt-14-dev \
+  xdotool default-jdk-headless default-jre openocd
 
 ifeq ($(V),1)
   Q :=
@@ -54,9 +55,12 @@ SANITIZE ?= 0
 ifeq ($(SANITIZE),1)
   SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
   OPT := -O1 -g
-  # GCC 12's -Wmaybe-uninitialized misfires on ASan-instrumented libstdc++ (std::regex's
-  # std::function moves, tests/can/test_dbc.cpp); the normal build keeps the warning.
-  SAN_WARN := -Wno-maybe-uninitialized
+  # clang: 42% less CPU time than gcc 12 for codegen/sampled/sampled_loop.cpp at these flags
+  # (12.5 s against 21.5 s user; the sanitized tree's cold build is the largest part of `make
+  # test`). Its warnings go to the build log without failing it: -Werror is the gcc tree's.
+  CC  := $(CCACHE) clang
+  CXX := $(CCACHE) clang++
+  SAN_WARN := -Wno-error
 endif
 CFLAGS   := $(CSTD) $(OPT) $(WARN) $(DEPFLAGS) -ffunction-sections -fdata-sections $(SAN_FLAGS) $(SAN_WARN)
 CXXFLAGS := $(CXXSTD) $(OPT) -Wall -Wextra -Werror -Wshadow $(DEPFLAGS) $(SAN_FLAGS) $(SAN_WARN)
@@ -72,41 +76,33 @@ DEMO_STEPS  :=
 CLEAN_EXTRA :=
 
 .DEFAULT_GOAL := all
-.PHONY: all gen test demo hil mcu flash spy bench clean deps help
+.PHONY: all gen clean deps help
 .DELETE_ON_ERROR:
 
--include $(sort $(wildcard tests/*.mk can/*.mk codegen/*.mk firmware/*.mk hostsim/*.mk))
+# Every .mk file, in the order they build on each other's variables (each file's header names
+# what it provides). A missing or renamed file is an error.
+include can/can.mk
+include codegen/codegen.mk codegen/implementation.mk
+include firmware/firmware.mk firmware/mcu.mk
+include hostsim/telemetry.mk hostsim/hostsim.mk hostsim/faults.mk
+include tests/vm.mk tests/bench.mk tests/fuzz.mk tests/tests.mk tests/sanitize.mk
 
+## make all       build host tools, firmware (Linux), generated designs and their tests' tools
 all: $(ALL_TARGETS)
 
+## make help      this list
 help:
-	@echo 'hinfcontact targets:'
-	@echo '  make deps     check/install the Debian packages listed in DEB_PACKAGES'
-	@echo '  make all      build host tools, firmware (Linux) and generated code'
-	@echo '  make gen      synthesize the compensator for SPEC into $(BUILD)/gen/<name>/'
-	@echo '  make test     run every test suite; ends with "N passed, N failed"'
-	@echo '  make demo     the main job: HIL run of the paper design over vcan, summary + plots'
-	@echo '  make hil      one HIL run of SCENARIO over vcan (natively or in the QEMU VM)'
-	@echo '  make mcu      Cortex-M4F flash image (.elf .bin .hex .map) and its size'
-	@echo '  make mcu-selftest  the core on QEMU netduinoplus2 vs the host build; instructions per step'
-	@echo '  make flash    program a board through OpenOCD'
-	@echo '  make spy      lcm-spy with the project types on the CLASSPATH'
-	@echo '  make bench    benchmarks; prints one table, writes $(BUILD)/bench/results.json'
-	@echo '  make clean    remove $(BUILD)'
-	@echo 'Variables: BUILD V CROSS CAN_IF SPEC SCENARIO VM_ACCEL (see the top of the Makefile)'
+	@awk '/^## / { sub(/^## /, "  "); print }' $(MAKEFILE_LIST)
 
+## make deps      check/install the Debian packages of DEB_PACKAGES (as root; else prints the apt line)
 deps:
 	$(Q)tests/tools/deps.sh $(DEB_PACKAGES)
 
-# The build half runs in parallel (TEST_JOBS, default: the CPU count) unless make was given -j.
+# Parallel builds by default: the CPU count, unless make was given -j.
 TEST_JOBS ?= $(shell nproc 2>/dev/null || echo 2)
-test: deps
-	$(Q)$(MAKE) --no-print-directory $(if $(filter -j%,$(MAKEFLAGS)),,-j$(TEST_JOBS)) test-build
-	$(Q)tests/tools/run-suites.sh $(BUILD)/test-logs $(TEST_SUITES)
+PARALLEL   = $(if $(filter -j%,$(MAKEFLAGS)),,-j$(TEST_JOBS))
 
-.PHONY: test-build
-test-build: $(TEST_SUITES) $(TEST_DEPS)
-
+## make clean     remove $(BUILD)
 clean:
 	rm -rf $(BUILD) $(CLEAN_EXTRA)
 
@@ -120,5 +116,21 @@ $(BUILD)/obj/%.o: %.cpp
 	$(call say,CXX,$<)
 	@mkdir -p $(@D)
 	$(Q)$(CXX) $(CXXFLAGS) $(CPPFLAGS_$(firstword $(subst /, ,$<))) $(EXTRA_CXXFLAGS_$<) -c $< -o $@
+
+# One rule for every test program: tests/<dir>/<name>.c or .cpp builds to
+# $(BUILD)/tests/<dir>/<name>, linked from its object, the objects and libraries its folder's .mk
+# lists as prerequisites (`$(BUILD)/tests/can/test_proto: $(CANPROTO_LIB)`), cmocka for C or
+# GoogleTest for C++, then TEST_LDLIBS_<dir> (ODE, LCM, ...).
+TEST_FRAMEWORK_C   := -lcmocka
+TEST_FRAMEWORK_CXX := -lgtest -lgtest_main -pthread
+$(BUILD)/tests/%: $(BUILD)/obj/tests/%.o
+	$(call say,LD,$@)
+	@mkdir -p $(@D)
+	$(Q)$(CXX) $(LDFLAGS) -o $@ $(filter %.o %.a,$^) \
+	  $(if $(wildcard tests/$*.cpp),$(TEST_FRAMEWORK_CXX),$(TEST_FRAMEWORK_C)) \
+	  $(TEST_LDLIBS_$(firstword $(subst /, ,$*))) -lm
+# Objects of test programs are intermediate in that chain; keep them (no relink of everything
+# after an edit of one file).
+.SECONDARY:
 
 -include $(shell find $(BUILD)/obj -name '*.d' 2>/dev/null)

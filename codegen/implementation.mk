@@ -1,55 +1,68 @@
-# codegen/implementation.mk: the implementation stages of hinfgen (issue 4): sampled-data
-# design (codegen/sampled), order reduction (codegen/reduce), C emission and golden vectors
-# (codegen/emit), and their tests (tests/codegen/{sampled,reduce,emit}*).
+# codegen/implementation.mk: the implementation stages of hinfgen (sampled-data design in
+# codegen/sampled, order reduction in codegen/reduce, C emission and golden vectors in
+# codegen/emit), the hinfgen and hinfimpl tools, `make gen`, and every codegen test suite.
+# Reads codegen/codegen.mk's libraries.
 #
-# HINFGEN_EXTRA_OBJS  objects hinfgen links for these stages (codegen.mk adds them to hinfgen)
-# DESIGNS             spec basenames under codegen/specs/ that `make gen` builds into
-#                     $(BUILD)/gen/<name>/ (the firmware build links every one of them)
+#   HC_IMPL_LIB   $(BUILD)/lib/libhc_impl.a: the implementation stages
+#   $(BIN)/hinfgen  codegen/hinfgen: --spec FILE --out DIR (synthesis, then these stages)
+#   DESIGNS       spec basenames under codegen/specs/ that `make gen` builds into
+#                 $(BUILD)/gen/<name>/ (the firmware build links every one of them)
 
 IMPL_SRCS := $(sort $(wildcard codegen/sampled/*.cpp codegen/reduce/*.cpp codegen/emit/*.cpp))
 IMPL_OBJS := $(IMPL_SRCS:%.cpp=$(BUILD)/obj/%.o)
-HINFGEN_EXTRA_OBJS += $(IMPL_OBJS)
+HC_IMPL_LIB := $(BUILD)/lib/libhc_impl.a
+$(HC_IMPL_LIB): $(IMPL_OBJS)
+	$(call say,AR,$@)
+	@mkdir -p $(@D)
+	$(Q)rm -f $@ && ar rcs $@ $^
+CODEGEN_LIBS := $(HC_IMPL_LIB) $(HC_SYNTH_LIB) $(HC_NUMERICS_LIB)
 
+## DESIGNS   specs (names in codegen/specs/) that `make gen` builds and fw-linux links [the three shipped]
 DESIGNS ?= lee_yae_example lee_yae_high_dc impedance_baseline
 
 CPPFLAGS_codegen += -I. -isystem /usr/include/eigen3
 CPPFLAGS_tests += -I. -isystem /usr/include/eigen3
 
-# One GoogleTest suite per stage.
-IMPL_TEST_NAMES := sampled reduce emit
-define impl_test
-IMPL_TEST_SRCS_$(1) := $$(filter-out tests/codegen/emit_pipeline_test.cpp,$$(sort $$(wildcard tests/codegen/$(1)*_test.cpp)))
-$$(BIN)/test_codegen_$(1): $$(IMPL_TEST_SRCS_$(1):%.cpp=$$(BUILD)/obj/%.o) $$(IMPL_OBJS) $$(HC_SYNTH_LIB) $$(HC_NUMERICS_LIB)
-	$$(call say,LD,$$@)
-	@mkdir -p $$(@D)
-	$$(Q)$$(CXX) $$(LDFLAGS) $$^ -o $$@ -lgtest -lgtest_main -pthread
-TEST_SUITES += $$(if $$(IMPL_TEST_SRCS_$(1)),$$(BIN)/test_codegen_$(1))
-endef
-$(foreach t,$(IMPL_TEST_NAMES),$(eval $(call impl_test,$(t))))
+# GoogleTest suites: tests/codegen/test_<x>.cpp -> $(BUILD)/tests/codegen/test_<x>, each linked
+# with every codegen library (the Makefile's one rule for tests).
+CODEGEN_TEST_SRCS := $(sort $(wildcard tests/codegen/test_*.cpp))
+$(foreach t,$(CODEGEN_TEST_SRCS),$(eval EXTRA_CXXFLAGS_$(t) := $(CODEGEN_TEST_CPPFLAGS)))
+CODEGEN_TESTS := $(CODEGEN_TEST_SRCS:%.cpp=$(BUILD)/%)
+$(CODEGEN_TESTS): $(CODEGEN_LIBS)
+TEST_SUITES += $(CODEGEN_TESTS)
 
-# End-to-end suite: the implementation stages with the synthesis library (codegen/synth).
-$(BIN)/test_codegen_emit_pipeline: $(BUILD)/obj/tests/codegen/emit_pipeline_test.o $(IMPL_OBJS) $(HC_SYNTH_LIB) $(HC_NUMERICS_LIB)
+# hinfgen: synthesis (codegen/hinfgen/synthesis_stage.cpp) then the implementation stages.
+HINFGEN_SRCS := codegen/hinfgen/main.cpp codegen/hinfgen/synthesis_stage.cpp
+$(BIN)/hinfgen: $(HINFGEN_SRCS:%.cpp=$(BUILD)/obj/%.o) $(CODEGEN_LIBS)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
-	$(Q)$(CXX) $(LDFLAGS) $^ -o $@ -lgtest -lgtest_main -pthread
-TEST_SUITES += $(BIN)/test_codegen_emit_pipeline
+	$(Q)$(CXX) $(LDFLAGS) $^ -o $@
+ALL_TARGETS += $(BIN)/hinfgen
+
+# End-to-end shell suite of the hinfgen CLI (paper spec, bad spec, assumption violation).
+$(BUILD)/tests/codegen/hinfgen_cli: tests/codegen/hinfgen_cli.sh $(BIN)/hinfgen
+	@mkdir -p $(@D)
+	$(Q)printf '#!/usr/bin/env bash\nexec tests/codegen/hinfgen_cli.sh $(BIN)\n' > $@ && chmod +x $@
+TEST_SUITES += $(BUILD)/tests/codegen/hinfgen_cli
 
 # hinfimpl: the implementation stages alone, as a tool (with its own continuous design of the same
 # loop for the paper's path). `make gen` runs hinfgen (synthesis, then these stages) for every spec
 # in DESIGNS into $(BUILD)/gen/<name>/ (report.{json,md}, compensator.{h,c}, golden,
 # sampled_dc.toml, plots).
-$(BIN)/hinfimpl: $(BUILD)/obj/codegen/emit/cli/hinfimpl.o $(IMPL_OBJS) $(HC_SYNTH_LIB) $(HC_NUMERICS_LIB)
+$(BIN)/hinfimpl: $(BUILD)/obj/codegen/emit/cli/hinfimpl.o $(CODEGEN_LIBS)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CXX) $(LDFLAGS) $^ -o $@
 ALL_TARGETS += $(BIN)/hinfimpl
 
-IMPL_GEN_SPECS := $(wildcard $(DESIGNS:%=codegen/specs/%.toml))
-IMPL_GEN_OUT := $(IMPL_GEN_SPECS:codegen/specs/%.toml=$(BUILD)/gen/%/compensator.c)
-$(BUILD)/gen/%/compensator.c: codegen/specs/%.toml $(BIN)/hinfgen
-	$(call say,HINFGEN,$(@D))
-	@mkdir -p $(@D)
-	$(Q)$(BIN)/hinfgen --spec $< --out $(@D)
-.PHONY: impl-gen
-impl-gen: $(IMPL_GEN_OUT)
-gen: impl-gen
+## make gen       hinfgen on every spec of DESIGNS (and SPEC) into $(BUILD)/gen/<name>/
+# make gen: every spec in DESIGNS, and SPEC when it is another one (into $(BUILD)/gen/<name>/,
+# the name from the spec).
+IMPL_GEN_OUT := $(DESIGNS:%=$(BUILD)/gen/%/compensator.c)
+$(BUILD)/gen/%/compensator.c $(BUILD)/gen/%/compensator.h $(BUILD)/gen/%/compensator_golden.c \
+  $(BUILD)/gen/%/compensator_golden.h: codegen/specs/%.toml $(BIN)/hinfgen
+	$(call say,HINFGEN,$(BUILD)/gen/$*)
+	@mkdir -p $(BUILD)/gen/$*
+	$(Q)$(BIN)/hinfgen --spec $< --out $(BUILD)/gen/$*
+gen: $(IMPL_GEN_OUT)
+	$(Q)$(if $(filter $(SPEC),$(DESIGNS:%=codegen/specs/%.toml)),true,$(BIN)/hinfgen --spec $(SPEC) --out-root $(BUILD)/gen)

@@ -43,7 +43,7 @@ $(LCMGEN_C_SRCS) $(LCMGEN_C_HDRS): $(BUILD)/lcm/c.stamp ;
 $(BUILD)/lcmobj/%.o: $(LCMGEN_C)/%.c $(LCMGEN_C_HDRS)
 	$(call say,CC,$<)
 	@mkdir -p $(@D)
-	$(Q)$(CC) -std=gnu99 $(OPT) -Wall -Werror -Wno-unused-parameter -Wno-format $(LCM_CFLAGS) \
+	$(Q)$(CC) -std=gnu99 $(OPT) -Wall -Werror -Wno-unused-parameter -Wno-format $(SAN_WARN) $(LCM_CFLAGS) \
 	  -I$(LCMGEN_C) -c $< -o $@
 
 TELEM_LIB_SRCS := hostsim/telemetry/hc_telem.c hostsim/telemetry/lcm_csv.c
@@ -100,24 +100,22 @@ $(BIN)/can2lcm: $(BUILD)/obj/hostsim/telemetry/can2lcm.o $(TELEM_BRIDGE_LIB) $(T
 ALL_TARGETS += $(TELEM_LIB) $(TELEM_BRIDGE_LIB) $(TELEM_TOOLS)
 
 # ---- tests/telemetry -----------------------------------------------------------------------
-TELEM_TEST_BIN := $(BIN)/tests/telemetry
+TELEM_TEST_BIN := $(BUILD)/tests/telemetry
 TELEM_CTESTS   := test_lcmtypes test_telem test_lcm_csv
 $(foreach t,$(TELEM_CTESTS),$(eval EXTRA_CFLAGS_tests/telemetry/$(t).c := $(TELEM_INC)))
 $(patsubst %,$(BUILD)/obj/tests/telemetry/%.o,$(TELEM_CTESTS)): | $(LCMGEN_C_HDRS)
-
-$(TELEM_TEST_BIN)/%: $(BUILD)/obj/tests/telemetry/%.o $(TELEM_LIB)
-	$(call say,LD,$@)
-	@mkdir -p $(@D)
-	$(Q)$(CC) $(LDFLAGS) $^ -o $@ -lcmocka $(TELEM_LDLIBS) -lm
+$(patsubst %,$(TELEM_TEST_BIN)/%,$(TELEM_CTESTS)): $(TELEM_LIB)
+TEST_LDLIBS_telemetry := $(TELEM_LDLIBS)
 
 TEST_SUITES += $(patsubst %,$(TELEM_TEST_BIN)/%,$(TELEM_CTESTS))
 EXTRA_CFLAGS_tests/telemetry/test_lcm_csv.c += -DLCM2CSV='"$(BIN)/lcm2csv"'
-TEST_DEPS += $(TELEM_TOOLS) $(TELEM_JAR)
+TEST_DEPS += $(TELEM_TOOLS)
 
 # ---- Java types for lcm-spy -----------------------------------------------------------------
 LCM_JAR      := /usr/share/java/lcm.jar
 JCHART2D_JAR := /usr/share/java/jchart2d.jar
 TELEM_JAR    := $(BUILD)/lcm/hinfcontact_types.jar
+## JAVAC     Java compiler of the lcm-spy types jar [javac]
 JAVAC        ?= javac
 
 $(TELEM_JAR): $(LCMTYPES) $(LCMGEN)
@@ -129,45 +127,45 @@ $(TELEM_JAR): $(LCMTYPES) $(LCMGEN)
 	$(Q)jar cf $@ -C $(BUILD)/lcm/java/classes .
 
 ALL_TARGETS += $(TELEM_JAR)
-TEST_DEPS += $(TELEM_JAR)  # defined above; line 108 ran before TELEM_JAR existed
+TEST_DEPS += $(TELEM_JAR)
+
+# HcSpy: lcm-spy with the race of its decoded views fixed and its channel table (received,
+# undecodable) written to a file on request (hostsim/telemetry/HcSpy.java); spy.sh runs it.
+HC_SPY := $(BUILD)/lcm/hcspy/lcm/spy/HcSpy.class
+$(HC_SPY): hostsim/telemetry/HcSpy.java $(TELEM_JAR)
+	$(call say,JAVAC,$@)
+	@mkdir -p $(BUILD)/lcm/hcspy
+	$(Q)$(JAVAC) -Xlint:all -Werror -encoding UTF-8 -cp $(LCM_JAR):$(TELEM_JAR) -d $(BUILD)/lcm/hcspy $<
+ALL_TARGETS += $(HC_SPY)
+TEST_DEPS += $(HC_SPY)
 
 # `make spy`: lcm-spy with the project types, on the multicast URL (LCM_DEFAULT_URL if set).
 # `make spy LOG=build/hil/<scenario>/run.lcm` also replays that log into it.
+## make spy [LOG=run.lcm]  lcm-spy with the project types; LOG also replays that log into it
 .PHONY: spy
-spy: $(TELEM_JAR)
+spy: $(TELEM_JAR) $(HC_SPY)
 	$(Q)TELEM_JAR=$(TELEM_JAR) SPY_LOG=$(LOG) hostsim/telemetry/spy.sh
 TEST_SUITES += tests/telemetry/spy_headless.sh
 # hc-lcm-follow on logs written while it follows them; a real HIL run watched live through it.
 TEST_SUITES += tests/telemetry/lcm_follow.sh tests/telemetry/hil_live.sh
 TEST_DEPS += $(BIN)/hc-lcm-follow
 # hil.sh relays the runs live (hc-lcm-follow) and plot.sh draws from the log (lcm2csv).
-hil hil-demo: $(BIN)/hc-lcm-follow $(BIN)/lcm2csv
+hil hil-demo: $(TELEM_TOOLS)
 
 # hc_bridge test: links can/proto
 EXTRA_CFLAGS_tests/telemetry/test_bridge.c := $(TELEM_INC) $(CANPROTO_INC)
 $(BUILD)/obj/tests/telemetry/test_bridge.o: | $(LCMGEN_C_HDRS)
-$(TELEM_TEST_BIN)/test_bridge: $(BUILD)/obj/tests/telemetry/test_bridge.o $(TELEM_BRIDGE_LIB) \
-    $(TELEM_LIB) $(CANPROTO_LIB)
-	$(call say,LD,$@)
-	@mkdir -p $(@D)
-	$(Q)$(CC) $(LDFLAGS) $^ -o $@ -lcmocka $(TELEM_LDLIBS) -lm
+$(TELEM_TEST_BIN)/test_bridge: $(TELEM_BRIDGE_LIB) $(TELEM_LIB) $(CANPROTO_LIB)
 TEST_SUITES += $(TELEM_TEST_BIN)/test_bridge
 
 # can2lcm tool test: writes candump logs with can/linux, runs $(BIN)/can2lcm
 EXTRA_CFLAGS_tests/telemetry/test_can2lcm.c := $(TELEM_INC) $(CANLINUX_INC) -DCAN2LCM='"$(BIN)/can2lcm"'
 $(BUILD)/obj/tests/telemetry/test_can2lcm.o: | $(LCMGEN_C_HDRS)
-$(TELEM_TEST_BIN)/test_can2lcm: $(BUILD)/obj/tests/telemetry/test_can2lcm.o $(TELEM_LIB) \
-    $(CANLINUX_LIB) $(CANPROTO_LIB) | $(BIN)/can2lcm
-	$(call say,LD,$@)
-	@mkdir -p $(@D)
-	$(Q)$(CC) $(LDFLAGS) $(filter %.o %.a,$^) -o $@ -lcmocka $(TELEM_LDLIBS) -lm
+$(TELEM_TEST_BIN)/test_can2lcm: $(TELEM_LIB) $(CANLINUX_LIB) $(CANPROTO_LIB) | $(BIN)/can2lcm
 TEST_SUITES += $(TELEM_TEST_BIN)/test_can2lcm
 
 # can2lcm live on vcan0 (tests/vm/with-vcan) against canplayer
 EXTRA_CFLAGS_tests/telemetry/make_candump.c := $(CANLINUX_INC)
-$(TELEM_TEST_BIN)/make_candump: $(BUILD)/obj/tests/telemetry/make_candump.o $(CANLINUX_LIB) $(CANPROTO_LIB)
-	$(call say,LD,$@)
-	@mkdir -p $(@D)
-	$(Q)$(CC) $(LDFLAGS) $^ -o $@ -lm
+$(TELEM_TEST_BIN)/make_candump: $(CANLINUX_LIB) $(CANPROTO_LIB)
 TEST_DEPS += $(TELEM_TEST_BIN)/make_candump
 TEST_SUITES += tests/telemetry/can2lcm_vcan.sh

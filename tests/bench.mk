@@ -11,6 +11,12 @@
 #   the stack depth comes from firmware/mcu.mk's -fcallgraph-info=su output ($(MCU_OUT)/obj)
 #   through firmware/platform/stm32f4/stack-depth.sh; sizes from the image it builds
 
+## make bench     every benchmark once; one table, $(BUILD)/bench/results.json
+## BENCH_STEPS  host control steps of the step benchmark [1000000]
+## BENCH_ODE_SUBSTEPS  ODE steps of the world benchmark [200000]
+## BENCH_CODEGEN_RUNS  hinfgen runs timed [5]
+## BENCH_HIL  1: one lockstep HIL run in the VM (1-3 min); 0: skipped [1]
+## BENCH_RT_WALL_S  wall seconds of the real-time HIL run [60]
 BENCH_OUT := $(BUILD)/bench
 BENCH_STEPS ?= 1000000
 BENCH_ODE_SUBSTEPS ?= 200000
@@ -23,7 +29,7 @@ BENCH_FW_INC := -Ifirmware/core -Ican/proto -I$(MCU_ST_DIR)
 EXTRA_CFLAGS_firmware/bench/host_step_bench.c := $(BENCH_FW_INC)
 $(BIN)/fw-step-bench: $(BUILD)/obj/firmware/bench/host_step_bench.o \
   $(call host_objs,$(MCU_ST_DIR)/plant.c $(MCU_ST_DIR)/scenario.c $(MCU_ST_DIR)/st_design.c \
-  $(or $(MCU_ST_DESIGN_SRCS),$(MCU_ST_DIR)/st_design_pi.c)) $(MCU_ST_GEN_HOST_OBJS) $(MCU_HOST_CORE_OBJS) $(CANPROTO_LIB)
+  $(MCU_ST_DESIGN_SRCS)) $(MCU_ST_GEN_HOST_OBJS) $(MCU_HOST_CORE_OBJS) $(CANPROTO_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lm
@@ -42,13 +48,11 @@ $(BIN)/hostsim-ode-bench: $(BUILD)/obj/hostsim/bench/ode_bench.o $(HOSTSIM_LIB)
 	@mkdir -p $(@D)
 	$(Q)$(CXX) $(LDFLAGS) $< $(HOSTSIM_LIB) $(HOSTSIM_ODE_LIBS) $(HOSTSIM_TOML_LIBS) -o $@
 
-# ---- the flash/RAM figure: the product image when firmware/mcu.mk can build it ---------------
-# $(MCU_ELF) needs a generated design; $(MCU_PI_ELF) is the same image with the self-test's PI
-# design; without either (older main) the self-test image is measured and marked as such.
-BENCH_SIZE_ELF := $(or $(if $(MCU_GEN_READY),$(MCU_ELF)),$(MCU_PI_ELF),$(MCU_ST_ELF))
+# ---- the flash/RAM figure: the product image (firmware/mcu.mk) ------------------------------
+BENCH_SIZE_ELF := $(MCU_ELF)
 
 BENCH_DEPS := $(BIN)/fw-step-bench $(BIN)/hostsim-ode-bench $(BIN)/canbudget $(MCU_ST_ELF) \
-  $(MCU_PLUGIN) $(BENCH_MIX_PLUGIN) $(BENCH_SIZE_ELF) $(if $(wildcard codegen/hinfgen),$(BIN)/hinfgen $(BIN)/hinfimpl)
+  $(MCU_PLUGIN) $(BENCH_MIX_PLUGIN) $(BENCH_SIZE_ELF) $(BIN)/hinfgen $(BIN)/hinfimpl
 
 # The runner's environment: everything the script needs, named.
 BENCH_ENV = BUILD='$(BUILD)' CROSS='$(CROSS)' SPEC='$(SPEC)' BENCH_STEPS='$(BENCH_STEPS)' \
@@ -60,8 +64,7 @@ BENCH_ENV = BUILD='$(BUILD)' CROSS='$(CROSS)' SPEC='$(SPEC)' BENCH_STEPS='$(BENC
 bench-build: $(BENCH_DEPS)
 
 BENCH_HIL ?= 1
-BENCH_HIL_DEPS := $(if $(filter 1,$(BENCH_HIL)),$(BIN)/hostsim $(BIN)/tests/firmware/fw-linux-testdesign \
-  $(if $(FW_GEN_READY),$(BIN)/fw-linux))
+BENCH_HIL_DEPS := $(if $(filter 1,$(BENCH_HIL)),$(BIN)/hostsim $(FWLINUX_TESTDESIGN) $(BIN)/fw-linux)
 bench: bench-build $(BENCH_HIL_DEPS)
 	$(Q)$(BENCH_ENV) tests/bench/run-bench.sh
 
@@ -76,8 +79,4 @@ TEST_DEPS += $(BENCH_DEPS)
 
 # the JSON checker of the test (its own reader, independent of the writer)
 EXTRA_CFLAGS_tests/bench/json_check.c := -Wno-sign-compare
-$(BIN)/bench-json-check: $(BUILD)/obj/tests/bench/json_check.o
-	$(call say,LD,$@)
-	@mkdir -p $(@D)
-	$(Q)$(CC) $(LDFLAGS) -o $@ $^
-TEST_DEPS += $(BIN)/bench-json-check
+TEST_DEPS += $(BUILD)/tests/bench/json_check

@@ -12,6 +12,9 @@
 # logs tests/telemetry/fuzz_lcm_seed.c writes, and tests/*/fuzz_corpus/ (regression inputs:
 # every crash a fuzzer found, with its fix). tests/fuzz/README.md has the details.
 
+## make fuzz [FUZZ_SECONDS=60]  every libFuzzer target for FUZZ_SECONDS each
+## FUZZ_SECONDS  seconds per target of `make fuzz` [60]
+## FUZZ_TEST_SECONDS  seconds per target of the fuzz suite in `make test` [10]
 FUZZ_SECONDS ?= 60
 FUZZ_TEST_SECONDS ?= 10
 FUZZ_CLANG   := clang

@@ -9,6 +9,7 @@ export WITH_VCAN_DIR := $(abspath $(VM_DIR))
 export VM_ACCEL
 VM_IMAGE_STAMP := $(VM_DIR)/image.stamp
 
+## make vm-image  fetch the VM kernel and build the initramfs of tests/vm/with-vcan once
 .PHONY: vm-image
 vm-image: $(VM_IMAGE_STAMP)
 

@@ -12,7 +12,14 @@
 #                       impedance_baseline; the stiffness sweep (1e4, 1e6) of lee_yae_example;
 #                       paper_contact_event (force commanded on contact, the acceptance run of
 #                       lee_yae_high_dc) for both designs and its sweep (1e4, 1e6) for lee_yae_high_dc
-#   --check             also check the issue's figures (hiltable --check); exit 1 on a failure
+#   --check             also check the figures (hiltable --check) and every run's telemetry, and
+#                       end with "hil: N checks passed, N failed" ("demo: ..." with --demo); exit
+#                       1 on any failure. Checked: every designed compensator's run, not the
+#                       impedance baseline (the comparison: the paper's claim is that it
+#                       oscillates on stiff surfaces) and, with --demo, not lee_yae_high_dc on
+#                       paper_contact (its acceptance run is paper_contact_event: in free space
+#                       a high-DC design turns f_d into an offset toward the surface,
+#                       codegen/specs/README.md)
 #   --mode M            lockstep (default) | realtime
 #   --controller C      fw (default) | double (hostsim's TEST DOUBLE, for checking the scripts)
 #   --out-root DIR      [build/hil]
@@ -31,14 +38,15 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 repo=$(cd "$here/../.." && pwd)
 cd "$repo"
 bin=${BIN:-build/bin}
-mode=lockstep kind=fw root=build/hil check=0 specs=()
+mode=lockstep kind=fw root=build/hil check=0 specs=() label=hil unchecked=()
 while (($#)); do
   case $1 in
     --demo) specs+=(paper_contact:lee_yae_example paper_contact:lee_yae_high_dc
                     paper_contact:impedance_baseline stiffness_1e4:lee_yae_example
                     stiffness_1e6:lee_yae_example paper_contact_event:lee_yae_example
                     paper_contact_event:lee_yae_high_dc stiffness_1e4_event:lee_yae_high_dc
-                    stiffness_1e6_event:lee_yae_high_dc); shift ;;
+                    stiffness_1e6_event:lee_yae_high_dc)
+            unchecked+=(paper_contact:lee_yae_high_dc); label=demo; shift ;;
     --check) check=1; shift ;;
     --mode) mode=$2; shift 2 ;;
     --controller) kind=$2; shift 2 ;;
@@ -57,7 +65,7 @@ for b in "${need[@]}"; do
   [[ -x $b ]] || { echo "hil.sh: $b is missing (build it: make all)" >&2; exit 1; }
 done
 
-runs=() outs=()
+runs=() outs=() checked_outs=()
 for s in "${specs[@]}"; do
   IFS=: read -r scen design tag <<<"$s"
   file=hostsim/scenarios/$scen.toml
@@ -76,6 +84,7 @@ for s in "${specs[@]}"; do
   [[ -z ${tag:-} ]] || out=$out-$tag
   runs+=("$out:$file:$design")
   outs+=("$out")
+  [[ $design == impedance_baseline || " ${unchecked[*]} " == *" $s "* ]] || checked_outs+=("$out")
 done
 
 for o in "${outs[@]}"; do rm -f "$o/run.lcm"; done  # the live relay must not replay old logs
@@ -146,13 +155,27 @@ echo
 "$bin/hiltable" "${sums[@]}"
 echo
 echo "outputs: ${outs[*]} (summary.json timeseries.csv bus.log run.lcm *.png)"
+count() { grep -c "$1" "$2" || true; }  # grep -c prints 0 but fails on no match
 if ((check)); then
   echo
-  # The issue's figures are asserted for the designed compensators; the impedance baseline is
-  # the comparison (the paper's claim is that it oscillates on stiff surfaces).
-  chk=()
-  for f in "${sums[@]}"; do [[ $f == *impedance_baseline* ]] || chk+=("$f"); done
-  ((${#chk[@]} == 0)) || "$bin/hiltable" --check "${chk[@]}" || rc=1
-  ((telem_bad == 0)) || rc=1
+  chk=() npass=0 nfail=0
+  for o in "${checked_outs[@]}"; do [[ -f $o/summary.json ]] && chk+=("$o/summary.json") || nfail=$((nfail + 1)); done
+  if ((${#chk[@]})); then
+    "$bin/hiltable" --check "${chk[@]}" | tee "$root/checks.txt" || true
+    npass=$((npass + $(count '^PASS ' "$root/checks.txt")))
+    nfail=$((nfail + $(count '^FAIL ' "$root/checks.txt")))
+  fi
+  # every run's telemetry checks (check-run.sh above), the unchecked designs' runs included
+  for o in "${outs[@]}"; do
+    if [[ -f $o/check-run.txt ]]; then
+      npass=$((npass + $(count '^check-run: ok' "$o/check-run.txt")))
+      nfail=$((nfail + $(count '^check-run: FAIL' "$o/check-run.txt")))
+    elif [[ ${HIL_CHECK_TELEMETRY:-1} == 1 ]]; then
+      nfail=$((nfail + 1)); echo "FAIL $o: no telemetry check (no run.lcm)"
+    fi
+  done
+  ((rc == 0)) || { nfail=$((nfail + 1)); echo "FAIL the runs themselves (exit $rc)"; }
+  echo "$label: $npass checks passed, $nfail failed"
+  ((nfail == 0)) || rc=1
 fi
 exit $rc

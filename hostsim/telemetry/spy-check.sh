@@ -3,6 +3,7 @@
 # telemetry (a HIL run, or hc-telem-testpub), run lcm-spy with the types jar under Xvfb, record
 # the traffic with lcm-log.sh, open the decoded views of some channels, and save a screenshot.
 # Writes OUTDIR/lcm-spy.png, OUTDIR/lcm-spy.log (lcm-spy's output: "Found N LCM types"),
+# OUTDIR/spy-counts.txt (the viewer's table: "CHANNEL received N undecodable M type T"),
 # OUTDIR/spy-check.lcm (+ the logger's stats on stderr). Exits with CMD's status, or 1 when the
 # viewer could not be started.
 #
@@ -41,7 +42,10 @@ export DISPLAY=:$(head -n1 "$out/.display")
 url=${LCM_DEFAULT_URL:-udpm://239.255.76.67:7667?ttl=0}
 # The viewer runs niced: on a loaded machine it must not starve the logger, whose log is the
 # record of the run (lcm-spy only displays).
-LCM_DEFAULT_URL="$url&recv_buf_size=2097152" nice -n 10 "$here/spy.sh" >"$out/lcm-spy.log" 2>&1 &
+# SPY_PROBE (spy.sh): the viewer's channel table (received, undecodable) lands in
+# OUTDIR/spy-counts.txt, every 0.2 s.
+SPY_PROBE=$out/spy-counts.txt LCM_DEFAULT_URL="$url&recv_buf_size=2097152" nice -n 10 "$here/spy.sh" \
+  >"$out/lcm-spy.log" 2>&1 &
 pids+=($!)
 # Java start-up: lcm-spy scans the class path, then opens its window.
 for _ in $(seq 300); do
@@ -97,4 +101,7 @@ sleep 1
 nice -n 10 import -window root "$out/lcm-spy.png"
 echo "spy-check: lcm-spy: $found; screenshot $out/lcm-spy.png" >&2
 wait "$lg"
-exit $?
+rc=$?
+sleep 0.5  # the probe's next write holds the last messages
+sed 's/^/spy-check: lcm-spy channel /' "$out/spy-counts.txt" >&2
+exit $rc

@@ -2,13 +2,14 @@
 # spy.sh [SPY_ARGS...]: start lcm-spy with the hinfcontact types, so every channel shows decoded.
 # Run through `make spy` (which builds the jar first), or directly with TELEM_JAR set.
 #
-# We call `java ... lcm.spy.Spy` ourselves instead of Debian's /usr/bin/lcm-spy, whose -Xincgc
+# We call `java ... lcm.spy.HcSpy` ourselves instead of Debian's /usr/bin/lcm-spy, whose -Xincgc
 # Java 17 rejects; JAVA_TOOL_OPTIONS=-XX:+IgnoreUnrecognizedVMOptions keeps any such option
 # harmless anyway. The decoded-message view needs jchart2d (libjchart2d-java). The types jar is
 # on both -cp and CLASSPATH: lcm-spy's type scan reads CLASSPATH and java.class.path.
 # Environment: TELEM_JAR (the types jar), LCM_DEFAULT_URL (LCM's URL; default multicast),
 # DISPLAY (an X server: a desktop, `ssh -X`, or Xvfb for headless checks), SPY_LOG (an LCM
-# log to replay into the viewer once it is up: `make spy LOG=build/hil/paper_contact/run.lcm`).
+# log to replay into the viewer once it is up: `make spy LOG=build/hil/paper_contact/run.lcm`),
+# SPY_PROBE (a file the viewer's channel table is written to, every 0.2 s).
 set -euo pipefail
 here=$(dirname "$0")
 jar=${TELEM_JAR:-build/lcm/hinfcontact_types.jar}
@@ -33,5 +34,9 @@ if [[ -n ${SPY_LOG:-} ]]; then
   (sleep "${SPY_LOG_DELAY:-5}"; echo "spy: replaying $SPY_LOG" >&2
    lcm-logplayer --lcm-url="$url" "$SPY_LOG" >/dev/null) &
 fi
-exec java -server -Djava.net.preferIPv4Stack=true -Xmx256m -ea \
-  -cp "$lcm_jar:$jchart:$jar" lcm.spy.Spy --lcm-url="$url" "$@"
+# HcSpy (HcSpy.java, built beside the types jar): lcm-spy itself, with the race of its decoded
+# views fixed; SPY_PROBE=FILE also writes its channel table to FILE (received, undecodable).
+hcspy=$(dirname "$jar")/hcspy
+[[ -f $hcspy/lcm/spy/HcSpy.class ]] || { echo "spy: $hcspy/lcm/spy/HcSpy.class not found (make spy builds it)" >&2; exit 1; }
+exec java -server -Djava.net.preferIPv4Stack=true -Xmx256m -ea -cp "$lcm_jar:$jchart:$jar:$hcspy" \
+  lcm.spy.HcSpy --lcm-url="$url" ${SPY_PROBE:+--counts "$SPY_PROBE"} "$@"

@@ -12,7 +12,7 @@
 set -uo pipefail
 out=$1 bin=${2:-build/bin} scen=${3:-tests/bench/realtime_60s.toml} wall=${4:-60}
 mkdir -p "$out"
-ctl=("$bin/tests/firmware/fw-linux-testdesign" --if vcan0 --realtime --design test_gain --auto-run)
+ctl=("$(dirname "$bin")/tests/firmware/fw-linux-testdesign" --if vcan0 --realtime --design test_gain --auto-run)
 key=$out/test.key
 printf '\053\176\025\026\050\256\322\246\253\367\025\210\011\317\117\074' >"$key"
 if [[ -x $bin/fw-linux ]]; then

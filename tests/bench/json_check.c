@@ -1,4 +1,4 @@
-/* json_check.c: bench-json-check FILE KEY...: exit 0 when FILE is one well-formed JSON object
+/* json_check.c: json_check FILE KEY...: exit 0 when FILE is one well-formed JSON object
  * (RFC 8259 grammar, checked by a recursive-descent reader written for this test, independent
  * of the awk that writes results.json) and every KEY is a top-level member whose value is a
  * number or null. Otherwise prints FILE:OFFSET and what was wrong, exit 1. */

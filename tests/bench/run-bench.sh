@@ -231,8 +231,8 @@ hil_cmd="tests/vm/with-vcan tests/bench/hil-lockstep.sh $out/hil"
 hil_why="not measured: BENCH_HIL=0"
 if [[ ${BENCH_HIL:-1} == 1 ]]; then
   rm -rf "$out/hil"
-  if [[ ! -x $bin/hostsim || ! -x $bin/tests/firmware/fw-linux-testdesign ]]; then
-    hil_why="not measured: $bin/hostsim or $bin/tests/firmware/fw-linux-testdesign missing"
+  if [[ ! -x $bin/hostsim || ! -x $(dirname "$bin")/tests/firmware/fw-linux-testdesign ]]; then
+    hil_why="not measured: $bin/hostsim or $(dirname "$bin")/tests/firmware/fw-linux-testdesign missing"
   elif tests/vm/with-vcan tests/bench/hil-lockstep.sh "$out/hil" "$bin" >"$out/hil.log" 2>&1 &&
        [[ -f $out/hil/summary.json ]]; then
     hj() { tr ',{}' '\n\n\n' <"$out/hil/summary.json" | sed -n "s/^ *\"$1\": *\([0-9.eE+-]*\).*/\1/p"; }

@@ -12,7 +12,7 @@ rm -rf "$out"
 BENCH_HIL=0 BENCH_OUT=$out BENCH_STEPS=4000 BENCH_ODE_SUBSTEPS=2000 BENCH_CODEGEN_RUNS=1 \
   tests/bench/run-bench.sh >"$out.log" 2>&1
 expect_eq "run-bench.sh exit status (tiny run; log $out.log)" 0 "$?"
-chk=$BUILD/bin/bench-json-check
+chk=$BUILD/tests/bench/json_check
 keys=(mcu_insns_per_step mcu_insns_ctrl_step mcu_insns_arm_model mcu_insns_compensator
       mcu_insns_guard mcu_insns_unpack mcu_insns_pack mcu_cpu_load_1khz_pct mcu_cpu_load_5khz_pct
       mcu_cpu_load_10khz_pct mcu_flash_bytes mcu_ram_bytes mcu_stack_bytes

@@ -16,7 +16,7 @@ key=$tmp/test.key
 printf '\053\176\025\026\050\256\322\246\253\367\025\210\011\317\117\074' >"$key"
 printf '0123456789abcde' >"$tmp/short.key"
 
-"$BIN/tests/firmware/fw-linux-testdesign" --if vcan0 --design test_gain >"$tmp/fw.out" 2>"$tmp/fw.err" &
+"$(dirname "$BIN")/tests/firmware/fw-linux-testdesign" --if vcan0 --design test_gain >"$tmp/fw.out" 2>"$tmp/fw.err" &
 fw=$!
 
 out=$("$hccmd" --if vcan0 status --wait-s 10 2>&1)

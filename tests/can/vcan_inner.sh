@@ -3,7 +3,7 @@
 # logger against can-utils' cansend, candump, canplayer and cangen.
 set -uo pipefail
 BIN=${BIN:-build/bin}
-P=$BIN/vcan_probe
+P=$(dirname "$BIN")/tests/can/vcan_probe
 source tests/tools/tap.sh
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT

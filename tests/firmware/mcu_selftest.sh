@@ -3,7 +3,7 @@
 #  1. runs the self-test image under QEMU netduinoplus2 (firmware/platform/stm32f4/qemu/
 #     run-selftest.sh) and the host build of the same source;
 #  2. both must pass their internal checks and exit 0;
-#  3. every value must match host vs MCU within RTOL/ATOL (mcu-selftest-compare);
+#  3. every value must match host vs MCU within RTOL/ATOL (mcu_selftest_compare);
 #  4. the instruction counter must be exact on known loops: (loop 2000) - (loop 1000) = 3000;
 #  5. prints instructions per region, net of the marker overhead (the empty region);
 #  6. a failure injected through the image's command line must come back as exit status 1.
@@ -42,7 +42,7 @@ done
 checks_mcu=$(grep -c '^c ' "$out/mcu.txt"); checks_host=$(grep -c '^c ' "$out/host.txt")
 expect_eq "same internal checks ran on host and mcu" "$checks_host" "$checks_mcu"
 
-"$build/bin/mcu-selftest-compare" "$out/host.txt" "$out/mcu.txt" "$RTOL" "$ATOL" >"$out/compare.txt"
+"$build/tests/firmware/mcu_selftest_compare" "$out/host.txt" "$out/mcu.txt" "$RTOL" "$ATOL" >"$out/compare.txt"
 crc=$?
 cat "$out/compare.txt"
 expect_eq "host and mcu values match (rtol $RTOL, atol $ATOL)" 0 "$crc"
@@ -53,7 +53,7 @@ first=$(grep -m1 -n '^v ' "$out/host.txt")
 read -r _ key idx bits <<<"${first#*:}"
 printf -v moved 'v %s %s 0x%08x' "$key" "$idx" $(( bits ^ 0x2000 ))
 sed "${first%%:*}s/.*/$moved/" "$out/host.txt" >"$out/host-perturbed.txt"
-"$build/bin/mcu-selftest-compare" "$out/host-perturbed.txt" "$out/mcu.txt" "$RTOL" "$ATOL" \
+"$build/tests/firmware/mcu_selftest_compare" "$out/host-perturbed.txt" "$out/mcu.txt" "$RTOL" "$ATOL" \
   >"$out/compare-perturbed.txt"
 expect_eq "comparison catches one value off by ~1e-3 relative" \
   "1 mismatches" "$(grep -o '[0-9]* mismatches' "$out/compare-perturbed.txt")"

@@ -1,7 +1,7 @@
 /* mcu_selftest_compare.c: compares the value lines ("v key index 0xBITS") of the host and
  * the QEMU runs of the self-test (firmware/platform/stm32f4/selftest/selftest.h).
  *
- *   mcu-selftest-compare HOST.txt MCU.txt RTOL ATOL
+ *   mcu_selftest_compare HOST.txt MCU.txt RTOL ATOL
  *
  * Both files must carry the same keys and indices in the same order. A key is one signal (e.g.
  * step.tau0 over the replayed steps, arm.v0 over the grid); its scale is the peak |host value|

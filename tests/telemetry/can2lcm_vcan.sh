@@ -11,7 +11,7 @@ B=${BUILD:-build}
 BIN=$B/bin
 d=$B/telemetry/can2lcm-vcan
 rm -rf "$d"; mkdir -p "$d"
-"$BIN/tests/telemetry/make_candump" 300 >"$d/in.log"
+"$(dirname "$BIN")/tests/telemetry/make_candump" 300 >"$d/in.log"
 expect_eq "test log written" 0 $?
 # (the part that needs vcan0 runs inside the runner; paths are the same there)
 tests/vm/with-vcan -- bash -c '

@@ -60,6 +60,13 @@ for ch in HC_TRUTH HC_CONTROLLER HC_BUS; do
       "$(diff <(cut -d, -f2- "$out/run-csv/$ch.csv") <(cut -d, -f2- "$out/live-csv/$ch.csv") | head -n 4)"
   fi
 done
+# What the viewer's table showed (spy.sh's SPY_PROBE): every channel decoded, none undecodable.
+for ch in HC_BUS HC_CONTROLLER HC_TRUTH; do
+  read -r _ _ n _ bad _ type < <(grep "^$ch " "$out/spy/spy-counts.txt" 2>/dev/null) || n=0
+  check "lcm-spy live: received $ch (${n:-0} messages, type ${type:-none})" test "${n:-0}" -gt 0 -a "${type:-x}" != -
+  expect_eq "lcm-spy live: $ch undecodable" 0 "${bad:-missing}"
+done
+grep -h '^hcspy:' "$out/spy/lcm-spy.log" | head -n 5
 # The rate the viewer saw (the lockstep loop's speed, below 1 kHz in the TCG VM).
 "$BIN/lcm2csv" --stats "$out/spy/spy-check.lcm" | sed 's/^/    live: /'
 

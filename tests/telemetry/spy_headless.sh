@@ -28,6 +28,13 @@ found=$(grep -o 'Found [0-9]* LCM types' "$out/lcm-spy.log" 2>/dev/null | head -
 expect_eq "lcm-spy found the project's types" "Found 3 LCM types" "$found"
 grep -q 'decoded view of .* did not open' "$out/check.txt"
 expect_eq "decoded views opened" 1 $?
+# What the viewer's table shows (spy.sh's SPY_PROBE): every channel received, decoded, none undecodable.
+for ch in HC_BUS HC_CONTROLLER HC_TRUTH; do
+  read -r _ _ n _ bad _ type < <(grep "^$ch " "$out/spy-counts.txt" 2>/dev/null) || n=0
+  check "lcm-spy received $ch (${n:-0} messages, type ${type:-none})" test "${n:-0}" -gt 0 -a "${type:-x}" != -
+  expect_eq "lcm-spy: $ch undecodable" 0 "${bad:-missing}"
+done
+grep -h '^hcspy:' "$out/lcm-spy.log" | head -n 5
 geom=$(identify -format '%m %wx%h' "$out/lcm-spy.png" 2>&1)
 expect_eq "screenshot is a 1280x800 PNG" "PNG 1280x800" "$geom"
 # A blank (all black) Xvfb screen has standard deviation 0; lcm-spy's tables are far from it.

@@ -119,11 +119,18 @@ static char *slurp(const char *path)
     return buf;
 }
 
+/* A file name of this process: the suite may run twice at once (the normal and the sanitized
+ * tree), so fixed names in /tmp would collide. */
+static void tmp_name(char buf[64], const char *ext)
+{
+    snprintf(buf, 64, "/tmp/hc_can2lcm_test_%ld.%s", (long)getpid(), ext);
+}
+
 static void clean_log_gives_the_expected_messages(void **state)
 {
     (void)state;
-    const char *log = "/tmp/hc_can2lcm_test.log", *out = "/tmp/hc_can2lcm_test.lcm",
-               *err = "/tmp/hc_can2lcm_test.err";
+    char log[64], out[64], err[64];
+    tmp_name(log, "log"); tmp_name(out, "lcm"); tmp_name(err, "err");
     write_log(log, 0);
     assert_int_equal(run_tool(log, out, err), 0);
     got g;
@@ -167,8 +174,8 @@ static void clean_log_gives_the_expected_messages(void **state)
 static void bad_lines_are_reported_by_number(void **state)
 {
     (void)state;
-    const char *log = "/tmp/hc_can2lcm_test2.log", *out = "/tmp/hc_can2lcm_test2.lcm",
-               *err = "/tmp/hc_can2lcm_test2.err";
+    char log[64], out[64], err[64];
+    tmp_name(log, "2.log"); tmp_name(out, "2.lcm"); tmp_name(err, "2.err");
     write_log(log, 1);
     assert_int_equal(run_tool(log, out, err), 1);
     const char *e = slurp(err);

@@ -15,7 +15,7 @@
  *    and hc_bxcan_bus_off() reports the current state so the loop can report a fault.
  *
  * The driver touches only the CAN block it is given (clocks and pins are the platform's), so
- * the host tests run it against a fake register block in RAM (tests/firmware/mcu_bxcan_test.c).
+ * the host tests run it against a fake register block in RAM (tests/firmware/test_mcu_bxcan.c).
  * Register polling is bounded (cfg->wait_ready, cfg->ready_timeout): QEMU's CAN reads as zero.
  */
 #ifndef HC_BXCAN_H

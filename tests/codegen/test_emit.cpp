@@ -1,4 +1,4 @@
-// emit_test.cpp: generated C, its re-reading, golden vectors, anti-windup, determinism.
+// test_emit.cpp: generated C, its re-reading, golden vectors, anti-windup, determinism.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// emit_stiffness_test.cpp: the stiffness-range stage end to end on the paper's spec
+// test_emit_stiffness.cpp: the stiffness-range stage end to end on the paper's spec
 // (codegen/specs/lee_yae_example.toml, stiffness_range_n_per_m = [1e4, 1e6]). Property: the
 // compensator as emitted (float32 numbers re-read from compensator.c) keeps the contact-plant
 // loop stable on a grid of 25 stiffness values the test draws itself over the range, with the

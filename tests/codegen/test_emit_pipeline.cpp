@@ -1,4 +1,4 @@
-// emit_pipeline_test.cpp: the implementation stages end to end on the paper's example at 1 ms
+// test_emit_pipeline.cpp: the implementation stages end to end on the paper's example at 1 ms
 // with one step of delay, against properties that must hold (not against earlier output).
 #include <gtest/gtest.h>
 

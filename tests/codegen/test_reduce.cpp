@@ -1,4 +1,4 @@
-// reduce_test.cpp: order reduction checked against closed forms and the known error bounds.
+// test_reduce.cpp: order reduction checked against closed forms and the known error bounds.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,4 +1,4 @@
-// sampled_test.cpp: discrete helpers and the sampled loop, checked against closed forms.
+// test_sampled.cpp: discrete helpers and the sampled loop, checked against closed forms.
 #include <gtest/gtest.h>
 
 #include <cmath>

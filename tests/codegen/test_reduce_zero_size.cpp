@@ -1,4 +1,4 @@
-// reduce_zero_size_test.cpp: reduction to order 0 (regression: the sanitized build stopped at
+// test_reduce_zero_size.cpp: reduction to order 0 (regression: the sanitized build stopped at
 // UBSan's "reference binding to null pointer" in Eigen's FullPivLU solve of A21, which has no
 // columns at order 0, while hinfgen reduced a design's compensator). Singular perturbation to
 // order 0 keeps the DC gain exactly: the result is the static gain G(1) (discrete) or G(0)

@@ -1,4 +1,4 @@
-/* mcu_bxcan_test.c: the STM32F4 bxCAN and TIM2 drivers against fake register blocks in RAM.
+/* test_mcu_bxcan.c: the STM32F4 bxCAN and TIM2 drivers against fake register blocks in RAM.
  * Truth is RM0090: the register images each operation must leave (bit positions from the
  * manual, not from the driver's own macros where a literal is clearer), the bit rate and
  * sample point a BTR value means, and the ring's order and drop counting. */
