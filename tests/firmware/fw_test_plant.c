@@ -91,17 +91,3 @@ void fw_plant_advance(fw_plant *p, const double tau[2], double dt_s, int n)
     for (int s = 0; s < n; ++s)
         rk4(p, tau, dt_s / n);
 }
-
-double fw_plant_z_mass(const double q[2])
-{
-    double m[2][2], j[2][2];
-    mass(q, m);
-    fw_plant_jac(q, j);
-    const double det = m[0][0] * m[1][1] - m[0][1] * m[1][0];
-    const double mi[2][2] = {{m[1][1] / det, -m[0][1] / det}, {-m[1][0] / det, m[0][0] / det}};
-    double s = 0;
-    for (int a = 0; a < 2; ++a)
-        for (int b = 0; b < 2; ++b)
-            s += j[1][a] * mi[a][b] * j[1][b];
-    return 1 / s;
-}

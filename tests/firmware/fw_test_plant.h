@@ -19,7 +19,5 @@ void fw_plant_force(const fw_plant *p, double f[2]);
 void fw_plant_gravity(const double q[2], double g[2]);
 /* advance by dt_s with torque tau held, in n RK4 substeps */
 void fw_plant_advance(fw_plant *p, const double tau[2], double dt_s, int n);
-/* effective mass along z: 1 / (J M^-1 J^T)_zz */
-double fw_plant_z_mass(const double q[2]);
 
 #endif

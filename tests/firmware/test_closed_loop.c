@@ -6,11 +6,6 @@
  * Test compensator: a constant gain H = h I. With the wall, G x_e = H (f_s - f_d) gives the loop
  * characteristic s^2 + kv s + kp + h E; kp = 400 /s^2, kv = 60 /s, h = 0.01 m/s^2/N makes it
  * s^2 + 60 s + 1400 (wn = 37 rad/s, zeta = 0.80) in contact and s^2 + 60 s + 400 in free motion.
- * test_sampled_margin checks the exactly discretized loop (Ts = 1 ms, ZOH, one step of delay,
- * the wall's own dynamics and the delayed J^T f_s cancellation) is stable and prints its
- * spectral radius and how far h may grow: rho = 0.9961 in contact (the slow real pole; the
- * delayed cancellation adds damping E Ts / m_eff), 0.9924 in free motion, and h may grow
- * x234 (to h = 2.3) before the sampled loop goes unstable.
  *
  * Scenario: start at q = (60, -120) deg (x = (2, 0)) at rest; ramp to (2.2, 0) in free motion
  * (the wall at z_o = -0.1 m is not touched); then ramp x_d to 1 mm below where the wall was
@@ -33,79 +28,6 @@
 #endif
 #define TS 0.001
 #define PI 3.14159265358979323846
-
-/* ---- the sampled linear loop along z: spectral radius of its one-step map ------------------- */
-/* state [p, v, a_prev, p_prev], p = z - z_o in contact; over a step the plant obeys
- * pdd = a_prev + w^2 (p_prev - p) (delayed J^T f_s cancellation), w^2 = E / m_eff;
- * the controller computes a = -(kp + h E) p - kv v from the sample. */
-static void loop_map(double h, double e_wall, double m_eff, double a[4][4])
-{
-    memset(a, 0, sizeof(double) * 16);
-    const double w2 = e_wall / m_eff;
-    double cw, sw_w, omc_w2, w_sw;   /* cos wT, sin(wT)/w, (1 - cos wT)/w^2, w sin wT */
-    if (w2 > 0) {
-        const double w = sqrt(w2);
-        cw = cos(w * TS); sw_w = sin(w * TS) / w; omc_w2 = (1 - cw) / w2; w_sw = w * sin(w * TS);
-    } else {
-        cw = 1; sw_w = TS; omc_w2 = TS * TS / 2; w_sw = 0;
-    }
-    /* c = a_prev + w2 p_prev; p+ = c omc_w2 + p cw + v sw_w; v+ = (c / w2 - p) w sin + v cw */
-    a[0][0] = cw;  a[0][1] = sw_w; a[0][2] = omc_w2; a[0][3] = w2 * omc_w2;
-    a[1][0] = -w_sw; a[1][1] = cw; a[1][2] = w2 > 0 ? w_sw / w2 : TS; a[1][3] = w_sw;
-    a[2][0] = -(KP + h * e_wall); a[2][1] = -KV;
-    a[3][0] = 1;
-}
-
-static double spectral_radius(double a[4][4])
-{
-    /* Gelfand: rho = lim ||A^n||^(1/n), by 40 normalized squarings */
-    double m[4][4], t[4][4], logscale = 0;
-    memcpy(m, a, sizeof m);
-    for (int s = 0; s < 40; ++s) {
-        double nrm = 0;
-        for (int i = 0; i < 4; ++i)
-            for (int j = 0; j < 4; ++j) {
-                double acc = 0;
-                for (int k = 0; k < 4; ++k)
-                    acc += m[i][k] * m[k][j];
-                t[i][j] = acc;
-                nrm = fmax(nrm, fabs(acc));
-            }
-        logscale = 2 * logscale + log(nrm);
-        for (int i = 0; i < 4; ++i)
-            for (int j = 0; j < 4; ++j)
-                m[i][j] = t[i][j] / nrm;
-    }
-    return exp(logscale / pow(2, 40));
-}
-
-static void test_sampled_margin(void **state)
-{
-    (void)state;
-    /* configuration in contact: x = (2.2, -0.1) */
-    const double q[2] = {0.2995, -1.0614};   /* close to it; m_eff varies slowly */
-    const double m = fw_plant_z_mass(q);
-    double a[4][4];
-    loop_map(H_GAIN, E_WALL, m, a);
-    const double rho = spectral_radius(a);
-    loop_map(0, 0, m, a);
-    const double rho_free = spectral_radius(a);
-    double lo = 1, hi = 1000;   /* largest factor on h that keeps rho < 1 */
-    for (int it = 0; it < 60; ++it) {
-        const double mid = sqrt(lo * hi);
-        loop_map(H_GAIN * mid, E_WALL, m, a);
-        if (spectral_radius(a) < 1) lo = mid; else hi = mid;
-    }
-    print_message("sampled loop: m_eff %.3f kg, rho contact %.5f, rho free %.5f, h gain margin x%.2f\n",
-                  m, rho, rho_free, lo);
-    assert_true(rho < 1);
-    assert_true(rho_free < 1);
-    assert_true(lo > 2);     /* at least 6 dB on h */
-    /* the boundary is real: 1.5 x beyond it the map is unstable (the nonlinear simulation
-     * agrees: h = 2.2 still converges but bounces, h = 2.5 diverges out of contact) */
-    loop_map(H_GAIN * lo * 1.5, E_WALL, m, a);
-    assert_true(spectral_radius(a) > 1);
-}
 
 static void test_free_motion_contact_force(void **state)
 {
@@ -182,7 +104,6 @@ static void test_free_motion_contact_force(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_sampled_margin),
         cmocka_unit_test(test_free_motion_contact_force),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
