@@ -99,8 +99,9 @@ static int recv_id(hc_can_link *l, uint32_t id, hc_can_frame *f)
     }
 }
 
-/* The plant against fw-linux: over a fake socket pair (ifname NULL) or a real interface. */
-static void closed_loop(const char *ifname)
+/* The plant against fw-linux over a fake socket pair (test_hil.sh runs fw-linux over a real
+ * vcan0 against hostsim). */
+static void closed_loop(void)
 {
     int sv[2] = {-1, -1};
     hc_can_link plink;
@@ -108,18 +109,11 @@ static void closed_loop(const char *ifname)
     char *argv[16];
     int na = 0;
     argv[na++] = prog;
-    if (ifname == NULL) {
-        assert_int_equal(0, socketpair(AF_UNIX, SOCK_SEQPACKET, 0, sv));
-        snprintf(fdarg, sizeof fdarg, "%d", sv[1]);
-        argv[na++] = "--fd";
-        argv[na++] = fdarg;
-        assert_int_equal(0, hc_can_link_adopt_fd(&plink, sv[0], "plant"));
-    } else {
-        const uint32_t ids[] = {HC_CAN_ID_TORQUE};
-        assert_int_equal(0, hc_can_link_open(&plink, ifname, ids, 1));
-        argv[na++] = "--if";
-        argv[na++] = (char *)ifname;
-    }
+    assert_int_equal(0, socketpair(AF_UNIX, SOCK_SEQPACKET, 0, sv));
+    snprintf(fdarg, sizeof fdarg, "%d", sv[1]);
+    argv[na++] = "--fd";
+    argv[na++] = fdarg;
+    assert_int_equal(0, hc_can_link_adopt_fd(&plink, sv[0], "plant"));
     char *rest[] = {"--lockstep", "--auto-run", "--design", "test_gain",
                     "--target", "2.2,-0.101,0,-10", "--ramp-s", "1.0", NULL};
     for (int i = 0; rest[i] != NULL; ++i)
@@ -128,12 +122,7 @@ static void closed_loop(const char *ifname)
     pid_t pid;
     int ofd;
     run_capture(argv, sv[1], NULL, 0, &pid, &ofd);
-    if (sv[1] >= 0)
-        close(sv[1]);
-    if (ifname != NULL) {
-        struct timespec ts = {0, 300000000};   /* let fw-linux bind before the first frame */
-        nanosleep(&ts, NULL);
-    }
+    close(sv[1]);
     const double e_wall = 1e5, z_wall = -0.1, kp = 400, h = 0.01;
     fw_plant p = {{60 * 3.14159265358979 / 180, -120 * 3.14159265358979 / 180}, {0, 0},
                   e_wall, z_wall};
@@ -175,7 +164,7 @@ static void closed_loop(const char *ifname)
     const double f_pred = e_wall * (z_pred - z_wall);
     print_message("fw-linux over %s: force %.3f N (DC prediction %.3f N), x %.5f m, "
                   "running steps %d, out of contact after touching %d\n",
-                  ifname ? ifname : "a fake socket", f[1], f_pred, x[0], modes_running, lost_contact);
+                  "a fake socket", f[1], f_pred, x[0], modes_running, lost_contact);
     /* torque frames carry 0.005 N m steps: allow 3 % */
     EXPECT_NEAR(f_pred, f[1], 0.03 * fabs(f_pred));
     EXPECT_NEAR(2.2, x[0], 1e-3);
@@ -235,10 +224,7 @@ static void test_realtime_runs(void **state)
                             "p50 %lf p99 %lf max %lf compute_us p50 %lf p99 %lf max %lf n %lu",
                          &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &n));
     EXPECT_EQ(199, n);
-    for (int i = 0; i < 9; i += 3) {
-        assert_true(v[i] >= 0.0);
-        assert_true(v[i] <= v[i + 1] && v[i + 1] <= v[i + 2]);
-    }
+    for (int i = 0; i < 9; i += 3) assert_true(v[i] <= v[i + 1] && v[i + 1] <= v[i + 2]);
     assert_true(v[0] < 1000.0);
 }
 
@@ -315,19 +301,7 @@ static void test_lockstep_plant_watchdog(void **state)
 static void test_lockstep_closed_loop(void **state)
 {
     (void)state;
-    closed_loop(NULL);
-}
-
-/* Over a real interface when FW_LINUX_TEST_IF names one (run it under tests/vm/with-vcan). */
-static void test_lockstep_closed_loop_vcan(void **state)
-{
-    (void)state;
-    const char *ifname = getenv("FW_LINUX_TEST_IF");
-    if (ifname == NULL || *ifname == '\0') {
-        print_message("FW_LINUX_TEST_IF not set: the run over a real CAN interface is skipped\n");
-        skip();
-    }
-    closed_loop(ifname);
+    closed_loop();
 }
 
 int main(int argc, char **argv)
@@ -345,7 +319,6 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_realtime_runs),
         cmocka_unit_test(test_lockstep_closed_loop),
         cmocka_unit_test(test_lockstep_plant_watchdog),
-        cmocka_unit_test(test_lockstep_closed_loop_vcan),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

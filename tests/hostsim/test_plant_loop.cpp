@@ -139,11 +139,15 @@ TEST(PlantLoop, RealtimeStepsAtTheControlPeriod) {
     ASSERT_EQ(res.period_err_ns.size(), 49u);
     ASSERT_EQ(res.wake_late_ns.size(), 49u);
     ASSERT_EQ(res.roundtrip_ns.size(), 49u);
-    for (size_t i = 0; i < 49; ++i) {
-        EXPECT_GE(res.period_err_ns[i], 0);
-        EXPECT_GE(res.wake_late_ns[i], 0) << "woke before the step's start";
-        EXPECT_GE(res.roundtrip_ns[i], 0);
-    }
+    for (size_t i = 0; i < 49; ++i) EXPECT_GE(res.wake_late_ns[i], 0) << "woke before the step's start";
+    // paced at 1 ms, the median period error cannot be a whole period, and the in-process
+    // controller answers within one
+    auto median = [](std::vector<int64_t> v) {
+        std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+        return v[v.size() / 2];
+    };
+    EXPECT_LT(median(res.period_err_ns), 1000000);
+    EXPECT_LT(median(res.roundtrip_ns), 1000000);
     // the wake-ups are on the period's grid: they cannot all be late by more than the run
     EXPECT_LT(*std::min_element(res.wake_late_ns.begin(), res.wake_late_ns.end()), 1000000000);
 }

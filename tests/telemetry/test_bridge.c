@@ -57,8 +57,6 @@ static void frame_bits_bounds(void **state)
         int lo = 47 + 8 * f.len, hi = lo + (stuffable - 1) / 4;
         if (bits < lo || bits > hi) fail_msg("frame %03x len %d: %d bits, want %d..%d", f.id, f.len, bits, lo, hi);
     }
-    /* The classic figure: an 8-byte frame is at most 135 bits with intermission. */
-    assert_int_equal(47 + 64 + (34 + 64 - 1) / 4, 135);
 }
 
 /* One control step k at t = k ms: sensors (seq k), torque (echo k), and every 20th step the
