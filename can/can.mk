@@ -44,8 +44,17 @@ $(BIN)/test_can_fast: $(BUILD)/obj/tests/can/test_fast.o $(CANPROTO_LIB)
 
 TEST_SUITES += $(BIN)/test_can_fast
 
-CANLINUX_SRC := can/linux/hc_can_link.c can/linux/hc_candump.c
+CANLINUX_SRC := can/linux/hc_can_link.c can/linux/hc_candump.c \
+  can/linux/hc_input.c can/linux/hc_spawn.c can/linux/hc_cli.c
 CANLINUX_OBJ := $(CANLINUX_SRC:%.c=$(BUILD)/obj/%.o)
+# The tree's version string (hc_cli.h): one generated header, rewritten only when it changes.
+HC_VERSION_H := $(BUILD)/gen/version/hc_version.h
+.PHONY: hc-version
+hc-version:
+$(HC_VERSION_H): hc-version
+	$(Q)can/linux/gen-version.sh $@
+EXTRA_CFLAGS_can/linux/hc_cli.c := -I$(BUILD)/gen/version
+$(BUILD)/obj/can/linux/hc_cli.o: $(HC_VERSION_H)
 # can/linux sources define _GNU_SOURCE themselves (the generic rule is -std=c99 -pedantic)
 
 $(CANLINUX_LIB): $(CANLINUX_OBJ)
@@ -69,7 +78,7 @@ TEST_SUITES += $(BIN)/test_can_link $(BIN)/test_can_candump
 
 # Host tools (C++17)
 CANTOOLS_CXXFLAGS :=
-$(BIN)/candbc: $(BUILD)/obj/can/tools/candbc.o $(BUILD)/obj/can/tools/dbc_writer.o $(CANPROTO_LIB)
+$(BIN)/candbc: $(BUILD)/obj/can/tools/candbc.o $(BUILD)/obj/can/tools/dbc_writer.o $(CANLINUX_LIB) $(CANPROTO_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CXX) $(LDFLAGS) -o $@ $^ -lm
@@ -80,7 +89,7 @@ $(BIN)/candecode: $(BUILD)/obj/can/tools/candecode.o $(BUILD)/obj/can/tools/dbc_
 	@mkdir -p $(@D)
 	$(Q)$(CXX) $(LDFLAGS) -o $@ $^ -lm
 
-$(BIN)/canbudget: $(BUILD)/obj/can/tools/canbudget.o $(CANPROTO_LIB)
+$(BIN)/canbudget: $(BUILD)/obj/can/tools/canbudget.o $(CANLINUX_LIB) $(CANPROTO_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CXX) $(LDFLAGS) -o $@ $^ -lm
