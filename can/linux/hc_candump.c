@@ -70,6 +70,40 @@ static int hexval(char c)
     return -1;
 }
 
+static int is_blank(char c) { return c == ' ' || c == '\t'; }
+
+/* What may follow the frame: blanks, then at most candump -x's direction " R" / " T". */
+static int tail_ok(const char *line, size_t i, size_t len)
+{
+    size_t j = i;
+    while (j < len && is_blank(line[j])) {
+        ++j;
+    }
+    if (j < len && j > i && (line[j] == 'R' || line[j] == 'T')) {
+        ++j;
+        while (j < len && is_blank(line[j])) {
+            ++j;
+        }
+    }
+    return j == len;
+}
+
+const char *hc_candump_strerror(int rc)
+{
+    switch (rc) {
+    case -EINVAL:
+        return "malformed candump line";
+    case -ENOTSUP:
+        return "a frame this bus does not carry (extended ID, RTR or error frame)";
+    case -EPROTONOSUPPORT:
+        return "a CAN FD frame (\"##\"): only classic CAN is supported";
+    case -EIO:
+        return "read error";
+    default:
+        return "unexpected error";
+    }
+}
+
 int hc_candump_parse(const char *line, size_t len, hc_candump_rec *rec)
 {
     hc_candump_rec r;
@@ -121,10 +155,14 @@ int hc_candump_parse(const char *line, size_t len, hc_candump_rec *rec)
         }
         usec = usec * 10 + (line[i] - '0');
     }
-    if (ndig != 6 || i + 1 >= len || line[i++] != ')' || line[i++] != ' ') {
+    if (ndig != 6 || i + 1 >= len || line[i++] != ')' || !is_blank(line[i])) {
         return -EINVAL;
     }
-    for (k = 0; i < len && line[i] != ' '; ++i, ++k) {
+    /* one or more blanks: candump pads the names when it logs several interfaces */
+    while (i < len && is_blank(line[i])) {
+        ++i;
+    }
+    for (k = 0; i < len && !is_blank(line[i]); ++i, ++k) {
         char c = line[i];
         if (k >= 16 || c <= ' ' || c == '#' || c == '(' || c == ')' || (unsigned char)c >= 0x7F) {
             return -EINVAL;
@@ -132,8 +170,11 @@ int hc_candump_parse(const char *line, size_t len, hc_candump_rec *rec)
         r.ifname[k] = c;
     }
     r.ifname[k] = '\0';
-    if (k == 0 || i >= len || line[i++] != ' ') {
+    if (k == 0 || i >= len || !is_blank(line[i])) {
         return -EINVAL;
+    }
+    while (i < len && is_blank(line[i])) {
+        ++i;
     }
     for (ndig = 0; i < len && hexval(line[i]) >= 0; ++i, ++ndig) {
         if (ndig >= 8) {
@@ -149,22 +190,33 @@ int hc_candump_parse(const char *line, size_t len, hc_candump_rec *rec)
         return -EINVAL;
     }
     if (i < len && line[i] == '#') {
-        return -ENOTSUP; /* CAN FD: ID##<flags><data> */
+        return -EPROTONOSUPPORT; /* CAN FD: ID##<flags><data> */
     }
     if (i < len && (line[i] == 'R' || line[i] == 'r')) {
         size_t j = i + 1;
         if (j < len && line[j] >= '0' && line[j] <= '8') {
             ++j;
         }
-        return j == len ? -ENOTSUP : -EINVAL; /* RTR */
+        return tail_ok(line, j, len) ? -ENOTSUP : -EINVAL; /* RTR */
     }
-    for (k = 0; i < len; ++k) {
+    for (k = 0; i < len && !is_blank(line[i]) && line[i] != '_'; ++k) {
         int hi = hexval(line[i]), lo = i + 1 < len ? hexval(line[i + 1]) : -1;
         if (hi < 0 || lo < 0 || k >= 8) {
             return -EINVAL;
         }
         r.frame.data[k] = (uint8_t)(hi << 4 | lo);
         i += 2;
+    }
+    /* newer can-utils: "_<dlc>" after 8 bytes when the DLC is 9..F (still 8 data bytes) */
+    if (i < len && line[i] == '_') {
+        int dlc = i + 1 < len ? hexval(line[i + 1]) : -1;
+        if (k != 8 || dlc < 9) {
+            return -EINVAL;
+        }
+        i += 2;
+    }
+    if (!tail_ok(line, i, len)) {
+        return -EINVAL;
     }
     if (ndig == 8) {
         return -ENOTSUP; /* extended (or error) frame: well-formed but not ours */

@@ -5,6 +5,12 @@
  * standard ID (8 digits = extended) and 0..8 data bytes as 2 hex digits each, uppercase on
  * output, either case on input. Every HIL run keeps every frame on the bus with this logger.
  *
+ * The reader accepts what can-utils' canplayer accepts: blanks (spaces, tabs) of any width
+ * between the fields (candump pads interface names when it logs several), candump -x's
+ * direction suffix " R" / " T", newer can-utils' "_<dlc>" after 8 data bytes (DLC 9..F), e.g.
+ *     (1700000000.123456)  vcan0  123#1122334455667788_C R
+ * CAN FD lines ("123##1...") are recognized and refused with their own code.
+ *
  * Writer: each line is formatted whole and written with one write(2), so a killed process
  * leaves every completed line and no partial one. Reader/parser: used by candecode and the
  * telemetry bridge (can2lcm); reports bad lines with their line numbers.
@@ -35,11 +41,14 @@ typedef struct hc_candump_rec {
     hc_can_frame frame;
 } hc_candump_rec;
 
-/* Parse one line (trailing '\n' / "\r\n" allowed; no other trailing text). Returns 0 with *rec
- * filled, 1 for a blank line (nothing to decode), -EINVAL for a malformed line, -ENOTSUP for a
- * well-formed frame we do not carry (extended ID, RTR, CAN FD, error frame). *rec is written
- * only on 0. A NUL byte or a line longer than len is malformed. */
+/* Parse one line (trailing '\n' / "\r\n" allowed; after the frame only blanks and " R"/" T").
+ * Returns 0 with *rec filled, 1 for a blank line (nothing to decode), -EINVAL for a malformed
+ * line, -ENOTSUP for a well-formed frame we do not carry (extended ID, RTR, error frame),
+ * -EPROTONOSUPPORT for a CAN FD frame. *rec is written only on 0. A NUL byte is malformed. */
 int hc_candump_parse(const char *line, size_t len, hc_candump_rec *rec);
+
+/* Words for the negative returns of hc_candump_parse / hc_candump_next, for messages. */
+const char *hc_candump_strerror(int rc);
 
 /* Logger: caller-owned, one per file. */
 typedef struct hc_candump_log {
@@ -64,8 +73,9 @@ typedef struct hc_candump_reader {
 } hc_candump_reader;
 
 void hc_candump_reader_init(hc_candump_reader *r, FILE *fp);
-/* Next frame: 1 = *rec filled, 0 = end of file, -EINVAL / -ENOTSUP = line r->line_no is bad
- * (the caller reports it and may go on), -EIO = read error. Blank lines are skipped. */
+/* Next frame: 1 = *rec filled, 0 = end of file, -EINVAL / -ENOTSUP / -EPROTONOSUPPORT = line
+ * r->line_no is bad (the caller reports it and may go on), -EIO = read error. Blank lines are
+ * skipped. A line longer than the buffer is malformed (read to its end, never kept). */
 int hc_candump_next(hc_candump_reader *r, hc_candump_rec *rec);
 
 #ifdef __cplusplus

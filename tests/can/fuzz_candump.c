@@ -1,6 +1,6 @@
 /* fuzz_candump.c: libFuzzer target for the candump line parser. Properties, checked with
  * abort(): no crash or out-of-bounds access (ASan/UBSan); the parser returns only 0, 1,
- * -EINVAL or -ENOTSUP; a parsed record formats back into a line that parses to the same record
+ * -EINVAL, -ENOTSUP or -EPROTONOSUPPORT (CAN FD); a parsed record formats back into a line that parses to the same record
  * (the format is canonical: uppercase hex, 10-digit seconds). */
 #include <errno.h>
 #include <stddef.h>
@@ -15,7 +15,8 @@ int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n)
     hc_candump_rec r, r2;
     char line[HC_CANDUMP_LINE_MAX];
     int res = hc_candump_parse((const char *)d, n, &r), len;
-    if (res != 0 && res != 1 && res != -EINVAL && res != -ENOTSUP) {
+    if (res != 0 && res != 1 && res != -EINVAL && res != -ENOTSUP &&
+        res != -EPROTONOSUPPORT) {
         abort();
     }
     if (res != 0) {

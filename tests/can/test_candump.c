@@ -82,7 +82,12 @@ static void test_parse_bad(void **st)
         "(1700000000.123456) vcan0 123#112",
         "(1700000000.123456) vcan0 123#11223344556677889",
         "(1700000000.123456) vcan0 123#112233445566778899", /* 9 bytes */
-        "(1700000000.123456) vcan0 123#11 ",  /* trailing text */
+        "(1700000000.123456) vcan0 123#11 X", /* trailing text */
+        "(1700000000.123456) vcan0 123#11R",  /* a direction needs its blank */
+        "(1700000000.123456) vcan0 123#11 R T",
+        "(1700000000.123456) vcan0 123#1122_9", /* _<dlc> only after 8 bytes */
+        "(1700000000.123456) vcan0 123#1122334455667788_8", /* ... and only for 9..F */
+        "(1700000000.123456) vcan0 123#1122334455667788_",
         "(1700000000.123456) vcan0 123#1G",
         "(1700000000.123456) vcan0 123",
         "(1700000000.123456) vcan0",
@@ -112,7 +117,40 @@ static void test_parse_bad(void **st)
     assert_int_equal(P("(1700000000.123456) vcan0 20000004#0000000000000000", &r), -ENOTSUP);
     assert_int_equal(P("(1700000000.123456) vcan0 123#R", &r), -ENOTSUP);
     assert_int_equal(P("(1700000000.123456) vcan0 123#R5", &r), -ENOTSUP);
-    assert_int_equal(P("(1700000000.123456) vcan0 123##311223344", &r), -ENOTSUP);
+    assert_int_equal(P("(1700000000.123456) vcan0 123##311223344", &r), -EPROTONOSUPPORT);
+    assert_non_null(strstr(hc_candump_strerror(-EPROTONOSUPPORT), "CAN FD"));
+}
+
+/* What canplayer accepts (can-utils lib.c / canplayer.c): padded interface names (candump pads
+ * them when it logs several interfaces), candump -x's " R" / " T", the "_<dlc>" suffix of newer
+ * can-utils, tabs and trailing blanks. Each line gives the same frame as the plain one. */
+static void test_parse_canplayer_variants(void **st)
+{
+    static const char *const ok[] = {
+        "(1700000000.123456)   vcan0 123#1122334455667788",
+        "(1700000000.123456) vcan0  123#1122334455667788",
+        "(1700000000.123456) vcan0 123#1122334455667788 R",
+        "(1700000000.123456) vcan0 123#1122334455667788 T\r\n",
+        "(1700000000.123456) vcan0 123#1122334455667788_C",
+        "(1700000000.123456) vcan0 123#1122334455667788_F T",
+        "(1700000000.123456)\tvcan0\t123#1122334455667788 \n",
+    };
+    hc_candump_rec r;
+    size_t i;
+    (void)st;
+    for (i = 0; i < sizeof ok / sizeof ok[0]; ++i) {
+        int got = P(ok[i], &r);
+        if (got != 0) {
+            printf("line \"%s\": expected 0, got %d\n", ok[i], got);
+        }
+        assert_int_equal(got, 0);
+        assert_string_equal(r.ifname, "vcan0");
+        assert_int_equal(r.frame.id, 0x123);
+        assert_int_equal(r.frame.len, 8);
+        assert_int_equal(r.frame.data[7], 0x88);
+        assert_int_equal(r.t_ns, 1700000000123456000ll);
+    }
+    assert_int_equal(P("(1700000000.123456) vcan0 123#R R", &r), -ENOTSUP);
 }
 
 static void test_log_and_read_back(void **st)
@@ -189,6 +227,7 @@ int main(void)
         cmocka_unit_test(test_format),
         cmocka_unit_test(test_parse_good),
         cmocka_unit_test(test_parse_bad),
+        cmocka_unit_test(test_parse_canplayer_variants),
         cmocka_unit_test(test_log_and_read_back),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
