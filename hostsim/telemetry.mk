@@ -51,31 +51,34 @@ TELEM_TOOL_SRCS := hostsim/telemetry/lcm2csv.c hostsim/telemetry/hc_telem_testpu
   hostsim/telemetry/lcm_record.c hostsim/telemetry/lcm_follow.c
 TELEM_SRCS     := $(TELEM_LIB_SRCS) $(TELEM_TOOL_SRCS)
 $(foreach f,$(TELEM_SRCS),$(eval EXTRA_CFLAGS_$(f) := $(TELEM_INC)))
+# every tool: can/linux's input, spawn and command-line helpers (can/linux/README.md)
+$(foreach f,$(TELEM_SRCS),$(eval EXTRA_CFLAGS_$(f) += -Ican/linux))
 TELEM_OBJS     := $(patsubst %.c,$(BUILD)/obj/%.o,$(TELEM_SRCS))
 $(TELEM_OBJS): | $(LCMGEN_C_HDRS)
 
-$(TELEM_LIB): $(patsubst %.c,$(BUILD)/obj/%.o,$(TELEM_LIB_SRCS)) $(LCMGEN_C_OBJS)
+# lcm_csv reads its logs through can/linux's hc_input (the object is in both archives)
+$(TELEM_LIB): $(patsubst %.c,$(BUILD)/obj/%.o,$(TELEM_LIB_SRCS)) $(LCMGEN_C_OBJS) $(BUILD)/obj/can/linux/hc_input.o
 	$(call say,AR,$@)
 	@mkdir -p $(@D)
 	$(Q)rm -f $@ && ar rcs $@ $^
 
-$(BIN)/lcm2csv: $(BUILD)/obj/hostsim/telemetry/lcm2csv.o $(TELEM_LIB)
+$(BIN)/lcm2csv: $(BUILD)/obj/hostsim/telemetry/lcm2csv.o $(TELEM_LIB) $(CANLINUX_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) $^ -o $@ $(TELEM_LDLIBS)
 
-$(BIN)/hc-telem-testpub: $(BUILD)/obj/hostsim/telemetry/hc_telem_testpub.o $(TELEM_LIB)
+$(BIN)/hc-telem-testpub: $(BUILD)/obj/hostsim/telemetry/hc_telem_testpub.o $(TELEM_LIB) $(CANLINUX_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) $^ -o $@ $(TELEM_LDLIBS) -lm
 
-$(BIN)/hc-lcm-record: $(BUILD)/obj/hostsim/telemetry/lcm_record.o
+$(BIN)/hc-lcm-record: $(BUILD)/obj/hostsim/telemetry/lcm_record.o $(CANLINUX_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) $^ -o $@ $(TELEM_LDLIBS)
 
 # hc-lcm-follow: publishes LCM logs while they are written (the live view of a HIL run in the VM)
-$(BIN)/hc-lcm-follow: $(BUILD)/obj/hostsim/telemetry/lcm_follow.o
+$(BIN)/hc-lcm-follow: $(BUILD)/obj/hostsim/telemetry/lcm_follow.o $(CANLINUX_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) $^ -o $@ $(TELEM_LDLIBS)

@@ -21,9 +21,9 @@ FUZZ_OBJ     := $(BUILD)/fuzzobj
 # toml++ header-only here (instrumented with the rest), whatever pkg-config says for hostsim.
 FUZZ_CXXFLAGS := -std=c++17 -O1 -g -fsanitize=fuzzer-no-link $(FUZZ_SAN) -Wall -Wextra -Werror -MMD -MP \
   -DTOML_HEADER_ONLY=1 -isystem /usr/include/eigen3 -I. -Icodegen/lib -Icodegen/synth -Icodegen \
-  -Ihostsim/sim $(HOSTSIM_ODE_CFLAGS)
+  -Ihostsim/sim -Ican/linux $(HOSTSIM_ODE_CFLAGS)
 FUZZ_CFLAGS := -std=gnu99 -O1 -g -fsanitize=fuzzer-no-link $(FUZZ_SAN) -Wall -Wextra -Werror -MMD -MP \
-  -Wno-unused-parameter $(TELEM_INC)
+  -Wno-unused-parameter $(TELEM_INC) -Ican/linux
 FUZZ_LDFLAGS := -fsanitize=fuzzer $(FUZZ_SAN)
 
 $(FUZZ_OBJ)/%.o: %.cpp
@@ -53,13 +53,13 @@ $(BIN)/fuzz_spec: $(call fuzz_objs,$(FUZZ_SPEC_SRCS)) $(FUZZ_SPEC_LIBS)
 	@mkdir -p $(@D)
 	$(Q)$(FUZZ_CLANGXX) $(FUZZ_LDFLAGS) $^ -o $@
 
-FUZZ_SCENARIO_SRCS := tests/hostsim/fuzz_scenario.cpp hostsim/sim/scenario.cpp
+FUZZ_SCENARIO_SRCS := tests/hostsim/fuzz_scenario.cpp hostsim/sim/scenario.cpp can/linux/hc_input.c
 $(BIN)/fuzz_scenario: $(call fuzz_objs,$(FUZZ_SCENARIO_SRCS)) $(HOSTSIM_LIB)
 	$(call say,FUZZ-LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(FUZZ_CLANGXX) $(FUZZ_LDFLAGS) $^ -o $@ $(HOSTSIM_ODE_LIBS)
 
-FUZZ_LCM_OBJS := $(call fuzz_objs,tests/telemetry/fuzz_lcm_log.c hostsim/telemetry/lcm_csv.c) \
+FUZZ_LCM_OBJS := $(call fuzz_objs,tests/telemetry/fuzz_lcm_log.c hostsim/telemetry/lcm_csv.c can/linux/hc_input.c) \
   $(patsubst $(LCMGEN_C)/%.c,$(FUZZ_OBJ)/lcm/%.o,$(LCMGEN_C_SRCS))
 $(BIN)/fuzz_lcm_log: $(FUZZ_LCM_OBJS)
 	$(call say,FUZZ-LD,$@)

@@ -4,26 +4,29 @@
  *   lcm2csv -c CHANNEL LOG    one channel to stdout
  *   lcm2csv --stats LOG       per-channel events, missing seq numbers, restarts, rate
  *
- * Exit status 0 when every event of a known channel decoded (--stats: and none is missing),
- * 1 otherwise (messages on stderr), 2 on usage errors. */
+ * Exit status 0 when the log is whole and every event of a known channel decoded (--stats: and
+ * none is missing); 1 otherwise (messages on stderr: a file that is not an LCM log, a corrupted
+ * sync word, a truncated last event, an event that does not decode); 2 on usage errors.
+ * --help, --version: can/linux/hc_cli.h. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <stdio.h>
 #include <string.h>
 #include <sys/stat.h>
 
+#include "hc_cli.h"
 #include "lcm_csv.h"
 
-static int usage(void)
-{
-    fputs("usage: lcm2csv LOG OUTDIR | lcm2csv -c CHANNEL LOG | lcm2csv --stats LOG\n"
-          "  channels: HC_TRUTH HC_CONTROLLER HC_BUS\n", stderr);
-    return 2;
-}
+static const char usage_text[] =
+    "usage: lcm2csv LOG OUTDIR | lcm2csv -c CHANNEL LOG | lcm2csv --stats LOG\n"
+    "  channels: HC_TRUTH HC_CONTROLLER HC_BUS\n";
+
+static int usage(void) { return hc_cli_usage_error("lcm2csv", usage_text, NULL); }
 
 int main(int argc, char **argv)
 {
     int rc;
+    if (hc_cli_info(argc, argv, "lcm2csv", usage_text)) return 0;
     if (argc == 3 && strcmp(argv[1], "--stats") == 0) {
         long long missing = hc_lcm_csv_stats(argv[2], stdout, stderr);
         return missing == 0 ? 0 : 1;

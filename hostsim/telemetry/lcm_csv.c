@@ -11,6 +11,7 @@
 #include <string.h>
 
 
+#include "hc_input.h"
 #include "hc_telem.h"
 
 typedef enum kind { K_I64, K_I32, K_I8, K_F64 } kind;
@@ -155,12 +156,15 @@ static void write_row(const chan_type *ct, int64_t log_utime, const unsigned cha
 
 /* The LCM log reader (the format of lcm/eventlog.c: sync word 0xEDA1DA01, then big-endian
  * int64 event number, int64 timestamp, int32 channel length, int32 data length, the channel, the
- * data; bytes before a sync word are skipped). Ours instead of lcm_eventlog_read_next_event, which
- * callocs whatever data length the file claims: the LCM log fuzzer (tests/telemetry/fuzz_lcm_log.c)
- * made it allocate 1996488705 bytes from a corrupt header. Here an event longer than
- * HC_LCM_MAX_EVENT_BYTES (no telemetry type comes near it) is reported with its byte offset and
- * ends the reading, as a channel length outside 1..999 does in LCM's reader; a truncated last
- * event (a killed run) ends it silently: the log is valid up to the last complete event. */
+ * data). Ours instead of lcm_eventlog_read_next_event, which callocs whatever data length the
+ * file claims: the LCM log fuzzer (tests/telemetry/fuzz_lcm_log.c) made it allocate 1996488705
+ * bytes from a corrupt header. Every departure from the format is an error with its byte offset:
+ *   - bytes that are not a sync word where an event must start (a file that is not an LCM log,
+ *     a corrupted sync word): reported, skipped up to the next sync word, reading goes on;
+ *   - an event header with a channel length outside 1..999 or a data length above
+ *     HC_LCM_MAX_EVENT_BYTES (no telemetry type comes near it): reported, reading stops;
+ *   - a last event cut short (a log truncated, a recorder killed mid-write): reported; every
+ *     complete event before it is still converted. */
 #define HC_LCM_MAX_EVENT_BYTES (1 << 20)
 typedef struct log_event {
     int64_t eventnum, timestamp;
@@ -178,43 +182,81 @@ static int read_be(FILE *f, int n, uint64_t *v)
     return 0;
 }
 
-/* 1: an event in ev (free ev->data); 0: end of the log; -1: corrupt (reported on err). */
-static int log_read_next(FILE *f, log_event *ev, const char *path, FILE *err)
+static int cut_short(const char *path, long at, FILE *err)
+{
+    fprintf(err, "lcm2csv: %s: byte %ld: the last event is cut short (truncated log)\n", path, at);
+    return -1;
+}
+
+/* 1: an event in ev (free ev->data); 0: end of the log; -1: corrupt, reading stops. Every
+ * error is reported on err and counted in *errors. */
+static int log_read_next(FILE *f, log_event *ev, const char *path, FILE *err, int *errors)
 {
     uint32_t magic = 0;
-    uint64_t v;
+    uint64_t v = 0;
+    long junk = 0, start = ftell(f);
     int c;
     ev->data = NULL;
-    do {
-        if ((c = fgetc(f)) == EOF) return 0;
+    for (;;) {
+        if ((c = fgetc(f)) == EOF) {
+            if (ftell(f) > start) { /* bytes that never became a sync word */
+                fprintf(err, "lcm2csv: %s: byte %ld: %ld bytes that are not an LCM event (no sync word "
+                             "0xEDA1DA01): not an LCM log, or corrupt\n", path, start, (long)(ftell(f) - start));
+                ++*errors;
+            }
+            return 0;
+        }
         magic = magic << 8 | (uint32_t)c;
-    } while (magic != 0xEDA1DA01u);
+        if (magic == 0xEDA1DA01u) break;
+        if (ftell(f) - start >= 4) junk++;
+    }
     const long at = ftell(f) - 4;
-    if (read_be(f, 8, &v)) return 0;
+    if (junk) {
+        fprintf(err, "lcm2csv: %s: byte %ld: %ld bytes that are not an LCM event before the sync word "
+                     "at byte %ld (corrupt sync word or data): skipped\n", path, start, junk, at);
+        ++*errors;
+    }
+    int bad = read_be(f, 8, &v);
     ev->eventnum = (int64_t)v;
-    if (read_be(f, 8, &v)) return 0;
+    bad = bad || read_be(f, 8, &v);
     ev->timestamp = (int64_t)v;
-    if (read_be(f, 4, &v)) return 0;
+    bad = bad || read_be(f, 4, &v);
     ev->channellen = (int32_t)(uint32_t)v;
-    if (read_be(f, 4, &v)) return 0;
+    bad = bad || read_be(f, 4, &v);
     ev->datalen = (int32_t)(uint32_t)v;
+    if (bad) return ++*errors, cut_short(path, at, err);
     if (ev->channellen <= 0 || ev->channellen >= (int32_t)sizeof ev->channel ||
         ev->datalen < 0 || ev->datalen > HC_LCM_MAX_EVENT_BYTES) {
         fprintf(err, "lcm2csv: %s: byte %ld: event header with channel length %" PRId32 " (1..999) and data "
                      "length %" PRId32 " (0..%d): not an LCM log, or corrupt; read stops here\n",
                 path, at, ev->channellen, ev->datalen, HC_LCM_MAX_EVENT_BYTES);
+        ++*errors;
         return -1;
     }
-    if (fread(ev->channel, 1, (size_t)ev->channellen, f) != (size_t)ev->channellen) return 0;
+    if (fread(ev->channel, 1, (size_t)ev->channellen, f) != (size_t)ev->channellen)
+        return ++*errors, cut_short(path, at, err);
     ev->channel[ev->channellen] = '\0';
     ev->data = malloc((size_t)ev->datalen + 1);
-    if (ev->data == NULL) return -1;
+    if (ev->data == NULL) {
+        fprintf(err, "lcm2csv: %s: out of memory\n", path);
+        return ++*errors, -1;
+    }
     if (fread(ev->data, 1, (size_t)ev->datalen, f) != (size_t)ev->datalen) {
         free(ev->data);
         ev->data = NULL;
-        return 0;
+        return ++*errors, cut_short(path, at, err);
     }
     return 1;
+}
+
+/* The log, a regular file (hc_input.h); NULL with the reason on err. */
+static FILE *open_log(const char *log_path, FILE *err, int *rc)
+{
+    FILE *log = NULL;
+    *rc = hc_input_fopen(log_path, &log);
+    if (*rc < 0)
+        fprintf(err, "lcm2csv: %s: cannot open as an LCM log: %s\n", log_path, hc_input_strerror(*rc));
+    return log;
 }
 
 int hc_lcm_csv_header(const char *channel, FILE *out)
@@ -237,12 +279,9 @@ int hc_lcm_csv_convert(const char *log_path, const char *channel, FILE *out, con
                 channel);
         return -EINVAL;
     }
-    FILE *log = fopen(log_path, "rb");
-    if (log == NULL) {
-        int e = errno ? errno : EIO;
-        fprintf(err, "lcm2csv: %s: cannot open as an LCM log: %s\n", log_path, strerror(e));
-        return -e;
-    }
+    int orc;
+    FILE *log = open_log(log_path, err, &orc);
+    if (log == NULL) return orc;
     FILE *files[NCHAN] = {NULL};
     uint64_t rows[NCHAN] = {0};
     char unknown[8][64];
@@ -258,7 +297,7 @@ int hc_lcm_csv_convert(const char *log_path, const char *channel, FILE *out, con
 
     log_event evs, *ev = &evs;
     int got;
-    while ((got = log_read_next(log, ev, log_path, err)) > 0) {
+    while ((got = log_read_next(log, ev, log_path, err, &errors)) > 0) {
         const chan_type *ct = find_channel(ev->channel);
         if (ct == NULL) {
             size_t u = 0;
@@ -303,7 +342,6 @@ int hc_lcm_csv_convert(const char *log_path, const char *channel, FILE *out, con
         rows[idx]++;
         free(ev->data);
     }
-    if (got < 0) errors++;
     fclose(log);
     for (size_t i = 0; i < NCHAN; i++) {
         if (files[i] != NULL && fclose(files[i]) != 0 && rc == 0) rc = -EIO;
@@ -316,7 +354,7 @@ int hc_lcm_csv_convert(const char *log_path, const char *channel, FILE *out, con
     if (unknown_more)
         fprintf(err, "lcm2csv: skipped %" PRIu64 " events on further unknown channels\n",
                 unknown_more);
-    if (errors) fprintf(err, "lcm2csv: %s: %d events did not decode\n", log_path, errors);
+    if (errors) fprintf(err, "lcm2csv: %s: %d errors (events that did not decode, or a log that is not whole)\n", log_path, errors);
     return rc < 0 ? rc : errors;
 }
 
@@ -329,12 +367,9 @@ static int64_t sat_add(int64_t a, uint64_t b)
 long long hc_lcm_csv_stats(const char *log_path, FILE *out, FILE *err)
 {
     if (log_path == NULL || out == NULL || err == NULL) return -EINVAL;
-    FILE *log = fopen(log_path, "rb");
-    if (log == NULL) {
-        int e = errno ? errno : EIO;
-        fprintf(err, "lcm2csv: %s: cannot open as an LCM log: %s\n", log_path, strerror(e));
-        return -e;
-    }
+    int orc, errors = 0;
+    FILE *log = open_log(log_path, err, &orc);
+    if (log == NULL) return orc;
     enum { MAXCH = 32 };
     struct {
         char name[64];
@@ -349,7 +384,7 @@ long long hc_lcm_csv_stats(const char *log_path, FILE *out, FILE *err)
         hinfcontact_bus_t bus;
     } msg;
     log_event evs, *ev = &evs;
-    while (log_read_next(log, ev, log_path, err) > 0) {
+    while (log_read_next(log, ev, log_path, err, &errors) > 0) {
         size_t i = 0;
         while (i < n && strcmp(ch[i].name, ev->channel) != 0) i++;
         if (i == n) {
@@ -400,5 +435,10 @@ long long hc_lcm_csv_stats(const char *log_path, FILE *out, FILE *err)
         }
     }
     if (other) fprintf(out, "(%" PRId64 " events on further channels not listed)\n", other);
+    if (errors) {
+        fprintf(err, "lcm2csv: %s: %d errors: the log is not whole (counts above cover what was read)\n",
+                log_path, errors);
+        return -EBADMSG;
+    }
     return missing;
 }

@@ -10,8 +10,11 @@
  *
  * Events on channels without a known type are counted and named on err, never guessed at.
  * An event that does not decode as its channel's type (another type, truncated) is an error
- * naming the log file, the event number and the channel; conversion goes on, and the call
- * returns the number of such errors so the tool exits non-zero.
+ * naming the log file, the event number and the channel; so are bytes that are not LCM events
+ * (not an LCM log, a corrupted sync word), a corrupt event header and a last event cut short
+ * (a truncated log), each with its byte offset. Conversion goes on where it can, and the call
+ * returns the number of such errors so the tool exits non-zero. The log must be a regular
+ * file (hc_input.h).
  */
 #ifndef HC_LCM_CSV_H
 #define HC_LCM_CSV_H
@@ -38,7 +41,9 @@ int hc_lcm_csv_convert(const char *log_path, const char *channel, FILE *out, con
  * starts at 0) and between consecutive events: messages the publisher counted but the logger
  * never got; restarts counts seq going backwards (another
  * publisher, or a restart). rate_hz is (events - 1) / (last - first log time). Only channels
- * of a known type have a seq (others show "-"). Returns the total missing (>= 0) or -errno. */
+ * of a known type have a seq (others show "-"). Returns the total missing (>= 0) or -errno
+ * (-EBADMSG: the log is not whole: bytes that are not events, a corrupt header, a cut-short
+ * last event; the lines printed cover what was read). */
 long long hc_lcm_csv_stats(const char *log_path, FILE *out, FILE *err);
 
 /* Writes the CSV header line of a channel's type; -EINVAL for an unknown channel. */

@@ -4,10 +4,12 @@
  * Properties, checked with abort():
  *  - nothing crashes, leaks, reads out of bounds, hits undefined behaviour (ASan/UBSan), hangs
  *    or allocates without bound (libFuzzer -rss_limit_mb / -malloc_limit_mb);
- *  - convert returns >= 0 (decode errors) and stats >= 0 (missing seq numbers): a readable file
- *    never gives -errno;
+ *  - convert returns >= 0 (decode errors, bytes that are not events, a cut-short event) and
+ *    stats >= 0 (missing seq numbers) or -EBADMSG (the log is not whole): a readable file never
+ *    gives another -errno, and an input that is not a whole log is never 0 errors from convert;
  *  - the CSV it writes has one header line and lines with the header's number of commas. */
 #define _GNU_SOURCE
+#include <errno.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -67,7 +69,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         free(buf);
     }
     long long m = hc_lcm_csv_stats(path, err, err);
-    if (m < 0) {
+    if (m < 0 && m != -EBADMSG) {
         fprintf(stderr, "fuzz_lcm_log: stats returned %lld on a readable file\n", m);
         abort();
     }

@@ -335,7 +335,8 @@ static void stats_count_missing_messages(void **state)
 
 /* A corrupt header claiming a 2 GB event (found by tests/telemetry/fuzz_lcm_log.c: LCM's own
  * reader callocs it) is an error naming its byte offset; the events before it convert, nothing
- * of that size is allocated; a truncated last event (a killed run) ends the log silently. */
+ * of that size is allocated; a truncated last event (a killed run) is an error too, after the
+ * events before it; so are bytes that are not events (not an LCM log, a corrupted sync word). */
 static void corrupt_and_truncated_logs(void **state)
 {
     (void)state;
@@ -375,14 +376,29 @@ static void corrupt_and_truncated_logs(void **state)
     assert_non_null(strstr(msg, "HC_TRUTH: 1 rows"));
     free(out);
     free(msg);
-    /* the same log cut inside its only event: no row, no error */
+    /* the same log cut inside its only event: no row, one error naming the cut */
     assert_int_equal(truncate(p, good - 3), 0);
     o = open_memstream(&out, &on);
     e = open_memstream(&msg, &mn);
-    assert_int_equal(hc_lcm_csv_convert(p, HC_TELEM_CHANNEL_TRUTH, o, NULL, e), 0);
+    assert_int_equal(hc_lcm_csv_convert(p, HC_TELEM_CHANNEL_TRUTH, o, NULL, e), 1);
     fclose(o);
     fclose(e);
     assert_null(strstr(msg, "rows"));
+    assert_non_null(strstr(msg, "byte 0: the last event is cut short (truncated log)"));
+    free(out);
+    free(msg);
+    /* text that is not an LCM log: one error, no row; --stats refuses it too */
+    f = fopen(p, "wb");
+    assert_non_null(f);
+    fputs("this is not an LCM log\n", f);
+    fclose(f);
+    o = open_memstream(&out, &on);
+    e = open_memstream(&msg, &mn);
+    assert_int_equal(hc_lcm_csv_convert(p, HC_TELEM_CHANNEL_TRUTH, o, NULL, e), 1);
+    assert_int_equal(hc_lcm_csv_stats(p, o, e), -EBADMSG);
+    fclose(o);
+    fclose(e);
+    assert_non_null(strstr(msg, "23 bytes that are not an LCM event"));
     free(out);
     free(msg);
     unlink(p);
