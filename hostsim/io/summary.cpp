@@ -3,9 +3,15 @@
 
 #include "../../codegen/lib/json_text.hpp"  // shared with hinfgen's report.json
 
+extern "C" {
+#include "hc_input.h"
+}
+
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
+#include <cerrno>
 #include <stdexcept>
 
 namespace hc::io {
@@ -29,6 +35,45 @@ void FlatJson::write(const std::string &path) const {
     std::ofstream out(path);
     out << text();
     if (!out) throw std::runtime_error(path + ": cannot write");
+}
+
+namespace {
+// JSON's number grammar: -?(0|[1-9][0-9]*)(.[0-9]+)?([eE][+-]?[0-9]+)?, and finite as a double.
+bool json_number_text(const std::string &v) {
+    size_t i = 0;
+    auto digits = [&] {
+        const size_t b = i;
+        while (i < v.size() && std::isdigit(static_cast<unsigned char>(v[i]))) ++i;
+        return i > b;
+    };
+    if (i < v.size() && v[i] == '-') ++i;
+    if (i < v.size() && v[i] == '0') ++i;
+    else if (!digits()) return false;
+    if (i < v.size() && v[i] == '.') {
+        ++i;
+        if (!digits()) return false;
+    }
+    if (i < v.size() && (v[i] == 'e' || v[i] == 'E')) {
+        ++i;
+        if (i < v.size() && (v[i] == '+' || v[i] == '-')) ++i;
+        if (!digits()) return false;
+    }
+    return i == v.size() && std::isfinite(std::strtod(v.c_str(), nullptr));
+}
+}  // namespace
+
+std::map<std::string, std::string> FlatJson::load(const std::string &path) {
+    char *text = nullptr;
+    size_t len = 0;
+    const int rc = hc_input_read(path.c_str(), kMaxSummaryBytes, &text, &len);
+    if (rc < 0) {
+        if (rc == -EFBIG) throw std::runtime_error(path + ": larger than " + std::to_string(kMaxSummaryBytes) + " bytes: not a summary");
+        throw std::runtime_error(path + ": cannot open: " + hc_input_strerror(rc));
+    }
+    const std::string t(text, len);
+    std::free(text);
+    if (t.find('\0') != std::string::npos) throw std::runtime_error(path + ": holds a NUL byte: not a summary");
+    return parse(t, path);
 }
 
 std::map<std::string, std::string> FlatJson::parse(const std::string &t, const std::string &path) {
@@ -63,13 +108,21 @@ std::map<std::string, std::string> FlatJson::parse(const std::string &t, const s
         ++i;
         ws();
         std::string v;
+        const size_t at = i;
         if (i < t.size() && t[i] == '"') {
             v = string();
         } else {
             while (i < t.size() && t[i] != ',' && t[i] != '}' && !std::isspace(static_cast<unsigned char>(t[i]))) v += t[i++];
             if (v.empty()) fail("expected a value");
+            if (v != "null" && v != "true" && v != "false" && !json_number_text(v)) {
+                i = at;
+                fail(("'" + k + "': '" + v + "' is not a JSON value (number, string, true, false, null)").c_str());
+            }
         }
-        m[k] = v;
+        if (!m.emplace(k, v).second) {
+            i = at;
+            fail(("key '" + k + "' given twice").c_str());
+        }
         ws();
         if (i < t.size() && t[i] == ',') {
             ++i;
@@ -78,6 +131,9 @@ std::map<std::string, std::string> FlatJson::parse(const std::string &t, const s
         if (i < t.size() && t[i] == '}') break;
         fail("expected ',' or '}'");
     }
+    ++i;
+    ws();
+    if (i < t.size()) fail("text after the closing '}'");
     return m;
 }
 

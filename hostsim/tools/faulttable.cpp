@@ -13,6 +13,7 @@
 // first carries FAULT (0: the answer to the faulty step itself); for kill_controller, to the
 // plant's zero-torque watchdog; for kill_plant, the firmware's missed steps when it latched.
 #include <cerrno>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -31,19 +32,43 @@ extern "C" {
 #include "scenario.hpp"
 #include "summary.hpp"
 
+extern "C" {
+#include "hc_cli.h"
+#include "hc_input.h"
+}
+#include <sys/stat.h>
+
 namespace {
 
 using Kv = std::map<std::string, std::string>;
 
+// A run's file, read once: a regular file of at most 256 MiB (a 3.7 s run's bus.log is about
+// 1 MB); "" when it does not exist and is not required (a run that never wrote it).
 std::string read_text(const std::string &path, bool required) {
-    std::ifstream in(path);
-    if (!in) {
-        if (required) throw std::runtime_error(path + ": cannot open");
-        return "";
-    }
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    char *text = nullptr;
+    size_t len = 0;
+    const int rc = hc_input_read(path.c_str(), size_t{256} << 20, &text, &len);
+    if (rc == -ENOENT && !required) return "";
+    if (rc < 0) throw std::runtime_error(path + ": cannot read: " + hc_input_strerror(rc));
+    std::string s(text, len);
+    std::free(text);
+    return s;
+}
+
+const char usage_text[] = "usage: faulttable [--check] [--json OUT.json] [--miss-ms MS] [--fault-wait-s S] ROOT CASE.toml...\n";
+
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// A number in [lo, hi] for option flag, or a usage error.
+double option_num(const char *flag, const char *v, double lo, double hi) {
+    char *end = nullptr;
+    const double d = std::strtod(v, &end);
+    if (end == v || *end || !std::isfinite(d) || d < lo || d > hi)
+        throw UsageError(std::string(flag) + ": expected a number in [" + std::to_string(lo) + ", " +
+                         std::to_string(hi) + "], got '" + v + "'");
+    return d;
 }
 
 double num(const Kv &s, const std::string &k, double def = NAN) {
@@ -250,8 +275,8 @@ Row build(const std::string &root, const std::string &case_file) {
         if (f.kind == "recover") r.recover = true;
         else if (r.primary.empty()) r.primary = f.kind;
     }
-    const std::string sj = read_text(dir + "/summary.json", false);
-    if (!sj.empty()) r.sum = hc::io::FlatJson::parse(sj, dir + "/summary.json");
+    struct stat sst;
+    if (stat((dir + "/summary.json").c_str(), &sst) == 0) r.sum = hc::io::FlatJson::load(dir + "/summary.json");
     r.fw = read_fw(dir + "/controller.log");
     r.bus = read_bus(dir + "/bus.log");
     const std::string rc = read_text(dir + "/hostsim.rc", false);
@@ -439,6 +464,7 @@ void check_row(const Row &r) {
 }  // namespace
 
 int main(int argc, char **argv) {
+    if (hc_cli_info(argc, argv, "faulttable", usage_text)) return 0;
     try {
         bool do_check = false;
         std::string json, root;
@@ -447,18 +473,13 @@ int main(int argc, char **argv) {
             const std::string a = argv[i];
             if (a == "--check") do_check = true;
             else if (a == "--json" && i + 1 < argc) json = argv[++i];
-            else if (a == "--miss-ms" && i + 1 < argc) g_miss_ms = std::atof(argv[++i]);
-            else if (a == "--fault-wait-s" && i + 1 < argc) g_fault_wait_s = std::atof(argv[++i]);
-            else if (a == "-h" || a == "--help") {
-                std::puts("usage: faulttable [--check] [--json OUT.json] ROOT CASE.toml...");
-                return 0;
-            } else if (root.empty()) root = a;
+            else if (a == "--miss-ms" && i + 1 < argc) g_miss_ms = option_num("--miss-ms", argv[++i], 0.001, 1e6);
+            else if (a == "--fault-wait-s" && i + 1 < argc) g_fault_wait_s = option_num("--fault-wait-s", argv[++i], 0, 60);
+            else if (!a.empty() && a[0] == '-') throw UsageError("unknown or incomplete option '" + a + "'");
+            else if (root.empty()) root = a;
             else cases.push_back(a);
         }
-        if (root.empty() || cases.empty()) {
-            std::fputs("usage: faulttable [--check] [--json OUT.json] ROOT CASE.toml...\n", stderr);
-            return 2;
-        }
+        if (root.empty() || cases.empty()) throw UsageError("give ROOT and at least one CASE.toml");
         g_base_fz = read_fz(root + "/fault_base/timeseries.csv");
         std::vector<Row> rows;
         for (const auto &c : cases) rows.push_back(build(root, c));
@@ -493,6 +514,8 @@ int main(int argc, char **argv) {
             return checks_failed ? 1 : 0;
         }
         return 0;
+    } catch (const UsageError &e) {
+        return hc_cli_usage_error("faulttable", usage_text, e.what());
     } catch (const std::exception &e) {
         std::fprintf(stderr, "faulttable: error: %s\n", e.what());
         return 1;

@@ -9,6 +9,9 @@
 //                                     in every run no deadline miss, lost frame or CRC error
 //                                     (and, in hilsim's summaries, no refused command and no
 //                                     latched controller fault).
+// Exit status: 0, 1 when a check fails or a summary cannot be read (not a regular file, over
+// 1 MiB, not the flat JSON hostsim writes, a key twice, a value that is not JSON such as -inf),
+// 2 on usage errors; --help, --version (can/linux/hc_cli.h).
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -21,17 +24,24 @@
 
 #include "summary.hpp"
 
+extern "C" {
+#include "hc_cli.h"
+}
+
 namespace {
 
 using Summary = std::map<std::string, std::string>;
 
-Summary load(const std::string &path) {
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error(path + ": cannot open");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return hc::io::FlatJson::parse(ss.str(), path);
-}
+const char usage_text[] =
+    "usage: hiltable SUMMARY.json...          side-by-side table of runs\n"
+    "       hiltable --check SUMMARY.json...  the acceptance checks; exit 1 if any fails\n"
+    "       hiltable --get KEY SUMMARY.json   print one value\n";
+
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+Summary load(const std::string &path) { return hc::io::FlatJson::load(path); }
 
 double num(const Summary &s, const std::string &k, const std::string &path) {
     auto it = s.find(k);
@@ -144,9 +154,10 @@ int check(const std::vector<std::string> &files) {
 }  // namespace
 
 int main(int argc, char **argv) {
+    if (hc_cli_info(argc, argv, "hiltable", usage_text)) return 0;
     try {
         if (argc >= 2 && !std::strcmp(argv[1], "--get")) {
-            if (argc != 4) throw std::runtime_error("usage: hiltable --get KEY SUMMARY.json");
+            if (argc != 4) throw UsageError("--get takes KEY and one SUMMARY.json");
             const Summary s = load(argv[3]);
             auto it = s.find(argv[2]);
             if (it == s.end()) throw std::runtime_error(std::string(argv[3]) + ": no key '" + argv[2] + "'");
@@ -155,10 +166,14 @@ int main(int argc, char **argv) {
         }
         const bool chk = argc >= 2 && !std::strcmp(argv[1], "--check");
         std::vector<std::string> files(argv + (chk ? 2 : 1), argv + argc);
-        if (files.empty()) throw std::runtime_error("usage: hiltable [--check] SUMMARY.json... | --get KEY SUMMARY.json");
+        if (files.empty()) throw UsageError("no SUMMARY.json given");
+        for (const auto &f : files)
+            if (!f.empty() && f[0] == '-') throw UsageError("unknown option '" + f + "'");
         return chk ? check(files) : table(files);
+    } catch (const UsageError &e) {
+        return hc_cli_usage_error("hiltable", usage_text, e.what());
     } catch (const std::exception &e) {
         std::fprintf(stderr, "hiltable: error: %s\n", e.what());
-        return 2;
+        return 1;
     }
 }
