@@ -4,7 +4,7 @@
 //
 //   hostsim --scenario hostsim/scenarios/paper_contact.toml --if vcan0 --lockstep --out DIR
 //           [--design NAME] [--sampled-dc build/gen/NAME/sampled_dc.toml] [--realtime]
-#include <CLI/CLI.hpp>
+#include "hc_cli11.hpp"
 
 #include <cerrno>
 #include <chrono>
@@ -155,6 +155,15 @@ void add_fault_figures(hc::io::FlatJson &j, const hc::sim::Scenario &sc, const h
 int run(const Args &a) {
     const hc::sim::Scenario sc = hc::sim::load_scenario(a.scenario);
     const std::string design = a.design.empty() ? sc.design : a.design;
+    // The design's sampled DC data: its ts_s must be the scenario's control step (checked before
+    // the run), and its sensitivities give the eq 8 prediction after it.
+    std::string dc_path = a.sampled_dc.empty() ? "build/gen/" + design + "/sampled_dc.toml" : a.sampled_dc;
+    std::unique_ptr<hc::sim::SampledDc> dc;
+    struct stat dst;
+    if (!a.sampled_dc.empty() || stat(dc_path.c_str(), &dst) == 0) {
+        dc = std::make_unique<hc::sim::SampledDc>(hc::sim::load_sampled_dc(dc_path));
+        hc::sim::check_design_step(sc, dc->ts_s, design);
+    }
     if (mkdir(a.out.c_str(), 0777) != 0 && errno != EEXIST)
         throw std::runtime_error(a.out + ": cannot create output folder: " + std::strerror(errno));
 
@@ -288,18 +297,17 @@ int run(const Args &a) {
         return tl.at(std::lround(sc.figures.hold_end_s / sc.control_step_s) - 1);
     }();
     double predicted = NAN, predicted_true_xo = NAN;
-    std::string dc_path = a.sampled_dc.empty() ? "build/gen/" + design + "/sampled_dc.toml" : a.sampled_dc;
-    struct stat st;
-    if (stat(dc_path.c_str(), &st) == 0) {
-        const hc::sim::SampledDc dc = hc::sim::load_sampled_dc(dc_path);
+    if (dc) {
         // Eq 8 in the controller's coordinates: it sees the surface where the quantized joint
         // angles put it (x_o + offset); the same with the true x_o is reported beside it.
-        predicted = hc::sim::predict_force_ss_error_z(dc, hold, res.contact_tip_z_m + f.seen_offset_z_m);
-        predicted_true_xo = hc::sim::predict_force_ss_error_z(dc, hold, res.contact_tip_z_m);
+        predicted = hc::sim::predict_force_ss_error_z(*dc, hold, res.contact_tip_z_m + f.seen_offset_z_m);
+        predicted_true_xo = hc::sim::predict_force_ss_error_z(*dc, hold, res.contact_tip_z_m);
     } else {
-        std::fprintf(stderr, "hostsim: %s not found: no eq 8 prediction (run `make gen`)\n", dc_path.c_str());
+        std::fprintf(stderr, "hostsim: %s not found: no eq 8 prediction and no check of the design's "
+                             "control step (run `make gen`)\n", dc_path.c_str());
         dc_path.clear();
     }
+    const long bad_k = hc::sim::first_non_finite_step(rec);
     const hc_can_e2e_counts *tq = hc_can_e2e_counts_of(&port.e2e(), HC_CAN_ID_TORQUE);
     uint64_t lost = 0, crc = 0;
     for (size_t i = 0; i < HC_CAN_N_MESSAGES; ++i) {
@@ -370,6 +378,7 @@ int run(const Args &a) {
     timing("period_err_us", res.period_err_ns);
     timing("wake_late_us", res.wake_late_ns);
     timing("roundtrip_us", res.roundtrip_ns);
+    j.num("first_non_finite_step", bad_k >= 0 ? static_cast<double>(bad_k) : NAN);
     if (!sc.faults.empty()) add_fault_figures(j, sc, injector, port, rec);
     j.write(a.out + "/summary.json");
 
@@ -383,6 +392,11 @@ int run(const Args &a) {
                 static_cast<unsigned long long>(lost), static_cast<unsigned long long>(crc),
                 res.deadline_misses, wall_s);
     if (!timing_line.empty()) std::printf("hostsim timing (%s): %s\n", a.mode.c_str(), timing_line.c_str());
+    if (bad_k >= 0) {
+        std::fprintf(stderr, "hostsim: the run diverged: non-finite state, force or torque at step %ld (t = %g s)\n",
+                     bad_k, static_cast<double>(bad_k) * sc.control_step_s);
+        return 1;
+    }
     if (res.aborted || !figures_error.empty()) {
         std::fprintf(stderr, "hostsim: run incomplete%s%s\n", figures_error.empty() ? "" : ": ", figures_error.c_str());
         return 1;
@@ -410,13 +424,13 @@ int main(int argc, char **argv) {
         ->check(CLI::NonNegativeNumber);
     app.add_option("--controller-label", a.controller, "what answers on the bus (recorded in summary.json)");
     app.add_option("--bus-log", a.bus_log, "write every frame on the bus to this candump log");
-    app.add_option("--lcm", a.lcm_url, "publish truth, controller and bus telemetry to this LCM URL");
+    app.add_option("--lcm-url", a.lcm_url, "publish truth, controller and bus telemetry to this LCM URL");
     app.add_flag("--progress", a.progress, "print progress on stderr");
     app.add_option("--max-misses", a.max_misses, "lockstep: end the run after this many consecutive unanswered steps (0: never)")->capture_default_str();
     app.add_option("--fault-wait-s", a.fault_wait_s, "lockstep: wait for a step the fault injector made unanswerable")->capture_default_str();
     app.add_option("--controller-pid", a.controller_pid, "the controller's process, for kill_controller faults");
     app.add_option("--key-file", a.key_file, "operator-command key (16 raw bytes, HC_KEY_FILE; make creates build/keys/hc_cmac.key): every command is signed with it")->required();
-    CLI11_PARSE(app, argc, argv);
+    if (const int rc = hc::cli::parse(app, "hostsim", argc, argv); rc >= 0) return rc;
     if (rt->count()) a.mode = "realtime";
     try {
         return run(a);

@@ -3,7 +3,12 @@
 
 #include "../../codegen/lib/toml_checked.hpp"  // toml++ with its internal checks as exceptions
 
+extern "C" {
+#include "hc_input.h"
+}
+
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -30,8 +35,14 @@ void read_2x2(const toml::table &t, const std::string &key, const std::string &p
 
 SampledDc load_sampled_dc(const std::string &path) {
     toml::table t;
+    char *text = nullptr;
+    size_t len = 0;
+    const int rc = hc_input_read(path.c_str(), 1u << 16, &text, &len);  // it is about 1 KiB
+    if (rc < 0) throw std::runtime_error(path + ": cannot read: " + hc_input_strerror(rc));
+    const std::string body(text, len);
+    std::free(text);
     try {
-        t = toml::parse_file(path);
+        t = toml::parse(body, path);
     } catch (const toml::parse_error &e) {
         std::ostringstream os;
         os << path << ":" << e.source().begin.line << ": " << e.description();
@@ -43,7 +54,30 @@ SampledDc load_sampled_dc(const std::string &path) {
     dc.source = path;
     read_2x2(t, "sff", path, dc.sff);
     read_2x2(t, "sfx", path, dc.sfx);
+    const std::optional<double> ts = t["ts_s"].value<double>();
+    if (!ts || !(*ts > 0.0) || !std::isfinite(*ts)) throw std::runtime_error(path + ": 'ts_s' missing or not a positive number");
+    dc.ts_s = *ts;
     return dc;
+}
+
+void check_design_step(const Scenario &sc, double design_ts_s, const std::string &design) {
+    if (std::fabs(sc.control_step_s - design_ts_s) <= 1e-4 * design_ts_s) return;
+    std::ostringstream os;
+    os << sc.source_path << ": [sim] control_step_s = " << sc.control_step_s << " s, but design '" << design
+       << "' was designed for ts_s = " << design_ts_s << " s: a controller run at another step than its "
+       << "design's is another loop (use a scenario with control_step_s = " << design_ts_s << ")";
+    throw std::runtime_error(os.str());
+}
+
+long first_non_finite_step(const std::vector<StepRecord> &rec) {
+    for (const StepRecord &r : rec) {
+        const double v[] = {r.truth.q_rad[0], r.truth.q_rad[1], r.truth.qd_rad_s[0], r.truth.qd_rad_s[1],
+                            r.truth.tip_m[0], r.truth.tip_m[1], r.truth.f_n[0], r.truth.f_n[1],
+                            r.sensed.f_n[0], r.sensed.f_n[1], r.tau_applied_nm[0], r.tau_applied_nm[1]};
+        for (double x : v)
+            if (!std::isfinite(x)) return r.k;
+    }
+    return -1;
 }
 
 double predict_force_ss_error_z(const SampledDc &dc, const Targets &hold, double x_o_z) {

@@ -14,9 +14,18 @@ namespace hc::sim {
 struct SampledDc {
     double sff[2][2] = {{0, 0}, {0, 0}};
     double sfx[2][2] = {{0, 0}, {0, 0}};  // N/m
+    double ts_s = 0.0;                     // the design's control step
     std::string source;
 };
+// Reads build/gen/<design>/sampled_dc.toml (a regular file of at most 64 KiB).
 SampledDc load_sampled_dc(const std::string &path);
+
+// Throws (naming the scenario file, both steps and the design) unless the scenario's
+// control_step_s is the design's ts_s (relative 1e-4, hc_ctrl_init's tolerance).
+void check_design_step(const Scenario &sc, double design_ts_s, const std::string &design);
+
+// The step k of the first record with a non-finite state, force or torque; -1 when none.
+long first_non_finite_step(const std::vector<StepRecord> &rec);
 
 // Eq 8 at DC, z row: f_e,z = S_fx(1)_z. (x_d - x_o) + S_ff(1)_z. (f_d - f_o), f_e = f_d - f_s,
 // with f_o = 0, x_o,z the tip height at first contact (surface + tool radius) and no

@@ -6,10 +6,14 @@
 
 #include "../../codegen/lib/toml_precheck.hpp"  // shared with the spec reader
 
+extern "C" {
+#include "hc_input.h"
+}
+
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
-#include <filesystem>
-#include <fstream>
+#include <cstdlib>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -66,13 +70,19 @@ double req_num(const Ctx &c, const toml::table &t, const std::string &key, const
     return get_num(c, t, key, 0.0, lo, hi, lo_open);
 }
 
-Vec2 get_vec2(const Ctx &c, const toml::table &t, const std::string &key, Vec2 def) {
+Vec2 get_vec2(const Ctx &c, const toml::table &t, const std::string &key, Vec2 def, double lo, double hi) {
     const toml::node *n = t.get(key);
     if (!n) return def;
     const toml::array *a = n->as_array();
     if (!a || a->size() != 2) c.fail(n->source(), "'" + key + "' must be an array of 2 numbers");
     Vec2 v{num(c, *a->get(0), key), num(c, *a->get(1), key)};
     if (!std::isfinite(v[0]) || !std::isfinite(v[1])) c.fail(n->source(), "'" + key + "' must be finite");
+    for (double x : v)
+        if (x < lo || x > hi) {
+            std::ostringstream os;
+            os << "'" << key << "' entry " << x << " is out of range [" << lo << ", " << hi << "]";
+            c.fail(n->source(), os.str());
+        }
     return v;
 }
 
@@ -121,15 +131,18 @@ toml::table parse_table(const std::string &text, const std::string &path) {
 }
 
 std::string read_text(const std::string &path) {
-    // Regular files only: `base = "/dev/zero"` (or a FIFO, a folder) would read forever or block.
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw std::runtime_error(path + ": cannot open scenario file (not a regular file)");
-    std::ifstream in(path);
-    if (!in) throw std::runtime_error(path + ": cannot open scenario file");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    return ss.str();
+    // Regular files only, read once, at most kMaxScenarioBytes: `base = "/dev/zero"` (or a FIFO,
+    // a folder) would read forever or block (can/linux/hc_input.h).
+    char *text = nullptr;
+    size_t len = 0;
+    const int rc = hc_input_read(path.c_str(), kMaxScenarioBytes, &text, &len);
+    if (rc == -EFBIG)
+        throw std::runtime_error(path + ": cannot open scenario file (larger than " +
+                                 std::to_string(kMaxScenarioBytes) + " bytes)");
+    if (rc < 0) throw std::runtime_error(path + ": cannot open scenario file (" + hc_input_strerror(rc) + ")");
+    std::string s(text, len);
+    std::free(text);
+    return s;
 }
 
 toml::table resolve(const std::string &text, const std::string &path, int depth) {
@@ -159,6 +172,8 @@ void parse_faults(const Ctx &c, const toml::table &t, Scenario &s) {
     if (!fn) return;
     const toml::array *arr = fn->as_array();
     if (!arr || !arr->is_array_of_tables()) c.fail(fn->source(), "'fault' must be an array of tables [[fault]]");
+    if (arr->size() > kMaxFaults)
+        c.fail(fn->source(), "[[fault]]: " + std::to_string(arr->size()) + " entries; at most " + std::to_string(kMaxFaults));
     for (const toml::node &n : *arr) {
         const toml::table &e = *n.as_table();
         check_keys(c, e, "[[fault]]", {"kind", "t_s", "duration_s", "count", "probability", "steps",
@@ -229,14 +244,21 @@ Scenario parse_scenario(const std::string &text, const std::string &path) {
     if (const toml::table *sim = sub(c, t, "sim")) {
         check_keys(c, *sim, "[sim]", {"control_step_s", "physics_step_s"});
         s.control_step_s = get_num(c, *sim, "control_step_s", s.control_step_s, 0.0, 0.1, true);
-        s.physics_step_s = get_num(c, *sim, "physics_step_s", s.physics_step_s, 0.0, 1e-3, true);
+        s.physics_step_s = get_num(c, *sim, "physics_step_s", s.physics_step_s, kMinPhysicsStepS, 1e-3);
     }
     const double ratio = s.control_step_s / s.physics_step_s;
     if (std::fabs(ratio - std::round(ratio)) > 1e-9 * ratio)
         c.fail("[sim] control_step_s must be a whole multiple of physics_step_s");
+    // The work a scenario may ask for: physics substeps in all (ODE world steps).
+    if (s.duration_s / s.physics_step_s > kMaxPhysicsSubsteps) {
+        std::ostringstream os;
+        os << "duration_s / [sim] physics_step_s = " << s.duration_s / s.physics_step_s
+           << " physics steps; at most " << kMaxPhysicsSubsteps << " (a shorter run or a coarser step)";
+        c.fail(os.str());
+    }
     if (const toml::table *arm = sub(c, t, "arm")) {
         check_keys(c, *arm, "[arm]", {"start_m"});
-        s.start_tip_m = get_vec2(c, *arm, "start_m", s.start_tip_m);
+        s.start_tip_m = get_vec2(c, *arm, "start_m", s.start_tip_m, -INFINITY, INFINITY);
     }
     if (const toml::table *tool = sub(c, t, "tool")) {
         check_keys(c, *tool, "[tool]", {"radius_m"});
@@ -258,7 +280,7 @@ Scenario parse_scenario(const std::string &text, const std::string &path) {
         m.q_noise_rad = get_num(c, *sen, "q_noise_rad", 0.0, 0.0, 0.1);
         m.qd_noise_rad_s = get_num(c, *sen, "qd_noise_rad_s", 0.0, 0.0, 10.0);
         m.f_noise_n = get_num(c, *sen, "f_noise_n", 0.0, 0.0, 100.0);
-        m.f_bias_n = get_vec2(c, *sen, "f_bias_n", m.f_bias_n);
+        m.f_bias_n = get_vec2(c, *sen, "f_bias_n", m.f_bias_n, -300.0, 300.0);
         m.f_lowpass_hz = get_num(c, *sen, "f_lowpass_hz", 0.0, 0.0, 0.5 / s.control_step_s);
         m.seed = static_cast<unsigned>(get_num(c, *sen, "seed", 1.0, 0.0, 4294967295.0));
     }
@@ -267,6 +289,9 @@ Scenario parse_scenario(const std::string &text, const std::string &path) {
     if (!sp) c.fail("missing [[setpoint]] entries (the timeline)");
     const toml::array *arr = sp->as_array();
     if (!arr || !arr->is_array_of_tables()) c.fail(sp->source(), "'setpoint' must be an array of tables [[setpoint]]");
+    if (arr->size() > kMaxSetpoints)
+        c.fail(sp->source(), "[[setpoint]]: " + std::to_string(arr->size()) + " entries; at most " +
+                                 std::to_string(kMaxSetpoints));
     for (const toml::node &n : *arr) {
         const toml::table &e = *n.as_table();
         check_keys(c, e, "[[setpoint]]", {"t_s", "x_m", "z_m", "fx_n", "fz_n", "ramp_s", "on_contact_n"});
@@ -288,8 +313,8 @@ Scenario parse_scenario(const std::string &text, const std::string &path) {
     const toml::table *fig = sub(c, t, "figures");
     if (!fig) c.fail("missing table [figures] (time windows of the summary figures)");
     check_keys(c, *fig, "[figures]", {"hold_s", "slide_s", "contact_end_s", "ss_fraction"});
-    const Vec2 hold = get_vec2(c, *fig, "hold_s", {0.0, 0.0});
-    const Vec2 slide = get_vec2(c, *fig, "slide_s", {0.0, 0.0});
+    const Vec2 hold = get_vec2(c, *fig, "hold_s", {0.0, 0.0}, 0.0, INFINITY);
+    const Vec2 slide = get_vec2(c, *fig, "slide_s", {0.0, 0.0}, 0.0, INFINITY);
     if (!(hold[0] < hold[1]) || hold[1] > s.duration_s) c.fail(fig->source(), "[figures] hold_s must be [begin, end] within the run");
     if (!(slide[0] < slide[1]) || slide[1] > s.duration_s) c.fail(fig->source(), "[figures] slide_s must be [begin, end] within the run");
     s.figures.hold_begin_s = hold[0];

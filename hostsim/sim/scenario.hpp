@@ -81,6 +81,14 @@ struct Scenario {
     std::vector<FaultSpec> faults;       // [[fault]], in file order
 };
 
+// Bounds on what a scenario may ask for (hostsim/README.md, "Scenarios"); beyond them the reader
+// refuses the file, naming the bound.
+constexpr size_t kMaxScenarioBytes = 1u << 20;    // one file (each `base` too)
+constexpr double kMinPhysicsStepS = 1e-6;         // [sim] physics_step_s
+constexpr double kMaxPhysicsSubsteps = 4e7;       // duration_s / physics_step_s
+constexpr size_t kMaxSetpoints = 1000;            // [[setpoint]] entries
+constexpr size_t kMaxFaults = 64;                 // [[fault]] entries
+
 // Reads a scenario file. A scenario may name `base = "other.toml"` (relative to its own folder);
 // its tables are read first and this file's keys override them key by key.
 Scenario load_scenario(const std::string &path);

@@ -10,11 +10,14 @@
 //
 //   hilsim --scenario FILE --design NAME [--sampled-dc FILE] [--out DIR]
 //     prints one line of figures; with --out writes DIR/summary.json (hiltable reads it)
+// Refused (exit 1, before the run): a scenario whose control_step_s is not the design's ts_s.
+// A run whose state, force or torque becomes non-finite exits 1 after writing what it has.
+// Usage errors exit 2; --help, --version (can/tools/hc_cli11.hpp).
 //
 // Measured against the VM HIL (the same scenario and design): paper_contact, lee_yae_example:
 // settling 0.370 s vs 0.372 s, overshoot 6.2 % vs 6.1 %; the old lee_yae_high_dc: 97.4 % vs 97.3 %,
 // 1.051 s vs 1.059 s (the in-process loop skips the VM's start-up; the step loop is the same).
-#include <CLI/CLI.hpp>
+#include "hc_cli11.hpp"
 
 #include <cerrno>
 #include <chrono>
@@ -147,7 +150,7 @@ int main(int argc, char **argv) {
     app.add_option("--design", design, "design name (one fw-linux links)")->required();
     app.add_option("--sampled-dc", dc_path, "sampled_dc.toml of the design (default build/gen/<design>/)");
     app.add_option("--out", out, "write OUT/summary.json");
-    CLI11_PARSE(app, argc, argv);
+    if (const int rc = hc::cli::parse(app, "hilsim", argc, argv); rc >= 0) return rc;
     try {
         const auto t0 = std::chrono::steady_clock::now();
         const Scenario sc = load_scenario(scen);
@@ -158,9 +161,11 @@ int main(int argc, char **argv) {
             if (design == hc_design_registry[i].name) d = hc_design_registry[i].design;
         }
         if (!d) throw std::runtime_error("hilsim: no design '" + design + "' linked (have: " + names + ")");
+        check_design_step(sc, d->ts_s, design);
         InProcessFirmware port(d);
         std::vector<StepRecord> rec;
         const LoopResult res = run_plant(sc, port, LoopOptions{}, [&](const StepRecord &r) { rec.push_back(r); });
+        const long bad_k = first_non_finite_step(rec);
         const Figures f = compute_figures(sc, rec);
         const Timeline tl(sc.setpoints, sc.control_step_s, sc.start_tip_m);
         const Targets hold = tl.at(std::lround(sc.figures.hold_end_s / sc.control_step_s) - 1);
@@ -206,7 +211,13 @@ int main(int argc, char **argv) {
             j.num("controller_fault", port.fault());
             j.num("steps", static_cast<double>(res.steps));
             j.num("wall_time_s", wall_s);
+            j.num("first_non_finite_step", bad_k >= 0 ? static_cast<double>(bad_k) : NAN);
             j.write(out + "/summary.json");
+        }
+        if (bad_k >= 0) {
+            std::fprintf(stderr, "hilsim: the run diverged: non-finite state, force or torque at step %ld (t = %g s)\n",
+                         bad_k, static_cast<double>(bad_k) * sc.control_step_s);
+            return 1;
         }
     } catch (const std::exception &e) {
         std::fprintf(stderr, "%s\n", e.what());

@@ -34,7 +34,7 @@ TEST(ScenarioInput, BaseThatIsAFolderIsRejected) {
 }
 
 TEST(ScenarioInput, MissingBaseNamesIt) {
-    EXPECT_EQ(error_of("base = \"no_such.toml\"\n"), "tests/hostsim/no_such.toml: cannot open scenario file (not a regular file)");
+    EXPECT_EQ(error_of("base = \"no_such.toml\"\n"), "tests/hostsim/no_such.toml: cannot open scenario file (No such file or directory)");
 }
 
 // Found by the fuzzer: toml++ 3.3 aborts on a NUL after '[' and reaches __builtin_unreachable for
