@@ -1,5 +1,8 @@
 // canbudget: bus budget of the message table on classic CAN with 11-bit IDs.
 // Usage: canbudget [--rate HZ] [--bitrate BIT_S] [--target PERCENT]
+// Ranges (usage errors, exit 2, outside them): --rate 1..100000 Hz (a control loop), --bitrate
+// 10000..1000000 bit/s (classic CAN, ISO 11898-1: 1 Mbit/s at most), --target (0, 100] %.
+// Exit 0 when the control cycle meets the target, 1 when it does not.
 //
 // Worst-case length of a standard data frame with n data bytes (Davis, Burns, Bril, Lukkien,
 // "Controller Area Network (CAN) schedulability analysis: Refuted, revisited and revised",
@@ -17,39 +20,55 @@
 #include <string>
 
 #include "hc_can_table.h"
+#include "hc_cli.h"
 
 static unsigned frame_bits(unsigned n)
 {
     return 8u * n + 47u + (34u + 8u * n - 1u) / 4u;
 }
 
-static double parse_pos(const char *flag, const char *v)
+static const char usage_text[] =
+    "usage: canbudget [--rate HZ] [--bitrate BIT_S] [--target PERCENT]\n"
+    "  --rate 1..100000 Hz, --bitrate 10000..1000000 bit/s (classic CAN), --target (0, 100] %\n";
+
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+// A number in [lo, hi] (lo excluded when lo_open), or a usage error naming the flag and range.
+static double parse_in(const char *flag, const char *v, double lo, double hi, bool lo_open,
+                       const char *what)
 {
     char *end = nullptr;
     double d = std::strtod(v, &end);
-    if (!end || *end || !(d > 0) || !std::isfinite(d)) {
-        throw std::runtime_error(std::string(flag) + ": expected a positive number, got '" + v +
-                                 "'");
+    if (end == v || *end || !std::isfinite(d) || d < lo || d > hi || (lo_open && d == lo)) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%s%g, %g]", lo_open ? "(" : "[", lo, hi);
+        throw UsageError(std::string(flag) + ": expected " + what + " in " + b + ", got '" + v + "'");
     }
     return d;
 }
 
 int main(int argc, char **argv)
 {
+    if (hc_cli_info(argc, argv, "canbudget", usage_text)) {
+        return 0;
+    }
     try {
         double rate = 1000, bitrate = 1e6, target = 40;
         for (int i = 1; i < argc; ++i) {
             std::string a = argv[i];
-            if ((a == "--rate" || a == "--bitrate" || a == "--target") && i + 1 < argc) {
-                double v = parse_pos(argv[i], argv[i + 1]);
-                ++i;
-                (a == "--rate" ? rate : a == "--bitrate" ? bitrate : target) = v;
-            } else if (a == "-h" || a == "--help") {
-                std::cout << "usage: canbudget [--rate HZ] [--bitrate BIT_S] [--target PERCENT]\n";
-                return 0;
+            if (a == "--rate" && i + 1 < argc) {
+                rate = parse_in(argv[i], argv[i + 1], 1, 1e5, false, "a loop rate [Hz]");
+            } else if (a == "--bitrate" && i + 1 < argc) {
+                bitrate = parse_in(argv[i], argv[i + 1], 1e4, 1e6, false,
+                                   "a classic CAN bitrate [bit/s]");
+            } else if (a == "--target" && i + 1 < argc) {
+                target = parse_in(argv[i], argv[i + 1], 0, 100, true, "a bus load [%]");
             } else {
-                throw std::runtime_error("unknown argument '" + a + "'");
+                throw UsageError("unknown or incomplete argument '" + a + "'");
             }
+            ++i;
         }
         std::printf("Classic CAN, 11-bit IDs, %.0f bit/s, control loop %.0f Hz.\n", bitrate, rate);
         std::printf("Worst-case bits per frame = 8n + 47 + floor((34 + 8n - 1)/4), with bit "
@@ -94,7 +113,9 @@ int main(int argc, char **argv)
                     "target.\n",
                     std::floor(bitrate / cycle_bits), std::floor((bitrate - slow_bps) / cycle_bits),
                     std::floor(target / 100.0 * bitrate / cycle_bits), target);
-        return cycle_load <= target ? 0 : 2;
+        return cycle_load <= target ? 0 : 1;
+    } catch (const UsageError &e) {
+        return hc_cli_usage_error("canbudget", usage_text, e.what());
     } catch (const std::exception &e) {
         std::cerr << "canbudget: " << e.what() << "\n";
         return 1;

@@ -7,19 +7,23 @@
 #include <string>
 
 #include "dbc_writer.hpp"
+#include "hc_cli.h"
+
+static const char usage_text[] = "usage: candbc [-o FILE]   write the bus DBC (stdout by default)\n";
 
 int main(int argc, char **argv)
 {
+    if (hc_cli_info(argc, argv, "candbc", usage_text)) {
+        return 0;
+    }
     try {
         std::string out;
         for (int i = 1; i < argc; ++i) {
             if (std::strcmp(argv[i], "-o") == 0 && i + 1 < argc) {
                 out = argv[++i];
-            } else if (std::strcmp(argv[i], "-h") == 0 || std::strcmp(argv[i], "--help") == 0) {
-                std::cout << "usage: candbc [-o FILE]   write the bus DBC (stdout by default)\n";
-                return 0;
             } else {
-                throw std::runtime_error(std::string("unknown argument '") + argv[i] + "'");
+                return hc_cli_usage_error("candbc", usage_text,
+                                          (std::string("unknown argument '") + argv[i] + "'").c_str());
             }
         }
         const std::string text = hc::can::dbc_text();

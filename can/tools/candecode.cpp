@@ -5,7 +5,10 @@
 // Columns: t_s, iface, seq, every data signal as name_unit, e2e. e2e is the receive-side check
 // of that frame in log order ("ok", "lost N" after a counter gap, or the error, e.g. "CRC
 // mismatch"); frames that fail it keep their time and e2e but leave the values empty.
-// Malformed lines are reported as FILE:LINE on stderr and skipped; the exit status is then 1.
+// The E2E check keeps one receive state per interface: a log of several buses checks each
+// bus's counters on their own. Malformed lines (and CAN FD lines, named as such) are reported
+// as FILE:LINE on stderr and skipped; the exit status is then 1. A LOG must be a regular file
+// (can/linux/hc_input.h); usage errors exit 2; --help, --version (can/linux/hc_cli.h).
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -20,6 +23,8 @@
 #include "hc_can_e2e.h"
 #include "hc_can_table.h"
 #include "hc_candump.h"
+#include "hc_cli.h"
+#include "hc_input.h"
 
 #include "dbc_writer.hpp"
 
@@ -87,29 +92,39 @@ std::string row(const hc_can_message &m, const hc_candump_rec &r, int e2e)
     return o.str();
 }
 
+const char usage_text[] = "usage: candecode -m MESSAGE [LOG|-]  |  candecode -o DIR [LOG|-]\n";
+
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
 }  // namespace
 
 int main(int argc, char **argv)
 {
+    if (hc_cli_info(argc, argv, "candecode", usage_text)) {
+        return 0;
+    }
     try {
         std::string only, dir, in = "-";
+        bool have_in = false;
         for (int i = 1; i < argc; ++i) {
             std::string a = argv[i];
             if (a == "-m" && i + 1 < argc) {
                 only = argv[++i];
             } else if (a == "-o" && i + 1 < argc) {
                 dir = argv[++i];
-            } else if (a == "-h" || a == "--help") {
-                std::cout << "usage: candecode -m MESSAGE [LOG|-]  |  candecode -o DIR [LOG|-]\n";
-                return 0;
             } else if (!a.empty() && a[0] == '-' && a != "-") {
-                throw std::runtime_error("unknown option '" + a + "'");
+                throw UsageError("unknown option '" + a + "'");
+            } else if (have_in) {
+                throw UsageError("more than one LOG given");
             } else {
                 in = a;
+                have_in = true;
             }
         }
         if (only.empty() == dir.empty()) {
-            throw std::runtime_error("give exactly one of -m MESSAGE or -o DIR");
+            throw UsageError("give exactly one of -m MESSAGE or -o DIR");
         }
         const hc_can_message *want = nullptr;
         if (!only.empty()) {
@@ -119,18 +134,20 @@ int main(int argc, char **argv)
                 }
             }
             if (!want) {
-                throw std::runtime_error("no message named '" + only + "' in the table");
+                throw UsageError("no message named '" + only + "' in the table");
             }
         }
-        FILE *fp = in == "-" ? stdin : std::fopen(in.c_str(), "r");
-        if (!fp) {
-            throw std::runtime_error(in + ": " + std::strerror(errno));
+        FILE *fp = stdin;
+        if (in != "-") {
+            const int orc = hc_input_fopen(in.c_str(), &fp);
+            if (orc < 0) {
+                throw std::runtime_error(in + ": " + hc_input_strerror(orc));
+            }
         }
         const std::string src = in == "-" ? "<stdin>" : in;
         hc_candump_reader rd;
         hc_candump_reader_init(&rd, fp);
-        hc_can_e2e_rx rx;
-        hc_can_e2e_init(&rx);
+        std::map<std::string, hc_can_e2e_rx> rx; // per interface: each bus has its own counters
         std::map<uint32_t, std::unique_ptr<std::ofstream>> files;
         unsigned long bad = 0, skipped = 0, foreign = 0, frames = 0;
         if (want) {
@@ -146,9 +163,9 @@ int main(int argc, char **argv)
                 throw std::runtime_error(src + ":" + std::to_string(rd.line_no + 1) +
                                          ": read error");
             }
-            if (res == -EINVAL) {
-                std::cerr << "candecode: " << src << ":" << rd.line_no
-                          << ": malformed candump line, skipped\n";
+            if (res == -EINVAL || res == -EPROTONOSUPPORT) {
+                std::cerr << "candecode: " << src << ":" << rd.line_no << ": "
+                          << hc_candump_strerror(res) << ", skipped\n";
                 ++bad;
                 continue;
             }
@@ -162,7 +179,12 @@ int main(int argc, char **argv)
                 continue;
             }
             ++frames;
-            int e2e = hc_can_e2e_check(&rx, &r.frame);
+            auto it = rx.find(r.ifname);
+            if (it == rx.end()) {
+                it = rx.emplace(r.ifname, hc_can_e2e_rx{}).first;
+                hc_can_e2e_init(&it->second);
+            }
+            int e2e = hc_can_e2e_check(&it->second, &r.frame);
             if (want) {
                 if (m == want) {
                     std::cout << row(*m, r, e2e);
@@ -189,11 +211,17 @@ int main(int argc, char **argv)
                 throw std::runtime_error(dir + ": write failed");
             }
         }
+        unsigned long e2e_errors = 0;
+        for (const auto &kv : rx) {
+            e2e_errors += hc_can_e2e_total_errors(&kv.second);
+        }
         std::cerr << "candecode: " << src << ": " << rd.line_no << " lines, " << frames
-                  << " frames of ours, " << foreign << " other IDs, " << skipped
-                  << " non-classic frames, " << bad << " malformed lines, "
-                  << hc_can_e2e_total_errors(&rx) << " frames failing E2E\n";
+                  << " frames of ours on " << rx.size() << " interface(s), " << foreign
+                  << " other IDs, " << skipped << " extended/RTR/error frames, " << bad
+                  << " bad lines, " << e2e_errors << " frames failing E2E\n";
         return bad ? 1 : 0;
+    } catch (const UsageError &e) {
+        return hc_cli_usage_error("candecode", usage_text, e.what());
     } catch (const std::exception &e) {
         std::cerr << "candecode: " << e.what() << "\n";
         return 1;

@@ -11,12 +11,18 @@
 #include <stdexcept>
 #include <string>
 
+extern "C" {
+#include "hc_input.h"
+}
+
 namespace hc::can {
 
+// A regular file only (can/linux/hc_input.h): a FIFO given as the key would block the tool.
 inline std::array<uint8_t, 16> read_key_file(const std::string &path) {
-    std::FILE *f = std::fopen(path.c_str(), "rb");
-    if (!f)
-        throw std::runtime_error("key file '" + path + "': cannot open (" + std::strerror(errno) +
+    std::FILE *f = nullptr;
+    const int rc = hc_input_fopen(path.c_str(), &f);
+    if (rc < 0)
+        throw std::runtime_error("key file '" + path + "': cannot open (" + hc_input_strerror(rc) +
                                  "); it is HC_KEY_FILE, made by `make` as build/keys/hc_cmac.key");
     std::array<uint8_t, 16> key{};
     uint8_t extra;

@@ -11,10 +11,11 @@
 // CMD_FV report (one per heartbeat, each ID every 5 heartbeats: up to 0.5 s at 10 Hz; --wait-s).
 // --fv N uses N instead (an N not above the last accepted one is refused as stale: a test).
 // --forge signs with a wrong key (the key with every byte inverted): refused as forged.
-// --log FILE writes every sent frame in candump format (a capture for --replay).
+// --bus-log FILE writes every sent frame in candump format (a capture for --replay; the same
+// option as hostsim's). --replay reads a regular file or stdin ("-").
 // Prints what it sent, never the key. Exit 0 when sent, 1 on an error (message on stderr), 2 on
-// a usage error.
-#include <CLI/CLI.hpp>
+// a usage error; --help, --version (can/tools/hc_cli11.hpp).
+#include "hc_cli11.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -79,7 +80,7 @@ class Bus {
         const int rc = hc_can_link_send(&link_, &f);
         if (rc < 0) throw std::runtime_error("sending on " + ifname_ + ": " + std::strerror(-rc));
         if (log && hc_candump_write(log, real_ns(), &f) < 0)
-            throw std::runtime_error("writing the --log file failed");
+            throw std::runtime_error("writing the --bus-log file failed");
     }
 
     // Next valid CMD_FV (and the heartbeats seen meanwhile) within timeout_s; false on timeout.
@@ -159,8 +160,11 @@ int do_status(Bus &bus, double wait_s) {
 }
 
 int do_replay(Bus &bus, const std::string &path, hc_candump_log *log) {
-    std::FILE *fp = path == "-" ? stdin : std::fopen(path.c_str(), "r");
-    if (!fp) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
+    std::FILE *fp = stdin;
+    if (path != "-") {
+        const int orc = hc_input_fopen(path.c_str(), &fp);
+        if (orc < 0) throw std::runtime_error(path + ": cannot open: " + hc_input_strerror(orc));
+    }
     hc_candump_reader r;
     hc_candump_reader_init(&r, fp);
     hc_candump_rec rec;
@@ -168,7 +172,7 @@ int do_replay(Bus &bus, const std::string &path, hc_candump_log *log) {
     while ((rc = hc_candump_next(&r, &rec)) != 0) {
         if (rc < 0) {
             if (fp != stdin) std::fclose(fp);
-            throw std::runtime_error(path + ":" + std::to_string(r.line_no) + ": not a candump frame line");
+            throw std::runtime_error(path + ":" + std::to_string(r.line_no) + ": " + hc_candump_strerror(rc));
         }
         const uint32_t id = rec.frame.id;
         if (id < HC_CAN_ID_CMD_MODE || id > HC_CAN_ID_CMD_FZ_D) continue;
@@ -259,7 +263,7 @@ int main(int argc, char **argv) {
     app.add_option("--wait-s", o.wait_s, "how long to wait for the controller's reports")->capture_default_str()
         ->check(CLI::Range(0.0, 60.0));
     app.add_flag("--forge", o.forge, "sign with a wrong key (testing: the firmware refuses it)");
-    app.add_option("--log", o.log, "write every sent frame to this candump log");
+    app.add_option("--bus-log", o.log, "write every sent frame to this candump log");
     app.add_option("--replay", o.replay, "re-send the command frames of this candump log unchanged (testing)");
     std::string what;
     app.fallthrough();   // the tool's options may also follow the subcommand (inherited)
@@ -273,7 +277,7 @@ int main(int argc, char **argv) {
     app.add_subcommand("status", "print the controller's heartbeat and freshness reports")
         ->callback([&what] { what = "status"; });
     app.require_subcommand(0, 1);
-    CLI11_PARSE(app, argc, argv);
+    if (const int rc = hc::cli::parse(app, "hccmd", argc, argv); rc >= 0) return rc;
     if (what.empty() == o.replay.empty()) {
         std::fprintf(stderr, "hccmd: give one of arm, disarm, run, clear, setpoint, status, or --replay FILE\n");
         return 2;

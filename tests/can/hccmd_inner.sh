@@ -24,7 +24,7 @@ check "the controller reports every command ID's freshness" grep -q '^CMD_FZ_D l
 check "the heartbeat says protocol 2" grep -q 'protocol 2' <<<"$out"
 
 run() { "$hccmd" --if vcan0 --wait-s 5 "$@" 2>&1 | tee -a "$tmp/printed"; }
-out=$(run --key-file "$key" --log "$tmp/capture.log" disarm)
+out=$(run --key-file "$key" --bus-log "$tmp/capture.log" disarm)
 expect_eq "genuine DISARM: sent with the reported FV + 1" "sent CMD_MODE disarm fv 1" "$out"
 out=$(run --key-file "$key" setpoint fz -5 --ramp-s 0.5)
 expect_eq "genuine force setpoint" "sent CMD_FZ_D -5 N ramp 0.5 s fv 1" "$out"

@@ -22,12 +22,12 @@ check "1012 Hz at the 40 % target" grep -q '1012 Hz at the 40 % target' <<<"$out
 # heartbeat 135 bits at 10 Hz = 1350 bit/s
 check "heartbeat 1350 bit/s" grep -q '^| 0x100 | HEARTBEAT  *|   8 |  135 |        10 |    1350 |' <<<"$out"
 "$BIN/canbudget" --rate 1100 >/dev/null
-expect_eq "1.1 kHz misses the 40 % target: exit 2" 2 $?
+expect_eq "1.1 kHz misses the 40 % target: exit 1" 1 $?
 out=$("$BIN/canbudget" --rate 500 --bitrate 500000)
 check "500 kbit/s at 500 Hz is 39.50 % too" grep -q '= 39.50 % of the bus at 500 Hz' <<<"$out"
 err=$("$BIN/canbudget" --rate x 2>&1 >/dev/null)
-expect_eq "bad --rate: exit 1" 1 $?
-check "bad --rate: message names the flag" grep -q "canbudget: --rate: expected a positive number, got 'x'" <<<"$err"
+expect_eq "bad --rate: usage error, exit 2" 2 $?
+check "bad --rate: message names the flag" grep -q "canbudget: --rate: expected a loop rate \[Hz\] in \[1, 100000\], got 'x'" <<<"$err"
 
 # --- candbc ---
 "$BIN/candbc" -o "$tmp/a.dbc" && "$BIN/candbc" > "$tmp/b.dbc"
@@ -37,7 +37,7 @@ check "candbc is deterministic" cmp -s "$tmp/a.dbc" "$tmp/c.dbc"
 check "candbc banner" grep -q '^CM_ "GENERATED FILE, do not edit. Tool: candbc' "$tmp/a.dbc"
 check "no time stamp in the DBC" bash -c "! grep -qE '20[0-9]{2}-[0-9]{2}-[0-9]{2}|[0-9]{2}:[0-9]{2}:[0-9]{2}' '$tmp/a.dbc'"
 "$BIN/candbc" --bogus 2>/dev/null
-expect_eq "candbc bad argument: exit 1" 1 $?
+expect_eq "candbc bad argument: usage error, exit 2" 2 $?
 
 # --- candecode ---
 cat > "$tmp/run.log" <<'LOG'
@@ -57,7 +57,7 @@ expect_eq "SENSOR_1 CSV" "t_s,iface,seq,q1_rad,q1dot_rad_per_s,fx_N,e2e
 1700000000.000001,vcan0,5,1,-0.5,12.34,ok
 1700000000.002000,vcan0,,,,,CRC mismatch" "$out"
 check "bad line reported with its number" grep -q "candecode: $tmp/run.log:3: malformed candump line, skipped" "$tmp/err"
-check "summary counts" grep -q "9 lines, 6 frames of ours, 1 other IDs, 1 non-classic frames, 1 malformed lines, 3 frames failing E2E" "$tmp/err"
+check "summary counts" grep -q "9 lines, 6 frames of ours on 1 interface(s), 1 other IDs, 1 extended/RTR/error frames, 1 bad lines, 3 frames failing E2E" "$tmp/err"
 out=$("$BIN/candecode" -m TORQUE < "$tmp/run.log" 2>/dev/null)
 # tau1 = 300 * 0.005 = 1.5, tau2 = -4000 * 0.005 = -20, mode 2, saturated 1; the second copy
 # repeats seq 3; the third changed byte 6 (mode 3) but kept the old CRC
@@ -71,7 +71,7 @@ check "one CSV per message seen" test -f "$tmp/csv/SENSOR_1.csv" -a -f "$tmp/csv
 expect_eq "SENSOR_2 CSV" "t_s,iface,seq,q2_rad,q2dot_rad_per_s,fz_N,e2e
 1700000000.000002,vcan0,5,-2.0944,0.25,-10,ok" "$(cat "$tmp/csv/SENSOR_2.csv")"
 err=$("$BIN/candecode" -m NOPE "$tmp/run.log" 2>&1 >/dev/null)
-expect_eq "unknown message: exit 1" 1 $?
+expect_eq "unknown message: usage error, exit 2" 2 $?
 check "unknown message named" grep -q "no message named 'NOPE'" <<<"$err"
 err=$("$BIN/candecode" -m SENSOR_1 "$tmp/missing.log" 2>&1 >/dev/null)
 check "missing file named" grep -q "candecode: $tmp/missing.log: No such file or directory" <<<"$err"
