@@ -38,7 +38,7 @@ for scen in "$@"; do
     --lockstep-miss-ms "$miss_ms" >"$out/controller.log" 2>&1 &
   pid=$!
   lcm_args=()
-  ((lcm)) && lcm_args=(--lcm "file://$absout/run.lcm?mode=w")
+  ((lcm)) && lcm_args=(--lcm-url "file://$absout/run.lcm?mode=w")
   "$bin/hostsim" --scenario "$scen" --if vcan0 --lockstep --out "$out" \
     --controller-label fw-linux --bus-log "$out/bus.log" "${lcm_args[@]}" \
     --wait-controller-s 60 --timeout-s 1 --fault-wait-s "$fault_wait_s" --max-misses 0 \

@@ -35,7 +35,7 @@ for run in "$@"; do
   pid=$!
   lcm_args=()
   if [[ $(ldd "$hostsim" 2>/dev/null) == *liblcm* ]]; then  # (no `| grep -q`: SIGPIPE under pipefail)
-    lcm_args=(--lcm "file://$absout/run.lcm?mode=w")
+    lcm_args=(--lcm-url "file://$absout/run.lcm?mode=w")
   fi
   # Lockstep in the VM runs 10-30x slower than real time: no wall-clock deadline in it, a
   # generous per-step timeout (counted as a miss, never a hang) and up to 60 s for the

@@ -97,7 +97,7 @@ if [[ $live == 1 ]]; then
     mkdir -p "$root"
     logs=()
     for o in "${outs[@]}"; do logs+=("$o/run.lcm"); done
-    "$bin/hc-lcm-follow" --url "$live_url" "${logs[@]}" 2>"$root/live-relay.txt" &
+    "$bin/hc-lcm-follow" --lcm-url "$live_url" "${logs[@]}" 2>"$root/live-relay.txt" &
     relay=$!
     echo "hil: live telemetry on $live_url: run \`make spy\` in another terminal to watch every channel decoded" >&2
     echo "hil:   (one message per control step: in the TCG VM the lockstep loop runs below real time, measured 65-190 steps/s, so lcm-spy shows that rate, not 1 kHz)" >&2

@@ -3,11 +3,11 @@
  * through the same decoder (hc_bridge.h), so hardware is monitored like the simulation.
  *
  *   can2lcm --if can0 [options]              live, until SIGINT/SIGTERM
- *   can2lcm --log bus.log [options]          a candump log ("-": stdin), then exit
+ *   can2lcm [options] bus.log                a candump log ("-": stdin), then exit
  * options:
- *   --url URL          LCM URL (default: $LCM_DEFAULT_URL or LCM's multicast);
+ *   --lcm-url URL      LCM URL (default: $LCM_DEFAULT_URL or LCM's multicast);
  *                      "file:///path/out.lcm?mode=w" writes an LCM log directly
- *   --speed X          --log only: replay at X times the log's pace (default 0: as fast as
+ *   --speed X          a log only: replay at X times the log's pace (default 0: as fast as
  *                      possible, right for file:// URLs; use 1 to watch in lcm-spy)
  *   --bitrate BPS      for the bus load (default 1000000)
  *   --bus-period-ms MS HC_BUS period in bus time (default 1: the control rate)
@@ -16,6 +16,9 @@
  * Message times (utime) are the frames' time stamps: kernel receive time live, the log's
  * time from a log, so a log converts to the same LCM messages every time. Bad candump lines
  * are reported with their line numbers and counted; bad frames are counted per ID (HC_BUS).
+ * A log is one bus: a frame on another interface than the log's first is a bad line (the E2E
+ * counters of two buses are not one sequence); CAN FD lines are named as such. A log file must
+ * be a regular file (can/linux/hc_input.h); --help, --version: can/linux/hc_cli.h.
  * At exit prints the frame, E2E and publish counts. Exit status 0; 1 when publishing failed,
  * the interface or log could not be read, or a log line was bad; 2 on usage errors.
  */
@@ -33,17 +36,17 @@
 #include "hc_can_link.h"
 #include "hc_can_table.h"
 #include "hc_candump.h"
+#include "hc_cli.h"
+#include "hc_input.h"
 #include "hc_telem.h"
 
 static volatile sig_atomic_t stop;
 static void on_signal(int sig) { (void)sig; stop = 1; }
 
-static int usage(void)
-{
-    fputs("usage: can2lcm (--if IFACE | --log FILE|-) [--url URL] [--speed X] [--bitrate BPS]\n"
-          "               [--bus-period-ms MS] [--window-ms MS]\n", stderr);
-    return 2;
-}
+static const char usage_text[] =
+    "usage: can2lcm (--if IFACE | LOG|-) [--lcm-url URL] [--speed X] [--bitrate BPS]\n"
+    "               [--bus-period-ms MS] [--window-ms MS]\n";
+static int usage(void) { return hc_cli_usage_error("can2lcm", usage_text, NULL); }
 
 static int parse_num(const char *s, double lo, double hi, double *out)
 {
@@ -87,11 +90,13 @@ static int64_t mono_us(void)
 
 static int from_log(run *r, const char *path, double speed)
 {
-    FILE *fp = strcmp(path, "-") == 0 ? stdin : fopen(path, "r");
-    if (fp == NULL) {
-        fprintf(stderr, "can2lcm: %s: cannot open: %s\n", path, strerror(errno));
-        return -errno;
+    FILE *fp = stdin;
+    const int orc = strcmp(path, "-") == 0 ? 0 : hc_input_fopen(path, &fp);
+    if (orc < 0) {
+        fprintf(stderr, "can2lcm: %s: cannot open: %s\n", path, hc_input_strerror(orc));
+        return orc;
     }
+    char bus_if[sizeof ((hc_candump_rec *)0)->ifname] = "";
     hc_candump_reader rd;
     hc_candump_reader_init(&rd, fp);
     hc_candump_rec rec;
@@ -104,8 +109,15 @@ static int from_log(run *r, const char *path, double speed)
             break;
         }
         if (rc < 0) {
-            fprintf(stderr, "can2lcm: %s:%lu: %s line skipped\n", path, rd.line_no,
-                    rc == -ENOTSUP ? "unsupported frame (extended/RTR/FD/error)" : "malformed");
+            fprintf(stderr, "can2lcm: %s:%lu: %s; line skipped\n", path, rd.line_no, hc_candump_strerror(rc));
+            bad++;
+            continue;
+        }
+        if (!bus_if[0]) {
+            memcpy(bus_if, rec.ifname, sizeof bus_if);
+        } else if (strcmp(bus_if, rec.ifname) != 0) {
+            fprintf(stderr, "can2lcm: %s:%lu: a frame on %s in a log of %s: one bus per log; line skipped\n",
+                    path, rd.line_no, rec.ifname, bus_if);
             bad++;
             continue;
         }
@@ -212,12 +224,16 @@ int main(int argc, char **argv)
     double speed = 0.0, bitrate = HC_BRIDGE_DEFAULT_BITRATE_BPS,
            period_ms = HC_BRIDGE_DEFAULT_BUS_PERIOD_US / 1000.0,
            window_ms = HC_BRIDGE_DEFAULT_WINDOW_US / 1000.0;
+    if (hc_cli_info(argc, argv, "can2lcm", usage_text)) return 0;
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i], *v = i + 1 < argc ? argv[i + 1] : NULL;
+        if ((a[0] != '-' || strcmp(a, "-") == 0) && log == NULL) {
+            log = a;
+            continue;
+        }
         if (v == NULL) return usage();
         if (strcmp(a, "--if") == 0) ifname = v;
-        else if (strcmp(a, "--log") == 0) log = v;
-        else if (strcmp(a, "--url") == 0) url = v;
+        else if (strcmp(a, "--lcm-url") == 0) url = v;
         else if (strcmp(a, "--speed") == 0) { if (parse_num(v, 0, 1000, &speed)) return usage(); }
         else if (strcmp(a, "--bitrate") == 0) { if (parse_num(v, 1000, 1e7, &bitrate)) return usage(); }
         else if (strcmp(a, "--bus-period-ms") == 0) { if (parse_num(v, 0.01, 60000, &period_ms)) return usage(); }

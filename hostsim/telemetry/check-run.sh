@@ -38,7 +38,7 @@ no() { echo "check-run: FAIL  $*"; bad=1; }
 "$bin/lcm2csv" "$dir/run.lcm" "$dir/lcm" 2>/dev/null && ok "run.lcm -> $dir/lcm/*.csv" || no "lcm2csv $dir/run.lcm"
 
 rm -f "$dir/can2lcm.lcm"
-if "$bin/can2lcm" --log "$dir/bus.log" --url "file://$(cd "$dir" && pwd)/can2lcm.lcm?mode=w" 2>"$dir/can2lcm.txt"; then
+if "$bin/can2lcm" "$dir/bus.log" --lcm-url "file://$(cd "$dir" && pwd)/can2lcm.lcm?mode=w" 2>"$dir/can2lcm.txt"; then
   ok "can2lcm on bus.log: no bad line"
 else
   no "can2lcm on bus.log (see $dir/can2lcm.txt)"

@@ -2,7 +2,7 @@
  * (HC_TRUTH, HC_CONTROLLER, HC_BUS) at a fixed rate for a fixed time with synthetic values, so
  * lcm-spy, lcm-logger, lcm2csv and the network setup can be checked without a HIL run.
  *
- *   hc-telem-testpub [--rate HZ] [--duration S] [--url URL]     (defaults 1000 Hz, 3 s, LCM's)
+ *   hc-telem-testpub [--rate HZ] [--duration S] [--lcm-url URL]     (defaults 1000 Hz, 3 s, LCM's)
  *
  * The values are labelled synthetic: q = (60 deg - a(t), -120 deg) with a(t) = 0.04 sin(pi t)
  * through the paper's arm kinematics (links 2 m: x = 2 c1 + 2 c12 = 2 cos a, z = 2 s1 + 2 s12
@@ -20,6 +20,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "hc_cli.h"
 #include "hc_telem.h"
 
 #define PI 3.14159265358979323846
@@ -27,16 +28,14 @@
 static volatile sig_atomic_t stop;
 static void on_signal(int sig) { (void)sig; stop = 1; }
 
-static int usage(void)
-{
-    fputs("usage: hc-telem-testpub [--rate HZ] [--duration S] [--url URL]\n", stderr);
-    return 2;
-}
+static const char usage_text[] = "usage: hc-telem-testpub [--rate HZ] [--duration S] [--lcm-url URL]\n";
+static int usage(void) { return hc_cli_usage_error("hc-telem-testpub", usage_text, NULL); }
 
 int main(int argc, char **argv)
 {
     double rate = 1000.0, duration = 3.0;
     const char *url = NULL;
+    if (hc_cli_info(argc, argv, "hc-telem-testpub", usage_text)) return 0;
     for (int i = 1; i < argc; i++) {
         char *end = NULL;
         if (strcmp(argv[i], "--rate") == 0 && i + 1 < argc) {
@@ -45,7 +44,7 @@ int main(int argc, char **argv)
         } else if (strcmp(argv[i], "--duration") == 0 && i + 1 < argc) {
             duration = strtod(argv[++i], &end);
             if (*end || !(duration > 0.0 && duration < 86400.0)) return usage();
-        } else if (strcmp(argv[i], "--url") == 0 && i + 1 < argc) {
+        } else if (strcmp(argv[i], "--lcm-url") == 0 && i + 1 < argc) {
             url = argv[++i];
         } else {
             return usage();

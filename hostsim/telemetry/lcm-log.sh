@@ -28,7 +28,7 @@ fi
 mkdir -p "$(dirname "$log")"
 rm -f "$log" "$log.recorder.txt"
 prio=(); [[ $(id -u) -eq 0 ]] && prio=(nice -n -5)
-"${prio[@]}" "$bin/hc-lcm-record" --url "$rurl" "$log" 2>"$log.recorder.txt" &
+"${prio[@]}" "$bin/hc-lcm-record" --lcm-url "$rurl" "$log" 2>"$log.recorder.txt" &
 rp=$!
 for _ in $(seq 100); do grep -q 'recording to' "$log.recorder.txt" 2>/dev/null && break; sleep 0.05; done
 grep -q 'recording to' "$log.recorder.txt" ||

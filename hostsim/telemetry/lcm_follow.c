@@ -4,8 +4,8 @@
  * event as it lands and publishes its bytes unchanged on its channel, so `make spy` on the host
  * shows the run as it happens. The same works natively (hostsim/hil/hil.sh starts it either way).
  *
- *   hc-lcm-follow [--url URL] [--poll-ms MS] LOG...
- *     --url URL    where to publish (default: $LCM_DEFAULT_URL or LCM's multicast)
+ *   hc-lcm-follow [--lcm-url URL] [--poll-ms MS] LOG...
+ *     --lcm-url URL where to publish (default: $LCM_DEFAULT_URL or LCM's multicast)
  *     --poll-ms MS how often to look for new bytes at the end of a log (default 10)
  *
  * The logs are followed one after the other, as HIL runs write them: LOG i is followed until it
@@ -18,7 +18,7 @@
  * channel and data lengths, all big-endian); a partial event at the end of the file waits for
  * its remaining bytes. A bad sync word stops that log with an error naming its byte offset.
  * Prints per log the events published and failed. Exit status 0; 1 when a publish failed or a
- * log was bad; 2 on usage errors.
+ * log was bad (also: a LOG that is not a regular file); 2 on usage errors.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
@@ -33,6 +33,9 @@
 
 #include <lcm/lcm.h>
 
+#include "hc_cli.h"
+#include "hc_input.h"
+
 #define SYNC 0xEDA1DA01u
 #define HEADER 28
 #define BUF_SIZE (1 << 20) /* one event is below 1 KiB; the channel and data lengths are capped */
@@ -40,11 +43,8 @@
 static volatile sig_atomic_t stop;
 static void on_signal(int sig) { (void)sig; stop = 1; }
 
-static int usage(void)
-{
-    fputs("usage: hc-lcm-follow [--url URL] [--poll-ms MS] LOG...\n", stderr);
-    return 2;
-}
+static const char usage_text[] = "usage: hc-lcm-follow [--lcm-url URL] [--poll-ms MS] LOG...\n";
+static int usage(void) { return hc_cli_usage_error("hc-lcm-follow", usage_text, NULL); }
 
 static uint32_t be32(const unsigned char *p)
 {
@@ -139,13 +139,14 @@ int main(int argc, char **argv)
     const char *url = NULL;
     long poll_ms = 10;
     int i = 1;
+    if (hc_cli_info(argc, argv, "hc-lcm-follow", usage_text)) return 0;
     for (; i < argc && strncmp(argv[i], "--", 2) == 0; i += 2) {
         if (strcmp(argv[i], "--") == 0) {
             i--;
             break;
         }
         if (i + 1 >= argc) return usage();
-        if (strcmp(argv[i], "--url") == 0) {
+        if (strcmp(argv[i], "--lcm-url") == 0) {
             url = argv[i + 1];
         } else if (strcmp(argv[i], "--poll-ms") == 0) {
             char *end;
@@ -181,7 +182,13 @@ int main(int argc, char **argv)
     while (cur < nlogs) {
         if (fw.f == NULL) {
             fw.path = logs[cur];
-            fw.f = fopen(fw.path, "rb");
+            const int orc = hc_input_fopen(fw.path, &fw.f);
+            if (orc < 0 && orc != -ENOENT) { /* there, but not a log file we can follow */
+                fprintf(stderr, "hc-lcm-follow: %s: %s; skipped\n", fw.path, hc_input_strerror(orc));
+                bad = 1;
+                cur++;
+                continue;
+            }
             fw.len = 0;
             fw.offset = 0;
             fw.published = fw.failed = 0;

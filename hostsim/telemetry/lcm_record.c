@@ -1,7 +1,7 @@
 /* hc-lcm-record: record every LCM channel into an LCM log (the lcm_eventlog format that
  * lcm-logger writes and lcm-logplayer replays), without dropping under load.
  *
- *   hc-lcm-record [--url URL] LOG          runs until SIGINT or SIGTERM, then prints counts
+ *   hc-lcm-record [--lcm-url URL] LOG          runs until SIGINT or SIGTERM, then prints counts
  *
  * Why not lcm-logger: LCM queues at most 30 messages per subscription by default
  * (lcm_subscription_set_queue_capacity) and drops the rest silently; at 3 x 1 kHz on a loaded
@@ -19,6 +19,8 @@
 
 #include <lcm/eventlog.h>
 #include <lcm/lcm.h>
+
+#include "hc_cli.h"
 
 static volatile sig_atomic_t stop;
 static void on_signal(int sig) { (void)sig; stop = 1; }
@@ -44,21 +46,18 @@ static void on_message(const lcm_recv_buf_t *rbuf, const char *channel, void *us
     else r->events++;
 }
 
+static const char usage_text[] = "usage: hc-lcm-record [--lcm-url URL] LOG\n";
+
 int main(int argc, char **argv)
 {
     const char *url = NULL, *path = NULL;
+    if (hc_cli_info(argc, argv, "hc-lcm-record", usage_text)) return 0;
     for (int i = 1; i < argc; i++) {
-        if (strcmp(argv[i], "--url") == 0 && i + 1 < argc) url = argv[++i];
+        if (strcmp(argv[i], "--lcm-url") == 0 && i + 1 < argc) url = argv[++i];
         else if (argv[i][0] != '-' && path == NULL) path = argv[i];
-        else {
-            fputs("usage: hc-lcm-record [--url URL] LOG\n", stderr);
-            return 2;
-        }
+        else return hc_cli_usage_error("hc-lcm-record", usage_text, NULL);
     }
-    if (path == NULL) {
-        fputs("usage: hc-lcm-record [--url URL] LOG\n", stderr);
-        return 2;
-    }
+    if (path == NULL) return hc_cli_usage_error("hc-lcm-record", usage_text, "no LOG given");
     recorder r = {NULL, 0, 0};
     r.log = lcm_eventlog_create(path, "w");
     if (r.log == NULL) {

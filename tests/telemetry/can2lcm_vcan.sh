@@ -2,7 +2,7 @@
 # can2lcm_vcan.sh: can2lcm live on a real SocketCAN interface (vcan0 from tests/vm/with-vcan,
 # natively or in the VM), with can-utils' canplayer as the independent sender: canplayer
 # replays a candump log onto vcan0 while `can2lcm --if vcan0` publishes into an LCM log; the
-# HC_CONTROLLER messages must be the same as `can2lcm --log` gives for the same file (every
+# HC_CONTROLLER messages must be the same as `can2lcm LOG` gives for the same file (every
 # column but the receive times), and no frame may be lost or bad.
 set -uo pipefail
 cd "$(dirname "$0")/../.."
@@ -16,7 +16,7 @@ expect_eq "test log written" 0 $?
 # (the part that needs vcan0 runs inside the runner; paths are the same there)
 tests/vm/with-vcan -- bash -c '
   d=$1; BIN=$2
-  "$BIN/can2lcm" --if vcan0 --url "file://$PWD/$d/live.lcm?mode=w" 2>"$d/live.err" & p=$!
+  "$BIN/can2lcm" --if vcan0 --lcm-url "file://$PWD/$d/live.lcm?mode=w" 2>"$d/live.err" & p=$!
   for i in $(seq 100); do grep -q "reading vcan0" "$d/live.err" 2>/dev/null && break; sleep 0.1; done
   # -g 1: one frame per ms; the VM (TCG) runs 10-30x slower than the log'"'"'s 3 kHz of frames
   canplayer -g 1 -I "$d/in.log" vcan0=vcan0
@@ -24,8 +24,8 @@ tests/vm/with-vcan -- bash -c '
   kill -INT $p; wait $p' _ "$d" "$BIN" >"$d/vm.txt" 2>&1
 expect_eq "can2lcm --if vcan0 with canplayer (runner exit status)" 0 $?
 sed 's/^/    /' "$d/live.err" 2>/dev/null | head -20
-"$BIN/can2lcm" --log "$d/in.log" --url "file://$PWD/$d/file.lcm?mode=w" 2>"$d/file.err"
-expect_eq "can2lcm --log" 0 $?
+"$BIN/can2lcm" "$d/in.log" --lcm-url "file://$PWD/$d/file.lcm?mode=w" 2>"$d/file.err"
+expect_eq "can2lcm LOG" 0 $?
 "$BIN/lcm2csv" -c HC_CONTROLLER "$d/live.lcm" >"$d/live.csv" 2>/dev/null
 expect_eq "live log decodes" 0 $?
 "$BIN/lcm2csv" -c HC_CONTROLLER "$d/file.lcm" >"$d/file.csv" 2>/dev/null

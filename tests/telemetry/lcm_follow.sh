@@ -21,16 +21,16 @@ check "multicast route on lo" hostsim/telemetry/lcm-route.sh ensure
 url='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
 
 # The source logs: 200 and 100 steps of every channel (3 events a step).
-"$BIN/hc-telem-testpub" --rate 1000 --duration 0.2 --url "file://$PWD/$out/src/A.lcm?mode=w" >/dev/null 2>&1
-"$BIN/hc-telem-testpub" --rate 1000 --duration 0.1 --url "file://$PWD/$out/src/B.lcm?mode=w" >/dev/null 2>&1
+"$BIN/hc-telem-testpub" --rate 1000 --duration 0.2 --lcm-url "file://$PWD/$out/src/A.lcm?mode=w" >/dev/null 2>&1
+"$BIN/hc-telem-testpub" --rate 1000 --duration 0.1 --lcm-url "file://$PWD/$out/src/B.lcm?mode=w" >/dev/null 2>&1
 check "source logs written" test -s "$out/src/A.lcm" -a -s "$out/src/B.lcm"
 size=$(stat -c %s "$out/src/A.lcm")
 cut=$((size / 2 + 7))  # inside an event, not at a boundary
 
-"$BIN/hc-lcm-record" --url "$url" "$out/recorded.lcm" 2>"$out/recorder.txt" &
+"$BIN/hc-lcm-record" --lcm-url "$url" "$out/recorded.lcm" 2>"$out/recorder.txt" &
 rp=$!
 for _ in $(seq 100); do grep -q 'recording to' "$out/recorder.txt" 2>/dev/null && break; sleep 0.05; done
-"$BIN/hc-lcm-follow" --url "$url" "$out/A.lcm" "$out/B.lcm" "$out/C.lcm" 2>"$out/follow.txt" &
+"$BIN/hc-lcm-follow" --lcm-url "$url" "$out/A.lcm" "$out/B.lcm" "$out/C.lcm" 2>"$out/follow.txt" &
 fp=$!
 sleep 0.3                                   # A does not exist yet: the tool waits
 head -c "$cut" "$out/src/A.lcm" >"$out/A.lcm"
@@ -67,7 +67,7 @@ done
 
 # Not an LCM log: refused with the byte offset.
 head -c 64 /dev/zero >"$out/bad.lcm"
-"$BIN/hc-lcm-follow" --url "$url" "$out/bad.lcm" 2>"$out/bad.txt"
+"$BIN/hc-lcm-follow" --lcm-url "$url" "$out/bad.lcm" 2>"$out/bad.txt"
 expect_eq "a log without sync words: exit status" 1 $?
 grep -q 'bad.lcm: byte 0: no event sync word' "$out/bad.txt"
 expect_eq "the error names the byte offset ($(head -n1 "$out/bad.txt"))" 0 $?

@@ -20,6 +20,7 @@
 #include <lcm/eventlog.h>
 
 #include "hc_candump.h"
+#include "hc_spawn.h"
 #include "hc_telem.h"
 
 #define T0_US 1700000000000000LL
@@ -99,13 +100,13 @@ static void read_lcm_log(const char *path, got *g)
     lcm_eventlog_destroy(log);
 }
 
+/* The tool through can/linux's hc_spawn (argv, no shell): its exit status. */
 static int run_tool(const char *log, const char *lcm_log, const char *err_path)
 {
-    char cmd[1024];
-    snprintf(cmd, sizeof cmd, "%s --log %s --url 'file://%s?mode=w' 2>%s", CAN2LCM, log, lcm_log,
-             err_path);
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    char url[1024];
+    snprintf(url, sizeof url, "file://%s?mode=w", lcm_log);
+    const char *argv[] = {CAN2LCM, log, "--lcm-url", url, NULL};
+    return hc_spawn_wait(argv, NULL, err_path);
 }
 
 static char *slurp(const char *path)
@@ -173,9 +174,9 @@ static void bad_lines_are_reported_by_number(void **state)
     assert_int_equal(run_tool(log, out, err), 1);
     const char *e = slurp(err);
     char want[128];
-    snprintf(want, sizeof want, "%s:22: malformed line skipped", log);
+    snprintf(want, sizeof want, "%s:22: malformed candump line; line skipped", log);
     if (!strstr(e, want)) fail_msg("expected '%s' in:\n%s", want, e);
-    snprintf(want, sizeof want, "%s:23: unsupported frame", log);
+    snprintf(want, sizeof want, "%s:23: a frame this bus does not carry", log);
     if (!strstr(e, want)) fail_msg("expected '%s' in:\n%s", want, e);
     assert_non_null(strstr(e, "2 bad lines"));
     got g;
@@ -191,11 +192,11 @@ static void usage_and_missing_inputs(void **state)
     snprintf(cmd, sizeof cmd, "%s >/dev/null 2>&1", CAN2LCM);
     int st = system(cmd);
     assert_int_equal(WEXITSTATUS(st), 2);
-    snprintf(cmd, sizeof cmd, "%s --log /nonexistent.log --url memq:// 2>/dev/null", CAN2LCM);
+    snprintf(cmd, sizeof cmd, "%s /nonexistent.log --lcm-url memq:// 2>/dev/null", CAN2LCM);
     st = system(cmd);
     assert_int_equal(WEXITSTATUS(st), 1);
     /* No CAN in this kernel, or no such interface: a clear error, exit 1. */
-    snprintf(cmd, sizeof cmd, "%s --if nosuchcan0 --url memq:// 2>&1 | grep -q -e 'no CAN interface nosuchcan0' -e 'cannot open'", CAN2LCM);
+    snprintf(cmd, sizeof cmd, "%s --if nosuchcan0 --lcm-url memq:// 2>&1 | grep -q -e 'no CAN interface nosuchcan0' -e 'cannot open'", CAN2LCM);
     st = system(cmd);
     assert_int_equal(WEXITSTATUS(st), 0);
 }

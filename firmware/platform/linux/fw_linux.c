@@ -44,6 +44,7 @@
 
 #include "hc_app.h"
 #include "hc_can_link.h"
+#include "hc_cli.h"
 #include "hc_design_registry.h"
 #include "hc_secoc_key.h"
 #include "fw_rt_stats.h"
@@ -96,7 +97,7 @@ static void usage(FILE *to)
     fprintf(to,
             "usage: fw-linux --if IFNAME [--lockstep | --realtime] [--period-us US] [--design NAME]\n"
             "                [--auto-run] [--target X,Z,FX,FZ] [--ramp-s S] [--max-steps N]\n"
-            "                [--lockstep-miss-ms MS] [--fv-floor N] [--list-designs]\n"
+            "                [--lockstep-miss-ms MS] [--fv-floor N] [--list-designs] [--version]\n"
             "  --lockstep     one step per complete sensor step (default; deterministic)\n"
             "  --realtime     a step every period at absolute deadlines\n"
             "  --period-us    step period (default: the design's ts; must equal it)\n"
@@ -148,7 +149,7 @@ static int parse_args(int argc, char **argv, fw_opts *o)
         {"ramp-s", required_argument, 0, 'R'},    {"max-steps", required_argument, 0, 'm'},
         {"list-designs", no_argument, 0, 'L'},    {"help", no_argument, 0, 'h'},
         {"lockstep-miss-ms", required_argument, 0, 'M'}, {"fv-floor", required_argument, 0, 'V'},
-        {0, 0, 0, 0}};
+        {"version", no_argument, 0, 'v'}, {0, 0, 0, 0}};
     *o = (fw_opts){NULL, -1, 0, 0, "lee_yae_example", 0, 0, {0, 0, 0, 0}, 2.0f, 0, 1000, 0};
     int c, modes = 0;
     long v;
@@ -195,6 +196,7 @@ static int parse_args(int argc, char **argv, fw_opts *o)
             break;
         case 'L': list_designs(stdout); return 1;
         case 'h': usage(stdout); return 1;
+        case 'v': printf("fw-linux %s\n", hc_cli_version()); return 1;
         default: usage(stderr); return -1;
         }
         continue;
