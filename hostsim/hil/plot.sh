@@ -5,7 +5,7 @@
 # checks HC_TRUTH against timeseries.csv to its printed precision). Without run.lcm (a hostsim
 # built without LCM) it says so and plots timeseries.csv. Columns are found by name.
 set -euo pipefail
-out=$1
+out=$(realpath -- "$1")  # absolute: a path never starts with gnuplot's pipe characters
 bin=${BIN:-build/bin}
 command -v gnuplot >/dev/null || { echo "plot.sh: gnuplot not found (make deps installs gnuplot-nox)" >&2; exit 1; }
 if [[ -f $out/run.lcm ]]; then
@@ -20,15 +20,15 @@ else
   csv=$out/timeseries.csv
   names=(t_s x_m z_m xd_m zd_m fx_n fz_n fs_z_n fd_z_n fz_peak_n penetration_m)
 fi
-vars=(ct cx cz cxd czd cfx cfz cfsz cfdz cpk cpen)
 header=$(head -n1 "$csv")
-args=
+cols=
 for i in "${!names[@]}"; do
   c=$(tr ',' '\n' <<<"$header" | grep -nx "${names[$i]}" | cut -d: -f1)
   [[ -n $c ]] || { echo "plot.sh: no column ${names[$i]} in $csv" >&2; exit 1; }
-  args+="${vars[$i]}=$c; "
+  cols+="$c "
 done
 tc=$(sed -n 's/^ *"contact_time_s": \([-0-9.e+]*\).*/\1/p' "$out/summary.json")
 [[ -n $tc && $tc != -1 ]] || tc=0
 title=$(sed -n 's/^ *"scenario": "\(.*\)".*/\1/p' "$out/summary.json")/$(sed -n 's/^ *"design": "\(.*\)".*/\1/p' "$out/summary.json")
-gnuplot -e "csv='$csv'; outdir='$out'; tc=$tc; title='$title'; $args" "$(dirname "$0")/plots.gp"
+# Every string goes to gnuplot as an argument (ARG1..ARG5), never into its script text.
+gnuplot -c "$(dirname "$0")/plots.gp" "$csv" "$out" "$tc" "$title" "$cols"

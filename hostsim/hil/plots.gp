@@ -1,8 +1,18 @@
 # plots.gp: PNG plots of one HIL run (gnuplot, pngcairo or png terminal). Called by
-# hostsim/hil/plot.sh with: csv (the run's HC_TRUTH.csv from run.lcm), outdir, tc (contact time
-# s), title, and the column numbers ct (t_s), cx cz (tip), cxd czd (setpoint), cfx cfz (true
-# contact force), cfsz (sensed f_z), cfdz (f_d,z), cpk (|f_z| peak in the step), cpen
-# (penetration).
+# hostsim/hil/plot.sh as `gnuplot -c plots.gp CSV OUTDIR TC TITLE COLUMNS`: CSV the run's
+# HC_TRUTH.csv from run.lcm, OUTDIR, TC the contact time [s], TITLE, and COLUMNS the column
+# numbers, in this order: ct (t_s), cx cz (tip), cxd czd (setpoint), cfx cfz (true contact
+# force), cfsz (sensed f_z), cfdz (f_d,z), cpk (|f_z| peak in the step), cpen (penetration).
+# Paths and the title arrive as ARGn strings, i.e. as data, never as script text (no `!`, no
+# macro); plot.sh makes both paths absolute, so neither starts with gnuplot's pipe characters
+# ('<' for plot, '|' for set output).
+csv = ARG1
+outdir = ARG2
+tc = real(ARG3)
+title = ARG4
+ct = int(word(ARG5, 1)); cx = int(word(ARG5, 2)); cz = int(word(ARG5, 3))
+cxd = int(word(ARG5, 4)); czd = int(word(ARG5, 5)); cfx = int(word(ARG5, 6)); cfz = int(word(ARG5, 7))
+cfsz = int(word(ARG5, 8)); cfdz = int(word(ARG5, 9)); cpk = int(word(ARG5, 10)); cpen = int(word(ARG5, 11))
 set datafile separator ","
 set key top right
 set grid
