@@ -1,0 +1,5 @@
+# can2lcm: a CAN FD line: named, exit 1
+want_exit=1
+want_err=':1: a CAN FD frame'
+echo "(1700000000.000001) can0 123##311223344" > "$w/a.log"
+run can2lcm "$w/a.log" --lcm-url "file://$w/o.lcm?mode=w"
