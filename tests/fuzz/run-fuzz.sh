@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# run-fuzz.sh TARGET...: for each target (spec, scenario, lcm_log; can runs tests/can/test_fuzz.sh),
+# run-fuzz.sh TARGET...: for each target (spec, scenario, summary, lcm_log; can runs tests/can/test_fuzz.sh),
 # first replay every seed and regression input one by one, then fuzz for FUZZ_SECONDS (default
 # 10) from those seeds. Any crash, sanitizer report, property abort, timeout (5 s) or memory blow-up
 # (-rss_limit_mb=1024, -malloc_limit_mb=256) fails, and the reproducer is saved under
@@ -20,6 +20,7 @@ seeds_of() {
   case $1 in
     spec) echo codegen/specs tests/codegen/bad_specs tests/codegen/fuzz_corpus ;;
     scenario) echo hostsim/scenarios tests/hostsim/fuzz_corpus ;;
+    summary) echo tests/hostsim/fuzz_summary_corpus ;;
     lcm_log) mkdir -p "$tmp/lcmseed" && "$BIN/fuzz_lcm_seed" "$tmp/lcmseed" && echo "$tmp/lcmseed" tests/telemetry/fuzz_corpus ;;
   esac
 }

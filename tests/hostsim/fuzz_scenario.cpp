@@ -6,7 +6,10 @@
 //  - the only exception is std::runtime_error, whose message names the file;
 //  - an accepted scenario is consistent: duration in (0, 3600], setpoints sorted with the first
 //    at t = 0, steps positive with the control step a whole multiple of the physics step, every
-//    number finite.
+//    number finite;
+//  - an accepted scenario is within every numeric range the reader promises (scenario.hpp's
+//    bounds and hostsim/README.md): physics step >= 1e-6 s, at most 4e7 physics steps, at most
+//    1000 setpoints and 64 faults, setpoint values, surface, tool and sensor model in range.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -50,5 +53,29 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     }
     if (!(std::isfinite(s.surface.z_m) && s.surface.stiffness_n_per_m > 0)) bad("surface", text);
     if (!(s.figures.hold_begin_s < s.figures.hold_end_s && s.figures.hold_end_s <= s.duration_s)) bad("hold window", text);
+    // the work bounds
+    using namespace hc::sim;
+    if (!(s.physics_step_s >= kMinPhysicsStepS && s.physics_step_s <= 1e-3 && s.control_step_s <= 0.1)) bad("step range", text);
+    if (!(s.duration_s / s.physics_step_s <= kMaxPhysicsSubsteps)) bad("physics steps over the bound", text);
+    if (s.setpoints.size() > kMaxSetpoints || s.faults.size() > kMaxFaults) bad("entry count over the bound", text);
+    // the physical ranges
+    auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
+    for (const auto &c : s.setpoints)
+        if (!(in(c.x_m, -4, 4) && in(c.z_m, -4, 4) && in(c.fx_n, -300, 300) && in(c.fz_n, -300, 300) &&
+              in(c.ramp_s, 0, 60) && in(c.on_contact_n, 0, 300)))
+            bad("setpoint out of range", text);
+    const auto &sf = s.surface;
+    if (!(in(sf.stiffness_n_per_m, 1e-300, 1e9) && in(sf.damping_n_s_per_m, 0, 1e7) && in(sf.friction_mu, 0, 10)))
+        bad("surface out of range", text);
+    if (!in(s.tool_radius_m, 1e-300, 0.5)) bad("tool radius out of range", text);
+    const auto &m = s.sensors;
+    if (!(in(m.q_quantum_rad, 0, 0.1) && in(m.q_noise_rad, 0, 0.1) && in(m.qd_noise_rad_s, 0, 10) && in(m.f_noise_n, 0, 100) &&
+          in(m.f_bias_n[0], -300, 300) && in(m.f_bias_n[1], -300, 300) && in(m.f_lowpass_hz, 0, 0.5 / s.control_step_s)))
+        bad("sensor model out of range", text);
+    for (const auto &f : s.faults)
+        if (!(in(f.t_s, 0, s.duration_s) && in(f.duration_s, 0, s.duration_s) && f.count >= 1 && f.count <= 1000000 &&
+              in(f.probability, 0, 1) && f.steps >= 1 && f.steps <= 50 && f.per_step >= 1 && f.per_step <= 64 &&
+              std::isfinite(f.value)))
+            bad("fault out of range", text);
     return 0;
 }
