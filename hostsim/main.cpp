@@ -417,18 +417,24 @@ int main(int argc, char **argv) {
     auto *ls = app.add_flag("--lockstep", "wait for the torque answering each step (default)");
     auto *rt = app.add_flag("--realtime", "fixed-rate steps; late/missing torques counted, held, zeroed");
     ls->excludes(rt);
-    app.add_option("--timeout-s", a.timeout_s, "lockstep: wait per step before counting a miss")->capture_default_str();
-    app.add_option("--watchdog-s", a.watchdog_s, "zero the torque after this long without an answer")->capture_default_str();
-    app.add_option("--wait-controller-s", a.wait_controller_s, "re-send step 0 until the controller answers, up to this long")->capture_default_str();
+    app.add_option("--timeout-s", a.timeout_s, "lockstep: wait per step before counting a miss")->capture_default_str()
+        ->check(CLI::Range(1e-4, 600.0));
+    app.add_option("--watchdog-s", a.watchdog_s, "zero the torque after this long without an answer")->capture_default_str()
+        ->check(CLI::Range(1e-4, 10.0));
+    app.add_option("--wait-controller-s", a.wait_controller_s, "re-send step 0 until the controller answers, up to this long")->capture_default_str()
+        ->check(CLI::Range(0.0, 3600.0));
     app.add_option("--max-wall-s", a.max_wall_s, "end the run after this much wall time from step 0 (0: never); summary.json says wall_limited")
-        ->check(CLI::NonNegativeNumber);
+        ->check(CLI::Range(0.0, 86400.0));
     app.add_option("--controller-label", a.controller, "what answers on the bus (recorded in summary.json)");
     app.add_option("--bus-log", a.bus_log, "write every frame on the bus to this candump log");
     app.add_option("--lcm-url", a.lcm_url, "publish truth, controller and bus telemetry to this LCM URL");
     app.add_flag("--progress", a.progress, "print progress on stderr");
-    app.add_option("--max-misses", a.max_misses, "lockstep: end the run after this many consecutive unanswered steps (0: never)")->capture_default_str();
-    app.add_option("--fault-wait-s", a.fault_wait_s, "lockstep: wait for a step the fault injector made unanswerable")->capture_default_str();
-    app.add_option("--controller-pid", a.controller_pid, "the controller's process, for kill_controller faults");
+    app.add_option("--max-misses", a.max_misses, "lockstep: end the run after this many consecutive unanswered steps (0: never)")->capture_default_str()
+        ->check(CLI::Range(0L, 1000000000L));
+    app.add_option("--fault-wait-s", a.fault_wait_s, "lockstep: wait for a step the fault injector made unanswerable")->capture_default_str()
+        ->check(CLI::Range(0.0, 60.0));
+    app.add_option("--controller-pid", a.controller_pid, "the controller's process, for kill_controller faults")
+        ->check(CLI::Range(1, 4194304));
     app.add_option("--key-file", a.key_file, "operator-command key (16 raw bytes, HC_KEY_FILE; make creates build/keys/hc_cmac.key): every command is signed with it")->required();
     if (const int rc = hc::cli::parse(app, "hostsim", argc, argv); rc >= 0) return rc;
     if (rt->count()) a.mode = "realtime";

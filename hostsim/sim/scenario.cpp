@@ -256,6 +256,12 @@ Scenario parse_scenario(const std::string &text, const std::string &path) {
            << " physics steps; at most " << kMaxPhysicsSubsteps << " (a shorter run or a coarser step)";
         c.fail(os.str());
     }
+    if (s.duration_s / s.control_step_s > kMaxControlSteps) {
+        std::ostringstream os;
+        os << "duration_s / [sim] control_step_s = " << s.duration_s / s.control_step_s
+           << " control steps; at most " << kMaxControlSteps << " (each is recorded)";
+        c.fail(os.str());
+    }
     if (const toml::table *arm = sub(c, t, "arm")) {
         check_keys(c, *arm, "[arm]", {"start_m"});
         s.start_tip_m = get_vec2(c, *arm, "start_m", s.start_tip_m, -INFINITY, INFINITY);

@@ -85,7 +85,12 @@ struct Scenario {
 // refuses the file, naming the bound.
 constexpr size_t kMaxScenarioBytes = 1u << 20;    // one file (each `base` too)
 constexpr double kMinPhysicsStepS = 1e-6;         // [sim] physics_step_s
-constexpr double kMaxPhysicsSubsteps = 4e7;       // duration_s / physics_step_s
+// duration_s / physics_step_s: hilsim took 4.2 s for 3.7e5 (paper_contact run for 37 s), so
+// the bound is about 2 min of ODE.
+constexpr double kMaxPhysicsSubsteps = 1e7;
+// duration_s / control_step_s: every step is recorded (0.6 KB a step measured, 22 MB for 37000
+// steps), so the bound is about 0.6 GB.
+constexpr double kMaxControlSteps = 1e6;
 constexpr size_t kMaxSetpoints = 1000;            // [[setpoint]] entries
 constexpr size_t kMaxFaults = 64;                 // [[fault]] entries
 

@@ -8,8 +8,8 @@
 //    at t = 0, steps positive with the control step a whole multiple of the physics step, every
 //    number finite;
 //  - an accepted scenario is within every numeric range the reader promises (scenario.hpp's
-//    bounds and hostsim/README.md): physics step >= 1e-6 s, at most 4e7 physics steps, at most
-//    1000 setpoints and 64 faults, setpoint values, surface, tool and sensor model in range.
+//    bounds and hostsim/README.md): physics step >= 1e-6 s, at most 1e7 physics and 1e6 control
+//    steps, at most 1000 setpoints and 64 faults, setpoint values, surface, tool and sensor model in range.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -57,6 +57,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     using namespace hc::sim;
     if (!(s.physics_step_s >= kMinPhysicsStepS && s.physics_step_s <= 1e-3 && s.control_step_s <= 0.1)) bad("step range", text);
     if (!(s.duration_s / s.physics_step_s <= kMaxPhysicsSubsteps)) bad("physics steps over the bound", text);
+    if (!(s.duration_s / s.control_step_s <= kMaxControlSteps)) bad("control steps over the bound", text);
     if (s.setpoints.size() > kMaxSetpoints || s.faults.size() > kMaxFaults) bad("entry count over the bound", text);
     // the physical ranges
     auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
