@@ -37,10 +37,10 @@ $(BENCH_MIX_PLUGIN): tests/bench/insnmix.c $(MCU_DIR)/qemu/qemu_plugin_api.h
 
 # ---- ODE world alone -------------------------------------------------------------------------
 EXTRA_CXXFLAGS_hostsim/bench/ode_bench.cpp := -Ihostsim/sim
-$(BIN)/hostsim-ode-bench: $(BUILD)/obj/hostsim/bench/ode_bench.o $(HOSTSIM_LIB)
+$(BIN)/hostsim-ode-bench: $(BUILD)/obj/hostsim/bench/ode_bench.o $(HOSTSIM_LIB) $(CANLINUX_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
-	$(Q)$(CXX) $(LDFLAGS) $< $(HOSTSIM_LIB) $(HOSTSIM_ODE_LIBS) $(HOSTSIM_TOML_LIBS) -o $@
+	$(Q)$(CXX) $(LDFLAGS) $< $(HOSTSIM_LIB) $(CANLINUX_LIB) $(HOSTSIM_ODE_LIBS) $(HOSTSIM_TOML_LIBS) -o $@
 
 # ---- the flash/RAM figure: the product image when firmware/mcu.mk can build it ---------------
 # $(MCU_ELF) needs a generated design; $(MCU_PI_ELF) is the same image with the self-test's PI

@@ -17,13 +17,23 @@
 
 #include "arm_world.hpp"
 
+extern "C" {
+#include "hc_cli.h"
+}
+
+static const char usage_text[] = "usage: hostsim-ode-bench [SUBSTEPS] (1000..100000000, default 200000)\n";
+
 int main(int argc, char **argv) {
+    if (hc_cli_info(argc, argv, "hostsim-ode-bench", usage_text)) return 0;
     try {
-        long substeps = argc > 1 ? std::atol(argv[1]) : 200000;
-        if (argc > 2 || substeps < 1000) {
-            std::fprintf(stderr, "usage: %s [SUBSTEPS >= 1000] (default 200000)\n", argv[0]);
-            return 2;
+        long substeps = 200000;
+        if (argc > 1) {
+            char *end = nullptr;
+            substeps = std::strtol(argv[1], &end, 10);
+            if (end == argv[1] || *end || substeps < 1000 || substeps > 100000000)
+                return hc_cli_usage_error("hostsim-ode-bench", usage_text, "SUBSTEPS must be a whole number in 1000..100000000");
         }
+        if (argc > 2) return hc_cli_usage_error("hostsim-ode-bench", usage_text, "one argument at most");
         const double h = 1e-4;
         hc::sim::ArmParams arm;
         hc::sim::SurfaceParams surface;
