@@ -48,7 +48,14 @@ if [[ -e $kp/run.lcm ]]; then
   stats=$("${BIN:-build/bin}/lcm2csv" --stats "$kp/run.lcm" 2>&1)
   lrc=$?
   echo "$stats" | sed 's/^/  lcm2csv: /'
-  expect_eq "kill_plant: run.lcm reads to its last complete event (lcm2csv --stats exit)" 0 "$lrc"
+  # SIGKILL may cut the last event: then lcm2csv names that (and only that) and exits 1, after
+  # counting every complete event; a log ending on an event boundary exits 0
+  if ((lrc == 0)) || { ((lrc == 1)) && grep -q 'the last event is cut short (truncated log)' <<<"$stats" &&
+       ! grep -qE 'not an LCM event|event header|did not decode' <<<"$stats"; }; then
+    pass "kill_plant: run.lcm reads to its last complete event (lcm2csv --stats exit $lrc)"
+  else
+    fail "kill_plant: run.lcm reads to its last complete event" "lcm2csv --stats exit $lrc: $stats"
+  fi
   truth=$(echo "$stats" | awk '/HC_TRUTH/ { for (i = 1; i <= NF; i++) if ($i ~ /^[0-9]+$/) { print $i; exit } }')
   ((${truth:-0} >= 1)) && pass "kill_plant: run.lcm holds HC_TRUTH events up to the kill (${truth:-0})" ||
     fail "kill_plant: run.lcm events" "no HC_TRUTH events: $stats"
