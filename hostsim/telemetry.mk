@@ -115,6 +115,9 @@ $(TELEM_TEST_BIN)/%: $(BUILD)/obj/tests/telemetry/%.o $(TELEM_LIB)
 
 TEST_SUITES += $(patsubst %,$(TELEM_TEST_BIN)/%,$(TELEM_CTESTS))
 EXTRA_CFLAGS_tests/telemetry/test_lcm_csv.c += -DLCM2CSV='"$(BIN)/lcm2csv"'
+# it runs the tool through can/linux's hc_spawn (argv, no shell)
+EXTRA_CFLAGS_tests/telemetry/test_lcm_csv.c += -Ican/linux
+$(TELEM_TEST_BIN)/test_lcm_csv: $(CANLINUX_LIB)
 TEST_DEPS += $(TELEM_TOOLS) $(TELEM_JAR)
 
 # ---- Java types for lcm-spy -----------------------------------------------------------------

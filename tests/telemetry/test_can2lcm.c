@@ -188,17 +188,18 @@ static void bad_lines_are_reported_by_number(void **state)
 static void usage_and_missing_inputs(void **state)
 {
     (void)state;
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "%s >/dev/null 2>&1", CAN2LCM);
-    int st = system(cmd);
-    assert_int_equal(WEXITSTATUS(st), 2);
-    snprintf(cmd, sizeof cmd, "%s /nonexistent.log --lcm-url memq:// 2>/dev/null", CAN2LCM);
-    st = system(cmd);
-    assert_int_equal(WEXITSTATUS(st), 1);
+    const char *err = "/tmp/hc_can2lcm_usage.err";
+    const char *none[] = {CAN2LCM, NULL};
+    assert_int_equal(hc_spawn_wait(none, "/dev/null", "/dev/null"), 2);
+    const char *missing[] = {CAN2LCM, "/nonexistent.log", "--lcm-url", "memq://", NULL};
+    assert_int_equal(hc_spawn_wait(missing, "/dev/null", "/dev/null"), 1);
     /* No CAN in this kernel, or no such interface: a clear error, exit 1. */
-    snprintf(cmd, sizeof cmd, "%s --if nosuchcan0 --lcm-url memq:// 2>&1 | grep -q -e 'no CAN interface nosuchcan0' -e 'cannot open'", CAN2LCM);
-    st = system(cmd);
-    assert_int_equal(WEXITSTATUS(st), 0);
+    const char *noif[] = {CAN2LCM, "--if", "nosuchcan0", "--lcm-url", "memq://", NULL};
+    assert_int_equal(hc_spawn_wait(noif, "/dev/null", err), 1);
+    const char *e = slurp(err);
+    if (!strstr(e, "no CAN interface nosuchcan0") && !strstr(e, "cannot open"))
+        fail_msg("expected 'no CAN interface nosuchcan0' or 'cannot open' in:\n%s", e);
+    unlink(err);
 }
 
 int main(void)

@@ -19,6 +19,7 @@
 #include <lcm/eventlog.h>
 
 #include "hc_telem.h"
+#include "hc_spawn.h"
 #include "lcm_csv.h"
 
 static char log_path[64];
@@ -252,10 +253,21 @@ static void bad_arguments(void **state)
     free(etext);
 }
 
-static int run(const char *cmd)
+/* The tool through can/linux's hc_spawn (argv, no shell), output discarded: its exit status. */
+static int run(const char *const argv[])
 {
-    int st = system(cmd);
-    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return hc_spawn_wait(argv, "/dev/null", "/dev/null");
+}
+
+static long lines_of(const char *path)
+{
+    FILE *f = fopen(path, "r");
+    long n = 0;
+    int c;
+    if (f == NULL) return -1;
+    while ((c = fgetc(f)) != EOF) n += c == '\n';
+    fclose(f);
+    return n;
 }
 
 /* The tool: a directory of one CSV per channel, exit 0; exit 1 on a bad event; 2 on usage. */
@@ -265,20 +277,23 @@ static void tool_exit_codes(void **state)
     make_log(0);
     char dir[] = "/tmp/hc_lcm_csv_dir_XXXXXX";
     assert_non_null(mkdtemp(dir));
-    char cmd[512];
-    snprintf(cmd, sizeof cmd, "%s %s %s 2>/dev/null", LCM2CSV, log_path, dir);
-    assert_int_equal(run(cmd), 0);
-    snprintf(cmd, sizeof cmd, "test $(wc -l < %s/HC_TRUTH.csv) -eq 4 && test $(wc -l < "
-             "%s/HC_BUS.csv) -eq 3 && test $(wc -l < %s/HC_CONTROLLER.csv) -eq 2", dir, dir, dir);
-    assert_int_equal(run(cmd), 0);
+    const char *convert[] = {LCM2CSV, log_path, dir, NULL};
+    assert_int_equal(run(convert), 0);
+    char p[600];
+    const char *const chans[] = {"HC_TRUTH", "HC_BUS", "HC_CONTROLLER"};
+    const long want[] = {4, 3, 2};
+    for (int i = 0; i < 3; i++) {
+        snprintf(p, sizeof p, "%s/%s.csv", dir, chans[i]);
+        assert_int_equal(lines_of(p), want[i]);
+        assert_int_equal(unlink(p), 0);
+    }
+    assert_int_equal(rmdir(dir), 0);
     unlink(log_path);
     make_log(1);
-    snprintf(cmd, sizeof cmd, "%s -c HC_TRUTH %s >/dev/null 2>&1", LCM2CSV, log_path);
-    assert_int_equal(run(cmd), 1);
-    snprintf(cmd, sizeof cmd, "%s >/dev/null 2>&1", LCM2CSV);
-    assert_int_equal(run(cmd), 2);
-    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-    assert_int_equal(run(cmd), 0);
+    const char *one[] = {LCM2CSV, "-c", "HC_TRUTH", log_path, NULL};
+    assert_int_equal(run(one), 1);
+    const char *usage[] = {LCM2CSV, NULL};
+    assert_int_equal(run(usage), 2);
     unlink(log_path);
 }
 
