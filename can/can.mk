@@ -37,8 +37,17 @@ $(CAN_TESTS): $(CANPROTO_LIB)
 $(BUILD)/tests/can/test_link $(BUILD)/tests/can/test_candump: $(CANLINUX_LIB)
 TEST_SUITES += $(CAN_TESTS)
 
-CANLINUX_SRC := can/linux/hc_can_link.c can/linux/hc_candump.c
+CANLINUX_SRC := can/linux/hc_can_link.c can/linux/hc_candump.c \
+  can/linux/hc_input.c can/linux/hc_spawn.c can/linux/hc_cli.c
 CANLINUX_OBJ := $(CANLINUX_SRC:%.c=$(BUILD)/obj/%.o)
+# The tree's version string (hc_cli.h): one generated header, rewritten only when it changes.
+HC_VERSION_H := $(BUILD)/gen/version/hc_version.h
+.PHONY: hc-version
+hc-version:
+$(HC_VERSION_H): hc-version
+	$(Q)can/linux/gen-version.sh $@
+EXTRA_CFLAGS_can/linux/hc_cli.c := -I$(BUILD)/gen/version
+$(BUILD)/obj/can/linux/hc_cli.o: $(HC_VERSION_H)
 # can/linux sources define _GNU_SOURCE themselves (the generic rule is -std=c99 -pedantic)
 
 $(CANLINUX_LIB): $(CANLINUX_OBJ)
@@ -50,7 +59,7 @@ ALL_TARGETS += $(CANLINUX_LIB)
 
 # Host tools (C++17)
 CANTOOLS_CXXFLAGS :=
-$(BIN)/candbc: $(BUILD)/obj/can/tools/candbc.o $(BUILD)/obj/can/tools/dbc_writer.o $(CANPROTO_LIB)
+$(BIN)/candbc: $(BUILD)/obj/can/tools/candbc.o $(BUILD)/obj/can/tools/dbc_writer.o $(CANLINUX_LIB) $(CANPROTO_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CXX) $(LDFLAGS) -o $@ $^ -lm
@@ -61,7 +70,7 @@ $(BIN)/candecode: $(BUILD)/obj/can/tools/candecode.o $(BUILD)/obj/can/tools/dbc_
 	@mkdir -p $(@D)
 	$(Q)$(CXX) $(LDFLAGS) -o $@ $^ -lm
 
-$(BIN)/canbudget: $(BUILD)/obj/can/tools/canbudget.o $(CANPROTO_LIB)
+$(BIN)/canbudget: $(BUILD)/obj/can/tools/canbudget.o $(CANLINUX_LIB) $(CANPROTO_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CXX) $(LDFLAGS) -o $@ $^ -lm
