@@ -198,6 +198,73 @@ void parse_faults(const Ctx &c, const toml::table &t, Scenario &s) {
     }
 }
 
+std::vector<std::string> get_str_list(const Ctx &c, const toml::table &t, const std::string &key) {
+    std::vector<std::string> out;
+    const toml::node *n = t.get(key);
+    if (!n) return out;
+    const toml::array *a = n->as_array();
+    if (!a) c.fail(n->source(), "'" + key + "' must be an array of strings");
+    for (const toml::node &e : *a) {
+        auto v = e.value_exact<std::string>();
+        if (!v || v->empty()) c.fail(e.source(), "'" + key + "' must be an array of non-empty strings");
+        out.push_back(*v);
+    }
+    return out;
+}
+
+void parse_expect(const Ctx &c, const toml::table &t, Scenario &s) {
+    const toml::table *e = sub(c, t, "expect");
+    if (!e) return;
+    check_keys(c, *e, "[expect]", {"measure", "detected_by", "detected_pct_min", "final_mode", "fault",
+                                   "excursion_max_n", "contact_held", "reaction_min_steps",
+                                   "reaction_max_steps", "hostsim_exit", "fw_exit_mode",
+                                   "fw_missed_steps", "fw_hold_gravity", "security_event", "note"});
+    FaultExpect &x = s.expect;
+    x.present = true;
+    x.line = static_cast<int>(e->source().begin.line);
+    x.measure = get_str(c, *e, "measure", "run");
+    if (x.measure != "run" && x.measure != "kill_controller" && x.measure != "kill_plant")
+        c.fail(e->get("measure")->source(), "[expect] measure must be \"run\", \"kill_controller\" or \"kill_plant\"");
+    x.detected_by = get_str_list(c, *e, "detected_by");
+    x.detected_pct_min = get_num(c, *e, "detected_pct_min", NAN, 0.0, 100.0);
+    const std::set<std::string> modes = {"", "DISABLED", "ARMED", "RUNNING", "FAULT"};
+    x.final_mode = get_str(c, *e, "final_mode", "");
+    x.fw_exit_mode = get_str(c, *e, "fw_exit_mode", "");
+    for (const char *k : {"final_mode", "fw_exit_mode"})
+        if (!modes.count(get_str(c, *e, k, "")))
+            c.fail(e->get(k)->source(), std::string("[expect] ") + k + " must be DISABLED, ARMED, RUNNING or FAULT");
+    x.fault = get_str(c, *e, "fault", "");
+    x.excursion_max_n = get_num(c, *e, "excursion_max_n", NAN, 0.0);
+    if (const toml::node *n = e->get("contact_held")) {
+        auto b = n->value_exact<bool>();
+        if (!b) c.fail(n->source(), "'contact_held' must be true or false");
+        x.contact_held = *b ? 1 : 0;
+    }
+    x.reaction_min_steps = get_num(c, *e, "reaction_min_steps", NAN, 0.0);
+    if (const toml::node *n = e->get("reaction_max_steps")) {
+        if (n->value_exact<std::string>()) {
+            if (*n->value_exact<std::string>() != "watchdog")
+                c.fail(n->source(), "'reaction_max_steps' must be a number or \"watchdog\"");
+            x.reaction_max_watchdog = true;
+        } else {
+            x.reaction_max_steps = get_num(c, *e, "reaction_max_steps", NAN, 0.0);
+        }
+    }
+    x.hostsim_exit = static_cast<int>(get_num(c, *e, "hostsim_exit", 0.0, 0.0, 255.0));
+    x.fw_missed_steps = static_cast<long>(get_num(c, *e, "fw_missed_steps", -1.0, -1.0, 1e6));
+    if (const toml::node *n = e->get("fw_hold_gravity")) {
+        auto b = n->value_exact<bool>();
+        if (!b) c.fail(n->source(), "'fw_hold_gravity' must be true or false");
+        x.fw_hold_gravity = *b;
+    }
+    if (const toml::node *n = e->get("security_event")) {
+        auto b = n->value_exact<bool>();
+        if (!b) c.fail(n->source(), "'security_event' must be true or false");
+        x.security_event = *b ? 1 : 0;
+    }
+    x.note = get_str(c, *e, "note", "");
+}
+
 }  // namespace
 
 const std::vector<std::string> &fault_kinds() {
@@ -214,7 +281,7 @@ Scenario parse_scenario(const std::string &text, const std::string &path) {
     const toml::table t = resolve(text, path, 0);
     check_keys(c, t, "the top level",
                {"name", "description", "design", "duration_s", "sim", "arm", "tool", "surface",
-                "sensors", "setpoint", "figures", "fault"});
+                "sensors", "setpoint", "figures", "fault", "expect"});
     Scenario s;
     s.source_path = path;
     s.name = get_str(c, t, "name", "");
@@ -300,6 +367,7 @@ Scenario parse_scenario(const std::string &text, const std::string &path) {
     s.figures.ss_fraction = get_num(c, *fig, "ss_fraction", 0.25, 0.0, 1.0, true);
 
     parse_faults(c, t, s);
+    parse_expect(c, t, s);
 
     // The start pose must be reachable and above the surface.
     try {

@@ -4,6 +4,7 @@
 // defaults below.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,36 @@ struct FaultSpec {
     int line = 0;                // in the scenario file, for messages
 };
 
+// A fault case's required outcome (`[expect]`, hostsim/faults/README.md): data that
+// build/bin/faulttable checks the run against; hostsim itself does not use it. Absent fields
+// (NaN, -1, empty) are not checked.
+struct FaultExpect {
+    bool present = false;
+    // How the case is measured: "run" (hostsim's logs), "kill_controller" (the plant's
+    // zero-torque watchdog is the reaction), "kill_plant" (the firmware's own record).
+    std::string measure = "run";
+    // Evidence of detection, summed and capped at the frames injected: a firmware counter
+    // (controller.log: sensor_e2e and rx counters, e.g. "crc", "cmds_forged"), "plant:KEY" (a
+    // number in hostsim's summary.json), "latch:NAME" (all injected frames, if fault NAME
+    // latched during the run).
+    std::vector<std::string> detected_by;
+    double detected_pct_min = NAN;
+    std::string final_mode;          // HC mode name of the last torque frame
+    std::string fault;               // latched during the run: a fault name, or "none"
+    double excursion_max_n = NAN;
+    int contact_held = -1;           // 1: in contact at every step after the onset
+    double reaction_min_steps = NAN, reaction_max_steps = NAN;
+    bool reaction_max_watchdog = false;  // reaction_max_steps = "watchdog": the plant watchdog's bound
+    int hostsim_exit = 0;
+    std::string fw_exit_mode;        // the firmware's mode at exit
+    long fw_missed_steps = -1;       // steps the firmware missed when it latched
+    bool fw_hold_gravity = false;    // its logged hold torque is g(q) at the last sensed pose
+    int security_event = 0;          // the firmware's SECURITY event latched (a lockout); false
+                                     // unless the case says true (no false alarms)
+    std::string note;                // shown in the table when detection is not measured
+    int line = 0;
+};
+
 // The fault kinds [[fault]] accepts.
 const std::vector<std::string> &fault_kinds();
 
@@ -79,6 +110,7 @@ struct Scenario {
     std::vector<SetpointCmd> setpoints;  // sorted by t_s
     FigureWindows figures;
     std::vector<FaultSpec> faults;       // [[fault]], in file order
+    FaultExpect expect;                  // [expect]
 };
 
 // Reads a scenario file. A scenario may name `base = "other.toml"` (relative to its own folder);

@@ -5,8 +5,9 @@
 // fw-linux's "FAULT ... latched" line and its exit counters, sensor_e2e), what the plant saw
 // (summary.json) and every frame on the bus (bus.log, candump), and prints one row per case:
 // frames injected, detected (%), reaction (steps), peak force excursion (N), final state,
-// contact held. --json writes the same rows as a JSON array of objects. --check also checks the
-// issue's required behaviour per fault kind and prints PASS/FAIL lines; exit 1 if any failed.
+// contact held. --json writes the same rows as a JSON array of objects. --check also checks each
+// case's required outcome, its [expect] table (data in the case file, scenario.hpp
+// FaultExpect), and prints PASS/FAIL lines; exit 1 if any failed. No fault kind is special here.
 // Peak force excursion: the largest |f_z - f_z of the fault-free run| (ROOT/fault_base/, same
 // scenario without faults, lockstep hence step-for-step comparable) from the onset on.
 // Definitions (README): reaction_steps = steps from the onset to the step whose torque frame
@@ -63,6 +64,8 @@ struct FwLog {
     int exit_mode = -1, exit_fault = -1;
     std::map<std::string, double> e2e;  // sensor_e2e counters
     double held = NAN;
+    int security_event = -1;       // the latched SECURITY event at exit (-1: no line)
+    long lockouts = -1;            // verification lockouts started
 };
 
 FwLog read_fw(const std::string &path) {
@@ -92,10 +95,13 @@ FwLog read_fw(const std::string &path) {
             double v;
             while (w >> k >> v) f.e2e[k] = v;
         } else if (line.rfind("fw-linux: rx ", 0) == 0) {
-            for (const char *k : {"cmds_forged", "cmds_stale", "cmds_throttled", "rx_dropped"}) {
+            for (const char *k : {"cmds_forged", "cmds_stale", "cmds_throttled", "cmds_locked", "rx_dropped"}) {
                 const char *p = std::strstr(line.c_str(), (std::string(" ") + k + " ").c_str());
                 if (p) f.e2e[k] = std::strtod(p + std::strlen(k) + 2, nullptr);
             }
+        } else if (std::sscanf(line.c_str(), "fw-linux: security event %d lockouts %ld", &mode, &step) == 2) {
+            f.security_event = mode;
+            f.lockouts = step;
         } else if (line.rfind("fw-linux: steps ", 0) == 0) {
             const char *p = std::strstr(line.c_str(), " held ");
             if (p) f.held = std::strtod(p + 6, nullptr);
@@ -206,7 +212,8 @@ const char *mode_name(int m) {
 }
 
 struct Row {
-    std::string name, kinds, primary, final_state, fault_name, note;
+    std::string name, kinds, final_state, fault_name, note;
+    hc::sim::FaultExpect expect;
     double injected = NAN, detected_frames = NAN, detected_pct = NAN, reaction = NAN, excursion = NAN;
     int contact_held = -1;   // -1: not applicable
     bool recover = false, fault_in_run = false;
@@ -239,16 +246,41 @@ double g_miss_ms = 1000, g_fault_wait_s = 0.25;
 // deterministic, so a fault case's force is compared with it step by step.
 std::vector<double> g_base_fz;
 
+double plant_watchdog_bound() { return std::ceil(3e-3 * g_miss_ms / g_fault_wait_s) + 2; }
+
+// The detection evidence of a case ([expect] detected_by, scenario.hpp): counters summed.
+double detected_of(const Row &r, const hc::sim::FaultExpect &x) {
+    double n = 0;
+    for (const std::string &src : x.detected_by) {
+        if (src.rfind("latch:", 0) == 0) {
+            if (r.fault_in_run && r.fw.fault_name == src.substr(6)) n += r.injected;
+        } else if (src.rfind("plant_event:", 0) == 0) {
+            if (std::isfinite(num(r.sum, src.substr(12)))) n += 1;
+        } else if (src.rfind("plant:", 0) == 0) {
+            const double v = num(r.sum, src.substr(6));
+            if (!std::isfinite(v)) throw std::runtime_error(r.name + ": detected_by " + src + ": not in summary.json");
+            n += v;
+        } else {
+            const double v = e2e(r.fw, src.c_str());
+            if (!std::isfinite(v)) throw std::runtime_error(r.name + ": detected_by " + src + ": no such counter in controller.log");
+            n += v;
+        }
+    }
+    return n;
+}
+
 Row build(const std::string &root, const std::string &case_file) {
     const hc::sim::Scenario sc = hc::sim::load_scenario(case_file);
     if (sc.faults.empty()) throw std::runtime_error(case_file + ": no [[fault]] entries");
+    if (!sc.expect.present) throw std::runtime_error(case_file + ": no [expect] table (the required outcome)");
     Row r;
     r.name = sc.name;
+    r.expect = sc.expect;
+    const hc::sim::FaultExpect &x = r.expect;
     const std::string dir = root + "/" + sc.name;
     for (const auto &f : sc.faults) {
         r.kinds += (r.kinds.empty() ? "" : "+") + f.kind;
         if (f.kind == "recover") r.recover = true;
-        else if (r.primary.empty()) r.primary = f.kind;
     }
     const std::string sj = read_text(dir + "/summary.json", false);
     if (!sj.empty()) r.sum = hc::io::FlatJson::parse(sj, dir + "/summary.json");
@@ -256,23 +288,21 @@ Row build(const std::string &root, const std::string &case_file) {
     r.bus = read_bus(dir + "/bus.log");
     const std::string rc = read_text(dir + "/hostsim.rc", false);
     r.hostsim_rc = rc.empty() ? -1 : std::atoi(rc.c_str());
-    const std::string &k = r.primary;
     const FwLog &fw = r.fw;
+    r.note = x.note;
     // A fault counts when a torque frame carrying it was on the bus during the run (the bus log
     // closes with hostsim); the firmware's own line names it. A latch after the run (its plant
     // watchdog, once hostsim stopped) is not this case's reaction. kill_plant: the firmware's line.
-    r.fault_in_run = r.primary == "kill_plant" ? fw.have_fault : (fw.have_fault && r.bus.have_fault_frame);
+    r.fault_in_run = x.measure == "kill_plant" ? fw.have_fault : (fw.have_fault && r.bus.have_fault_frame);
     r.fault_name = r.fault_in_run ? fw.fault_name : "-";
 
-    if (k == "kill_plant") {
+    if (x.measure == "kill_plant") {
         // hostsim is dead: the firmware's own record is the evidence.
         r.injected = 1;
-        r.detected_frames = fw.have_fault && fw.fault_name == "SENSOR_TIMEOUT" ? 1 : 0;
         r.reaction = fw.have_fault ? static_cast<double>(fw.fault_missed) : NAN;
         r.final_mode = fw.exit_mode;
         r.final_state = fw.have_exit ? std::string(mode_name(fw.exit_mode)) + (fw.exit_mode == HC_MODE_FAULT ? " " + r.fault_name : "")
                                      : "no exit summary";
-        r.note = "plant dead: no force after the kill";
     } else {
         if (r.sum.empty()) throw std::runtime_error(dir + "/summary.json: missing (the run did not finish)");
         r.injected = num(r.sum, "fault_frames_injected", 0) - r.fault_injected_of("recover");
@@ -285,57 +315,22 @@ Row build(const std::string &root, const std::string &case_file) {
             r.excursion = std::max(r.excursion, std::fabs(fz[i] - g_base_fz[i]));
         r.contact_held = r.sum.count("contact_held") ? (r.sum.at("contact_held") == "true") : -1;
         r.final_mode = static_cast<int>(num(r.sum, "last_torque_mode", -1));
-        const double ff = num(r.sum, "first_fault_frame_step");
-        r.reaction = std::isfinite(ff) ? ff - onset : NAN;
-        const double lost = e2e(fw, "lost"), stale = e2e(fw, "stale"), rep = e2e(fw, "repeats");
-        const bool timeout = r.fault_in_run && fw.fault_name == "SENSOR_TIMEOUT";
-        if (k == "sensor_loss" || k == "sensor_burst") {
-            // Losses show as counter gaps; an outage of 8+ steps is beyond the 4-bit window
-            // (hc_can_e2e.h) and is detected as a whole by the timeout.
-            r.detected_frames = std::min(r.injected, lost);
-            if (r.detected_frames < r.injected && timeout) r.detected_frames = r.injected;
-        } else if (k == "torque_loss") {
-            r.detected_frames = num(r.sum, "torque_frames_lost", 0);   // the plant's E2E
-            r.note = "detected by the plant";
-        } else if (k == "delay" || k == "jitter" || k == "reorder") {
-            r.detected_frames = stale + rep;
-        } else if (k == "duplicate") {
-            r.detected_frames = rep;
-        } else if (k == "crc") {
-            r.detected_frames = e2e(fw, "crc");
-        } else if (k == "length") {
-            r.detected_frames = e2e(fw, "len");
-        } else if (k == "stale_counter") {
-            r.detected_frames = stale;
-        } else if (k == "jump_counter") {
-            r.detected_frames = e2e(fw, "gaps");
-        } else if (k == "unknown_id" || k == "flood") {
-            r.detected_frames = e2e(fw, "unknown_id");
-        } else if (k == "nan" || k == "inf") {
-            r.detected_frames = e2e(fw, "range");
-        } else if (k == "forged_cmd" || k == "stale_cmd" || k == "replayed_cmd") {
-            // refused by SecOC: the MAC failed (forged; also a stale FV whose counter wrapped
-            // past the window), authentic but not fresh (stale, replayed), or dropped unverified
-            // and counted by the glue's flood limit (at most 2 failed verifications per ms: the
-            // injector sends one frame per command ID in the same step, firmware/glue/README.md)
-            r.detected_frames = e2e(fw, "cmds_forged") + e2e(fw, "cmds_stale") + e2e(fw, "cmds_throttled");
-        } else if (k == "range") {
-            r.detected_frames = r.fault_in_run && fw.fault_name == "Q_RANGE" ? r.injected : 0;
-        } else if (k == "kill_controller") {
+        if (x.measure == "kill_controller") {
             r.injected = 1;
             const double z = num(r.sum, "plant_zero_torque_step");
-            r.detected_frames = std::isfinite(z) ? 1 : 0;
             r.reaction = std::isfinite(z) ? z - onset : NAN;
-            r.note = "robot-side watchdog";
+            r.final_state = "controller dead; plant zero torque";
         } else {
-            r.note = "plausible values: no frame check can see it";   // spike, frozen
+            const double ff = num(r.sum, "first_fault_frame_step");
+            r.reaction = std::isfinite(ff) ? ff - onset : NAN;
+            r.final_state = std::string(mode_name(r.final_mode)) + (r.final_mode == HC_MODE_FAULT ? " " + r.fault_name : "");
         }
-        if (k == "kill_controller") r.final_state = "controller dead; plant zero torque";
-        else r.final_state = std::string(mode_name(r.final_mode)) + (r.final_mode == HC_MODE_FAULT ? " " + r.fault_name : "");
         if (r.recover) r.final_state += " (after clear)";
     }
-    if (std::isfinite(r.detected_frames) && r.injected > 0)
-        r.detected_pct = 100.0 * std::min(r.detected_frames, r.injected) / r.injected;
+    if (!x.detected_by.empty()) {
+        r.detected_frames = std::min(r.injected, detected_of(r, x));
+        if (r.injected > 0) r.detected_pct = 100.0 * r.detected_frames / r.injected;
+    }
     return r;
 }
 
@@ -368,48 +363,44 @@ void check(bool ok, const Row &r, const std::string &what, const std::string &go
     if (!ok) ++checks_failed;
 }
 
-// The required behaviour, per kind (README "What the controller does under each fault").
+// The case's required outcome ([expect], hostsim/faults/README.md), plus what every run must
+// show: a readable bus log, valid finite torque frames, and the gravity hold in the first FAULT
+// frame.
 void check_row(const Row &r) {
-    const std::string &k = r.primary;
-    const bool killed_plant = k == "kill_plant";
-    // Every run: the bus log parses line by line, every torque frame is valid and finite.
+    const hc::sim::FaultExpect &x = r.expect;
     check(r.bus.present && r.bus.bad_lines == 0 && r.bus.last_line_complete, r, "bus.log readable line by line",
           std::to_string(r.bus.lines) + " lines, " + std::to_string(r.bus.bad_lines) + " bad");
     check(r.bus.torque > 0 && r.bus.torque_bad == 0 && r.bus.torque_nonfinite == 0, r,
           "every torque frame valid and finite", std::to_string(r.bus.torque) + " frames, " +
               std::to_string(r.bus.torque_bad + r.bus.torque_nonfinite) + " bad");
-    check(killed_plant ? r.hostsim_rc == 137 : r.hostsim_rc == 0, r, "hostsim exit status",
+    check(r.hostsim_rc == x.hostsim_exit, r, "hostsim exit status " + std::to_string(x.hostsim_exit),
           std::to_string(r.hostsim_rc));
-    if (k != "kill_controller" && k != "kill_plant" && k != "spike" && k != "frozen")
-        check(r.injected > 0 && r.detected_pct == 100.0, r, "every injected fault detected and counted",
+    if (std::isfinite(x.detected_pct_min))
+        check(r.injected > 0 && r.detected_pct >= x.detected_pct_min, r,
+              "injected faults detected and counted (>= " + fmt(x.detected_pct_min, "%.0f") + " %)",
               fmt(r.detected_frames, "%.0f") + " of " + fmt(r.injected, "%.0f"));
-    const bool e2e_only = k == "crc" || k == "length" || k == "stale_counter" || k == "duplicate" ||
-                          k == "unknown_id" || k == "flood" || k == "forged_cmd" || k == "stale_cmd" ||
-                          k == "replayed_cmd";
-    const bool bridged = k == "nan" || k == "inf" || k == "delay" || k == "jitter" || k == "reorder" ||
-                         k == "torque_loss" || k == "sensor_loss" || (k == "sensor_burst" && r.injected <= 4);
-    if (e2e_only)
-        check(r.final_mode == HC_MODE_RUNNING && !r.fault_in_run && r.excursion <= 0.01, r,
-              "bad frames and commands change nothing: RUNNING, no fault, f_z as in the fault-free run (0.01 N)",
-              r.final_state + ", " + fmt(r.excursion, "%.3f") + " N");
-    if (bridged && !r.recover)
-        check(r.final_mode == HC_MODE_RUNNING && !r.fault_in_run && r.excursion <= 3.0 && r.contact_held == 1, r,
-              "isolated losses bridged: RUNNING, no fault, contact held, excursion <= 3 N",
-              r.final_state + ", " + fmt(r.excursion, "%.3f") + " N, contact " + (r.contact_held == 1 ? "y" : "n"));
-    if (k == "sensor_burst" && r.injected >= 6) {   // 3 or more steps
-        const double n = r.injected / 2;
-        check(r.fault_name == "SENSOR_TIMEOUT", r, "burst of >= 3 steps latches SENSOR_TIMEOUT", r.fault_name);
-        // Lockstep sees a loss when the next sample comes (gap, up to 7 steps) or through the
-        // plant watchdog (3 periods of --miss-ms at --fault-wait-s a lost step), plus 2 steps.
-        const double limit = n <= 7 ? n : std::ceil(3e-3 * g_miss_ms / g_fault_wait_s) + 2;
-        check(r.reaction >= 0 && r.reaction <= limit, r, "FAULT on the bus within " + fmt(limit, "%.0f") + " steps of the onset", fmt(r.reaction, "%.0f"));
+    if (!x.final_mode.empty())
+        check(mode_name(r.final_mode) == x.final_mode, r, "final mode " + x.final_mode, mode_name(r.final_mode));
+    if (!x.fault.empty()) {
+        const std::string got = r.fault_in_run ? r.fault_name : "none";
+        check(got == x.fault, r, "fault latched during the run: " + x.fault, got);
     }
-    if (k == "range")
-        check(r.fault_name == "Q_RANGE" && r.reaction == 0, r, "out-of-range q latches Q_RANGE in the same step",
-              r.fault_name + ", " + fmt(r.reaction, "%.0f") + " steps");
-    if (k == "jump_counter")
-        check(r.fault_name == "SENSOR_TIMEOUT", r, "a counter jump of 5 is 4+ lost steps: SENSOR_TIMEOUT", r.fault_name);
-    if (r.fault_in_run && !killed_plant) {
+    if (std::isfinite(x.excursion_max_n))
+        check(r.excursion <= x.excursion_max_n, r, "peak force excursion <= " + fmt(x.excursion_max_n, "%g") + " N",
+              fmt(r.excursion, "%.3f") + " N");
+    if (x.contact_held >= 0)
+        check(r.contact_held == x.contact_held, r, std::string("contact held: ") + (x.contact_held ? "yes" : "no"),
+              r.contact_held < 0 ? "-" : (r.contact_held ? "yes" : "no"));
+    const double rmax = x.reaction_max_watchdog ? plant_watchdog_bound() : x.reaction_max_steps;
+    if (std::isfinite(x.reaction_min_steps) || std::isfinite(rmax)) {
+        const double lo = std::isfinite(x.reaction_min_steps) ? x.reaction_min_steps : 0;
+        const double hi = std::isfinite(rmax) ? rmax : INFINITY;
+        check(r.reaction >= lo && r.reaction <= hi, r,
+              "reaction within " + fmt(lo, "%.0f") + ".." + fmt(hi, "%.0f") + " steps" +
+                  (x.reaction_max_watchdog ? " (plant watchdog: 3 x miss-ms / fault-wait + 2)" : ""),
+              fmt(r.reaction, "%.0f"));
+    }
+    if (r.fault_in_run && x.measure != "kill_plant") {
         // Safe output in the FAULT frame: gravity hold of the joint angles of the step before.
         double g[2];
         gravity(r.bus.fault_q, g);
@@ -417,10 +408,18 @@ void check_row(const Row &r) {
         check(r.bus.have_fault_frame && e <= 0.5, r, "the first FAULT torque frame is the gravity hold g(q) (closed form, 0.5 N m)",
               fmt(r.bus.fault_tau[0], "%.3f") + ", " + fmt(r.bus.fault_tau[1], "%.3f") + " vs " + fmt(g[0], "%.3f") + ", " + fmt(g[1], "%.3f"));
     }
-    if (killed_plant) {
-        check(r.fw.have_fault && r.fw.fault_name == "SENSOR_TIMEOUT" && r.fw.fault_missed == 3, r,
-              "dead plant: the firmware latches SENSOR_TIMEOUT at the 3rd missed step", r.fault_name + " after " + fmt(r.fw.fault_missed, "%.0f"));
-        check(r.fw.exit_mode == HC_MODE_FAULT, r, "the firmware stays in FAULT", mode_name(r.fw.exit_mode));
+    if (x.security_event == 1 || r.fw.security_event >= 0)   // a killed firmware prints no line
+        check(r.fw.security_event == x.security_event, r,
+              std::string("SECURITY event ") + (x.security_event ? "latched" : "not latched"),
+              r.fw.security_event < 0 ? "no security line" : (r.fw.security_event ? "latched, " : "not latched, ") + std::to_string(r.fw.lockouts) + " lockouts");
+    if (x.fw_missed_steps >= 0)
+        check(r.fw.have_fault && r.fw.fault_missed == x.fw_missed_steps, r,
+              "the firmware latched after " + std::to_string(x.fw_missed_steps) + " missed steps",
+              r.fw.have_fault ? r.fw.fault_name + " after " + std::to_string(r.fw.fault_missed) : "no latch");
+    if (!x.fw_exit_mode.empty())
+        check(r.fw.have_exit && mode_name(r.fw.exit_mode) == x.fw_exit_mode, r, "the firmware exits in " + x.fw_exit_mode,
+              r.fw.have_exit ? mode_name(r.fw.exit_mode) : "no exit summary");
+    if (x.fw_hold_gravity) {
         // The hold output it commanded: gravity hold at the last pose on the bus.
         double g[2];
         const double q[2] = {r.bus.last_q[0], r.bus.last_q[1]};
@@ -429,11 +428,6 @@ void check_row(const Row &r) {
         check(std::isfinite(e) && e <= 0.5, r, "its hold torque is g(q) at the last sensed pose (0.5 N m)",
               fmt(r.fw.hold_tau[0], "%.3f") + ", " + fmt(r.fw.hold_tau[1], "%.3f") + " vs " + fmt(g[0], "%.3f") + ", " + fmt(g[1], "%.3f"));
     }
-    if (k == "kill_controller")
-        check(r.reaction >= 1 && r.reaction <= 21, r, "plant zeroes the torque within its 20 ms watchdog", fmt(r.reaction, "%.0f") + " steps");
-    if (r.recover)
-        check(r.fault_in_run && r.final_mode == HC_MODE_RUNNING, r, "FAULT, then RUNNING again after clear + arm + run",
-              r.fault_name + " -> " + r.final_state);
 }
 
 }  // namespace
@@ -462,14 +456,15 @@ int main(int argc, char **argv) {
         g_base_fz = read_fz(root + "/fault_base/timeseries.csv");
         std::vector<Row> rows;
         for (const auto &c : cases) rows.push_back(build(root, c));
-        std::printf("| case | fault | frames injected | detected (%%) | reaction (steps) | peak force excursion (N) | final state | contact held |\n");
-        std::printf("|---|---|---|---|---|---|---|---|\n");
+        std::printf("| case | fault | frames injected | detected (%%) | reaction (steps) | peak force excursion (N) | final state | contact held | lockouts |\n");
+        std::printf("|---|---|---|---|---|---|---|---|---|\n");
         for (const auto &r : rows)
-            std::printf("| %s | %s | %s | %s | %s | %s | %s | %s |\n", r.name.c_str(), r.kinds.c_str(),
+            std::printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", r.name.c_str(), r.kinds.c_str(),
                         fmt(r.injected, "%.0f").c_str(),
-                        std::isfinite(r.detected_pct) ? fmt(r.detected_pct, "%.0f").c_str() : ("n/a (" + r.note + ")").c_str(),
+                        std::isfinite(r.detected_pct) ? fmt(r.detected_pct, "%.0f").c_str() : ("n/a (" + (r.note.empty() ? "not measured" : r.note) + ")").c_str(),
                         fmt(r.reaction, "%.0f").c_str(), fmt(r.excursion, "%.2f").c_str(), r.final_state.c_str(),
-                        r.contact_held < 0 ? "-" : (r.contact_held ? "y" : "n"));
+                        r.contact_held < 0 ? "-" : (r.contact_held ? "y" : "n"),
+                        r.fw.lockouts < 0 ? "-" : (std::to_string(r.fw.lockouts) + (r.fw.security_event == 1 ? " (SECURITY)" : "")).c_str());
         if (!json.empty()) {
             std::ofstream o(json);
             if (!o) throw std::runtime_error(json + ": cannot write");
@@ -481,7 +476,9 @@ int main(int argc, char **argv) {
                   << ", \"reaction_steps\": " << jnum(r.reaction) << ", \"peak_force_excursion_n\": " << jnum(r.excursion)
                   << ", \"final_state\": " << jstr(r.final_state) << ", \"contact_held\": "
                   << (r.contact_held < 0 ? "null" : (r.contact_held ? "true" : "false"))
-                  << ", \"fault_latched\": " << jstr(r.fault_name) << ", \"note\": " << jstr(r.note) << "}"
+                  << ", \"fault_latched\": " << jstr(r.fault_name) << ", \"lockouts\": " << jnum(r.fw.lockouts < 0 ? NAN : r.fw.lockouts)
+                  << ", \"security_event\": " << (r.fw.security_event < 0 ? "null" : (r.fw.security_event ? "true" : "false"))
+                  << ", \"note\": " << jstr(r.note) << "}"
                   << (i + 1 < rows.size() ? "," : "") << "\n";
             }
             o << "]\n";

@@ -1,5 +1,6 @@
 // Scenario parsing: the shipped files load, `base` overlays key by key, and every kind of bad
 // input is refused with a message naming the file, the line and the condition.
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include <string>
@@ -137,7 +138,44 @@ count = 3
     expect_error(std::string(kGood) + "\n[fault]\nkind = \"crc\"\n", {"'fault' must be an array of tables"});
 }
 
-// Every shipped fault case loads (their kinds and windows are what the table reports).
+// [expect]: a fault case's required outcome, typed at the gate; bad keys and types name the line.
+TEST(Scenario, ExpectTableParsesAndBadOnesNameLineAndCondition) {
+    const std::string base = std::string(kGood) + "\n[[fault]]\nkind = \"crc\"\nt_s = 0.6\n[expect]\n";
+    const Scenario none = parse_scenario(std::string(kGood), "x.toml");
+    EXPECT_FALSE(none.expect.present);
+    const Scenario s = parse_scenario(base + R"(detected_by = ["crc", "latch:Q_RANGE", "plant:torque_frames_lost"]
+detected_pct_min = 100
+final_mode = "RUNNING"
+fault = "none"
+excursion_max_n = 0.01
+contact_held = true
+reaction_max_steps = "watchdog"
+security_event = true
+)", "x.toml");
+    ASSERT_TRUE(s.expect.present);
+    EXPECT_EQ(s.expect.measure, "run");
+    ASSERT_EQ(s.expect.detected_by.size(), 3u);
+    EXPECT_EQ(s.expect.detected_by[1], "latch:Q_RANGE");
+    EXPECT_DOUBLE_EQ(s.expect.detected_pct_min, 100.0);
+    EXPECT_EQ(s.expect.final_mode, "RUNNING");
+    EXPECT_EQ(s.expect.fault, "none");
+    EXPECT_DOUBLE_EQ(s.expect.excursion_max_n, 0.01);
+    EXPECT_EQ(s.expect.contact_held, 1);
+    EXPECT_TRUE(s.expect.reaction_max_watchdog);
+    EXPECT_TRUE(std::isnan(s.expect.reaction_max_steps));
+    EXPECT_EQ(s.expect.security_event, 1);
+    EXPECT_EQ(s.expect.hostsim_exit, 0);
+    EXPECT_EQ(none.expect.security_event, 0);   // no false alarm unless a case expects one
+    expect_error(base + "detected_pc_min = 100\n", {"x.toml:26", "unknown key 'detected_pc_min' in [expect]"});
+    expect_error(base + "final_mode = \"RUN\"\n", {"x.toml:26", "final_mode must be DISABLED, ARMED, RUNNING or FAULT"});
+    expect_error(base + "detected_by = \"crc\"\n", {"x.toml:26", "'detected_by' must be an array of strings"});
+    expect_error(base + "reaction_max_steps = \"soon\"\n", {"x.toml:26", "a number or \"watchdog\""});
+    expect_error(base + "contact_held = 1\n", {"x.toml:26", "'contact_held' must be true or false"});
+    expect_error(base + "measure = \"kill\"\n", {"x.toml:26", "[expect] measure must be"});
+    expect_error(base + "detected_pct_min = 101\n", {"x.toml:26", "out of range [0, 100]"});
+}
+
+// Every shipped fault case loads and states its required outcome.
 TEST(Scenario, ShippedFaultCasesLoad) {
     const char *names[] = {"burst_3", "loss_10pct", "kill_plant", "recover", "flood", "nan"};
     for (const char *n : names) {
@@ -146,5 +184,6 @@ TEST(Scenario, ShippedFaultCasesLoad) {
         ASSERT_FALSE(s.faults.empty()) << n;
         EXPECT_DOUBLE_EQ(s.faults[0].t_s, 0.6) << n;
         EXPECT_DOUBLE_EQ(s.duration_s, 0.9) << n;
+        EXPECT_TRUE(s.expect.present) << n;
     }
 }
