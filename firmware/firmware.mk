@@ -86,7 +86,7 @@ EXTRA_CFLAGS_tests/firmware/test_fw_rt_stats.c := $(FWTEST_INC) -Ifirmware/platf
 TEST_SUITES += $(BIN)/tests/firmware/test_fw_rt_stats
 
 # glue tests link the glue and can/proto too
-FWGLUE_TEST_NAMES := test_app
+FWGLUE_TEST_NAMES := test_app test_cmd_budget
 $(foreach t,$(FWGLUE_TEST_NAMES),$(eval EXTRA_CFLAGS_tests/firmware/$(t).c := $(FWTEST_INC) $(FWGLUE_INC)))
 $(FWGLUE_TEST_NAMES:%=$(BIN)/tests/firmware/%): $(BIN)/tests/firmware/%: \
   $(BUILD)/obj/tests/firmware/%.o $(FWTEST_UTIL) $(FWGLUE_LIB) $(FWCORE_LIB) $(CANPROTO_LIB)

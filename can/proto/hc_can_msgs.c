@@ -318,6 +318,37 @@ int hc_can_unpack_cmd_fv(const hc_can_frame *f, hc_msg_cmd_fv *out)
     return 0;
 }
 
+int hc_can_pack_security(const hc_msg_security *v, hc_can_frame *out)
+{
+    const hc_can_message *m = msg_of(HC_CAN_ID_SECURITY);
+    if (!v || !out || v->seq > 15u || v->event > 1u || v->locked > 63u) {
+        return -EINVAL;
+    }
+    frame_begin(out, m, v->seq);
+    put_raw(m, S_2, out, v->event);
+    put_raw(m, S_3, out, v->locked);
+    put_raw(m, S_4, out, v->lockouts);
+    put_raw(m, S_5, out, v->forged);
+    put_raw(m, S_6, out, v->locked_out);
+    return frame_end(out);
+}
+
+int hc_can_unpack_security(const hc_can_frame *f, hc_msg_security *out)
+{
+    const hc_can_message *m;
+    int err = out ? check(f, HC_CAN_ID_SECURITY, &m) : -EINVAL;
+    if (err) {
+        return err;
+    }
+    out->seq = get_seq(f);
+    out->event = (uint8_t)get_raw(m, S_2, f);
+    out->locked = (uint8_t)get_raw(m, S_3, f);
+    out->lockouts = (uint8_t)get_raw(m, S_4, f);
+    out->forged = (uint16_t)get_raw(m, S_5, f);
+    out->locked_out = (uint16_t)get_raw(m, S_6, f);
+    return 0;
+}
+
 int hc_can_pack_telem_pos(const hc_msg_telem_pos *t, hc_can_frame *out)
 {
     const hc_can_message *m = msg_of(HC_CAN_ID_TELEM_POS);

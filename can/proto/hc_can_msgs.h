@@ -50,8 +50,9 @@
 extern "C" {
 #endif
 
-/* 2: operator commands are authenticated (hc_can_secoc.h) and CMD_FV reports the freshness. */
-#define HC_PROTOCOL_VERSION 2u
+/* 2: operator commands are authenticated (hc_can_secoc.h) and CMD_FV reports the freshness.
+ * 3: SECURITY reports the command verification budget (lockouts, the latched event). */
+#define HC_PROTOCOL_VERSION 3u
 
 typedef struct hc_can_frame {
     uint32_t id;      /* 11-bit standard identifier */
@@ -72,6 +73,8 @@ typedef struct hc_can_frame {
 #define HC_CAN_ID_HEARTBEAT       0x100u /* controller -> operator, 10 Hz */
 #define HC_CAN_ID_CMD_FV          0x101u /* controller -> operator, with each heartbeat: last
                                             accepted command FV of one ID, rejections */
+#define HC_CAN_ID_SECURITY        0x102u /* controller -> operator, with each heartbeat: the
+                                            SECURITY event and lockouts */
 #define HC_CAN_ID_TELEM_POS       0x110u /* controller -> operator, divided rate: x_e, z_e */
 #define HC_CAN_ID_TELEM_FORCE     0x111u /* controller -> operator: force errors, loop time */
 #define HC_CAN_ID_TELEM_COMP      0x112u /* controller -> operator: compensator output */
@@ -83,6 +86,7 @@ typedef struct hc_can_frame {
 #define HC_CAN_LEN_CMD      8u
 #define HC_CAN_LEN_HEARTBEAT 8u
 #define HC_CAN_LEN_CMD_FV 8u
+#define HC_CAN_LEN_SECURITY 8u
 #define HC_CAN_LEN_TELEM_POS 7u
 #define HC_CAN_LEN_TELEM_FORCE 8u
 #define HC_CAN_LEN_TELEM_COMP 6u
@@ -176,6 +180,16 @@ typedef struct hc_msg_cmd_fv {
     uint8_t stale;        /* commands refused as replayed/stale (-ESTALE), all IDs, saturating */
 } hc_msg_cmd_fv;
 
+/* Verification budget report (firmware/glue/hc_cmd_budget.h), after each CMD_FV. */
+typedef struct hc_msg_security {
+    uint8_t seq;
+    uint8_t event;        /* 1: the SECURITY event is latched (a lockout happened) */
+    uint8_t locked;       /* lockouts active: bit i = ID 0x080 + i, bit 5 = all IDs */
+    uint8_t lockouts;     /* lockouts started, saturating at 255 */
+    uint16_t forged;      /* commands refused for a wrong MAC, saturating */
+    uint16_t locked_out;  /* commands dropped unverified in a lockout, saturating */
+} hc_msg_security;
+
 typedef struct hc_msg_telem_pos {
     uint8_t seq;
     float x_e_m[2];       /* position error x_e = x_d - x (eq 2), x and z; 20 bit, 1e-6 m,
@@ -211,6 +225,7 @@ int hc_can_pack_cmd_pos(uint32_t id, const hc_msg_cmd_pos *m, hc_can_frame *out)
 int hc_can_pack_cmd_force(uint32_t id, const hc_msg_cmd_force *m, hc_can_frame *out);
 int hc_can_pack_heartbeat(const hc_msg_heartbeat *m, hc_can_frame *out);
 int hc_can_pack_cmd_fv(const hc_msg_cmd_fv *m, hc_can_frame *out);
+int hc_can_pack_security(const hc_msg_security *m, hc_can_frame *out);
 int hc_can_pack_telem_pos(const hc_msg_telem_pos *m, hc_can_frame *out);
 int hc_can_pack_telem_force(const hc_msg_telem_force *m, hc_can_frame *out);
 int hc_can_pack_telem_comp(const hc_msg_telem_comp *m, hc_can_frame *out);
@@ -229,6 +244,7 @@ int hc_can_unpack_cmd_pos(const hc_can_frame *f, uint32_t *id_out, hc_msg_cmd_po
 int hc_can_unpack_cmd_force(const hc_can_frame *f, uint32_t *id_out, hc_msg_cmd_force *out);
 int hc_can_unpack_heartbeat(const hc_can_frame *f, hc_msg_heartbeat *out);
 int hc_can_unpack_cmd_fv(const hc_can_frame *f, hc_msg_cmd_fv *out);
+int hc_can_unpack_security(const hc_can_frame *f, hc_msg_security *out);
 int hc_can_unpack_telem_pos(const hc_can_frame *f, hc_msg_telem_pos *out);
 int hc_can_unpack_telem_force(const hc_can_frame *f, hc_msg_telem_force *out);
 int hc_can_unpack_telem_comp(const hc_can_frame *f, hc_msg_telem_comp *out);

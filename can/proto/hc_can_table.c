@@ -127,6 +127,20 @@ static const hc_can_signal sig_cmd_fv[] = {
     { "stale", 56, 8, 0, HC_SIG_DATA, 1, 1, 0, 0, 255, "",
       "Commands refused as replayed or stale (all IDs), saturating", NULL, 0 },
 };
+static const hc_can_signal sig_security[] = {
+    SIG_CRC, SIG_SEQ,
+    { "event", 12, 1, 0, HC_SIG_DATA, 1, 1, 0, 0, 1, "",
+      "SECURITY event latched: a command verification lockout happened (cleared by an "
+      "authenticated CLEAR_FAULT)", bool_values, 2 },
+    { "locked", 13, 6, 0, HC_SIG_DATA, 1, 1, 0, 0, 63, "",
+      "Lockouts active now: bit i = command ID 0x080 + i, bit 5 = all command IDs", NULL, 0 },
+    { "lockouts", 24, 8, 0, HC_SIG_DATA, 1, 1, 0, 0, 255, "",
+      "Lockouts started since controller start, saturating", NULL, 0 },
+    { "forged", 32, 16, 0, HC_SIG_DATA, 1, 1, 0, 0, 65535, "",
+      "Commands refused for a wrong MAC (all IDs), saturating", NULL, 0 },
+    { "locked_out", 48, 16, 0, HC_SIG_DATA, 1, 1, 0, 0, 65535, "",
+      "Commands dropped unverified during a lockout (all IDs), saturating", NULL, 0 },
+};
 static const hc_can_signal sig_telem_pos[] = {
     SIG_CRC, SIG_SEQ,
     { "x_e", 12, 20, 1, HC_SIG_DATA, 1, 1000000, 0, -524287, 524287, "m",
@@ -188,6 +202,8 @@ static const hc_can_message table[HC_CAN_N_MESSAGES] = {
     MSG(HC_CAN_ID_CMD_FV, "CMD_FV", HC_CAN_LEN_CMD_FV, C, O, HC_CAN_HEARTBEAT_PERIOD_MS,
         "Command freshness (SecOC resync): last accepted FV of one command ID, rejections",
         sig_cmd_fv),
+    MSG(HC_CAN_ID_SECURITY, "SECURITY", HC_CAN_LEN_SECURITY, C, O, HC_CAN_HEARTBEAT_PERIOD_MS,
+        "Command verification budget (hc_cmd_budget.h): the SECURITY event, lockouts", sig_security),
     MSG(HC_CAN_ID_TELEM_POS, "TELEM_POS", HC_CAN_LEN_TELEM_POS, C, O, HC_CAN_TELEM_PERIOD_MS,
         "Telemetry: position errors", sig_telem_pos),
     MSG(HC_CAN_ID_TELEM_FORCE, "TELEM_FORCE", HC_CAN_LEN_TELEM_FORCE, C, O,

@@ -72,7 +72,7 @@ typedef struct hc_can_message {
     uint8_t n_signals;
 } hc_can_message;
 
-#define HC_CAN_N_MESSAGES 14u
+#define HC_CAN_N_MESSAGES 15u
 
 /* Scales (scale_den, with scale_num = 1 and offset 0) and symmetric raw limits of the fast-loop
  * signals. The table entries of SENSOR_1/2 and TORQUE are written with these macros, and the

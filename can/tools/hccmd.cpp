@@ -5,7 +5,7 @@
 //
 //   hccmd --if vcan0 --key-file K arm | disarm | run | clear
 //   hccmd --if vcan0 --key-file K setpoint x|z|fx|fz VALUE [--ramp-s S]    (m or N, ramp 0.1 s steps)
-//   hccmd --if vcan0 status                       the controller's heartbeat and CMD_FV reports
+//   hccmd --if vcan0 status                       the controller's heartbeat, CMD_FV and SECURITY reports
 //   hccmd --if vcan0 --replay FILE                re-send the command frames of a candump log as is
 // Freshness: by default the FV is the controller's last accepted FV of that ID + 1, read from its
 // CMD_FV report (one per heartbeat, each ID every 5 heartbeats: up to 0.5 s at 10 Hz; --wait-s).
@@ -64,8 +64,8 @@ const char *cmd_name(uint32_t id) {
 class Bus {
   public:
     explicit Bus(const std::string &ifname) : ifname_(ifname) {
-        const uint32_t ids[] = {HC_CAN_ID_HEARTBEAT, HC_CAN_ID_CMD_FV};
-        const int rc = hc_can_link_open(&link_, ifname.c_str(), ids, 2);
+        const uint32_t ids[] = {HC_CAN_ID_HEARTBEAT, HC_CAN_ID_CMD_FV, HC_CAN_ID_SECURITY};
+        const int rc = hc_can_link_open(&link_, ifname.c_str(), ids, 3);
         if (rc == -ENODEV) throw std::runtime_error("no CAN interface " + ifname);
         if (rc == -EAFNOSUPPORT)
             throw std::runtime_error("this kernel has no CAN support (run inside tests/vm/with-vcan)");
@@ -94,9 +94,13 @@ class Bus {
             if (rc == 0 || rc == -EINTR) continue;
             if (rc < 0) throw std::runtime_error("receiving on " + ifname_ + ": " + std::strerror(-rc));
             if (f.id == HC_CAN_ID_HEARTBEAT && hc_can_unpack_heartbeat(&f, hb) == 0) *have_hb = true;
+            if (f.id == HC_CAN_ID_SECURITY && hc_can_unpack_security(&f, &security) == 0) have_security = true;
             if (f.id == HC_CAN_ID_CMD_FV && hc_can_unpack_cmd_fv(&f, fv) == 0) return true;
         }
     }
+
+    hc_msg_security security{};   // the last SECURITY report seen by next_report
+    bool have_security = false;
 
   private:
     std::string ifname_;
@@ -155,6 +159,9 @@ int do_status(Bus &bus, double wait_s) {
             std::printf("%s last_fv ? (no report)\n", cmd_name(HC_CAN_ID_CMD_MODE + i));
     }
     if (n_seen) std::printf("rejected: forged %u stale %u\n", v.forged, v.stale);
+    if (bus.have_security)
+        std::printf("security: event %u locked 0x%02x lockouts %u locked_out %u\n", bus.security.event,
+                    bus.security.locked, bus.security.lockouts, bus.security.locked_out);
     return 0;
 }
 

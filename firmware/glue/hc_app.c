@@ -24,6 +24,7 @@ void hc_app_config_default(hc_app_config *cfg, const hc_design *design)
     cfg->secoc_key = NULL;
     cfg->secoc_fv_floor = 0;
     cfg->max_cmd_failures_per_ms = 2;
+    hc_cmd_budget_config_default(&cfg->cmd_budget);
 }
 
 int hc_app_init(hc_app *app, const hc_app_config *cfg, const hc_port *port)
@@ -32,7 +33,10 @@ int hc_app_init(hc_app *app, const hc_app_config *cfg, const hc_port *port)
         port->panic == NULL || cfg->heartbeat_div == 0 || cfg->telem_div == 0 ||
         cfg->secoc_key == NULL)
         return -EINVAL;
-    const int rc = hc_ctrl_init(&app->ctrl, &cfg->ctrl);
+    int rc = hc_ctrl_init(&app->ctrl, &cfg->ctrl);
+    if (rc < 0)
+        return rc;
+    rc = hc_cmd_budget_init(&app->budget, &cfg->cmd_budget, port->time_us(port->ctx));
     if (rc < 0)
         return rc;
     app->port = *port;
@@ -101,13 +105,20 @@ static int command_result(hc_app *app, int rc)
     return rc < 0 ? rc : 0;
 }
 
-/* hc_can_secoc_verify with a CPU bound: a failed verification costs two AES blocks (about 8900
- * instructions on the M4F, firmware/glue/README.md), so at most max_cmd_failures_per_ms of them
- * run per millisecond; past that, command frames are dropped unverified until the next one. */
+/* hc_can_secoc_verify behind two limits. The verification budget (hc_cmd_budget.h) bounds the
+ * tries an attacker gets at the 24-bit MAC: a locked-out ID is dropped unverified. The CPU bound:
+ * a failed verification costs two AES blocks (about 8900 instructions on the M4F,
+ * firmware/glue/README.md), so at most max_cmd_failures_per_ms of them run per millisecond;
+ * past that, command frames are dropped unverified until the next one. */
 static int verify_command(hc_app *app, const hc_can_frame *f)
 {
+    const unsigned idx = (unsigned)(f->id - HC_CAN_ID_CMD_MODE);
+    const uint64_t now = app->port.time_us(app->port.ctx);
+    if (hc_cmd_budget_locked(&app->budget, idx, now)) {
+        app->count.cmds_locked++;
+        return -EPERM;
+    }
     if (app->max_cmd_failures_per_ms != 0) {
-        const uint64_t now = app->port.time_us(app->port.ctx);
         if (now - app->cmd_window_us >= 1000u) {
             app->cmd_window_us = now;
             app->cmd_failures = 0;
@@ -124,6 +135,8 @@ static int verify_command(hc_app *app, const hc_can_frame *f)
         app->count.cmds_stale++;
     if (rc < 0 && app->cmd_failures < 0xffffu)
         app->cmd_failures++;
+    if (rc == -EACCES || rc == -ESTALE)
+        hc_cmd_budget_failure(&app->budget, idx, now);
     return rc;
 }
 
@@ -174,6 +187,9 @@ int hc_app_rx(hc_app *app, const hc_can_frame *f)
         rc = hc_can_unpack_cmd_mode(f, &m);
         if (rc < 0)
             break;
+        /* an authentic, fresh CLEAR_FAULT acknowledges the SECURITY event, whatever the mode */
+        if (m.cmd == HC_CMD_CLEAR_FAULT)
+            hc_cmd_budget_clear_event(&app->budget);
         return command_result(app, hc_ctrl_command(&app->ctrl, m.cmd));
     }
     case HC_CAN_ID_CMD_X_D:
@@ -215,6 +231,11 @@ static uint8_t next_seq(hc_app *app, int which)
     return s;
 }
 
+static uint16_t sat16(uint32_t v)
+{
+    return v > 0xffffu ? 0xffffu : (uint16_t)v;
+}
+
 static void send_heartbeat(hc_app *app, uint64_t now_us)
 {
     hc_can_frame f;
@@ -237,12 +258,18 @@ static void send_heartbeat(hc_app *app, uint64_t now_us)
     v.stale = (uint8_t)(app->count.cmds_stale > 255u ? 255u : app->count.cmds_stale);
     app->fv_report = (uint8_t)((app->fv_report + 1u) % HC_SECOC_N_IDS);
     send(app, hc_can_pack_cmd_fv(&v, &f), &f);
+
+    /* the verification budget: the latched SECURITY event and the lockouts */
+    hc_msg_security sec;
+    sec.seq = next_seq(app, HC_APP_TX_SECURITY);
+    sec.event = app->budget.security_event;
+    sec.locked = hc_cmd_budget_locked_mask(&app->budget, now_us);
+    sec.lockouts = (uint8_t)(app->budget.lockouts > 255u ? 255u : app->budget.lockouts);
+    sec.forged = sat16(app->count.cmds_forged);
+    sec.locked_out = sat16(app->count.cmds_locked);
+    send(app, hc_can_pack_security(&sec, &f), &f);
 }
 
-static uint16_t sat16(uint32_t v)
-{
-    return v > 0xffffu ? 0xffffu : (uint16_t)v;
-}
 
 static void send_telemetry(hc_app *app)
 {

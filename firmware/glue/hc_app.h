@@ -20,7 +20,8 @@
  *
  * Sent: TORQUE once per step; HEARTBEAT every heartbeat_div steps (and from hc_app_idle when no
  * step ran for a heartbeat period), each followed by one CMD_FV (the last accepted FV of one
- * command ID, the IDs in turn, and the rejection counts: how an operator resynchronises);
+ * command ID, the IDs in turn, and the rejection counts: how an operator resynchronises) and one
+ * SECURITY (the verification budget: latched event, active lockouts, counts);
  * TELEM_POS/FORCE/COMP/COUNTERS every telem_div steps.
  */
 #ifndef HC_APP_H
@@ -31,6 +32,7 @@
 #include "hc_can_e2e.h"
 #include "hc_can_msgs.h"
 #include "hc_can_secoc.h"
+#include "hc_cmd_budget.h"
 #include "hc_ctrl.h"
 #include "hc_port.h"
 
@@ -49,6 +51,8 @@ typedef struct hc_app_config {
                                  millisecond are dropped unverified (-EBUSY, cmds_throttled), so
                                  a flood of forged commands costs a bounded CPU share. Default 2;
                                  0: no limit. Genuine commands never use up the budget. */
+    hc_cmd_budget_config cmd_budget; /* failed verifications per command ID and overall before
+                                 a doubling lockout (hc_cmd_budget.h; hc_cmd_budget_config_default) */
 } hc_app_config;
 
 typedef struct hc_app_counters {
@@ -61,6 +65,7 @@ typedef struct hc_app_counters {
     uint32_t cmds_forged;     /* failed the MAC (-EACCES): wrong key, tampered, lost sync */
     uint32_t cmds_stale;      /* authentic but not fresh (-ESTALE): replayed or old FV */
     uint32_t cmds_throttled;  /* dropped unverified (-EBUSY): failure budget of the ms used */
+    uint32_t cmds_locked;     /* dropped unverified (-EPERM): the ID or all IDs locked out */
     uint32_t tx_frames;
     uint32_t tx_drops;        /* port->can_send failed */
     uint32_t overruns;        /* reported by the platform */
@@ -69,7 +74,7 @@ typedef struct hc_app_counters {
 
 /* Index of each transmitted message in hc_app.tx_seq */
 enum { HC_APP_TX_TORQUE, HC_APP_TX_HEARTBEAT, HC_APP_TX_POS, HC_APP_TX_FORCE, HC_APP_TX_COMP,
-       HC_APP_TX_COUNTERS, HC_APP_TX_CMD_FV, HC_APP_TX_N };
+       HC_APP_TX_COUNTERS, HC_APP_TX_CMD_FV, HC_APP_TX_SECURITY, HC_APP_TX_N };
 
 typedef struct hc_app {
     hc_port port;
@@ -77,6 +82,7 @@ typedef struct hc_app {
     hc_can_e2e_rx e2e;
     hc_cmac_key cmac;          /* CMAC subkeys of the command key */
     hc_can_secoc_rx secoc;     /* last accepted FV per command ID */
+    hc_cmd_budget budget;      /* failed verifications, lockouts, the SECURITY event */
     uint8_t fv_report;         /* command index of the next CMD_FV frame */
     uint16_t max_cmd_failures_per_ms;
     uint16_t cmd_failures;     /* failed verifications in the window starting at cmd_window_us */
@@ -104,7 +110,10 @@ int hc_app_init(hc_app *app, const hc_app_config *cfg, const hc_port *port);
  * (command, setpoint, or half a sample); < 0: dropped (the E2E/unpack errno, -ENOMSG for an ID
  * the controller does not receive, -EACCES for a command whose MAC fails, -ESTALE for an
  * authentic command that is not fresh, -EBUSY for a command dropped unverified because this
- * millisecond's budget of failed verifications is used up, or the core's refusal). */
+ * millisecond's budget of failed verifications is used up, -EPERM for a command dropped
+ * unverified because its ID or all IDs are locked out (hc_cmd_budget.h), or the core's refusal).
+ * An authentic, fresh CLEAR_FAULT clears the latched SECURITY event (in any mode, also when
+ * the core refuses the clear itself). */
 int hc_app_rx(hc_app *app, const hc_can_frame *f);
 
 int hc_app_sample_ready(const hc_app *app);

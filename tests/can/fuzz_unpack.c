@@ -126,6 +126,13 @@ int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n)
             abort();
         }
     }
+    {
+        hc_msg_security m;
+        r = hc_can_unpack_security(&f, &m);
+        if (r == 0 && (hc_can_pack_security(&m, &out[0]) != f.len || (same(&f, &out[0]), 0))) {
+            abort();
+        }
+    }
     /* the authenticated commands' data check agrees with the stateless validation */
     {
         hc_can_e2e_rx drx;

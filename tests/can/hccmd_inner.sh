@@ -21,7 +21,7 @@ fw=$!
 
 out=$("$hccmd" --if vcan0 status --wait-s 10 2>&1)
 check "the controller reports every command ID's freshness" grep -q '^CMD_FZ_D last_fv 0$' <<<"$out"
-check "the heartbeat says protocol 2" grep -q 'protocol 2' <<<"$out"
+check "the heartbeat says protocol 3" grep -q 'protocol 3' <<<"$out"
 
 run() { "$hccmd" --if vcan0 --wait-s 5 "$@" 2>&1 | tee -a "$tmp/printed"; }
 out=$(run --key-file "$key" --log "$tmp/capture.log" disarm)
@@ -41,6 +41,8 @@ expect_eq "the next genuine DISARM resumes at FV 2 (rejections moved nothing)" "
 
 out=$("$hccmd" --if vcan0 status --wait-s 10 2>&1)
 check "CMD_FV reports the rejections: forged 2 stale 2" grep -q '^rejected: forged 2 stale 2$' <<<"$out"
+check "SECURITY: 4 failed verifications (3 of CMD_MODE) are within the budget: no lockout" \
+  grep -q '^security: event 0 locked 0x00 lockouts 0 locked_out 0$' <<<"$out"
 check "CMD_FV reports CMD_MODE at FV 2, CMD_FZ_D at 1" \
   bash -c 'grep -q "^CMD_MODE last_fv 2$" <<<"$1" && grep -q "^CMD_FZ_D last_fv 1$" <<<"$1"' _ "$out"
 

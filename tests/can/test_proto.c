@@ -249,8 +249,33 @@ static void test_golden_heartbeat(void **st)
     assert_int_equal(r.fault_code, 0x2A);
     assert_int_equal(r.protocol_version, 1);
     assert_int_equal(r.uptime_ms, 123456789u);
-    /* 2 since the operator commands are authenticated and CMD_FV exists */
-    assert_int_equal(HC_PROTOCOL_VERSION, 2);
+    /* 3 since SECURITY reports the command verification budget */
+    assert_int_equal(HC_PROTOCOL_VERSION, 3);
+}
+
+static void test_golden_security(void **st)
+{
+    /* seq 5, event 1 at bit 12: byte1 = 0x15; locked 0x20 (all IDs) at 13..18: bit 18 = byte2
+     * 0x04; lockouts 3 at 24..31; forged 0x1234 at 32..47: 34 12; locked_out 0xBEEF at 48..63:
+     * EF BE. CRC-8/SAE-J1850 over 02 01 15 04 03 34 12 EF BE (bitwise, by hand in Python) =
+     * 0xDA. */
+    hc_msg_security v = { 5, 1, 0x20, 3, 0x1234, 0xBEEF }, r;
+    hc_can_frame out, w = F("102#DA1504033412EFBE");
+    (void)st;
+    assert_int_equal(hc_can_pack_security(&v, &out), 8);
+    assert_frame_eq(&w, &out);
+    assert_int_equal(hc_can_unpack_security(&w, &r), 0);
+    assert_int_equal(r.seq, 5);
+    assert_int_equal(r.event, 1);
+    assert_int_equal(r.locked, 0x20);
+    assert_int_equal(r.lockouts, 3);
+    assert_int_equal(r.forged, 0x1234);
+    assert_int_equal(r.locked_out, 0xBEEF);
+    v.locked = 64;   /* only 6 domains */
+    assert_int_equal(hc_can_pack_security(&v, &out), -EINVAL);
+    w.data[2] |= 0x80u;   /* reserved bit 23 */
+    w.data[0] = hc_can_frame_crc(&w);
+    assert_int_equal(hc_can_unpack_security(&w, &r), -EILSEQ);
 }
 
 static void test_golden_cmd_fv(void **st)
@@ -813,6 +838,7 @@ int main(void)
         cmocka_unit_test(test_golden_commands),
         cmocka_unit_test(test_golden_heartbeat),
         cmocka_unit_test(test_golden_cmd_fv),
+        cmocka_unit_test(test_golden_security),
         cmocka_unit_test(test_golden_telemetry),
         cmocka_unit_test(test_unpack_errors_torque),
         cmocka_unit_test(test_unpack_errors_sensor),

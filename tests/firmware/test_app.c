@@ -133,6 +133,10 @@ static int setup(void **state)
     hc_app_config cfg;
     hc_app_config_default(&cfg, &td.d);
     cfg.secoc_key = test_key;
+    /* the classification tests send dozens of bad commands: a budget they do not reach
+     * (test_secoc_lockout runs the defaults) */
+    cfg.cmd_budget.max_failures_per_id = 1000;
+    cfg.cmd_budget.max_failures_total = 1000;
     const hc_port port = {&fp, fake_send, fake_time, fake_panic};
     return hc_app_init(&app, &cfg, &port) == 0 ? 0 : -1;
 }
@@ -269,11 +273,12 @@ static void test_heartbeat_and_telemetry(void **state)
             hc_app_idle(&app);   /* a heartbeat was sent less than 100 ms ago: nothing */
         }
     }
-    /* 200 steps: 2 heartbeats (every 100) each with a CMD_FV, 10 bursts of 4 telemetry frames
-     * (every 20) */
-    EXPECT_EQ(200 + 2 * 2 + 40, app.count.tx_frames);
+    /* 200 steps: 2 heartbeats (every 100) each with a CMD_FV and a SECURITY, 10 bursts of 4
+     * telemetry frames (every 20) */
+    EXPECT_EQ(200 + 2 * 3 + 40, app.count.tx_frames);
     EXPECT_EQ(2, count_tx(HC_CAN_ID_HEARTBEAT));
     EXPECT_EQ(2, count_tx(HC_CAN_ID_CMD_FV));
+    EXPECT_EQ(2, count_tx(HC_CAN_ID_SECURITY));
     EXPECT_EQ(10, count_tx(HC_CAN_ID_TELEM_POS));
     EXPECT_EQ(10, count_tx(HC_CAN_ID_TELEM_COMP));
     EXPECT_EQ(0, app.count.tx_drops);
@@ -291,7 +296,7 @@ static void test_heartbeat_and_telemetry(void **state)
     const uint32_t before = app.count.tx_frames;
     fp.now_us += 100000;
     hc_app_idle(&app);
-    EXPECT_EQ(before + 2, app.count.tx_frames);
+    EXPECT_EQ(before + 3, app.count.tx_frames);
     hc_msg_heartbeat hb;
     assert_int_equal(0, hc_can_unpack_heartbeat(last_tx(HC_CAN_ID_HEARTBEAT), &hb));
     EXPECT_EQ(300, hb.uptime_ms);
@@ -552,6 +557,8 @@ static void test_secoc_flood_throttled(void **state)
     EXPECT_EQ(2, cfg.max_cmd_failures_per_ms);
     cfg.secoc_key = test_key;
     cfg.max_cmd_failures_per_ms = 0;
+    cfg.cmd_budget.max_failures_per_id = 1000;            /* the lockout is not what is tested */
+    cfg.cmd_budget.max_failures_total = 1000;
     const hc_port port = {&fp, fake_send, fake_time, fake_panic};
     assert_int_equal(0, hc_app_init(&app, &cfg, &port));
     for (int i = 0; i < 50; ++i)
@@ -605,6 +612,85 @@ static void test_secoc_fv_report_resync(void **state)
     EXPECT_EQ(0, hc_app_rx(&app, &z));
 }
 
+static hc_msg_security last_security(void)
+{
+    hc_msg_security s;
+    const hc_can_frame *f = last_tx(HC_CAN_ID_SECURITY);
+    assert_non_null(f);
+    assert_int_equal(0, hc_can_unpack_security(f, &s));
+    return s;
+}
+
+/* The verification budget with its defaults (hc_cmd_budget.h): the 8th failed verification
+ * locks every command ID for 1 s; during it commands, a genuine one included, are dropped
+ * unverified (-EPERM) and change nothing; SECURITY reports the latched event and the lockout;
+ * the lockout ends by itself; an authenticated CLEAR_FAULT then clears the event. */
+static void test_secoc_lockout(void **state)
+{
+    (void)state;
+    hc_app_config cfg;
+    hc_app_config_default(&cfg, &td.d);
+    cfg.secoc_key = test_key;
+    const hc_port port = {&fp, fake_send, fake_time, fake_panic};
+    assert_int_equal(0, hc_app_init(&app, &cfg, &port));
+    arm_once();
+    fp.now_us += 100000;
+    hc_app_idle(&app);
+    hc_msg_security s = last_security();
+    EXPECT_EQ(0, s.event);
+    EXPECT_EQ(0, s.locked);
+    hc_can_frame forged[HC_SECOC_N_IDS];
+    for (unsigned i = 0; i < HC_SECOC_N_IDS; ++i) {       /* one forged frame per ID, no MAC */
+        hc_msg_cmd_force m = {1, -50.0f, 0.0f};
+        hc_msg_cmd_pos p = {1, 0.0f, 0.0f};
+        if (i == 0) {
+            hc_msg_cmd_mode c = {1, HC_CMD_RUN};
+            assert_true(hc_can_pack_cmd_mode(&c, &forged[i]) > 0);
+        } else if (i < 3) {
+            assert_true(hc_can_pack_cmd_pos(HC_CAN_ID_CMD_MODE + i, &p, &forged[i]) > 0);
+        } else {
+            assert_true(hc_can_pack_cmd_force(HC_CAN_ID_CMD_MODE + i, &m, &forged[i]) > 0);
+        }
+    }
+    snapshot();
+    for (int k = 0; k < 8; ++k) {
+        fp.now_us += 1000;                                /* past the per-ms CPU bound */
+        EXPECT_EQ(-EACCES, hc_app_rx(&app, &forged[k % HC_SECOC_N_IDS]));
+    }
+    EXPECT_EQ(1, app.budget.security_event);
+    for (int k = 0; k < 100; ++k) {
+        fp.now_us += 1000;
+        EXPECT_EQ(-EPERM, hc_app_rx(&app, &forged[k % HC_SECOC_N_IDS]));
+    }
+    hc_can_frame good = mode_frame(HC_CMD_RUN);           /* mode FV 2 */
+    EXPECT_EQ(-EPERM, hc_app_rx(&app, &good));            /* locked out too: not verified */
+    assert_unchanged("commands in a lockout");
+    EXPECT_EQ(8, app.count.cmds_forged);
+    EXPECT_EQ(101, app.count.cmds_locked);
+    fp.now_us += 100000;
+    hc_app_idle(&app);
+    s = last_security();
+    EXPECT_EQ(1, s.event);
+    EXPECT_EQ(1u << HC_CMD_BUDGET_ALL, s.locked);
+    EXPECT_EQ(1, s.lockouts);
+    EXPECT_EQ(8, s.forged);
+    EXPECT_EQ(101, s.locked_out);
+    /* the lockout began at the 8th failure, 200 ms ago: 1 s after it, the same frame passes */
+    fp.now_us += 1000000 - 200000 - 1;
+    EXPECT_EQ(-EPERM, hc_app_rx(&app, &good));
+    fp.now_us += 1;
+    EXPECT_EQ(0, hc_app_rx(&app, &good));
+    EXPECT_EQ(HC_CTRL_RUNNING, app.ctrl.mode);
+    EXPECT_EQ(1, app.budget.security_event);             /* still latched */
+    EXPECT_EQ(-EPERM, mode_cmd(HC_CMD_CLEAR_FAULT));       /* the core: nothing to clear */
+    EXPECT_EQ(0, app.budget.security_event);             /* but the event is acknowledged */
+    fp.now_us += 100000;
+    hc_app_idle(&app);
+    s = last_security();
+    EXPECT_EQ(0, s.event);
+    EXPECT_EQ(0, s.locked);
+}
+
 static void test_init_rejects(void **state)
 {
     (void)state;
@@ -636,6 +722,7 @@ int main(void)
         cmocka_unit_test_setup(test_secoc_floor, setup),
         cmocka_unit_test_setup(test_secoc_fv_report_resync, setup),
         cmocka_unit_test_setup(test_secoc_flood_throttled, setup),
+        cmocka_unit_test_setup(test_secoc_lockout, setup),
         cmocka_unit_test_setup(test_init_rejects, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -438,9 +438,11 @@ static void print_counters(const hc_app *app, const hc_can_link *link)
            c->steps, a->samples, c->missed, c->held, c->saturated, c->faults);
     printf("fw-linux: rx %" PRIu32 " rx_dropped %" PRIu32 " e2e_errors %" PRIu32
            " cmds %" PRIu32 " cmds_rejected %" PRIu32 " cmds_forged %" PRIu32
-           " cmds_stale %" PRIu32 " cmds_throttled %" PRIu32 "\n",
+           " cmds_stale %" PRIu32 " cmds_throttled %" PRIu32 " cmds_locked %" PRIu32 "\n",
            a->rx_frames, a->rx_dropped, hc_can_e2e_total_errors(&app->e2e), a->cmds, c->rejected,
-           a->cmds_forged, a->cmds_stale, a->cmds_throttled);
+           a->cmds_forged, a->cmds_stale, a->cmds_throttled, a->cmds_locked);
+    printf("fw-linux: security event %u lockouts %" PRIu32 "\n", (unsigned)app->budget.security_event,
+           app->budget.lockouts);
     printf("fw-linux: tx %" PRIu32 " tx_drops %" PRIu32 " overruns %" PRIu32 " late %" PRIu32
            " kernel_rx_drops %" PRIu64 "\n",
            a->tx_frames, a->tx_drops, a->overruns, a->late, link->stats.rx_kernel_drops);
