@@ -84,7 +84,7 @@ $(BUILD)/tests/firmware/test_fw_rt_stats: $(FWTEST_UTIL) $(FWCORE_LIB)
 TEST_SUITES += $(BUILD)/tests/firmware/test_fw_rt_stats
 
 # glue tests link the glue and can/proto too
-FWGLUE_TEST_NAMES := test_app
+FWGLUE_TEST_NAMES := test_app test_cmd_budget
 $(foreach t,$(FWGLUE_TEST_NAMES),$(eval EXTRA_CFLAGS_tests/firmware/$(t).c := $(FWTEST_INC) $(FWGLUE_INC)))
 $(FWGLUE_TEST_NAMES:%=$(BUILD)/tests/firmware/%): $(FWTEST_UTIL) $(FWGLUE_LIB) $(FWCORE_LIB) $(CANPROTO_LIB)
 TEST_SUITES += $(FWGLUE_TEST_NAMES:%=$(BUILD)/tests/firmware/%)
