@@ -56,7 +56,7 @@ CHECK_SUITES = $(filter-out $(CHECK_EXCLUDE),$(TEST_SUITES))
 check:
 	$(Q)$(MAKE) --no-print-directory $(PARALLEL) check-build
 	$(Q)$(RUN_SUITES) $(BUILD)/check-logs $(CHECK_SUITES)
-check-build: $(CHECK_SUITES) $(filter-out $(VM_IMAGE_STAMP),$(TEST_DEPS))
+check-build: $(CHECK_SUITES) $(filter-out $(VM_IMAGE_STAMP) $(BIN)/fuzz_%,$(TEST_DEPS))
 
 # make demo: the main job. Installs what is missing, builds (in parallel) everything the demo
 # runs or checks, and runs the HIL demo over a real vcan0 (natively, or in the QEMU VM): the
