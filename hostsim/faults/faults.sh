@@ -46,4 +46,10 @@ echo "faults: ${#cases[@]} cases took $(( $(date +%s) - t0 )) s (runner exit $rc
 ((rc == 0)) || { echo "faults.sh: the vcan runner failed (exit $rc)" >&2; exit 1; }
 args=(--json "$root/summary.json" --miss-ms "${FAULT_MISS_MS:-1000}" --fault-wait-s "${FAULT_WAIT_S:-0.25}")
 ((check)) && args+=(--check)
-"$bin/faulttable" "${args[@]}" "$root" "${cases[@]}"
+# the table (faulttable's markdown rows) also to OUT_ROOT/table.md, for `make report`
+set +e
+"$bin/faulttable" "${args[@]}" "$root" "${cases[@]}" | tee "$root/faulttable.txt"
+rc=${PIPESTATUS[0]}
+set -e
+grep '^|' "$root/faulttable.txt" >"$root/table.md" || true
+exit "$rc"
