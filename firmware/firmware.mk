@@ -11,25 +11,47 @@
 #   DESIGNS      generated designs linked into fw-linux (codegen sets it; empty: none yet)
 
 # ---- the operator-command key (SecOC, can/proto/hc_can_secoc.h) --------------------------
-#   HC_KEY_FILE  16-byte raw AES-128 key the images are built with       [$(BUILD)/keys/hc_cmac.key]
-# Unset, make creates $(BUILD)/keys/hc_cmac.key from /dev/urandom (mode 0600) when missing.
-# firmware/port/gen-key.sh turns it into $(HC_KEY_C) for fw-linux and the MCU image. These
-# recipes are silent even with V=1 (no command line or output shows the key; none would, but
-# the rule is kept simple to audit). Host tools (hostsim, hccmd) read HC_KEY_FILE themselves.
-HC_KEY_DEFAULT := $(BUILD)/keys/hc_cmac.key
+#   HC_KEY_DIR   the key's folder, outside the build tree   [$(HOME)/.config/hinfcontact]
+#   HC_KEY_FILE  16-byte raw AES-128 key the images are built with       [$(HC_KEY_DIR)/hc_cmac.key]
+# Unset, make creates $(HC_KEY_DIR)/hc_cmac.key from /dev/urandom once (folder 0700, file
+# 0600) and never overwrites it: `make clean` keeps it, so a board flashed before can still be
+# commanded. `make key-new` replaces it (then rebuild and reflash every image). make links
+# $(BUILD)/keys/hc_cmac.key to HC_KEY_FILE: the scripts' default key (BIN/../keys/hc_cmac.key)
+# is the one the images were built with. firmware/port/gen-key.sh turns it into $(HC_KEY_C) for
+# fw-linux and the MCU image. These recipes are silent even with V=1 (no command line or output
+# shows the key). Host tools (hostsim, hccmd) read HC_KEY_FILE (or the link) themselves.
+HC_KEY_DIR ?= $(if $(HOME),$(HOME)/.config/hinfcontact,$(error HOME is not set: pass HC_KEY_DIR=<a private folder>))
+HC_KEY_DEFAULT := $(HC_KEY_DIR)/hc_cmac.key
 HC_KEY_FILE ?= $(HC_KEY_DEFAULT)
+HC_KEY_LINK := $(BUILD)/keys/hc_cmac.key
 HC_KEY_C    := $(BUILD)/gen/keys/hc_secoc_key.c
 HC_KEY_OBJ  := $(BUILD)/fwgen/keys/hc_secoc_key.o
 HC_KEY_TEST_OBJ := $(BUILD)/obj/tests/firmware/test_key.o
 EXTRA_CFLAGS_tests/firmware/test_key.c := -Ifirmware/port
 
+# Made only when missing (a file target without prerequisites) and never overwritten: `ln`
+# fails when another build made it first. A build tree's own key file from before (not yet a
+# link) is moved there, so boards flashed with it can still be commanded.
 $(HC_KEY_DEFAULT):
 	@mkdir -p $(@D) && chmod 700 $(@D)
-	@umask 077 && head -c 16 /dev/urandom >$@.tmp && mv $@.tmp $@
-	@echo '  KEY     $@ (16 random bytes from /dev/urandom, mode 0600)'
+	@umask 077 && t=$@.tmp.$$$$ && \
+	  if [ -f $(HC_KEY_LINK) ] && [ ! -L $(HC_KEY_LINK) ]; then cp $(HC_KEY_LINK) $$t; what='the key of $(HC_KEY_LINK)'; \
+	  else head -c 16 /dev/urandom >$$t; what='16 random bytes from /dev/urandom'; fi && \
+	  { ln $$t $@ 2>/dev/null && echo "  KEY     $@ ($$what, mode 0600; kept by make clean)"; rm -f $$t; }
+
+.PHONY: key-new fw-key-link
+# make key-new: a new random key in HC_KEY_FILE, replacing the old one.
+key-new:
+	@mkdir -p $(dir $(HC_KEY_FILE)) && chmod 700 $(dir $(HC_KEY_FILE))
+	@umask 077 && head -c 16 /dev/urandom >$(HC_KEY_FILE).tmp && mv $(HC_KEY_FILE).tmp $(HC_KEY_FILE)
+	@echo '  KEY     $(HC_KEY_FILE) replaced: rebuild and reflash every image (make all mcu)'
+
+fw-key-link: $(if $(filter $(HC_KEY_DEFAULT),$(HC_KEY_FILE)),| $(HC_KEY_DEFAULT))
+	@mkdir -p $(dir $(HC_KEY_LINK)) && chmod 700 $(dir $(HC_KEY_LINK))
+	@[ "$$(readlink $(HC_KEY_LINK) 2>/dev/null)" = "$(abspath $(HC_KEY_FILE))" ] || ln -sfn $(abspath $(HC_KEY_FILE)) $(HC_KEY_LINK)
 
 .PHONY: fw-key-check
-$(HC_KEY_C): firmware/port/gen-key.sh fw-key-check $(if $(filter $(HC_KEY_DEFAULT),$(HC_KEY_FILE)),| $(HC_KEY_DEFAULT))
+$(HC_KEY_C): firmware/port/gen-key.sh fw-key-check fw-key-link
 	@firmware/port/gen-key.sh '$(HC_KEY_FILE)' $@
 
 $(HC_KEY_OBJ): $(HC_KEY_C)
@@ -95,6 +117,8 @@ $(FWGLUE_TEST_NAMES:%=$(BIN)/tests/firmware/%): $(BIN)/tests/firmware/%: \
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lcmocka -lm
 
 TEST_SUITES += $(FWGLUE_TEST_NAMES:%=$(BIN)/tests/firmware/%)
+# the command key's lifecycle: made once outside build/, kept by clean, replaced by key-new
+TEST_SUITES += tests/firmware/test_key_lifecycle.sh
 
 # ---- layering: the core's objects reference only allowed symbols ------------------------
 FW_LAYERING_BAD := $(BUILD)/obj/tests/firmware/layering_bad.o

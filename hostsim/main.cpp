@@ -415,7 +415,7 @@ int main(int argc, char **argv) {
     app.add_option("--max-misses", a.max_misses, "lockstep: end the run after this many consecutive unanswered steps (0: never)")->capture_default_str();
     app.add_option("--fault-wait-s", a.fault_wait_s, "lockstep: wait for a step the fault injector made unanswerable")->capture_default_str();
     app.add_option("--controller-pid", a.controller_pid, "the controller's process, for kill_controller faults");
-    app.add_option("--key-file", a.key_file, "operator-command key (16 raw bytes, HC_KEY_FILE; make creates build/keys/hc_cmac.key): every command is signed with it")->required();
+    app.add_option("--key-file", a.key_file, "operator-command key (16 raw bytes, HC_KEY_FILE; make links build/keys/hc_cmac.key to it): every command is signed with it")->required();
     CLI11_PARSE(app, argc, argv);
     if (rt->count()) a.mode = "realtime";
     try {

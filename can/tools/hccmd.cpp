@@ -1,7 +1,8 @@
 // hccmd: the operator's command tool. Sends one authenticated command (can/proto/hc_can_secoc.h:
 // AES-128-CMAC truncated to 24 bits over ID, payload and the per-ID freshness value) on a CAN
 // interface, signed with the key file the firmware was built with (HC_KEY_FILE, default
-// build/keys/hc_cmac.key); or re-sends captured frames, for testing the firmware's rejection.
+// build/keys/hc_cmac.key, make's link to ~/.config/hinfcontact/hc_cmac.key); or re-sends
+// captured frames, for testing the firmware's rejection.
 //
 //   hccmd --if vcan0 --key-file K arm | disarm | run | clear
 //   hccmd --if vcan0 --key-file K setpoint x|z|fx|fz VALUE [--ramp-s S]    (m or N, ramp 0.1 s steps)
@@ -260,7 +261,7 @@ int main(int argc, char **argv) {
     CLI::App app{"hccmd: authenticated operator commands for the hinfcontact controller"};
     Opts o;
     app.add_option("--if", o.ifname, "CAN interface")->capture_default_str();
-    app.add_option("--key-file", o.key_file, "the 16-byte command key (HC_KEY_FILE; make creates build/keys/hc_cmac.key)");
+    app.add_option("--key-file", o.key_file, "the 16-byte command key (HC_KEY_FILE; make links build/keys/hc_cmac.key to it)");
     app.add_option("--fv", o.fv, "freshness value to use (default: the controller's CMD_FV report + 1)")
         ->check(CLI::Range(1LL, 4294967295LL));
     app.add_option("--wait-s", o.wait_s, "how long to wait for the controller's reports")->capture_default_str()

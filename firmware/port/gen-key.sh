@@ -6,7 +6,7 @@
 set -eu
 key=$1 out=$2
 if [ ! -f "$key" ]; then
-  echo "gen-key.sh: key file '$key' does not exist (HC_KEY_FILE: a 16-byte raw key; unset, make creates build/keys/hc_cmac.key)" >&2
+  echo "gen-key.sh: key file '$key' does not exist (HC_KEY_FILE: a 16-byte raw key; unset, make creates HC_KEY_DIR/hc_cmac.key, default ~/.config/hinfcontact)" >&2
   exit 1
 fi
 n=$(wc -c <"$key" | tr -d ' ')

@@ -9,7 +9,7 @@
 # OUT/bus.log (candump format), the LCM telemetry to OUT/run.lcm, and writes
 # OUT/timeseries.csv and OUT/summary.json; then ends the controller with SIGTERM.
 # Exits non-zero if any run failed. hostsim signs the operator commands with HC_KEY_FILE
-# (default: the key make provisions beside BIN, build/keys/hc_cmac.key), the key fw-linux was
+# (default: make's link beside BIN, build/keys/hc_cmac.key, to HC_KEY_DIR's key), the key fw-linux was
 # built with.
 set -uo pipefail
 mode=$1 kind=$2
