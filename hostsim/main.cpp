@@ -435,7 +435,7 @@ int main(int argc, char **argv) {
         ->check(CLI::Range(0.0, 60.0));
     app.add_option("--controller-pid", a.controller_pid, "the controller's process, for kill_controller faults")
         ->check(CLI::Range(1, 4194304));
-    app.add_option("--key-file", a.key_file, "operator-command key (16 raw bytes, HC_KEY_FILE; make creates build/keys/hc_cmac.key): every command is signed with it")->required();
+    app.add_option("--key-file", a.key_file, "operator-command key (16 raw bytes, HC_KEY_FILE; make links build/keys/hc_cmac.key to it): every command is signed with it")->required();
     if (const int rc = hc::cli::parse(app, "hostsim", argc, argv); rc >= 0) return rc;
     if (rt->count()) a.mode = "realtime";
     try {
