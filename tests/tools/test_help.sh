@@ -6,7 +6,7 @@ set -uo pipefail
 cd "$(dirname "$0")/../.."
 source tests/tools/tap.sh
 # Steps that other targets call, not meant to be typed.
-internal="fw-key-check fw-key-link fw-registry-check test-build check-build demo-build bench-build sanitize-build sanitize-run"
+internal="fw-key-check fw-key-link fw-registry-check hc-version test-build check-build demo-build bench-build sanitize-build sanitize-run"
 mk=(Makefile $(sed -n 's/^include //p' Makefile))
 help=$(make --no-print-directory help 2>&1)
 expect_eq "make help exits 0" 0 $?
