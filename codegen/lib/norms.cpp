@@ -65,7 +65,7 @@ double sigma_max(const CMat& M) {
 
 CVec poles(const StateSpace& G) {
     if (G.nx() == 0) return CVec(0);
-    Eigen::EigenSolver<Mat> es(G.A, false);
+    Eigen::EigenSolver<Mat> es(balance_matrix(G.A), false);  // balanced: see ss_ops.hpp
     if (es.info() != Eigen::Success) throw NumericsError("poles: eigenvalue iteration did not converge");
     return es.eigenvalues();
 }

@@ -324,4 +324,25 @@ StateSpace balance(const StateSpace& G, Vec* tout) {
     return B;
 }
 
+Mat balance_matrix(const Mat& A) {
+    if (A.rows() != A.cols()) throw NumericsError("balance_matrix: A is not square");
+    Mat M = A;
+    const auto n = M.rows();
+    for (int it = 0; it < 200; ++it) {
+        bool changed = false;
+        for (Eigen::Index i = 0; i < n; ++i) {
+            const double c = std::sqrt(M.col(i).squaredNorm() - M(i, i) * M(i, i));
+            const double r = std::sqrt(M.row(i).squaredNorm() - M(i, i) * M(i, i));
+            if (!(c > 0.0) || !(r > 0.0) || !std::isfinite(c) || !std::isfinite(r)) continue;
+            const double f = std::exp2(std::round(0.5 * std::log2(r / c)));
+            if (f == 1.0) continue;
+            M.col(i) *= f;
+            M.row(i) /= f;
+            changed = true;
+        }
+        if (!changed) break;
+    }
+    return M;
+}
+
 }  // namespace hc

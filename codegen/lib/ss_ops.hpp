@@ -47,4 +47,10 @@ namespace hc {
 // TB01ID). The transfer function is unchanged; conditioning of eigenvalue and Riccati problems
 // built from (A, B, C) improves for badly scaled realizations. If t is given it receives diag(T).
 StateSpace balance(const StateSpace& G, Vec* t = nullptr);
+// The same diagonal similarity for a square matrix alone (D^-1 A D, powers of 2, as LAPACK
+// DGEBAL's scaling step): eigenvalues are unchanged and computed accurately from the result.
+// Eigen's EigenSolver does not balance; every eigenvalue check (poles, is_stable,
+// sd::max_abs_pole) goes through this first, so a stability verdict does not depend on the
+// realization's scaling.
+Mat balance_matrix(const Mat& A);
 }  // namespace hc

@@ -205,7 +205,8 @@ MatrixXd dc_gain(const StateSpace& g) {
 
 double max_abs_pole(const MatrixXd& a) {
     if (a.rows() == 0) return 0.0;
-    Eigen::EigenSolver<MatrixXd> es(a, false);
+    Eigen::EigenSolver<MatrixXd> es(balance_matrix(a), false);  // balanced: codegen/lib/ss_ops.hpp
+    if (es.info() != Eigen::Success) fail("max_abs_pole", "eigenvalue iteration did not converge");
     return es.eigenvalues().cwiseAbs().maxCoeff();
 }
 

@@ -29,6 +29,30 @@ std::string fmt(double v) {
     return s.str();
 }
 
+// The normalized plant's states scaled by a diagonal similarity (powers of 2, Parlett-Reinsch
+// on the system matrix [A B1 B2; C1 C2 0]: ss_ops balance()). The controller's input-output map
+// does not depend on the plant's state coordinates, so nothing is mapped back. Why: the D12
+// scaling multiplies B2 by 1/sigma(D12) (~1e6 for the paper's rho) and a stiff surface puts
+// E ~ 1e6 into C2 and into the couplings of the force weight; the Hamiltonians built from that
+// realization lost the feasibility test (sampled design at E = 1e6 N/m: "Fl(P, K) not stable",
+// at 1e7: no feasible gamma, at 1e5: X not positive semidefinite at 1.001 gamma_opt).
+void balance_states(Scaled& s) {
+    if (s.n == 0) return;
+    StateSpace g;
+    g.A = s.A;
+    g.B.resize(s.n, s.m1 + s.m2);
+    g.B << s.B1, s.B2;
+    g.C.resize(s.p1 + s.p2, s.n);
+    g.C << s.C1, s.C2;
+    g.D = Mat::Zero(s.p1 + s.p2, s.m1 + s.m2);
+    const StateSpace b = balance(g);
+    s.A = b.A;
+    s.B1 = b.B.leftCols(s.m1);
+    s.B2 = b.B.rightCols(s.m2);
+    s.C1 = b.C.topRows(s.p1);
+    s.C2 = b.C.bottomRows(s.p2);
+}
+
 Scaled normalize(const StateSpace& P, int nmeas, int ncon) {
     check_ss(P, "hinf");
     if (P.is_discrete()) throw NumericsError("hinf: the plant must be continuous (map a discrete plant to the w-plane first)");
@@ -85,6 +109,7 @@ Scaled normalize(const StateSpace& P, int nmeas, int ncon) {
     s.D12.bottomRows(s.m2) = Mat::Identity(s.m2, s.m2);
     s.D21.leftCols(s.m1 - s.p2).setZero();
     s.D21.rightCols(s.p2) = Mat::Identity(s.p2, s.p2);
+    balance_states(s);
     return s;
 }
 
