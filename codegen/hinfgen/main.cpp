@@ -10,6 +10,8 @@
 //      is compared with, and the implementation stage verifies and emits the constant gain.
 // Errors: every failure prints "hinfgen: <message naming file, line, condition>" and exits 1.
 #include <CLI/CLI.hpp>
+
+#include "codegen_version.h"
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -21,6 +23,7 @@
 #include <vector>
 
 #include "hinfgen/synthesis_stage.hpp"
+#include "codegen/lib/spawn.hpp"
 #include "codegen/emit/emit.hpp"
 #include "codegen/emit/implementation.hpp"
 #include "codegen/emit/wplane_solver.hpp"
@@ -31,25 +34,35 @@
 
 namespace {
 
-// A shell command run on its own thread (std::system), started at construction; finish() waits
-// for it and throws if it failed. The destructor waits too, so no exit path leaves it running.
-class AsyncCommand {
+// gnuplot on figures.gp in the output folder, on its own thread (argv, no shell), started at
+// construction; finish() waits for it and throws if it failed. The destructor waits too, so no
+// exit path leaves it running.
+class AsyncPlot {
   public:
-    explicit AsyncCommand(std::string cmd) : cmd_(std::move(cmd)) {
-        if (!cmd_.empty()) th_ = std::thread([this] { rc_ = std::system(cmd_.c_str()); });
+    explicit AsyncPlot(const std::string& dir) : dir_(dir) {
+        if (!dir_.empty()) th_ = std::thread([this] {
+            try {
+                rc_ = hc::run_process({"gnuplot", "figures.gp"}, dir_, "", "figures.gp.err");
+            } catch (const std::exception& e) {
+                rc_ = -1;
+                what_ = e.what();
+            }
+        });
     }
-    ~AsyncCommand() {
+    ~AsyncPlot() {
         if (th_.joinable()) th_.join();
     }
-    AsyncCommand(const AsyncCommand&) = delete;
-    AsyncCommand& operator=(const AsyncCommand&) = delete;
+    AsyncPlot(const AsyncPlot&) = delete;
+    AsyncPlot& operator=(const AsyncPlot&) = delete;
     void finish() {
         if (th_.joinable()) th_.join();
-        if (rc_ != 0) throw std::runtime_error("gnuplot failed: " + cmd_);
+        if (rc_ != 0)
+            throw std::runtime_error("gnuplot failed on " + hc::printable(dir_) + "/figures.gp" +
+                                     (what_.empty() ? std::string(" (see figures.gp.err)") : ": " + what_));
     }
 
   private:
-    std::string cmd_;
+    std::string dir_, what_;
     int rc_ = 0;
     std::thread th_;
 };
@@ -68,10 +81,22 @@ int main(int argc, char** argv) {
     app.add_flag("--no-plots", no_plots, "skip the gnuplot figures");
     app.add_flag("--no-implementation", no_impl, "synthesis only: no sampled design, reduction or C emission");
     app.add_flag("--force", force, "emit even if the sampled loop (from the emitted numbers) is unstable");
-    CLI11_PARSE(app, argc, argv);
+    app.set_version_flag("--version", "hinfgen " HC_CODEGEN_VERSION, "print the tool's version (a hash of its sources) and exit");
+    // --help / --version: stdout, exit 0; a usage error: stderr, exit 2 (CLI11's own codes are >= 100)
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;
+    }
     try {
         const auto t0 = std::chrono::steady_clock::now();
         hc::Report report;
+        report.string("tool_version", "hinfgen " HC_CODEGEN_VERSION);  // beside the spec's hash (spec_sha256)
         const hc::Spec spec = hc::parse_spec(spec_path);
         if (!no_impl) hc::check_implementation_scope(spec);  // before synthesis, not after it
         if (out_dir.empty() && out_root.empty()) throw std::runtime_error("one of --out DIR or --out-root ROOT is required");
@@ -81,7 +106,7 @@ int main(int argc, char** argv) {
         // figures 3-4: the stage writes figures.gp; gnuplot renders it on the side while the
         // implementation stages compute (joined, and its failure reported, before the end)
         const hc::ContinuousDesign design = hc::run_synthesis_stage(spec, out_dir, report, false);
-        AsyncCommand figures(no_plots ? std::string() : "gnuplot '" + out_dir + "/figures.gp'");
+        AsyncPlot figures(no_plots ? std::string() : out_dir);
         // stage wall times (report.json "timings", and one printed line): the gamma iteration,
         // then the rest of the synthesis stage (checks, report, figures 3-4), then the
         // implementation stages' own split (codegen/emit/implementation.hpp, Outcome::stage_s)
@@ -96,7 +121,7 @@ int main(int argc, char** argv) {
             hc::impl::Inputs in;
             in.spec_path = spec_path;
             in.out_dir = out_dir;
-            in.version = "0.1";
+            in.version = HC_CODEGEN_VERSION;
             in.force = force;
             const hc::sd::DesignSpec ds = hc::sd::read_design_spec(spec_path);
             double backoff_used = 0;
@@ -112,6 +137,7 @@ int main(int argc, char** argv) {
             }
             const hc::impl::Outcome oc = hc::impl::run_implementation(in);
             stages.insert(stages.end(), oc.stage_s.begin(), oc.stage_s.end());
+            report.string("spec_sha256", oc.spec_sha256);
             for (const auto& kv : oc.json) report.raw(kv.first, kv.second);
             if (ds.impl.kind == "hinf") report.number("sampled_backoff", backoff_used);
             const double impl_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();

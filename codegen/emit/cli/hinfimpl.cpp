@@ -6,6 +6,8 @@
 // writes DIR/implementation.json (the report fields) and DIR/implementation.md (the section).
 #include <CLI/CLI.hpp>
 
+#include "codegen_version.h"
+
 #include <chrono>
 #include <filesystem>
 #include <cstdio>
@@ -23,14 +25,25 @@ int main(int argc, char** argv) {
     app.add_option("--spec", spec, "design spec (TOML)")->required();
     app.add_option("--out", out, "output directory")->required();
     app.add_flag("--force", force, "emit even if the sampled loop is unstable");
-    CLI11_PARSE(app, argc, argv);
+    app.set_version_flag("--version", "hinfimpl " HC_CODEGEN_VERSION, "print the tool's version (a hash of its sources) and exit");
+    // --help / --version: stdout, exit 0; a usage error: stderr, exit 2 (CLI11's own codes are >= 100)
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return 2;
+    }
     try {
         const auto t0 = std::chrono::steady_clock::now();
         hc::impl::Inputs in;
         in.spec_path = spec;
         in.out_dir = out;
         std::filesystem::create_directories(out);
-        in.version = "0.1";
+        in.version = HC_CODEGEN_VERSION;
         in.force = force;
         const hc::sd::DesignSpec ds = hc::sd::read_design_spec(spec);
         double backoff_used = 0;
