@@ -14,6 +14,7 @@
 
 #include "codegen/emit/antiwindup.hpp"
 #include "codegen/emit/emit.hpp"
+#include "codegen/lib/spawn.hpp"
 #include "codegen/reduce/reduce.hpp"
 #include "codegen/sampled/dsys.hpp"
 
@@ -206,11 +207,14 @@ void add_gnuplot(const std::string& dir, const std::string& name, const std::str
 // for byte); one process start instead of three. Messages go to DIR/impl_plots.gp.err.
 void run_gnuplots(const std::string& dir, const std::vector<std::string>& names) {
     if (names.empty()) return;
-    std::string cmd = "cd '" + dir + "' && gnuplot";
-    for (size_t i = 0; i < names.size(); ++i) cmd += (i ? " -e reset '" : " '") + names[i] + ".gp'";
-    cmd += " >/dev/null 2>impl_plots.gp.err";
-    if (std::system(cmd.c_str()) != 0)
-        fail("gnuplot failed on " + dir + "/{impl_*.gp}: " + emit::read_file(dir + "/impl_plots.gp.err"));
+    std::vector<std::string> argv{"gnuplot"};
+    for (size_t i = 0; i < names.size(); ++i) {
+        if (i) argv.insert(argv.end(), {"-e", "reset"});
+        argv.push_back(names[i] + ".gp");
+    }
+    // argv in the output folder (the scripts name their files relative to it): no shell
+    if (run_process(argv, dir, "", "impl_plots.gp.err") != 0)
+        fail("gnuplot failed on " + printable(dir) + "/{impl_*.gp}: " + emit::read_file(dir + "/impl_plots.gp.err"));
 }
 
 void write_plots(const std::string& dir, const sd::DesignSpec& ds, const Candidate& chosen, const StateSpace& emitted_h,
@@ -241,7 +245,7 @@ void write_plots(const std::string& dir, const sd::DesignSpec& ds, const Candida
         add_gnuplot(dir, "impl_bode_compensator",
                     "set terminal pngcairo size 900,600\nset output 'impl_bode_compensator.png'\nset logscale xy\n"
                     "set grid\nset xlabel 'frequency (Hz)'\nset ylabel '|H| (m/s^2 per N)'\n"
-                    "set title 'Compensator " + ds.impl.name + ": emitted (" + chosen.path + " " + chosen.method + ", order " +
+                    "set title 'Compensator " + printable(ds.impl.name) + ": emitted (" + chosen.path + " " + chosen.method + ", order " +
                         std::to_string(chosen.order) + ") vs full order'\n"
                     "plot 'impl_bode_compensator.dat' u 1:2 w l lw 2 t 'emitted H11', '' u 1:3 w l lw 2 t 'emitted H22', "
                     "'' u 1:4 w l dt 2 t 'sampled full H11', '' u 1:5 w l dt 2 t 'sampled full H22', "
@@ -436,6 +440,8 @@ Outcome run_implementation(const Inputs& in) {
                   g6(c.stiffness_worst_n_per_m) + " N/m, E_x = " + g6(c.stiffness_worst_ex) + " N/m)";
         else if (im.order >= 0 && c.order != im.order) why = "order fixed at " + std::to_string(im.order);
         else if (im.order < 0 && f && c.fig.gamma > (1 + tol) * f->fig.gamma) why = "gamma above its full order by more than reduction_tol";
+        else if (im.order < 0 && !std::isfinite(best_full)) why = "no full-order candidate is stable (on the range): no reference gamma to be within reduction_tol of";
+        else if (im.order < 0 && f && !std::isfinite(f->fig.gamma)) why = "its path's full order is unstable: no reference gamma to be within reduction_tol of";
         else if (im.order < 0 && c.fig.gamma > (1 + tol) * best_full) why = "gamma above the sampled-data optimum by more than reduction_tol";
         else if (c.fig.step_peak_torque_nm > std::max(im.tau_max_nm[0], im.tau_max_nm[1])) why = "force-step torque above tau_max";
         else if (c.fig.nyquist_chatter_torque_nm > im.chatter_limit * c.fig.step_peak_torque_nm) why = "Nyquist torque component above chatter_limit";
@@ -581,6 +587,18 @@ Outcome run_implementation(const Inputs& in) {
             oc.reason = "no candidate has a stable sampled loop";
     }
     const Candidate& ch = oc.candidates[pick];
+    // not meeting what the spec asks is an error unless the caller asked to emit anyway
+    {
+        const bool was_pref = std::find(pref.begin(), pref.begin() + static_cast<long>(n_pref), pick) != pref.begin() + static_cast<long>(n_pref);
+        if (!was_pref && !in.force)
+            fail("refusing to emit " + im.name + ": no candidate meets every criterion of the spec (" + oc.reason +
+                 "); the best fallback, " + ch.path + "/" + ch.method + " order " + std::to_string(ch.order) + ": gamma " +
+                 g6(ch.fig.gamma) + " against the sampled-data optimum " + g6(oc.gamma_opt_discrete) +
+                 " (reduction_tol " + g6(tol) + "), force-step peak torque " + g6(ch.fig.step_peak_torque_nm) +
+                 " N m (tau_max " + g6(tmax) + "), Nyquist torque " + g6(ch.fig.nyquist_chatter_torque_nm) +
+                 " N m, its note: " + (ch.note.empty() ? std::string("-") : ch.note) +
+                 "; every candidate is in report.md's table of the --force run; rerun with --force to emit it anyway");
+    }
     oc.float_err_modal = em;
     oc.float_err_balanced = eb;
     // --- verification before writing, from the float32 numbers

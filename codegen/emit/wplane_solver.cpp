@@ -1,6 +1,8 @@
 // wplane_solver.cpp: see wplane_solver.hpp.
 #include "codegen/emit/wplane_solver.hpp"
 
+#include <Eigen/SVD>
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -27,7 +29,13 @@ WplaneSolution solve(const StateSpace& p, int nmeas, int ncon, double tol, doubl
             last = e.what();
         }
     }
-    throw std::runtime_error("codegen/emit/wplane_solver.cpp: no verified central controller up to 5% backoff: " + last);
+    // the conditioning that limits it: D12 (the torque weight at z = -1) against the plant's scale
+    const Eigen::JacobiSVD<Eigen::MatrixXd> sv(p.D.topRightCorner(p.ny() - nmeas, ncon));
+    const double d12 = sv.singularValues().size() ? sv.singularValues().minCoeff() : 0.0;
+    const double scale = std::max({1.0, p.A.norm(), p.B.norm(), p.C.norm(), p.D.norm()});
+    throw std::runtime_error("codegen/emit/wplane_solver.cpp: refusing: no verified central controller of the sampled-data problem up to 5% backoff: the "
+                             "problem is too ill-conditioned for this rho: sigma_min(D12) / plant scale = " + std::to_string(d12 / scale) +
+                             " (sigma_min(D12) " + std::to_string(d12) + ", the torque weight rho J^T Lambda at z = -1); raise rho. Last: " + last);
 }
 }  // namespace
 

@@ -64,11 +64,13 @@ TEST_F(Paper, EmittedLoopIsStableAndNoBetterThanTheOptimum) {
     EXPECT_GE(oc.emitted.gamma, oc.gamma_opt_discrete * (1 - 1e-4));
     EXPECT_GE(oc.gamma_opt_discrete, 0.1 * (1 - 1e-6));
     // the choice keeps the force-step torque under the spec's limit (150 N m) and is the one the
-    // report names; every sampled-path reduction below order 6 by plain truncation is unstable
+    // report names; every sampled-path reduction below order 5 by plain truncation is unstable
+    // (measured with the state-balanced Riccati equations of codegen/synth/hinf.cpp: bt order 5 is
+    // stable, 0..4 are not)
     EXPECT_LE(oc.emitted.step_peak_torque_nm, 150.0);
     EXPECT_TRUE(oc.candidates[oc.chosen].fig.stable);
     for (const auto& c : oc.candidates)
-        if (c.path == "sampled" && c.method == "bt" && c.order < 6) { EXPECT_FALSE(c.fig.stable) << "bt order " << c.order; }
+        if (c.path == "sampled" && c.method == "bt" && c.order < 5) { EXPECT_FALSE(c.fig.stable) << "bt order " << c.order; }
     std::cout << "gamma_opt_discrete " << oc.gamma_opt_discrete << ", gamma_emitted " << oc.emitted.gamma
               << ", order " << oc.emitted_order << "/" << oc.full_order << ", method "
               << oc.candidates[oc.chosen].path << "/" << oc.candidates[oc.chosen].method << ", " << oc.realization
