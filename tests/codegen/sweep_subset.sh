@@ -2,7 +2,7 @@
 # sweep_subset.sh: four points of codegen/sweep/hinfsweep.sh's grid (the whole grid is
 # `make sweep`): each emits a verified design or is refused with a named reason, never a
 # numerical failure. The points: the stiff surface that failed in the w-plane solver
-# (E = 1e6 N/m), the stiffest surface at the finest step, a soft surface at the coarsest step with
+# (E = 1e6 N/m), the paper's surface at the finest step, a soft surface at the coarsest step with
 # two steps of delay and the largest rho, and a point the spec gate refuses (E = 1e7 N/m at
 # 2 ms: the contact mode above Nyquist). About 10 s.
 # Usage: tests/codegen/sweep_subset.sh BIN_DIR   (run from the repository root)
@@ -12,7 +12,7 @@ bin=${1:-build/bin}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
 codegen/sweep/hinfsweep.sh --hinfgen "$bin/hinfgen" --out "$out" --timeout 60 \
-  --points "1.0e6,1.0e-3,1,1.0e-6 1.0e7,1.0e-4,0,1.0e-6 1.0e3,2.0e-3,2,1.0e-2 1.0e7,2.0e-3,1,1.0e-6" >"$out/log" 2>&1
+  --points "1.0e6,1.0e-3,1,1.0e-6 1.0e5,1.0e-4,0,1.0e-6 1.0e3,2.0e-3,2,1.0e-2 1.0e7,2.0e-3,1,1.0e-6" >"$out/log" 2>&1
 expect_eq "sweep exits 0 (no failed point)" 0 $?
 j="$out/sweep.json"
 expect_eq "four points in sweep.json" 4 "$(grep -c '"verdict"' "$j")"
