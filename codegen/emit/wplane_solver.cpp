@@ -3,6 +3,7 @@
 
 #include <Eigen/SVD>
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -12,6 +13,12 @@
 namespace hc::impl {
 
 namespace {
+std::string g3(double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return b;
+}
+
 WplaneSolution solve(const StateSpace& p, int nmeas, int ncon, double tol, double backoff, double* used) {
     std::string last;
     for (double b = backoff; b <= 0.05 * 1.0001; b *= 3.0) {
@@ -34,8 +41,8 @@ WplaneSolution solve(const StateSpace& p, int nmeas, int ncon, double tol, doubl
     const double d12 = sv.singularValues().size() ? sv.singularValues().minCoeff() : 0.0;
     const double scale = std::max({1.0, p.A.norm(), p.B.norm(), p.C.norm(), p.D.norm()});
     throw std::runtime_error("codegen/emit/wplane_solver.cpp: refusing: no verified central controller of the sampled-data problem up to 5% backoff: the "
-                             "problem is too ill-conditioned for this rho: sigma_min(D12) / plant scale = " + std::to_string(d12 / scale) +
-                             " (sigma_min(D12) " + std::to_string(d12) + ", the torque weight rho J^T Lambda at z = -1); raise rho. Last: " + last);
+                             "problem is too ill-conditioned for this rho: sigma_min(D12) / plant scale = " + g3(d12 / scale) +
+                             " (sigma_min(D12) " + g3(d12) + ", the torque weight rho J^T Lambda at z = -1); raise rho. Last: " + last);
 }
 }  // namespace
 
