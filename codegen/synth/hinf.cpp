@@ -5,6 +5,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "norms.hpp"
@@ -317,7 +318,10 @@ HinfResult hinf_synthesize(const StateSpace& P, int nmeas, int ncon, const HinfO
         if (hi > opts.gamma_max)
             throw NumericsError("hinf: no feasible gamma below gamma_max = " + fmt(opts.gamma_max) + " (last: " + why + ")");
     }
-    while (hi - lo > opts.gamma_rel_tol * hi && hi > 1e-12) {
+    // bounded: the tolerance has a floor of 8 ulp (below it hi - lo > tol * hi never ends, as
+    // gamma_rel_tol = 1e-17 did) and the bisection at most 200 steps (2^-200 of the bracket)
+    const double rel_tol = std::max(opts.gamma_rel_tol, 8.0 * std::numeric_limits<double>::epsilon());
+    for (int steps = 0; hi - lo > rel_tol * hi && hi > 1e-12 && steps < 200; ++steps) {
         const double mid = 0.5 * (lo + hi);
         if (solve_at(s, mid, r, nullptr))
             hi = mid;

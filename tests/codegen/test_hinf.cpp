@@ -126,3 +126,20 @@ TEST(HinfAssumptions, UnstableWeightNotStabilizable) {
     StateSpace P = model_matching(tf2ss({1.0}, {1.0, -1.0}), T2());  // T1 unstable: u cannot reach it
     expect_assumption(P, "(A, B2) is not stabilizable");
 }
+
+// The gamma bisection is bounded below one ulp of tolerance (1e-17 looped forever): it ends, and
+// the gamma it finds agrees with the one at 1e-9.
+TEST(HinfBisection, ToleranceBelowOneUlpEnds) {
+    StateSpace P;
+    P.A = Mat::Constant(1, 1, -1.0);
+    P.B = (Mat(1, 2) << 1.0, 1.0).finished();
+    P.C = (Mat(2, 1) << 1.0, 1.0).finished();
+    P.D = (Mat(2, 2) << 0.0, 1.0, 1.0, 0.0).finished();
+    HinfOptions o;
+    o.gamma_rel_tol = 1e-17;
+    const HinfResult a = hinf_synthesize(P, 1, 1, o);
+    o.gamma_rel_tol = 1e-9;
+    const HinfResult b = hinf_synthesize(P, 1, 1, o);
+    EXPECT_NEAR(a.gamma_opt, b.gamma_opt, 2e-9 * b.gamma_opt);
+    EXPECT_LT(a.iterations, 300);
+}
