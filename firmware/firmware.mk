@@ -90,7 +90,7 @@ $(FWGLUE_LIB): $(FWGLUE_OBJS)
 ALL_TARGETS += $(FWGLUE_LIB)
 
 # ---- tests of the core (cmocka) ---------------------------------------------------------
-FWTEST_NAMES := test_arm test_comp test_ramp test_ctrl test_closed_loop
+FWTEST_NAMES := test_arm test_comp test_ramp test_ctrl test_closed_loop test_plaus
 FWTEST_INC   := $(FWCORE_INC) -Itests/firmware -Wno-double-promotion
 $(foreach t,$(FWTEST_NAMES),$(eval EXTRA_CFLAGS_tests/firmware/$(t).c := $(FWTEST_INC)))
 EXTRA_CFLAGS_tests/firmware/fw_test_util.c := $(FWTEST_INC)

@@ -145,7 +145,8 @@ void write_compensator(const std::string& dir, const DesignData& d) {
       << "    .d = " << n << "_d,\n    .l = " << n << "_l,\n"
       << "    .kp_per_s2 = " << pair(d.kp) << ",\n"
       << "    .kv_per_s = " << pair(d.kv) << ",\n"
-      << "    .tau_max_nm = " << pair(d.tau_max_nm) << ",\n};\n";
+      << "    .tau_max_nm = " << pair(d.tau_max_nm) << ",\n"
+      << "    .stiffness_max_n_per_m = " << c_float(static_cast<float>(d.stiffness_max_n_per_m)) << ",\n};\n";
     write_file(dir + "/compensator.h", h.str());
     write_file(dir + "/compensator.c", c.str());
 }

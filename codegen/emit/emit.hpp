@@ -2,7 +2,7 @@
 // vectors (compensator_golden.{h,c}), the sampled-loop DC sensitivities for the HIL
 // (sampled_dc.toml), and the re-reading of the emitted numbers for verification.
 //
-// The generated C matches firmware/core/hc_design.h (HC_DESIGN_ABI 1): one
+// The generated C matches firmware/core/hc_design.h (HC_DESIGN_ABI 2): one
 // `const hc_design <name>_design`, row-major float arrays a, b, c, d, l, macros <NAME>_NX,
 // <NAME>_NU, <NAME>_NY, <NAME>_TS_S, <NAME>_DELAY_STEPS, an #error if the ABI differs, and a
 // banner (tool, version, spec path and sha256, figures) with no timestamp: same input, same bytes.
@@ -19,7 +19,7 @@ namespace hc::emit {
 
 using Eigen::MatrixXd;
 
-constexpr int kAbi = 1;  // HC_DESIGN_ABI this emitter writes
+constexpr int kAbi = 2;  // HC_DESIGN_ABI this emitter writes
 
 struct Coeffs {  // float32 values held exactly in doubles
     StateSpace h;
@@ -33,6 +33,7 @@ struct DesignData {
     std::string spec_path, spec_sha256;
     Coeffs coeffs;            // what is emitted (already float-rounded, see round_to_float)
     std::array<double, 2> kp{}, kv{}, tau_max_nm{};
+    double stiffness_max_n_per_m = 0;  // hc_design.stiffness_max_n_per_m
     int delay_steps = 1;
     std::vector<std::string> banner;  // further banner lines (figures), no timestamps
 };

@@ -599,6 +599,7 @@ Outcome run_implementation(const Inputs& in) {
     dd.kp = s.kp;
     dd.kv = s.kv;
     dd.tau_max_nm = im.tau_max_nm;
+    dd.stiffness_max_n_per_m = std::max({im.stiffness_range[1], s.stiffness(0, 0), s.stiffness(1, 1)});
     dd.delay_steps = s.delay_steps;
     oc.emitted_order = ch.h.nx() == 0 ? 0 : static_cast<int>(co.h.nx());
     const Candidate* fs = full_of("sampled");

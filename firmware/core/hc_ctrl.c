@@ -22,6 +22,11 @@ void hc_ctrl_config_default(hc_ctrl_config *cfg, const hc_design *design)
     cfg->max_missed_steps = 2;
     cfg->hold_damping_nms = 2.0f;
     cfg->ramp_max_s = 60.0f;
+    cfg->f_resolution_n = 0.01f;
+    cfg->qd_resolution_rad_s = 1e-3f;
+    cfg->f_noise_n = 0.0f;
+    cfg->qd_noise_rad_s = 0.0f;
+    cfg->plaus_margin = 2.0f;
 }
 
 static int pos_finite(float v)
@@ -32,6 +37,7 @@ static int pos_finite(float v)
 static void reset_state(hc_ctrl *c)
 {
     hc_comp_reset(&c->comp);
+    hc_plaus_reset(&c->plaus);
     c->mode = HC_CTRL_DISABLED;
     c->fault = HC_FAULT_NONE;
     c->last_violation = HC_FAULT_NONE;
@@ -67,6 +73,12 @@ int hc_ctrl_init(hc_ctrl *c, const hc_ctrl_config *cfg)
         return -EINVAL;
     c->cfg = *cfg;
     if (hc_comp_init(&c->comp, cfg->design) < 0)
+        return -EINVAL;
+    const float kp_z = cfg->design->kp_per_s2[1];
+    const hc_plaus_config pc = {cfg->design->stiffness_max_n_per_m, cfg->period_s,
+                                cfg->plaus_margin, cfg->f_resolution_n, cfg->qd_resolution_rad_s,
+                                cfg->f_noise_n, cfg->qd_noise_rad_s, sqrtf(kp_z)};
+    if (hc_plaus_init(&c->plaus, &pc) < 0)
         return -EINVAL;
     reset_state(c);
     for (int i = 0; i < HC_SP_COUNT; ++i) {
@@ -122,6 +134,18 @@ static int check_values(const hc_ctrl_config *cfg, const hc_ctrl_input *in)
     return HC_FAULT_NONE;
 }
 
+/* Force plausibility of a sample that passed the value checks (hc_plaus.h). */
+static int plausible(hc_ctrl *c, const hc_ctrl_input *in)
+{
+    hc_arm_eval ev;
+    hc_arm_evaluate(&c->cfg.arm, in->q_rad, in->qd_rad_s, &ev);
+    float fd[2] = {0.0f, 0.0f};
+    if (c->mode == HC_CTRL_RUNNING)
+        for (int i = 0; i < 2; ++i)
+            hc_ramp_eval(&c->sp[HC_SP_FX + i], c->k, c->cfg.period_s, &fd[i], NULL, NULL);
+    return hc_plaus_step(&c->plaus, in->f_n, in->qd_rad_s, (const float(*)[2])ev.j, fd);
+}
+
 /* The guard: returns the violation (HC_FAULT_NONE if none); sets *use (this step's sample is
  * valid and stored) and *held (bridging a missing sample with the stored one). */
 static int guard(hc_ctrl *c, const hc_ctrl_input *in, int *use, int *held)
@@ -139,6 +163,8 @@ static int guard(hc_ctrl *c, const hc_ctrl_input *in, int *use, int *held)
         c->have_seq = 1;
         c->last_seq = in->seq & (HC_SEQ_MOD - 1u);
         c->count.missed += lost;
+        for (uint32_t i = 0; i < lost; ++i)
+            hc_plaus_missed(&c->plaus);
         /* In lockstep, lost samples show only as a gap; in realtime also as steps without data
          * (missed_run): both count the same misses, so take the larger. */
         const uint32_t run = lost > c->missed_run ? lost : c->missed_run;
@@ -147,6 +173,9 @@ static int guard(hc_ctrl *c, const hc_ctrl_input *in, int *use, int *held)
         const int v = check_values(&c->cfg, in);
         if (v != HC_FAULT_NONE)
             return v;
+        const int p = plausible(c, in);
+        if (p != HC_FAULT_NONE)
+            return p;
         for (int i = 0; i < 2; ++i) {
             c->q_rad[i] = in->q_rad[i];
             c->qd_rad_s[i] = in->qd_rad_s[i];
@@ -158,6 +187,7 @@ static int guard(hc_ctrl *c, const hc_ctrl_input *in, int *use, int *held)
         return HC_FAULT_NONE;
     }
     c->count.missed++;
+    hc_plaus_missed(&c->plaus);
     if (c->missed_run < 0xffffu)
         c->missed_run++;
     if (c->missed_run > c->cfg.max_missed_steps)

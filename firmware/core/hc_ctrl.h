@@ -26,6 +26,10 @@
  * counts missed steps; up to max_missed_steps consecutive misses are bridged by holding the
  * last valid sample, one more latches HC_FAULT_SENSOR_TIMEOUT in that same step.
  * Counters are 4-bit (mod 16), so a gap is only seen modulo 16.
+ * Then the force plausibility (hc_plaus.h): a force changing faster than the stiffest surface
+ * of the design (hc_design.stiffness_max_n_per_m) allows at the measured speed latches
+ * HC_FAULT_F_RATE, a reading stuck while the force setpoint moves HC_FAULT_F_STUCK; both in the
+ * step of the sample, which is not used.
  *
  * No allocation, no I/O, no globals: all state is in the caller's hc_ctrl.
  */
@@ -37,6 +41,7 @@
 #include "hc_arm.h"
 #include "hc_comp.h"
 #include "hc_fault.h"
+#include "hc_plaus.h"
 #include "hc_ramp.h"
 
 typedef enum hc_ctrl_mode {
@@ -76,6 +81,11 @@ typedef struct hc_ctrl_config {
     uint16_t max_missed_steps;  /* consecutive missing samples bridged by holding */
     float hold_damping_nms;     /* d_hold of the hold output */
     float ramp_max_s;           /* longest accepted setpoint ramp */
+    float f_resolution_n;       /* resolution of the force reading (plausibility, hc_plaus.h) */
+    float qd_resolution_rad_s;  /* resolution of the rate reading */
+    float f_noise_n;            /* declared white-noise sigma of the force reading, 0: noise-free */
+    float qd_noise_rad_s;       /* declared white-noise sigma of the rate reading */
+    float plaus_margin;         /* margin on the physical force-rate bound */
 } hc_ctrl_config;
 
 typedef struct hc_ctrl_input {
@@ -112,6 +122,7 @@ typedef struct hc_ctrl_counters {
 typedef struct hc_ctrl {
     hc_ctrl_config cfg;
     hc_comp comp;
+    hc_plaus plaus;
     uint8_t mode;
     uint8_t fault;
     uint8_t last_violation;   /* guard result of the latest step, in any mode */
@@ -129,7 +140,9 @@ typedef struct hc_ctrl {
 } hc_ctrl;
 
 /* Defaults: the paper's arm, q in [-pi, pi], |qd| <= 20 rad/s, |f| <= 1000 N, |sin q2| >= 0.05,
- * 2 bridged misses, d_hold = 2 N m s/rad, ramps up to 60 s; period_s = design->ts_s. */
+ * 2 bridged misses, d_hold = 2 N m s/rad, ramps up to 60 s; period_s = design->ts_s; the
+ * sensor frames' resolutions 0.01 N and 1e-3 rad/s (hc_can_msgs.h), no declared noise,
+ * plausibility margin 2. */
 void hc_ctrl_config_default(hc_ctrl_config *cfg, const hc_design *design);
 
 /* Validates cfg (arm, design, limits, |period_s - ts_s| <= 1e-4 period_s) and resets; DISABLED.

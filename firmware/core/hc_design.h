@@ -19,7 +19,7 @@
 
 #include <stdint.h>
 
-#define HC_DESIGN_ABI 1
+#define HC_DESIGN_ABI 2
 #define HC_AXES 2            /* Cartesian axes x, z; also compensator inputs and outputs */
 #define HC_COMP_MAX_NX 16    /* largest compensator order the executor accepts */
 
@@ -37,6 +37,10 @@ typedef struct hc_design {
     float kp_per_s2[HC_AXES];/* eq 25: G(s) = s^2 + kv s + kp, per axis */
     float kv_per_s[HC_AXES];
     float tau_max_nm[2];     /* joint torque limits the design assumed */
+    float stiffness_max_n_per_m; /* stiffest surface the design holds (N/m, per Cartesian axis):
+                                    the spec's stiffness_range_n_per_m[1], or its largest
+                                    environment stiffness without a range; > 0. Bounds the
+                                    physical force change per step (hc_ctrl.h, plausibility) */
 } hc_design;
 
 #endif

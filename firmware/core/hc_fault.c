@@ -16,6 +16,8 @@ const char *hc_fault_name(int code)
     case HC_FAULT_BUS_OFF: return "BUS_OFF";
     case HC_FAULT_OVERRUN: return "OVERRUN";
     case HC_FAULT_PLATFORM: return "PLATFORM";
+    case HC_FAULT_F_RATE: return "F_RATE";
+    case HC_FAULT_F_STUCK: return "F_STUCK";
     default: return "UNKNOWN";
     }
 }

@@ -20,10 +20,13 @@ typedef enum hc_fault_code {
     HC_FAULT_OUTPUT_NONFINITE = 8,  /* the law produced a non-finite torque or state */
     HC_FAULT_BUS_OFF = 9,           /* reported by the platform: CAN controller bus-off */
     HC_FAULT_OVERRUN = 10,          /* reported by the platform: step deadline overruns */
-    HC_FAULT_PLATFORM = 11          /* reported by the platform: other port failure */
+    HC_FAULT_PLATFORM = 11,         /* reported by the platform: other port failure */
+    HC_FAULT_F_RATE = 12,           /* force changed faster than the stiffest surface allows at
+                                       the measured speed (hc_plaus.h) */
+    HC_FAULT_F_STUCK = 13           /* force reading identical while the setpoint moved (hc_plaus.h) */
 } hc_fault_code;
 
-#define HC_FAULT_COUNT 12
+#define HC_FAULT_COUNT 14
 
 /* Short stable name ("SENSOR_TIMEOUT"), "UNKNOWN" for values outside the enum. */
 const char *hc_fault_name(int code);

@@ -110,6 +110,7 @@ class InProcessFirmware : public ControllerPort {
         return TorqueWait::kGot;
     }
     long rejected() const { return rejected_; }
+    const hc_plaus &plaus() const { return ctrl_.plaus; }
     uint8_t fault() const { return fault_; }
 
   private:
@@ -173,10 +174,12 @@ int main(int argc, char **argv) {
             dc_path.clear();
         const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::printf("%s / %s: contact %.4f s, bounces %ld, peak %.2f N, final %.3f N, overshoot %.1f %%, settling %.3f s, "
-                    "ss error %.4f N (predicted %.4f N), x rms %.3f mm, misses %ld, rejected commands %ld, fault %u\n",
+                    "ss error %.4f N (predicted %.4f N), x rms %.3f mm, misses %ld, rejected commands %ld, fault %u, "
+                    "plausibility: rate use max %.3f of the bound, stuck run max %u (limit %u)\n",
                     sc.name.c_str(), design.c_str(), f.contact_time_s, f.bounces_after_first_contact, f.impact_peak_force_n,
                     f.force_final_n, 100.0 * f.force_overshoot_rel, f.force_settling_time_s, f.force_ss_error_n, pred,
-                    1000.0 * f.x_tracking_rms_m, res.deadline_misses, port.rejected(), port.fault());
+                    1000.0 * f.x_tracking_rms_m, res.deadline_misses, port.rejected(), port.fault(),
+                    port.plaus().rate_use_max, port.plaus().same_run_max, port.plaus().stuck_steps);
         if (!out.empty()) {
             if (mkdir(out.c_str(), 0777) != 0 && errno != EEXIST)
                 throw std::runtime_error("hilsim: cannot create " + out + ": " + std::strerror(errno));
@@ -204,6 +207,9 @@ int main(int argc, char **argv) {
             // what the bus would have shown (hiltable --check asserts both 0 when present)
             j.num("commands_rejected", static_cast<double>(port.rejected()));
             j.num("controller_fault", port.fault());
+            // the force plausibility monitor's closest approach (firmware/core/hc_plaus.h)
+            j.num("plaus_rate_use_max", port.plaus().rate_use_max);
+            j.num("plaus_stuck_run_max", port.plaus().same_run_max);
             j.num("steps", static_cast<double>(res.steps));
             j.num("wall_time_s", wall_s);
             j.write(out + "/summary.json");

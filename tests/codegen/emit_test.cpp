@@ -110,7 +110,7 @@ TEST(Emit, GeneratedCCompilesAgainstTheAbiAndChecksIt) {
     EXPECT_EQ(std::system((flags + dir + "/compensator_golden.c -o " + dir + "/g.o").c_str()), 0);
     // an executor built for another ABI must refuse the data
     emit::write_file(dir + "/abi2.c",
-                     "#include \"hc_design.h\"\n#undef HC_DESIGN_ABI\n#define HC_DESIGN_ABI 2\n#include \"compensator.h\"\n");
+                     "#include \"hc_design.h\"\n#undef HC_DESIGN_ABI\n#define HC_DESIGN_ABI 3\n#include \"compensator.h\"\n");
     const std::string cmd = flags + "-I" + dir + " " + dir + "/abi2.c -o " + dir + "/abi2.o 2>" + dir + "/abi2.err";
     EXPECT_NE(std::system(cmd.c_str()), 0);
     EXPECT_NE(emit::read_file(dir + "/abi2.err").find("regenerate"), std::string::npos);

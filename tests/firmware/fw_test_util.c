@@ -42,4 +42,5 @@ void fw_test_design_init(fw_test_design *t, int nx)
     }
     t->d.tau_max_nm[0] = 200.0f;
     t->d.tau_max_nm[1] = 200.0f;
+    t->d.stiffness_max_n_per_m = 1.0e6f;
 }

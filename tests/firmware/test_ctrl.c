@@ -218,11 +218,50 @@ static void test_counter_repeat(void **state)
     expect_fault(step(sample()), HC_FAULT_SENSOR_COUNTER);
 }
 
+/* Force plausibility (hc_plaus.h): a -50 N step at rest latches F_RATE in its own step, with
+ * the gravity hold at the last valid pose; a loaded reading that stays identical while f_d ramps
+ * latches F_STUCK after ceil(1 / (sqrt(kp_z) Ts)) = 50 samples. */
+static void test_force_plausibility(void **state)
+{
+    (void)state;
+    to_running();
+    hc_ctrl_input in = sample();
+    in.f_n[1] = -50.0f;
+    expect_fault(step(in), HC_FAULT_F_RATE);
+    EXPECT_EQ(HC_FAULT_F_RATE, ctl.last_violation);
+
+    assert_int_equal(0, hc_ctrl_command(&ctl, HC_CTRL_CMD_CLEAR_FAULT));
+    in = sample();
+    in.f_n[1] = -10.0f;            /* plausible after the clear: the monitor restarts */
+    EXPECT_EQ(HC_CTRL_DISABLED, step(in).mode);
+    assert_int_equal(0, hc_ctrl_command(&ctl, HC_CTRL_CMD_ARM));
+    in = sample();
+    in.f_n[1] = -10.0f;
+    step(in);
+    assert_int_equal(0, hc_ctrl_command(&ctl, HC_CTRL_CMD_RUN));
+    assert_int_equal(0, hc_ctrl_set_setpoint(&ctl, HC_SP_FZ, -20.0f, 0.2f));
+    int k = 0;
+    hc_ctrl_output o;
+    do {
+        in = sample();
+        in.f_n[1] = -10.0f;
+        o = step(in);
+        ++k;
+    } while (o.mode == HC_CTRL_RUNNING && k < 1000);
+    expect_fault(o, HC_FAULT_F_STUCK);
+    /* identical since the reading before RUN: 2 + k samples; f_d moved 0.385 N well before */
+    EXPECT_EQ(50, 2 + k);
+}
+
 /* An output that overflows (H = 1e38) latches OUTPUT_NONFINITE and never reaches the torque. */
 static void test_output_nonfinite(void **state)
 {
     (void)state;
     td.dd[3] = 1e38f;
+    td.d.stiffness_max_n_per_m = 1e15f;   /* any force step plausible: this tests the output */
+    hc_ctrl_config cfg;
+    hc_ctrl_config_default(&cfg, &td.d);
+    assert_int_equal(0, hc_ctrl_init(&ctl, &cfg));
     to_running();
     hc_ctrl_input in = sample();
     in.f_n[1] = -900.0f;
@@ -338,6 +377,7 @@ static void test_saturation_antiwindup(void **state)
     td.c[0] = td.c[3] = 1.0f;
     td.l[0] = td.l[3] = 1.0f;
     td.d.tau_max_nm[0] = td.d.tau_max_nm[1] = 10.0f;   /* below gravity: always clipping */
+    td.d.stiffness_max_n_per_m = 1e15f;   /* the -50 N step below is plausible */
     hc_ctrl_config cfg;
     hc_ctrl_config_default(&cfg, &td.d);
     assert_int_equal(0, hc_ctrl_init(&ctl, &cfg));
@@ -382,6 +422,7 @@ int main(void)
         cmocka_unit_test_setup(test_timeout_realtime, setup),
         cmocka_unit_test_setup(test_timeout_lockstep, setup),
         cmocka_unit_test_setup(test_counter_repeat, setup),
+        cmocka_unit_test_setup(test_force_plausibility, setup),
         cmocka_unit_test_setup(test_output_nonfinite, setup),
         cmocka_unit_test_setup(test_platform_faults_and_clear, setup),
         cmocka_unit_test_setup(test_disabled_does_not_latch, setup),

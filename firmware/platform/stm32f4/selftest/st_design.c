@@ -16,5 +16,5 @@ static const float k_l[4] = {0.0f, 0.0f, 0.0f, 0.0f};             /* no anti-win
 
 const hc_design hc_st_pi_design = {
     HC_DESIGN_ABI, "selftest_pi (hand-written)", 0.001f, 1u, 2u, k_a, k_b, k_c, k_d, k_l,
-    {400.0f, 400.0f}, {40.0f, 40.0f}, {200.0f, 200.0f},
+    {400.0f, 400.0f}, {40.0f, 40.0f}, {200.0f, 200.0f}, 1.0e6f,
 };
