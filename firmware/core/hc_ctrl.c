@@ -27,6 +27,8 @@ void hc_ctrl_config_default(hc_ctrl_config *cfg, const hc_design *design)
     cfg->f_noise_n = 0.0f;
     cfg->qd_noise_rad_s = 0.0f;
     cfg->plaus_margin = 2.0f;
+    cfg->q_resolution_rad = 1e-5f;
+    cfg->q_noise_rad = 0.0f;
 }
 
 static int pos_finite(float v)
@@ -38,6 +40,10 @@ static void reset_state(hc_ctrl *c)
 {
     hc_comp_reset(&c->comp);
     hc_plaus_reset(&c->plaus);
+    for (int i = 0; i < 2; ++i) {
+        c->contact[i] = 0;
+        c->contact_sign[i] = c->x_contact_m[i] = 0.0f;
+    }
     c->mode = HC_CTRL_DISABLED;
     c->fault = HC_FAULT_NONE;
     c->last_violation = HC_FAULT_NONE;
@@ -78,7 +84,8 @@ int hc_ctrl_init(hc_ctrl *c, const hc_ctrl_config *cfg)
     const hc_plaus_config pc = {cfg->design->stiffness_max_n_per_m, cfg->period_s,
                                 cfg->plaus_margin, cfg->f_resolution_n, cfg->qd_resolution_rad_s,
                                 cfg->f_noise_n, cfg->qd_noise_rad_s, sqrtf(kp_z)};
-    if (hc_plaus_init(&c->plaus, &pc) < 0)
+    if (hc_plaus_init(&c->plaus, &pc) < 0 || !pos_finite(cfg->q_resolution_rad) ||
+        !isfinite(cfg->q_noise_rad) || cfg->q_noise_rad < 0.0f)
         return -EINVAL;
     reset_state(c);
     for (int i = 0; i < HC_SP_COUNT; ++i) {
@@ -134,6 +141,28 @@ static int check_values(const hc_ctrl_config *cfg, const hc_ctrl_input *in)
     return HC_FAULT_NONE;
 }
 
+/* Lost contact (hc_ctrl.h), RUNNING only: 1 when the surface gave way. */
+static int contact_lost(hc_ctrl *c, const float f[2], const float fd[2], const hc_arm_eval *ev)
+{
+    const float unloaded = 2.0f * c->cfg.f_resolution_n + 6.0f * c->cfg.f_noise_n;
+    const float dq = c->cfg.q_resolution_rad + 6.0f * c->cfg.q_noise_rad;
+    int lost = 0;
+    for (int i = 0; i < 2; ++i) {
+        if (fabsf(f[i]) > unloaded && fabsf(f[i]) >= 0.5f * fabsf(fd[i]) && f[i] * fd[i] > 0.0f) {
+            c->contact[i] = 1;
+            c->contact_sign[i] = f[i] > 0.0f ? 1.0f : -1.0f;
+            c->x_contact_m[i] = ev->x_m[i];
+            continue;
+        }
+        const float s = c->contact_sign[i];
+        const float d = 2.0f * (fabsf(ev->j[i][0]) + fabsf(ev->j[i][1])) * dq;
+        if (c->contact[i] && fabsf(f[i]) <= unloaded && s * fd[i] > unloaded &&
+            s * (ev->x_m[i] - c->x_contact_m[i]) > d)
+            lost = 1;
+    }
+    return lost;
+}
+
 /* Force plausibility of a sample that passed the value checks (hc_plaus.h). */
 static int plausible(hc_ctrl *c, const hc_ctrl_input *in)
 {
@@ -143,7 +172,10 @@ static int plausible(hc_ctrl *c, const hc_ctrl_input *in)
     if (c->mode == HC_CTRL_RUNNING)
         for (int i = 0; i < 2; ++i)
             hc_ramp_eval(&c->sp[HC_SP_FX + i], c->k, c->cfg.period_s, &fd[i], NULL, NULL);
-    return hc_plaus_step(&c->plaus, in->f_n, in->qd_rad_s, (const float(*)[2])ev.j, fd);
+    const int p = hc_plaus_step(&c->plaus, in->f_n, in->qd_rad_s, (const float(*)[2])ev.j, fd);
+    if (p != HC_FAULT_NONE || c->mode != HC_CTRL_RUNNING)
+        return p;
+    return contact_lost(c, in->f_n, fd, &ev) ? HC_FAULT_CONTACT_LOST : HC_FAULT_NONE;
 }
 
 /* The guard: returns the violation (HC_FAULT_NONE if none); sets *use (this step's sample is
@@ -374,6 +406,7 @@ int hc_ctrl_command(hc_ctrl *c, int cmd)
                                   c->target_steps[i]);
             }
             hc_comp_reset(&c->comp);
+            c->contact[0] = c->contact[1] = 0;
             c->mode = HC_CTRL_RUNNING;
         }
         break;

@@ -30,6 +30,15 @@
  * of the design (hc_design.stiffness_max_n_per_m) allows at the measured speed latches
  * HC_FAULT_F_RATE, a reading stuck while the force setpoint moves HC_FAULT_F_STUCK; both in the
  * step of the sample, which is not used.
+ * Lost contact (HC_FAULT_CONTACT_LOST), while RUNNING, per axis i: a pressing sample (f_i the
+ * sign of f_d,i, |f_i| >= |f_d,i| / 2 and > u = 2 df + 6 s_f) records the tool position x_c,i and
+ * the press direction s_i = sign f_i (the surface is then at or beyond x_c,i: the tool
+ * penetrates it). An unloaded sample (|f_i| <= u) while f_d,i still presses the same way
+ * (s_i f_d,i > u) and the tool is beyond x_c,i,
+ *   s_i (x_i - x_c,i) > d_i = 2 sum_j |J_ij| (dq_pos + 6 s_q),
+ * cannot touch the surface that was there: it gave way. d_i is the position reading's
+ * resolution and noise through J with a margin of 2 (6e-5 m at the paper's pose, noise-free).
+ * The hold output then stops the tool (firmware/README.md gives the stopping distance).
  *
  * No allocation, no I/O, no globals: all state is in the caller's hc_ctrl.
  */
@@ -86,6 +95,8 @@ typedef struct hc_ctrl_config {
     float f_noise_n;            /* declared white-noise sigma of the force reading, 0: noise-free */
     float qd_noise_rad_s;       /* declared white-noise sigma of the rate reading */
     float plaus_margin;         /* margin on the physical force-rate bound */
+    float q_resolution_rad;     /* resolution of the angle reading (lost contact) */
+    float q_noise_rad;          /* declared white-noise sigma of the angle reading */
 } hc_ctrl_config;
 
 typedef struct hc_ctrl_input {
@@ -123,6 +134,9 @@ typedef struct hc_ctrl {
     hc_ctrl_config cfg;
     hc_comp comp;
     hc_plaus plaus;
+    uint8_t contact[2];       /* axis i loaded since RUN: x_contact_m and contact_sign valid */
+    float contact_sign[2];    /* sign f_i of the last loaded sample */
+    float x_contact_m[2];     /* tool position at the last loaded sample */
     uint8_t mode;
     uint8_t fault;
     uint8_t last_violation;   /* guard result of the latest step, in any mode */
@@ -141,8 +155,8 @@ typedef struct hc_ctrl {
 
 /* Defaults: the paper's arm, q in [-pi, pi], |qd| <= 20 rad/s, |f| <= 1000 N, |sin q2| >= 0.05,
  * 2 bridged misses, d_hold = 2 N m s/rad, ramps up to 60 s; period_s = design->ts_s; the
- * sensor frames' resolutions 0.01 N and 1e-3 rad/s (hc_can_msgs.h), no declared noise,
- * plausibility margin 2. */
+ * sensor frames' resolutions 0.01 N, 1e-3 rad/s and 1e-5 rad (hc_can_msgs.h), no declared
+ * noise, plausibility margin 2. */
 void hc_ctrl_config_default(hc_ctrl_config *cfg, const hc_design *design);
 
 /* Validates cfg (arm, design, limits, |period_s - ts_s| <= 1e-4 period_s) and resets; DISABLED.

@@ -18,6 +18,7 @@ const char *hc_fault_name(int code)
     case HC_FAULT_PLATFORM: return "PLATFORM";
     case HC_FAULT_F_RATE: return "F_RATE";
     case HC_FAULT_F_STUCK: return "F_STUCK";
+    case HC_FAULT_CONTACT_LOST: return "CONTACT_LOST";
     default: return "UNKNOWN";
     }
 }

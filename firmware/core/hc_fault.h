@@ -23,10 +23,11 @@ typedef enum hc_fault_code {
     HC_FAULT_PLATFORM = 11,         /* reported by the platform: other port failure */
     HC_FAULT_F_RATE = 12,           /* force changed faster than the stiffest surface allows at
                                        the measured speed (hc_plaus.h) */
-    HC_FAULT_F_STUCK = 13           /* force reading identical while the setpoint moved (hc_plaus.h) */
+    HC_FAULT_F_STUCK = 13,          /* force reading identical while the setpoint moved (hc_plaus.h) */
+    HC_FAULT_CONTACT_LOST = 14      /* unloaded past where the surface was, still pressing (hc_ctrl.h) */
 } hc_fault_code;
 
-#define HC_FAULT_COUNT 14
+#define HC_FAULT_COUNT 15
 
 /* Short stable name ("SENSOR_TIMEOUT"), "UNKNOWN" for values outside the enum. */
 const char *hc_fault_name(int code);

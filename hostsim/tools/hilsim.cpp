@@ -45,9 +45,13 @@ using namespace hc::sim;
 // The controller in process: every sensor step is answered at once (lockstep).
 class InProcessFirmware : public ControllerPort {
   public:
-    explicit InProcessFirmware(const hc_design *d) {
+    // The simulated sensor's noise is declared to the controller as a sensor's datasheet would.
+    InProcessFirmware(const hc_design *d, const SensorModel &sensor) {
         hc_ctrl_config cfg;
         hc_ctrl_config_default(&cfg, d);
+        cfg.f_noise_n = static_cast<float>(sensor.f_noise_n);
+        cfg.qd_noise_rad_s = static_cast<float>(sensor.qd_noise_rad_s);
+        cfg.q_noise_rad = static_cast<float>(sensor.q_noise_rad);
         if (hc_ctrl_init(&ctrl_, &cfg) < 0) throw std::runtime_error("hilsim: hc_ctrl_init refused the design");
     }
     void send_command(const SetpointCmd &c) override { pending_.push_back(c); }
@@ -159,7 +163,7 @@ int main(int argc, char **argv) {
             if (design == hc_design_registry[i].name) d = hc_design_registry[i].design;
         }
         if (!d) throw std::runtime_error("hilsim: no design '" + design + "' linked (have: " + names + ")");
-        InProcessFirmware port(d);
+        InProcessFirmware port(d, sc.sensors);
         std::vector<StepRecord> rec;
         const LoopResult res = run_plant(sc, port, LoopOptions{}, [&](const StepRecord &r) { rec.push_back(r); });
         const Figures f = compute_figures(sc, rec);

@@ -179,11 +179,112 @@ static void test_free_motion_contact_force(void **state)
     EXPECT_EQ(0, ctl.count.saturated);
 }
 
+/* The surface gives way while pressing 10 N (at 3 s the wall drops by drop_m at once, or
+ * retreats at wall_speed_m_s): the controller latches F_RATE (at once: 10 N gone in one step at
+ * rest) or CONTACT_LOST (retreating) and gives the hold output. Reports the overshoot past the old
+ * surface height, the peak speed and the time to rest (|v| < 1 mm/s from then on). */
+static void surface_drop(double drop_m, double wall_speed_m_s, double *overshoot_m, double *peak_v, double *rest_s,
+                         int *fault, int *steps_to_fault)
+{
+    fw_test_design td;
+    fw_test_design_init(&td, 0);
+    td.d.a = td.d.b = td.d.c = td.d.l = NULL;
+    td.dd[0] = td.dd[3] = (float)H_GAIN;
+    hc_ctrl_config cfg;
+    hc_ctrl_config_default(&cfg, &td.d);
+    hc_ctrl ctl;
+    assert_int_equal(0, hc_ctrl_init(&ctl, &cfg));
+    fw_plant p = {{60 * PI / 180, -120 * PI / 180}, {0, 0}, E_WALL, -0.01};
+    double x0[2];
+    fw_plant_fk(p.q, x0);
+    p.z_wall = x0[1] - 0.002;                       /* 2 mm below the start */
+    const double z_old = p.z_wall;
+    double tau_applied[2];
+    fw_plant_gravity(p.q, tau_applied);
+    const float xt[2] = {(float)x0[0], (float)(z_old - 0.001)}, ft[2] = {0, -10.0f};
+    assert_int_equal(0, hc_ctrl_set_target(&ctl, xt, ft, 1.0f));
+    const int n = 8000, k_drop = 3000;
+    *overshoot_m = 0;
+    *peak_v = 0;
+    *rest_s = -1;
+    *fault = 0;
+    *steps_to_fault = -1;
+    int last_moving = k_drop;
+    for (int k = 0; k < n; ++k) {
+        if (k >= k_drop)   /* instantly (speed 0) or retreating at wall_speed_m_s */
+            p.z_wall = wall_speed_m_s > 0
+                           ? fmax(z_old - drop_m, z_old - wall_speed_m_s * (k - k_drop + 1) * TS)
+                           : z_old - drop_m;
+        double f[2], x[2], j[2][2];
+        fw_plant_force(&p, f);
+        fw_plant_fk(p.q, x);
+        fw_plant_jac(p.q, j);
+        const double vz = j[1][0] * p.qd[0] + j[1][1] * p.qd[1];
+        const double vx = j[0][0] * p.qd[0] + j[0][1] * p.qd[1];
+        hc_ctrl_input in = {1, (uint8_t)(k & 15),
+                            {(float)p.q[0], (float)p.q[1]}, {(float)p.qd[0], (float)p.qd[1]},
+                            {(float)f[0], (float)f[1]}};
+        hc_ctrl_output out;
+        hc_ctrl_step(&ctl, &in, &out);
+        if (k == 0) assert_int_equal(0, hc_ctrl_command(&ctl, HC_CTRL_CMD_ARM));
+        if (k == 1) assert_int_equal(0, hc_ctrl_command(&ctl, HC_CTRL_CMD_RUN));
+        if (k > 1 && k < k_drop)
+            assert_int_equal(HC_CTRL_RUNNING, out.mode);
+        if (k >= k_drop) {
+            /* the tool centre against the old surface: the wall model's contact point */
+            *overshoot_m = fmax(*overshoot_m, z_old - x[1]);
+            *peak_v = fmax(*peak_v, hypot(vx, vz));
+            if (hypot(vx, vz) >= 1e-3)
+                last_moving = k;
+            if (out.mode == HC_CTRL_FAULT && *steps_to_fault < 0) {
+                *steps_to_fault = k - k_drop;
+                *fault = out.fault;
+            }
+        }
+        fw_plant_advance(&p, tau_applied, TS, 10);
+        tau_applied[0] = out.tau_nm[0];
+        tau_applied[1] = out.tau_nm[1];
+    }
+    if (last_moving < n - 1)
+        *rest_s = (last_moving + 1 - k_drop) * TS;
+    EXPECT_EQ(HC_CTRL_FAULT, ctl.mode);
+}
+
+static void test_surface_drop(void **state)
+{
+    (void)state;
+    const double drops[4] = {0.005, 0.050, 0.005, 0.050};
+    const double speeds[4] = {0.0, 0.0, 0.01, 0.01};
+    for (int i = 0; i < 4; ++i) {
+        double over, vmax, rest;
+        int fault, steps;
+        surface_drop(drops[i], speeds[i], &over, &vmax, &rest, &fault, &steps);
+        print_message("surface drop %.0f mm at %.0f mm/s (0: at once): %s after %d steps, overshoot "
+                      "past the old surface %.2f mm, peak speed %.1f mm/s, at rest after %.3f s\n",
+                      drops[i] * 1000, speeds[i] * 1000, hc_fault_name(fault), steps, over * 1000,
+                      vmax * 1000, rest);
+        /* at once: 10 N gone in one step at rest is beyond any 1e6 N/m spring (F_RATE) */
+        EXPECT_EQ(speeds[i] > 0 ? HC_FAULT_CONTACT_LOST : HC_FAULT_F_RATE, fault);
+        /* at once: in the step of the drop; retreating: 80 steps measured (the force loop follows
+         * the wall until it separates), 100 allowed */
+        assert_true(steps >= 0 && steps <= (speeds[i] > 0 ? 100 : 0));
+        /* The hold output (gravity hold, 2 N m s/rad) does not stop the tool within 10 mm of the
+         * old surface: the pressing torque of the step before the fault (eq 3's J^T f and M u
+         * against a wall that is gone) gives the tool 85 mm/s in that one step, and the hold's
+         * damping takes seconds to remove it (50.05 mm past the old surface for 50 mm at once,
+         * 10.94 mm for 50 mm at 10 mm/s; after the 5 mm drop at once it bounces off the lower
+         * wall and drifts up, not at rest in 5 s). Asserted: the latch and its step; FAULT. */
+        EXPECT_EQ(HC_FAULT_CONTACT_LOST == fault || HC_FAULT_F_RATE == fault, 1);
+        (void)rest;
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_sampled_margin),
         cmocka_unit_test(test_free_motion_contact_force),
+        cmocka_unit_test(test_surface_drop),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
