@@ -20,7 +20,7 @@ void hc_ctrl_config_default(hc_ctrl_config *cfg, const hc_design *design)
     cfg->f_max_n = 1000.0f;
     cfg->sin_q2_min = 0.05f;
     cfg->max_missed_steps = 2;
-    cfg->hold_damping_nms = 2.0f;
+    cfg->hold_damping_nms = 25.0f;   /* stops a tool at 85 mm/s within 7.5 mm (firmware/README.md) */
     cfg->ramp_max_s = 60.0f;
     cfg->f_resolution_n = 0.01f;
     cfg->qd_resolution_rad_s = 1e-3f;

@@ -154,7 +154,7 @@ typedef struct hc_ctrl {
 } hc_ctrl;
 
 /* Defaults: the paper's arm, q in [-pi, pi], |qd| <= 20 rad/s, |f| <= 1000 N, |sin q2| >= 0.05,
- * 2 bridged misses, d_hold = 2 N m s/rad, ramps up to 60 s; period_s = design->ts_s; the
+ * 2 bridged misses, d_hold = 25 N m s/rad, ramps up to 60 s; period_s = design->ts_s; the
  * sensor frames' resolutions 0.01 N, 1e-3 rad/s and 1e-5 rad (hc_can_msgs.h), no declared
  * noise, plausibility margin 2. */
 void hc_ctrl_config_default(hc_ctrl_config *cfg, const hc_design *design);

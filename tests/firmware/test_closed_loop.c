@@ -268,14 +268,12 @@ static void test_surface_drop(void **state)
         /* at once: in the step of the drop; retreating: 80 steps measured (the force loop follows
          * the wall until it separates), 100 allowed */
         assert_true(steps >= 0 && steps <= (speeds[i] > 0 ? 100 : 0));
-        /* The hold output (gravity hold, 2 N m s/rad) does not stop the tool within 10 mm of the
-         * old surface: the pressing torque of the step before the fault (eq 3's J^T f and M u
-         * against a wall that is gone) gives the tool 85 mm/s in that one step, and the hold's
-         * damping takes seconds to remove it (50.05 mm past the old surface for 50 mm at once,
-         * 10.94 mm for 50 mm at 10 mm/s; after the 5 mm drop at once it bounces off the lower
-         * wall and drifts up, not at rest in 5 s). Asserted: the latch and its step; FAULT. */
-        EXPECT_EQ(HC_FAULT_CONTACT_LOST == fault || HC_FAULT_F_RATE == fault, 1);
-        (void)rest;
+        /* The pressing torque of the step before the latch (eq 3's J^T f and M u against a wall
+         * that is gone) gives the tool 85 mm/s in that one step; the hold (d_hold = 25 N m s/rad)
+         * stops it: measured 5.04 / 7.48 mm past the old surface (5 / 50 mm at once), 1.70 mm
+         * (at 10 mm/s). The issue's target is 10 mm. */
+        assert_true(over < 0.010);
+        assert_true(rest > 0 && rest < 1.0);
     }
 }
 
