@@ -142,7 +142,8 @@ static int check_values(const hc_ctrl_config *cfg, const hc_ctrl_input *in)
 }
 
 /* Lost contact (hc_ctrl.h), RUNNING only: 1 when the surface gave way. */
-static int contact_lost(hc_ctrl *c, const float f[2], const float fd[2], const hc_arm_eval *ev)
+static int contact_lost(hc_ctrl *c, const float f[2], const float fd[2], const float x_m[2],
+                        const float j[2][2])
 {
     const float unloaded = 2.0f * c->cfg.f_resolution_n + 6.0f * c->cfg.f_noise_n;
     const float dq = c->cfg.q_resolution_rad + 6.0f * c->cfg.q_noise_rad;
@@ -151,13 +152,13 @@ static int contact_lost(hc_ctrl *c, const float f[2], const float fd[2], const h
         if (fabsf(f[i]) > unloaded && fabsf(f[i]) >= 0.5f * fabsf(fd[i]) && f[i] * fd[i] > 0.0f) {
             c->contact[i] = 1;
             c->contact_sign[i] = f[i] > 0.0f ? 1.0f : -1.0f;
-            c->x_contact_m[i] = ev->x_m[i];
+            c->x_contact_m[i] = x_m[i];
             continue;
         }
         const float s = c->contact_sign[i];
-        const float d = 2.0f * (fabsf(ev->j[i][0]) + fabsf(ev->j[i][1])) * dq;
+        const float d = 2.0f * (fabsf(j[i][0]) + fabsf(j[i][1])) * dq;
         if (c->contact[i] && fabsf(f[i]) <= unloaded && s * fd[i] > unloaded &&
-            s * (ev->x_m[i] - c->x_contact_m[i]) > d)
+            s * (x_m[i] - c->x_contact_m[i]) > d)
             lost = 1;
     }
     return lost;
@@ -166,16 +167,21 @@ static int contact_lost(hc_ctrl *c, const float f[2], const float fd[2], const h
 /* Force plausibility of a sample that passed the value checks (hc_plaus.h). */
 static int plausible(hc_ctrl *c, const hc_ctrl_input *in)
 {
-    hc_arm_eval ev;
-    hc_arm_evaluate(&c->cfg.arm, in->q_rad, in->qd_rad_s, &ev);
+    /* J and x only (as in hc_arm_evaluate): the full model costs ~500 instructions more */
+    const float l1 = c->cfg.arm.l_m[0], l2 = c->cfg.arm.l_m[1];
+    float s1, c1, s12, c12;
+    hc_sincosf(in->q_rad[0], &s1, &c1);
+    hc_sincosf(in->q_rad[0] + in->q_rad[1], &s12, &c12);
+    const float j[2][2] = {{-l1 * s1 - l2 * s12, -l2 * s12}, {l1 * c1 + l2 * c12, l2 * c12}};
+    const float x[2] = {l1 * c1 + l2 * c12, l1 * s1 + l2 * s12};
     float fd[2] = {0.0f, 0.0f};
     if (c->mode == HC_CTRL_RUNNING)
         for (int i = 0; i < 2; ++i)
             hc_ramp_eval(&c->sp[HC_SP_FX + i], c->k, c->cfg.period_s, &fd[i], NULL, NULL);
-    const int p = hc_plaus_step(&c->plaus, in->f_n, in->qd_rad_s, (const float(*)[2])ev.j, fd);
+    const int p = hc_plaus_step(&c->plaus, in->f_n, in->qd_rad_s, j, fd);
     if (p != HC_FAULT_NONE || c->mode != HC_CTRL_RUNNING)
         return p;
-    return contact_lost(c, in->f_n, fd, &ev) ? HC_FAULT_CONTACT_LOST : HC_FAULT_NONE;
+    return contact_lost(c, in->f_n, fd, x, j) ? HC_FAULT_CONTACT_LOST : HC_FAULT_NONE;
 }
 
 /* The guard: returns the violation (HC_FAULT_NONE if none); sets *use (this step's sample is
