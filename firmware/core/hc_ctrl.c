@@ -20,8 +20,15 @@ void hc_ctrl_config_default(hc_ctrl_config *cfg, const hc_design *design)
     cfg->f_max_n = 1000.0f;
     cfg->sin_q2_min = 0.05f;
     cfg->max_missed_steps = 2;
-    cfg->hold_damping_nms = 2.0f;
+    cfg->hold_damping_nms = 25.0f;   /* stops a tool at 85 mm/s within 7.5 mm (firmware/README.md) */
     cfg->ramp_max_s = 60.0f;
+    cfg->f_resolution_n = 0.01f;
+    cfg->qd_resolution_rad_s = 1e-3f;
+    cfg->f_noise_n = 0.0f;
+    cfg->qd_noise_rad_s = 0.0f;
+    cfg->plaus_margin = 2.0f;
+    cfg->q_resolution_rad = 1e-5f;
+    cfg->q_noise_rad = 0.0f;
 }
 
 static int pos_finite(float v)
@@ -32,6 +39,11 @@ static int pos_finite(float v)
 static void reset_state(hc_ctrl *c)
 {
     hc_comp_reset(&c->comp);
+    hc_plaus_reset(&c->plaus);
+    for (int i = 0; i < 2; ++i) {
+        c->contact[i] = 0;
+        c->contact_sign[i] = c->x_contact_m[i] = 0.0f;
+    }
     c->mode = HC_CTRL_DISABLED;
     c->fault = HC_FAULT_NONE;
     c->last_violation = HC_FAULT_NONE;
@@ -67,6 +79,13 @@ int hc_ctrl_init(hc_ctrl *c, const hc_ctrl_config *cfg)
         return -EINVAL;
     c->cfg = *cfg;
     if (hc_comp_init(&c->comp, cfg->design) < 0)
+        return -EINVAL;
+    const float kp_z = cfg->design->kp_per_s2[1];
+    const hc_plaus_config pc = {cfg->design->stiffness_max_n_per_m, cfg->period_s,
+                                cfg->plaus_margin, cfg->f_resolution_n, cfg->qd_resolution_rad_s,
+                                cfg->f_noise_n, cfg->qd_noise_rad_s, sqrtf(kp_z)};
+    if (hc_plaus_init(&c->plaus, &pc) < 0 || !pos_finite(cfg->q_resolution_rad) ||
+        !isfinite(cfg->q_noise_rad) || cfg->q_noise_rad < 0.0f)
         return -EINVAL;
     reset_state(c);
     for (int i = 0; i < HC_SP_COUNT; ++i) {
@@ -122,6 +141,49 @@ static int check_values(const hc_ctrl_config *cfg, const hc_ctrl_input *in)
     return HC_FAULT_NONE;
 }
 
+/* Lost contact (hc_ctrl.h), RUNNING only: 1 when the surface gave way. */
+static int contact_lost(hc_ctrl *c, const float f[2], const float fd[2], const float x_m[2],
+                        const float j[2][2])
+{
+    const float unloaded = 2.0f * c->cfg.f_resolution_n + 6.0f * c->cfg.f_noise_n;
+    const float dq = c->cfg.q_resolution_rad + 6.0f * c->cfg.q_noise_rad;
+    int lost = 0;
+    for (int i = 0; i < 2; ++i) {
+        if (fabsf(f[i]) > unloaded && fabsf(f[i]) >= 0.5f * fabsf(fd[i]) && f[i] * fd[i] > 0.0f) {
+            c->contact[i] = 1;
+            c->contact_sign[i] = f[i] > 0.0f ? 1.0f : -1.0f;
+            c->x_contact_m[i] = x_m[i];
+            continue;
+        }
+        const float s = c->contact_sign[i];
+        const float d = 2.0f * (fabsf(j[i][0]) + fabsf(j[i][1])) * dq;
+        if (c->contact[i] && fabsf(f[i]) <= unloaded && s * fd[i] > unloaded &&
+            s * (x_m[i] - c->x_contact_m[i]) > d)
+            lost = 1;
+    }
+    return lost;
+}
+
+/* Force plausibility of a sample that passed the value checks (hc_plaus.h). */
+static int plausible(hc_ctrl *c, const hc_ctrl_input *in)
+{
+    /* J and x only (as in hc_arm_evaluate): the full model costs ~500 instructions more */
+    const float l1 = c->cfg.arm.l_m[0], l2 = c->cfg.arm.l_m[1];
+    float s1, c1, s12, c12;
+    hc_sincosf(in->q_rad[0], &s1, &c1);
+    hc_sincosf(in->q_rad[0] + in->q_rad[1], &s12, &c12);
+    const float j[2][2] = {{-l1 * s1 - l2 * s12, -l2 * s12}, {l1 * c1 + l2 * c12, l2 * c12}};
+    const float x[2] = {l1 * c1 + l2 * c12, l1 * s1 + l2 * s12};
+    float fd[2] = {0.0f, 0.0f};
+    if (c->mode == HC_CTRL_RUNNING)
+        for (int i = 0; i < 2; ++i)
+            hc_ramp_eval(&c->sp[HC_SP_FX + i], c->k, c->cfg.period_s, &fd[i], NULL, NULL);
+    const int p = hc_plaus_step(&c->plaus, in->f_n, in->qd_rad_s, j, fd);
+    if (p != HC_FAULT_NONE || c->mode != HC_CTRL_RUNNING)
+        return p;
+    return contact_lost(c, in->f_n, fd, x, j) ? HC_FAULT_CONTACT_LOST : HC_FAULT_NONE;
+}
+
 /* The guard: returns the violation (HC_FAULT_NONE if none); sets *use (this step's sample is
  * valid and stored) and *held (bridging a missing sample with the stored one). */
 static int guard(hc_ctrl *c, const hc_ctrl_input *in, int *use, int *held)
@@ -139,6 +201,8 @@ static int guard(hc_ctrl *c, const hc_ctrl_input *in, int *use, int *held)
         c->have_seq = 1;
         c->last_seq = in->seq & (HC_SEQ_MOD - 1u);
         c->count.missed += lost;
+        for (uint32_t i = 0; i < lost; ++i)
+            hc_plaus_missed(&c->plaus);
         /* In lockstep, lost samples show only as a gap; in realtime also as steps without data
          * (missed_run): both count the same misses, so take the larger. */
         const uint32_t run = lost > c->missed_run ? lost : c->missed_run;
@@ -147,6 +211,9 @@ static int guard(hc_ctrl *c, const hc_ctrl_input *in, int *use, int *held)
         const int v = check_values(&c->cfg, in);
         if (v != HC_FAULT_NONE)
             return v;
+        const int p = plausible(c, in);
+        if (p != HC_FAULT_NONE)
+            return p;
         for (int i = 0; i < 2; ++i) {
             c->q_rad[i] = in->q_rad[i];
             c->qd_rad_s[i] = in->qd_rad_s[i];
@@ -158,6 +225,7 @@ static int guard(hc_ctrl *c, const hc_ctrl_input *in, int *use, int *held)
         return HC_FAULT_NONE;
     }
     c->count.missed++;
+    hc_plaus_missed(&c->plaus);
     if (c->missed_run < 0xffffu)
         c->missed_run++;
     if (c->missed_run > c->cfg.max_missed_steps)
@@ -344,6 +412,7 @@ int hc_ctrl_command(hc_ctrl *c, int cmd)
                                   c->target_steps[i]);
             }
             hc_comp_reset(&c->comp);
+            c->contact[0] = c->contact[1] = 0;
             c->mode = HC_CTRL_RUNNING;
         }
         break;

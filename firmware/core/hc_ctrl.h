@@ -26,6 +26,19 @@
  * counts missed steps; up to max_missed_steps consecutive misses are bridged by holding the
  * last valid sample, one more latches HC_FAULT_SENSOR_TIMEOUT in that same step.
  * Counters are 4-bit (mod 16), so a gap is only seen modulo 16.
+ * Then the force plausibility (hc_plaus.h): a force changing faster than the stiffest surface
+ * of the design (hc_design.stiffness_max_n_per_m) allows at the measured speed latches
+ * HC_FAULT_F_RATE, a reading stuck while the force setpoint moves HC_FAULT_F_STUCK; both in the
+ * step of the sample, which is not used.
+ * Lost contact (HC_FAULT_CONTACT_LOST), while RUNNING, per axis i: a pressing sample (f_i the
+ * sign of f_d,i, |f_i| >= |f_d,i| / 2 and > u = 2 df + 6 s_f) records the tool position x_c,i and
+ * the press direction s_i = sign f_i (the surface is then at or beyond x_c,i: the tool
+ * penetrates it). An unloaded sample (|f_i| <= u) while f_d,i still presses the same way
+ * (s_i f_d,i > u) and the tool is beyond x_c,i,
+ *   s_i (x_i - x_c,i) > d_i = 2 sum_j |J_ij| (dq_pos + 6 s_q),
+ * cannot touch the surface that was there: it gave way. d_i is the position reading's
+ * resolution and noise through J with a margin of 2 (6e-5 m at the paper's pose, noise-free).
+ * The hold output then stops the tool (firmware/README.md gives the stopping distance).
  *
  * No allocation, no I/O, no globals: all state is in the caller's hc_ctrl.
  */
@@ -37,6 +50,7 @@
 #include "hc_arm.h"
 #include "hc_comp.h"
 #include "hc_fault.h"
+#include "hc_plaus.h"
 #include "hc_ramp.h"
 
 typedef enum hc_ctrl_mode {
@@ -76,6 +90,13 @@ typedef struct hc_ctrl_config {
     uint16_t max_missed_steps;  /* consecutive missing samples bridged by holding */
     float hold_damping_nms;     /* d_hold of the hold output */
     float ramp_max_s;           /* longest accepted setpoint ramp */
+    float f_resolution_n;       /* resolution of the force reading (plausibility, hc_plaus.h) */
+    float qd_resolution_rad_s;  /* resolution of the rate reading */
+    float f_noise_n;            /* declared white-noise sigma of the force reading, 0: noise-free */
+    float qd_noise_rad_s;       /* declared white-noise sigma of the rate reading */
+    float plaus_margin;         /* margin on the physical force-rate bound */
+    float q_resolution_rad;     /* resolution of the angle reading (lost contact) */
+    float q_noise_rad;          /* declared white-noise sigma of the angle reading */
 } hc_ctrl_config;
 
 typedef struct hc_ctrl_input {
@@ -112,6 +133,10 @@ typedef struct hc_ctrl_counters {
 typedef struct hc_ctrl {
     hc_ctrl_config cfg;
     hc_comp comp;
+    hc_plaus plaus;
+    uint8_t contact[2];       /* axis i loaded since RUN: x_contact_m and contact_sign valid */
+    float contact_sign[2];    /* sign f_i of the last loaded sample */
+    float x_contact_m[2];     /* tool position at the last loaded sample */
     uint8_t mode;
     uint8_t fault;
     uint8_t last_violation;   /* guard result of the latest step, in any mode */
@@ -129,7 +154,9 @@ typedef struct hc_ctrl {
 } hc_ctrl;
 
 /* Defaults: the paper's arm, q in [-pi, pi], |qd| <= 20 rad/s, |f| <= 1000 N, |sin q2| >= 0.05,
- * 2 bridged misses, d_hold = 2 N m s/rad, ramps up to 60 s; period_s = design->ts_s. */
+ * 2 bridged misses, d_hold = 25 N m s/rad, ramps up to 60 s; period_s = design->ts_s; the
+ * sensor frames' resolutions 0.01 N, 1e-3 rad/s and 1e-5 rad (hc_can_msgs.h), no declared
+ * noise, plausibility margin 2. */
 void hc_ctrl_config_default(hc_ctrl_config *cfg, const hc_design *design);
 
 /* Validates cfg (arm, design, limits, |period_s - ts_s| <= 1e-4 period_s) and resets; DISABLED.

@@ -48,9 +48,13 @@ using namespace hc::sim;
 // The controller in process: every sensor step is answered at once (lockstep).
 class InProcessFirmware : public ControllerPort {
   public:
-    explicit InProcessFirmware(const hc_design *d) {
+    // The simulated sensor's noise is declared to the controller as a sensor's datasheet would.
+    InProcessFirmware(const hc_design *d, const SensorModel &sensor) {
         hc_ctrl_config cfg;
         hc_ctrl_config_default(&cfg, d);
+        cfg.f_noise_n = static_cast<float>(sensor.f_noise_n);
+        cfg.qd_noise_rad_s = static_cast<float>(sensor.qd_noise_rad_s);
+        cfg.q_noise_rad = static_cast<float>(sensor.q_noise_rad);
         if (hc_ctrl_init(&ctrl_, &cfg) < 0) throw std::runtime_error("hilsim: hc_ctrl_init refused the design");
     }
     void send_command(const SetpointCmd &c) override { pending_.push_back(c); }
@@ -113,6 +117,7 @@ class InProcessFirmware : public ControllerPort {
         return TorqueWait::kGot;
     }
     long rejected() const { return rejected_; }
+    const hc_plaus &plaus() const { return ctrl_.plaus; }
     uint8_t fault() const { return fault_; }
 
   private:
@@ -162,7 +167,7 @@ int main(int argc, char **argv) {
         }
         if (!d) throw std::runtime_error("hilsim: no design '" + design + "' linked (have: " + names + ")");
         check_design_step(sc, d->ts_s, design);
-        InProcessFirmware port(d);
+        InProcessFirmware port(d, sc.sensors);
         std::vector<StepRecord> rec;
         const LoopResult res = run_plant(sc, port, LoopOptions{}, [&](const StepRecord &r) { rec.push_back(r); });
         const long bad_k = first_non_finite_step(rec);
@@ -178,10 +183,12 @@ int main(int argc, char **argv) {
             dc_path.clear();
         const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::printf("%s / %s: contact %.4f s, bounces %ld, peak %.2f N, final %.3f N, overshoot %.1f %%, settling %.3f s, "
-                    "ss error %.4f N (predicted %.4f N), x rms %.3f mm, misses %ld, rejected commands %ld, fault %u\n",
+                    "ss error %.4f N (predicted %.4f N), x rms %.3f mm, misses %ld, rejected commands %ld, fault %u, "
+                    "plausibility: rate use max %.3f of the bound, stuck run max %u (limit %u)\n",
                     sc.name.c_str(), design.c_str(), f.contact_time_s, f.bounces_after_first_contact, f.impact_peak_force_n,
                     f.force_final_n, 100.0 * f.force_overshoot_rel, f.force_settling_time_s, f.force_ss_error_n, pred,
-                    1000.0 * f.x_tracking_rms_m, res.deadline_misses, port.rejected(), port.fault());
+                    1000.0 * f.x_tracking_rms_m, res.deadline_misses, port.rejected(), port.fault(),
+                    port.plaus().rate_use_max, port.plaus().same_run_max, port.plaus().stuck_steps);
         if (!out.empty()) {
             if (mkdir(out.c_str(), 0777) != 0 && errno != EEXIST)
                 throw std::runtime_error("hilsim: cannot create " + out + ": " + std::strerror(errno));
@@ -209,6 +216,9 @@ int main(int argc, char **argv) {
             // what the bus would have shown (hiltable --check asserts both 0 when present)
             j.num("commands_rejected", static_cast<double>(port.rejected()));
             j.num("controller_fault", port.fault());
+            // the force plausibility monitor's closest approach (firmware/core/hc_plaus.h)
+            j.num("plaus_rate_use_max", port.plaus().rate_use_max);
+            j.num("plaus_stuck_run_max", port.plaus().same_run_max);
             j.num("steps", static_cast<double>(res.steps));
             j.num("wall_time_s", wall_s);
             j.num("first_non_finite_step", bad_k >= 0 ? static_cast<double>(bad_k) : NAN);
