@@ -125,7 +125,7 @@ TEST(Emit, ConvolutionAndRecursionAgreeAndFloat32IsClose) {
     const emit::GoldenStats g = emit::golden_stats(c, u, yc);
     EXPECT_LT(g.rel_err, 1e-4);
     EXPECT_GT(g.snr_db, 80.0);
-    EXPECT_GE(g.tol_rel, g.rel_err);
+    EXPECT_DOUBLE_EQ(g.tol_rel, std::max(10 * g.rel_err, 1e-6));  // the stated rule (emit.cpp)
 }
 
 TEST(Emit, RefusesBadNamesAndOrders) {

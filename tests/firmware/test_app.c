@@ -192,11 +192,11 @@ static void test_setpoint_frames(void **state)
     EXPECT_NEAR(1.5, app.out.x_d_m[1], 1e-5);
     EXPECT_NEAR(-12.5, app.out.f_d_n[1], 1e-5);
     EXPECT_NEAR(2.0, app.out.x_d_m[0], 1e-5);    /* x_d stays where RUN started */
-    hc_msg_cmd_pos xp = {0, 9.0f, 0.0f};           /* beyond reach: the core refuses */
-    if (hc_can_pack_cmd_pos(HC_CAN_ID_CMD_X_D, &xp, &f) > 0) {
-        sign_next(&f);
-        assert_true(hc_app_rx(&app, &f) < 0);
-    }
+    /* beyond the arm's 4 m reach but inside the signal's range: the core, not pack, refuses */
+    hc_msg_cmd_pos xp = {0, 4.5f, 0.0f};
+    assert_true(hc_can_pack_cmd_pos(HC_CAN_ID_CMD_X_D, &xp, &f) > 0);
+    sign_next(&f);
+    assert_true(hc_app_rx(&app, &f) < 0);
 }
 
 /* Corrupted frames are dropped by the E2E check and never reach the core. */
