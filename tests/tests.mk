@@ -76,6 +76,8 @@ TEST_SUITES += tests/tools/test_help.sh
 # JSON that `make demo` and hinfgen wrote; nothing is typed by hand.
 .PHONY: report
 ## make report    rewrite the README tables of figures from build/gen/*/report.json and build/hil/*/summary.json
+## HIL_DIR   the HIL runs `make report` reads [$(BUILD)/hil, make demo's]
+HIL_DIR ?= $(BUILD)/hil
 report: $(BIN)/hiltable
-	$(Q)tests/tools/report.sh $(BUILD)
+	$(Q)tests/tools/report.sh $(BUILD) $(HIL_DIR)
 TEST_SUITES += tests/tools/test_demo_deps.sh
