@@ -55,7 +55,7 @@ table_hil() {
   local o s note found=()
   for o in "${demo_runs[@]}"; do [[ -f $hil/$o/summary.json ]] && found+=("$o"); done
   ((${#found[@]})) || { need "$hil/paper_contact/summary.json"; return 1; }
-  echo "| run | design | surface [N/m] | bounces | peak \\|f_z\\| [N] | overshoot | settling (2 %) | ss error f_d - f_s / eq 8 prediction [N] | x rms, slide [mm] | frames lost / CRC errors / deadline misses |"
+  echo "| run | design | surface [N/m] | bounces | peak \\|f_z\\| [N] | overshoot | settling (2 %) | ss error f_d - f_s / eq 8 prediction for the design surface [N] | x rms, slide [mm] | frames lost / CRC errors / deadline misses |"
   echo "|---|---|---|---|---|---|---|---|---|---|"
   for o in "${found[@]}"; do
     s=$hil/$o/summary.json
