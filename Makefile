@@ -53,11 +53,15 @@ OPT      ?= -O2 -g
 # `make test` drives it in a separate tree through tests/sanitize.mk.
 SANITIZE ?= 0
 ifeq ($(SANITIZE),1)
-  SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+  # clang: 42% less CPU time than gcc 12 for this tree (codegen/sampled/sampled_loop.cpp, 12.5 s
+  # against 21.5 s user; the sanitized tree's cold build is the largest part of `make test`).
+  # UBSan's checks are gcc's: clang's pointer-overflow also flags Eigen 3.4's zero-size blocks
+  # (Block.h offsets a matrix's null data pointer; hinfgen stopped there), which gcc's does not,
+  # and float-cast-overflow is not in gcc's -fsanitize=undefined. Its warnings go to the build
+  # log without failing it: -Werror is the gcc tree's.
+  SAN_FLAGS := -fsanitize=address,undefined -fno-sanitize=pointer-overflow,float-cast-overflow \
+    -fno-sanitize-recover=all -fno-omit-frame-pointer
   OPT := -O1 -g
-  # clang: 42% less CPU time than gcc 12 for codegen/sampled/sampled_loop.cpp at these flags
-  # (12.5 s against 21.5 s user; the sanitized tree's cold build is the largest part of `make
-  # test`). Its warnings go to the build log without failing it: -Werror is the gcc tree's.
   CC  := $(CCACHE) clang
   CXX := $(CCACHE) clang++
   SAN_WARN := -Wno-error
