@@ -9,12 +9,13 @@
 CPPFLAGS_codegen := -g0 -isystem /usr/include/eigen3 -Icodegen/lib -Icodegen/synth -Icodegen
 CODEGEN_TEST_CPPFLAGS := -g0 -isystem /usr/include/eigen3 -Icodegen/lib -Icodegen/synth -Icodegen
 
-HC_NUMERICS_SRCS := codegen/lib/linalg.cpp codegen/lib/ss_ops.cpp codegen/lib/norms.cpp codegen/lib/spawn.cpp
+HC_NUMERICS_SRCS := codegen/lib/linalg.cpp codegen/lib/ss_ops.cpp codegen/lib/norms.cpp codegen/lib/spawn.cpp codegen/lib/sha256.cpp
 HC_NUMERICS_LIB  := $(BUILD)/lib/libhc_numerics.a
 HC_SYNTH_SRCS    := $(wildcard codegen/synth/*.cpp)
 HC_SYNTH_LIB     := $(BUILD)/lib/libhc_synth.a
 
-$(HC_NUMERICS_LIB): $(HC_NUMERICS_SRCS:%.cpp=$(BUILD)/obj/%.o)
+# can/linux's hc_spawn and hc_input: the tree's one way to start a program and to read an input
+$(HC_NUMERICS_LIB): $(HC_NUMERICS_SRCS:%.cpp=$(BUILD)/obj/%.o) $(BUILD)/obj/can/linux/hc_spawn.o $(BUILD)/obj/can/linux/hc_input.o
 	$(call say,AR,$@)
 	@mkdir -p $(@D)
 	$(Q)rm -f $@ && ar rcs $@ $^

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "codegen/lib/sha256.hpp"
 #include "codegen/lib/state_space.hpp"
 
 namespace hc::emit {
@@ -69,7 +70,7 @@ struct DcSens {
 };
 void write_sampled_dc(const std::string& dir, const std::string& name, const DcSens& s);
 
-std::string sha256_hex(const std::string& bytes);
+using hc::sha256_hex;  // codegen/lib/sha256.hpp
 std::string read_file(const std::string& path);
 void write_file(const std::string& path, const std::string& text);
 

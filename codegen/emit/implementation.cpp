@@ -340,8 +340,8 @@ double impedance_gain(double kp, double kv, double stiffness, double zeta) {
 Outcome run_implementation(const Inputs& in) {
     const auto t0 = std::chrono::steady_clock::now();
     Outcome oc;
-    oc.spec = sd::read_design_spec(in.spec_path);
-    oc.spec_sha256 = emit::sha256_hex(emit::read_file(in.spec_path));
+    oc.spec = sd::read_design_spec_text(in.spec_text, in.spec_path);
+    oc.spec_sha256 = emit::sha256_hex(in.spec_text);
     const sd::DesignSpec& ds = oc.spec;
     const sd::LoopSpec& s = ds.loop;
     const sd::ImplSpec& im = ds.impl;
@@ -578,6 +578,8 @@ Outcome run_implementation(const Inputs& in) {
                         g6(tol) + " of their path's full-order gamma and of the best full-order gamma (" + g6(best_full) +
                         "), with force-step torque under tau_max and Nyquist torque component under chatter_limit = " + g6(im.chatter_limit) +
                         " of the peak; ties broken by gamma";
+        else if (c.fig.stable && !range_ok(c))
+            oc.reason = "no candidate keeps the loop stable on the whole stiffness range; emitting the stable candidate with the lowest gamma whose float32 realization keeps the nominal loop stable";
         else if (c.fig.stable)
             oc.reason = c.fig.step_peak_torque_nm <= tmax
                             ? "no candidate met every criterion (see the notes); relaxing the Nyquist criterion: the lowest order among stable candidates whose force-step torque stays under tau_max and whose gamma is within reduction_tol of the best such gamma (" +

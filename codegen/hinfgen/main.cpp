@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         hc::Report report;
         report.string("tool_version", "hinfgen " HC_CODEGEN_VERSION);  // beside the spec's hash (spec_sha256)
-        const hc::Spec spec = hc::parse_spec(spec_path);
+        const std::string spec_text = hc::read_spec_file(spec_path);  // read once; every stage parses this text
+        const hc::Spec spec = hc::parse_spec_text(spec_text, spec_path);
         if (!no_impl) hc::check_implementation_scope(spec);  // before synthesis, not after it
         if (out_dir.empty() && out_root.empty()) throw std::runtime_error("one of --out DIR or --out-root ROOT is required");
         if (out_dir.empty()) out_dir = out_root + "/" + spec.name;
@@ -120,10 +121,11 @@ int main(int argc, char** argv) {
             const auto t1 = std::chrono::steady_clock::now();
             hc::impl::Inputs in;
             in.spec_path = spec_path;
+            in.spec_text = spec_text;
             in.out_dir = out_dir;
             in.version = HC_CODEGEN_VERSION;
             in.force = force;
-            const hc::sd::DesignSpec ds = hc::sd::read_design_spec(spec_path);
+            const hc::sd::DesignSpec ds = hc::sd::read_design_spec_text(spec_text, spec_path);
             double backoff_used = 0;
             if (ds.impl.kind == "hinf") {
                 in.have_continuous = true;

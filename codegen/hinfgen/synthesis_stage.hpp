@@ -19,7 +19,5 @@ constexpr double kPaperSxx11Dc = 5.335e-6;
 // (if plots) the gnuplot figures into out_dir. Throws on any failed check.
 ContinuousDesign run_synthesis_stage(const Spec& spec, const std::string& out_dir, Report& report, bool plots);
 
-// FNV-1a 64-bit hash of a file's bytes, hex (for the generated-file banners).
-std::string content_hash(const std::string& path);
 
 }  // namespace hc

@@ -5,6 +5,8 @@
 #include <stdexcept>
 
 #include "toml_checked.hpp"  // toml++ with its internal checks as exceptions
+#include "toml_precheck.hpp"
+#include "spec.hpp"  // read_spec_file: the one way to read a spec file
 
 namespace hc::sd {
 
@@ -96,11 +98,15 @@ std::array<Tf, 2> tf_pair(const Ctx& c, const toml::table& t, const std::string&
 
 }  // namespace
 
-DesignSpec read_design_spec(const std::string& path) {
+DesignSpec read_design_spec(const std::string& path) { return read_design_spec_text(read_spec_file(path), path); }
+
+DesignSpec read_design_spec_text(const std::string& text, const std::string& path) {
     Ctx c{path};
     toml::table t;
     try {
-        t = toml::parse_file(path);
+        const hc::TomlPrecheckError pe = hc::toml_precheck(text);
+        if (pe.failed) throw std::runtime_error(path + ":" + std::to_string(pe.line) + ": TOML parse error: " + pe.message);
+        t = toml::parse(text, path);
     } catch (const toml::parse_error& e) {
         throw std::runtime_error(path + ":" + std::to_string(e.source().begin.line) + ": TOML parse error: " +
                                  std::string(e.description()));

@@ -55,5 +55,7 @@ struct DesignSpec {
 };
 
 DesignSpec read_design_spec(const std::string& path);
+// Same, from the text hc::read_spec_file read (codegen/synth/spec.hpp); path for messages only.
+DesignSpec read_design_spec_text(const std::string& text, const std::string& path);
 
 }  // namespace hc::sd

@@ -4,7 +4,9 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <fstream>
 #include <set>
@@ -12,6 +14,9 @@
 #include "toml_checked.hpp"  // toml++ with its internal checks as exceptions
 
 #include "model_matching.hpp"
+#include "sha256.hpp"
+#include "spawn.hpp"  // printable
+#include "can/linux/hc_input.h"
 #include "toml_precheck.hpp"
 
 namespace hc {
@@ -25,6 +30,32 @@ bool TransferFunction::is_zero() const {
 namespace {
 
 constexpr int kMaxAxes = 6;  // a manipulator's Cartesian space has at most 6 axes
+
+// The physical range of every number of the spec. The gate refuses a number outside its range
+// with the range and its unit, so that no later stage's numerics meet a value it was not built
+// for (an E of 1e-300 N/m, a torque limit that is 0 in float32, a step of 1e-300 s).
+struct PhysRange {
+    double lo, hi;
+    bool lo_open;  // (lo, hi] instead of [lo, hi]
+    const char* unit;
+    const char* why;
+};
+constexpr PhysRange kStiffness{1.0, 1e9, false, "N/m", "a contact stiffness (soft foam to steel)"};
+constexpr PhysRange kMass{0.0, 1e4, false, "kg", "an environment mass"};
+constexpr PhysRange kDamping{0.0, 1e7, false, "N s/m", "an environment damping"};
+constexpr PhysRange kKv{0.0, 1e5, true, "1/s", "a target damping gain (eq 25)"};
+constexpr PhysRange kKp{0.0, 1e9, true, "1/s^2", "a target stiffness gain (eq 25)"};
+constexpr PhysRange kJacobian{1e-6, 1e3, false, "m/rad", "every singular value of J"};
+constexpr PhysRange kLambda{1e-6, 1e6, false, "kg", "every singular value of the task-space inertia"};
+constexpr PhysRange kRho{0.0, 1e3, true, "", "a torque weight (eq 28)"};
+constexpr PhysRange kWeightFreq{1e-6, 1e8, false, "rad/s", "every |pole| and |zero| of a weight"};
+constexpr PhysRange kWeightGain{0.0, 1e9, false, "", "the peak |W(jw)| of a weight"};
+// 50 us: the M4F control step alone is about 1900 instructions (11 us at 168 MHz, tests/bench),
+// and a finer step leaves no time for the bus; 0.1 s is below any useful contact bandwidth
+constexpr PhysRange kTs{5e-5, 0.1, false, "s", "a control step"};
+// float32 holds it with full precision (the firmware's limits are float32)
+constexpr PhysRange kTorque{1e-3, 1e5, false, "N m", "a joint torque limit"};
+constexpr PhysRange kLowpass{1.0, 1e6, false, "Hz", "a force low-pass corner (and below Nyquist)"};
 
 std::string fmt(double v) {
     std::ostringstream s;
@@ -47,6 +78,22 @@ bool poly_roots(const std::vector<double>& p, std::vector<cplx>& roots) {
     if (es.info() != Eigen::Success) return false;
     for (long k = 0; k < es.eigenvalues().size(); ++k) roots.push_back(es.eigenvalues()(k));
     return true;
+}
+
+// max |W(jw)| of a proper weight: at w = 0, at w = infinity and on a log grid between the
+// extremes of kWeightFreq (its poles and zeros lie there, so the peak of a degree <= 2 weight is
+// found to well within a factor 2)
+double peak_gain(const TransferFunction& f) {
+    auto at = [&](cplx s) {
+        cplx nu = 0, de = 0;
+        for (double c : f.num) nu = nu * s + c;
+        for (double c : f.den) de = de * s + c;
+        return std::abs(nu / de);
+    };
+    double g = at(cplx(0, 0));
+    if (f.num.size() == f.den.size()) g = std::max(g, std::abs(f.num[0] / f.den[0]));
+    for (double lw = -7; lw <= 9; lw += 0.05) g = std::max(g, at(cplx(0, std::pow(10.0, lw))));
+    return g;
 }
 
 std::string root_str(const cplx& r) {
@@ -185,6 +232,7 @@ class Reader {
                      "expected a stable weight (all denominator roots in the open left half plane, paper sec IV), "
                      "got a root at " + root_str(p),
                      "unstable_weight");
+        for (const cplx& p : r) within({std::abs(p)}, nd, full + ".den", kWeightFreq);
         if (!poly_roots(f.num, r))
             fail(nn, full + ".num", "the numerator's roots cannot be computed (coefficients out of range)", "out_of_range");
         for (const cplx& z : r)
@@ -193,6 +241,8 @@ class Reader {
                      "expected a minimum-phase weight (all numerator roots in the open left half plane, paper sec IV), "
                      "got a zero at " + root_str(z),
                      "nonminimum_phase_weight");
+        for (const cplx& z : r) within({std::abs(z)}, nn, full + ".num", kWeightFreq);
+        within({peak_gain(f)}, n, full, kWeightGain);
         return f;
     }
 
@@ -215,6 +265,22 @@ class Reader {
             if (strict ? !(v[i] > 0.0) : !(v[i] >= 0.0))
                 fail(n, full + "[" + std::to_string(i) + "]",
                      std::string("expected ") + (strict ? "> 0" : ">= 0") + why + ", got " + fmt(v[i]), kind);
+    }
+
+    // Every v[i] inside its physical range r (kind out_of_range).
+    void within(const std::vector<double>& v, const toml::node* n, const std::string& full, const PhysRange& pr) const {
+        for (size_t i = 0; i < v.size(); ++i)
+            if ((pr.lo_open ? !(v[i] > pr.lo) : !(v[i] >= pr.lo)) || !(v[i] <= pr.hi))
+                fail(n, v.size() > 1 ? full + "[" + std::to_string(i) + "]" : full,
+                     "expected " + std::string(pr.why) + " in " + (pr.lo_open ? "(" : "[") + fmt(pr.lo) + ", " +
+                         fmt(pr.hi) + "]" + (*pr.unit ? std::string(" ") + pr.unit : std::string()) + ", got " + fmt(v[i]),
+                     "out_of_range");
+    }
+
+    // The singular values of M inside r (a matrix whose scale is out of any physical range).
+    void singular_values_within(const Mat& M, const toml::node* n, const std::string& full, const PhysRange& pr) const {
+        const Vec sv = Eigen::JacobiSVD<Mat>(M).singularValues();
+        for (double v : {sv.maxCoeff(), sv.minCoeff()}) within({v}, n, full, pr);
     }
 
     void range(double v, double lo, double hi, bool lo_open, bool hi_open, const toml::node* n, const std::string& full) const {
@@ -338,11 +404,15 @@ Spec parse_root(const toml::table& root, const std::string& path) {
     r.known_keys(root, "", {"name", "environment", "target", "arm", "weights", "synthesis", "implementation", "compensator"});
     const toml::node* nn = r.get(&root, "", "name", true, "a string");
     s.name = r.string(nn, "name");
-    if (s.name.empty()) r.fail(nn, "name", "expected a non-empty name of letters, digits, '_' or '-'", "bad_name");
-    for (char c : s.name)
-        if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'))
-            r.fail(nn, "name", "expected letters, digits, '_' or '-' only (it names a folder), got \"" + s.name + "\"",
-                   "bad_name");
+    // it names the output folder and the emitted C symbols (hc_design_<name>): a lower-case C
+    // identifier, so that the emitter never refuses what this gate accepted
+    bool name_ok = !s.name.empty() && s.name.size() <= 48 && !std::isdigit(static_cast<unsigned char>(s.name[0]));
+    for (char c : s.name) name_ok = name_ok && ((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_');
+    if (!name_ok)
+        r.fail(nn, "name",
+               "expected a lower-case C identifier of at most 48 characters ([a-z_][a-z0-9_]*: it names the output "
+               "folder and the emitted C symbols), got \"" + printable(s.name) + "\"",
+               "bad_name");
 
     const toml::table* env = r.table("environment", true);
     r.known_keys(*env, "environment", {"mass_kg", "damping_ns_per_m", "stiffness_n_per_m"});
@@ -353,14 +423,14 @@ Spec parse_root(const toml::table& root, const std::string& path) {
         r.fail(nk, "environment.stiffness_n_per_m",
                "expected 1 to " + std::to_string(kMaxAxes) + " axes, got " + std::to_string(s.n) + " entries",
                "wrong_dimension");
-    r.positive(s.stiffness_n_per_m, nk, "environment.stiffness_n_per_m", true);
+    r.within(s.stiffness_n_per_m, nk, "environment.stiffness_n_per_m", kStiffness);
     const std::string per_axis = "an array of " + std::to_string(s.n) + " numbers";
     const toml::node* nm = r.get(env, "environment", "mass_kg", true, per_axis);
     s.mass_kg = r.numbers(nm, "environment.mass_kg", s.n);
-    r.positive(s.mass_kg, nm, "environment.mass_kg", false);
+    r.within(s.mass_kg, nm, "environment.mass_kg", kMass);
     const toml::node* nc = r.get(env, "environment", "damping_ns_per_m", true, per_axis);
     s.damping_ns_per_m = r.numbers(nc, "environment.damping_ns_per_m", s.n);
-    r.positive(s.damping_ns_per_m, nc, "environment.damping_ns_per_m", false);
+    r.within(s.damping_ns_per_m, nc, "environment.damping_ns_per_m", kDamping);
 
     const toml::table* tg = r.table("target", true);
     r.known_keys(*tg, "target", {"kv", "kp"});
@@ -370,9 +440,11 @@ Spec parse_root(const toml::table& root, const std::string& path) {
     const toml::node* nkv = r.get(tg, "target", "kv", true, per_axis);
     s.kv = r.numbers(nkv, "target.kv", s.n);
     r.positive(s.kv, nkv, "target.kv", true, hurwitz, "unstable_G");
+    r.within(s.kv, nkv, "target.kv", kKv);
     const toml::node* nkp = r.get(tg, "target", "kp", true, per_axis);
     s.kp = r.numbers(nkp, "target.kp", s.n);
     r.positive(s.kp, nkp, "target.kp", true, hurwitz, "unstable_G");
+    r.within(s.kp, nkp, "target.kp", kKp);
 
     const toml::table* arm = r.table("arm", true);
     r.known_keys(*arm, "arm", {"jacobian", "lambda"});
@@ -384,6 +456,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
         if (!std::isfinite(det) || std::abs(det) < 1e-9 * std::pow(std::max(1e-300, s.jacobian.norm()), s.n))
             r.fail(nj, "arm.jacobian", "expected a nonsingular Jacobian (the design configuration is singular)",
                    "singular_jacobian");
+        r.singular_values_within(s.jacobian, nj, "arm.jacobian", kJacobian);
     }
     const toml::node* nl = r.get(arm, "arm", "lambda", true, sq);
     s.lambda = r.matrix(nl, "arm.lambda", s.n);
@@ -393,13 +466,25 @@ Spec parse_root(const toml::table& root, const std::string& path) {
         Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (s.lambda + s.lambda.transpose()), Eigen::EigenvaluesOnly);
         if (es.info() != Eigen::Success || !(es.eigenvalues().minCoeff() > 0.0))
             r.fail(nl, "arm.lambda", "expected a positive definite matrix (Lambda = J^-T M J^-1, eq 20)", "lambda_not_pd");
+        r.singular_values_within(s.lambda, nl, "arm.lambda", kLambda);
     }
 
     const toml::table* w = r.table("weights", true);
     r.known_keys(*w, "weights", {"w1x", "w1f", "w2x", "w2f", "rho"});
     const std::string tfs = "an array of " + std::to_string(s.n) + " tables { num = [...], den = [...] }";
     s.w1x = r.diag_tfs(r.get(w, "weights", "w1x", true, tfs), "weights.w1x", s.n);
-    s.w1f = r.diag_tfs(r.get(w, "weights", "w1f", true, tfs), "weights.w1f", s.n);
+    const toml::node* n1f = r.get(w, "weights", "w1f", true, tfs);
+    s.w1f = r.diag_tfs(n1f, "weights.w1f", s.n);
+    {
+        bool all_zero = true;
+        for (const auto* v : {&s.w1x, &s.w1f})
+            for (const TransferFunction& f : *v) all_zero = all_zero && f.is_zero();
+        if (all_zero)
+            r.fail(n1f, "weights.w1f",
+                   "every entry of W1x and W1f is zero: the cost of eq 21 then weighs no position or force error and "
+                   "any Q is optimal; give at least one nonzero W1 entry (eq 26)",
+                   "zero_weight");
+    }
     const toml::node* n2x = r.get(w, "weights", "w2x", true, "\"inverse_stiffness\"");
     s.w2x = r.string(n2x, "weights.w2x");
     if (s.w2x != "inverse_stiffness")
@@ -417,6 +502,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
     if (!(s.rho > 0.0))
         r.fail(nr, "weights.rho", "expected > 0 (eq 28; rho = 0 makes D12 rank deficient), got " + fmt(s.rho),
                "d12_rank_deficient");
+    r.within({s.rho}, nr, "weights.rho", kRho);
 
     if (const toml::table* sy = r.table("synthesis", false)) {
         r.known_keys(*sy, "synthesis", {"gamma_rel_tol", "backoff"});
@@ -441,7 +527,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
         s.implementation.present = true;
         if ((nts = r.get(im, "implementation", "ts_s", false, ""))) {
             s.implementation.ts_s = r.number(nts, "implementation.ts_s");
-            r.range(s.implementation.ts_s, 0.0, 0.1, true, false, nts, "implementation.ts_s");
+            r.within({s.implementation.ts_s}, nts, "implementation.ts_s", kTs);
         }
         auto integer = [&](const char* key, int& out, int hi) {
             const std::string full = std::string("implementation.") + key;
@@ -474,7 +560,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
         }
         if (const toml::node* n = r.get(im, "implementation", "tau_max_nm", false, "")) {
             s.implementation.tau_max_nm = r.numbers(n, "implementation.tau_max_nm", s.n);
-            r.positive(s.implementation.tau_max_nm, n, "implementation.tau_max_nm", true);
+            r.within(s.implementation.tau_max_nm, n, "implementation.tau_max_nm", kTorque);
         }
         if (const toml::node* n = r.get(im, "implementation", "prewarp_rad_s", false, "")) {
             s.implementation.prewarp_rad_s = r.number(n, "implementation.prewarp_rad_s");
@@ -491,10 +577,10 @@ Spec parse_root(const toml::table& root, const std::string& path) {
         // that a spec this gate accepts is never refused after synthesis)
         if (const toml::node* n = r.get(im, "implementation", "stiffness_range_n_per_m", false, "")) {
             const std::vector<double> v = r.numbers(n, "implementation.stiffness_range_n_per_m", 2);
-            if (!(v[0] > 0.0 && v[1] >= v[0] && v[1] <= 1e9))
+            r.within(v, n, "implementation.stiffness_range_n_per_m", kStiffness);
+            if (!(v[1] >= v[0]))
                 r.fail(n, "implementation.stiffness_range_n_per_m",
-                       "expected [lo, hi] with 0 < lo <= hi <= 1e9 N/m, got [" + fmt(v[0]) + ", " + fmt(v[1]) + "]",
-                       "out_of_range");
+                       "expected [lo, hi] with lo <= hi, got [" + fmt(v[0]) + ", " + fmt(v[1]) + "]", "out_of_range");
         }
         int grid_points = 2;
         integer("stiffness_grid_points", grid_points, 64);
@@ -503,6 +589,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
                    "expected an integer in [2, 64], got " + std::to_string(grid_points), "out_of_range");
         if ((nlp = r.get(im, "implementation", "force_lowpass_hz", false, ""))) {
             lowpass_hz = r.numbers(nlp, "implementation.force_lowpass_hz", -1);
+            r.within(lowpass_hz, nlp, "implementation.force_lowpass_hz", kLowpass);
             if (lowpass_hz.size() > 8)
                 r.fail(nlp, "implementation.force_lowpass_hz",
                        "expected at most 8 frequencies, got " + std::to_string(lowpass_hz.size()), "wrong_dimension");
@@ -552,17 +639,25 @@ Spec parse_spec_text(const std::string& text, const std::string& path) {
     } catch (const hc::TomlInternalError& e) {
         throw SpecError(path + ": TOML syntax error: " + e.what(), "syntax");
     }
-    return parse_root(root, path);
+    Spec s = parse_root(root, path);
+    s.text_sha256 = sha256_hex(text);
+    return s;
 }
 
-Spec parse_spec(const std::string& path) {
-    std::ifstream f(path, std::ios::binary);
-    if (!f) throw SpecError(path + ":0: cannot open the spec file", "io");
-    std::ostringstream ss;
-    ss << f.rdbuf();
-    if (!f.good() && !f.eof()) throw SpecError(path + ":0: cannot read the spec file", "io");
-    return parse_spec_text(ss.str(), path);
+std::string read_spec_file(const std::string& path) {
+    char* text = nullptr;
+    size_t len = 0;
+    const int rc = hc_input_read(path.c_str(), kMaxSpecBytes, &text, &len);
+    if (rc != 0)
+        throw SpecError(printable(path) + ":0: cannot read the spec file: " + hc_input_strerror(rc) +
+                            (rc == -EFBIG ? " of " + std::to_string(kMaxSpecBytes) + " bytes" : std::string()),
+                        "io");
+    std::string s(text, len);
+    std::free(text);
+    return s;
 }
+
+Spec parse_spec(const std::string& path) { return parse_spec_text(read_spec_file(path), path); }
 
 void check_implementation_scope(const Spec& s) {
     auto fail = [&](const std::string& key, const std::string& what) {

@@ -3,19 +3,24 @@
 // Schema (keys and meaning fixed by issue 3; codegen/specs/lee_yae_example.toml is the paper's
 // example, eqs 24-29). n = number of Cartesian axes = length of environment.stiffness_n_per_m.
 //
-//   name = "..."                         [A-Za-z0-9_-]+, names the output folder build/gen/<name>/
+//   name = "..."                         [a-z_][a-z0-9_]*, at most 48 characters: names the output
+//                                        folder build/gen/<name>/ and the emitted C symbols
 //   [environment]  mass_kg, damping_ns_per_m, stiffness_n_per_m: n numbers each (eq 6, diagonal)
-//                  mass >= 0, damping >= 0, stiffness > 0
-//   [target]       kv, kp: n numbers, > 0 (eq 25: G = s^2 + kv s + kp per axis, stable)
-//   [arm]          jacobian, lambda: n x n (eq 29), at the design configuration
+//                  mass in [0, 1e4] kg, damping in [0, 1e7] N s/m, stiffness in [1, 1e9] N/m
+//   [target]       kv in (0, 1e5] 1/s, kp in (0, 1e9] 1/s^2: n numbers (eq 25: G = s^2 + kv s + kp)
+//   [arm]          jacobian, lambda: n x n (eq 29), at the design configuration; singular values
+//                  of J in [1e-6, 1e3] m/rad, of Lambda in [1e-6, 1e6] kg
 //   [weights]      w1x, w1f: n diagonal entries { num = [...], den = [...] } (descending powers
 //                  of s; num = [0.0] is a zero entry); each proper and stable (eqs 26)
 //                  w2x = "inverse_stiffness" (eq 27: W2x = E^-1, so E W2x = I)
 //                  w2f = "zero" (eq 27; see codegen/README.md for why only zero is supported)
-//                  rho > 0 (eq 28: W3tau = rho I)
+//                  rho in (0, 1e3] (eq 28: W3tau = rho I); not every W1 entry zero; every
+//                  weight's |poles| and |zeros| in [1e-6, 1e8] rad/s, its peak gain <= 1e9
 //   [synthesis]    gamma_rel_tol in (0, 0.1], backoff in [0, 1)            (optional, defaults)
-//   [implementation]  ts_s in (0, 0.1], delay_steps in 0..20, reduction_tol in [0, 10), order in
-//                  0..16 (0: automatic; may also be "auto"), tau_max_nm: n numbers > 0,
+//   [implementation]  ts_s in [5e-5, 0.1], delay_steps in 0..20, reduction_tol in [0, 10), order in
+//                  0..16 (0: automatic; may also be "auto"), tau_max_nm: n numbers in [1e-3, 1e5],
+//                  force_lowpass_hz in [1, 1e6] and below Nyquist, stiffness_range_n_per_m
+//                  [lo, hi] in [1, 1e9] N/m, stiffness_grid_points 2..64,
 //                  prewarp_rad_s in [0, pi/ts_s), chatter_limit > 0            (optional, defaults)
 //                  -- parsed and kept for the implementation stages (codegen/sampled/impl_spec.hpp
 //                  reads the same keys; the ranges here are the same, so a spec that passes here
@@ -34,9 +39,10 @@
 //   dynamics Schur stable.
 //
 // Errors: hc::SpecError, what() = "FILE:LINE: key 'table.key': expected ..., got ... [kind]",
-// where kind (also SpecError::kind) names the class of error: io, syntax, missing_key,
+// where kind (also SpecError::kind) names the class of error: io (not a regular file, larger
+// than kMaxSpecBytes, unreadable), syntax, missing_key,
 // unknown_key, wrong_type, wrong_dimension, non_finite, out_of_range, bad_option, bad_name,
-// improper_weight, unstable_weight, nonminimum_phase_weight, unstable_G, singular_jacobian,
+// improper_weight, unstable_weight, nonminimum_phase_weight, zero_weight, unstable_G, singular_jacobian,
 // lambda_not_pd, d12_rank_deficient, ts_too_coarse, unsupported (implementation scope).
 #pragma once
 
@@ -61,6 +67,7 @@ struct TransferFunction {
 
 struct Spec {
     std::string path;  // the file it came from (for messages)
+    std::string text_sha256;  // sha256 of the text it was parsed from (the banners and report.json)
     std::string name;
     int n = 0;         // axes
     std::vector<double> mass_kg, damping_ns_per_m, stiffness_n_per_m;
@@ -88,6 +95,13 @@ struct Spec {
     std::map<std::string, int> key_lines;
 };
 
+// A spec file's text, read once through can/linux/hc_input: a regular file of at most
+// kMaxSpecBytes (a FIFO, a device, a folder or a larger file is SpecError [io], before a byte is
+// read). Every stage parses this one text; nothing opens the file again.
+constexpr size_t kMaxSpecBytes = 1u << 20;
+std::string read_spec_file(const std::string& path);
+
+// read_spec_file, then parse_spec_text.
 Spec parse_spec(const std::string& path);
 // Same, from text; `path` is used in messages only.
 Spec parse_spec_text(const std::string& text, const std::string& path);

@@ -67,6 +67,20 @@ check "D12 rank violation exits non-zero" test $? -ne 0
 check "D12 rank violation is named" grep -q "does not have full column rank.*\[d12_rank_deficient\]" "$out/ranklog"
 check "D12 rank violation stops before synthesis" bash -c "! grep -q gamma_opt '$out/ranklog'"
 
+# A spec that is not a regular file or is larger than the bound is refused before a byte is read:
+# a FIFO (which would block), /dev/zero (which never ends) and a 2 MiB file, each within 10 s.
+mkfifo "$out/fifo.toml"
+timeout 10 "$bin" --spec "$out/fifo.toml" --out "$out/fifo" >"$out/fifolog" 2>&1
+expect_eq "FIFO spec: exit status" 1 $?
+check "FIFO spec: refused as not a regular file" grep -q "fifo.toml:0: cannot read the spec file: not a regular file \[io\]" "$out/fifolog"
+timeout 10 "$bin" --spec /dev/zero --out "$out/zero" >"$out/zerolog" 2>&1
+expect_eq "/dev/zero spec: exit status" 1 $?
+check "/dev/zero spec: refused as not a regular file" grep -q "/dev/zero:0: cannot read the spec file: not a regular file" "$out/zerolog"
+{ cat codegen/specs/lee_yae_example.toml; head -c 2097152 /dev/zero | tr '\0' '#'; } >"$out/big.toml"
+timeout 10 "$bin" --spec "$out/big.toml" --out "$out/big" >"$out/biglog" 2>&1
+expect_eq "2 MiB spec: exit status" 1 $?
+check "2 MiB spec: refused past the bound" grep -q "big.toml:0: cannot read the spec file: larger than the input bound of 1048576 bytes" "$out/biglog"
+
 # Every bad spec of tests/codegen/bad_specs/: exit status 1, one line "hinfgen: FILE:LINE: key 'KEY': ...
 # [KIND]" naming the line marked #<- in the file, no synthesis run and no report written.
 for f in tests/codegen/bad_specs/*.toml; do

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -12,6 +13,7 @@
 #include "codegen/emit/antiwindup.hpp"
 #include "codegen/emit/emit.hpp"
 #include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/spawn.hpp"
 
 using namespace hc;
 using hc::emit::MatrixXd;
@@ -19,8 +21,7 @@ using hc::emit::MatrixXd;
 static std::string tmpdir(const std::string& tag) {
     const char* b = std::getenv("BUILD");
     std::string d = std::string(b ? b : "build") + "/test-tmp/emit_" + tag;
-    std::string cmd = "mkdir -p " + d;
-    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("mkdir failed: " + d);
+    std::filesystem::create_directories(d);
     return d;
 }
 
@@ -105,14 +106,18 @@ TEST(Emit, GeneratedCCompilesAgainstTheAbiAndChecksIt) {
     const std::string dir = tmpdir("compile");
     emit::write_compensator(dir, test_design());
     emit::write_golden(dir, test_design());
-    const std::string flags = "gcc -std=c99 -pedantic -Wall -Wextra -Werror -Wdouble-promotion -Ifirmware/core -c ";
-    EXPECT_EQ(std::system((flags + dir + "/compensator.c -o " + dir + "/c.o").c_str()), 0);
-    EXPECT_EQ(std::system((flags + dir + "/compensator_golden.c -o " + dir + "/g.o").c_str()), 0);
+    const std::vector<std::string> cc = {"gcc", "-std=c99", "-pedantic", "-Wall", "-Wextra", "-Werror",
+                                         "-Wdouble-promotion", "-Ifirmware/core", "-c"};
+    auto compile = [&](std::vector<std::string> args, const std::string& err) {
+        args.insert(args.begin(), cc.begin(), cc.end());
+        return hc::run_process(args, "", "", err);
+    };
+    EXPECT_EQ(compile({dir + "/compensator.c", "-o", dir + "/c.o"}, ""), 0);
+    EXPECT_EQ(compile({dir + "/compensator_golden.c", "-o", dir + "/g.o"}, ""), 0);
     // an executor built for another ABI must refuse the data
     emit::write_file(dir + "/abi2.c",
                      "#include \"hc_design.h\"\n#undef HC_DESIGN_ABI\n#define HC_DESIGN_ABI 3\n#include \"compensator.h\"\n");
-    const std::string cmd = flags + "-I" + dir + " " + dir + "/abi2.c -o " + dir + "/abi2.o 2>" + dir + "/abi2.err";
-    EXPECT_NE(std::system(cmd.c_str()), 0);
+    EXPECT_NE(compile({"-I" + dir, dir + "/abi2.c", "-o", dir + "/abi2.o"}, dir + "/abi2.err"), 0);
     EXPECT_NE(emit::read_file(dir + "/abi2.err").find("regenerate"), std::string::npos);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <cstdlib>
 #include <string>
 
@@ -11,13 +12,15 @@
 #include "codegen/sampled/dsys.hpp"
 #include "codegen/sampled/sampled_loop.hpp"
 #include "codegen/emit/wplane_solver.hpp"
+#include "spec.hpp"
 
 using namespace hc;
 
 static std::string outdir(const std::string& tag) {
     const char* b = std::getenv("BUILD");
     const std::string d = std::string(b ? b : "build") + "/test-tmp/pipeline_" + tag;
-    if (std::system(("rm -rf " + d + " && mkdir -p " + d).c_str()) != 0) throw std::runtime_error("mkdir " + d);
+    std::filesystem::remove_all(d);
+    std::filesystem::create_directories(d);
     return d;
 }
 
@@ -26,6 +29,7 @@ static impl::WplaneSolver solver() { return impl::make_wplane_solver(1e-6, 1e-3)
 static impl::Inputs paper_inputs(const std::string& spec, const std::string& dir) {
     impl::Inputs in;
     in.spec_path = spec;
+    in.spec_text = hc::read_spec_file(in.spec_path);
     in.out_dir = dir;
     in.version = "test";
     in.solver = solver();
@@ -114,6 +118,7 @@ TEST(Pipeline, ConstantBaselineRunsTheSameVerification) {
     const std::string d = outdir("baseline");
     impl::Inputs in;
     in.spec_path = "codegen/specs/impedance_baseline.toml";
+    in.spec_text = hc::read_spec_file(in.spec_path);
     in.out_dir = d;
     const impl::Outcome oc = impl::run_implementation(in);
     ASSERT_TRUE(oc.emitted.stable);
@@ -135,6 +140,7 @@ TEST(Pipeline, RefusesUnstableUnlessForced) {
     emit::write_file(spec, text);
     impl::Inputs in;
     in.spec_path = spec;
+    in.spec_text = hc::read_spec_file(in.spec_path);
     in.out_dir = d;
     try {
         impl::run_implementation(in);

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <complex>
 #include <cstdlib>
 #include <string>
@@ -21,6 +22,7 @@
 #include "codegen/sampled/contact_plant.hpp"
 #include "codegen/reduce/reduce.hpp"
 #include "codegen/sampled/dsys.hpp"
+#include "spec.hpp"
 
 using namespace hc;
 
@@ -29,10 +31,12 @@ class StiffnessRange : public ::testing::Test {
     static void SetUpTestSuite() {
         const char* b = std::getenv("BUILD");
         dir_ = new std::string(std::string(b ? b : "build") + "/test-tmp/stiffness_range");
-        ASSERT_EQ(std::system(("rm -rf " + *dir_ + " && mkdir -p " + *dir_).c_str()), 0);
+        std::filesystem::remove_all(*dir_);
+        std::filesystem::create_directories(*dir_);
         ds_ = new sd::DesignSpec(sd::read_design_spec(spec));
         impl::Inputs in;
         in.spec_path = spec;
+        in.spec_text = hc::read_spec_file(in.spec_path);
         in.out_dir = *dir_;
         in.version = "test";
         in.solver = impl::make_wplane_solver(1e-6, 1e-3);
@@ -175,11 +179,13 @@ TEST_F(StiffnessRange, ScaledModalIsAPowerOfTwoRescalingOfTheModalForm) {
 TEST(Float32Bound, RefusesARealizationWhoseFloat32RecursionIsFarOff) {
     const char* b = std::getenv("BUILD");
     const std::string dir = std::string(b ? b : "build") + "/test-tmp/float32_bound";
-    ASSERT_EQ(std::system(("rm -rf " + dir + " && mkdir -p " + dir).c_str()), 0);
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
     const std::string spec = "tests/codegen/emit_specs/high_dc_second_order.toml";
     const sd::DesignSpec ds = sd::read_design_spec(spec);
     impl::Inputs in;
     in.spec_path = spec;
+    in.spec_text = hc::read_spec_file(in.spec_path);
     in.out_dir = dir;
     in.version = "test";
     in.solver = impl::make_wplane_solver(1e-6, 1e-3);

@@ -61,7 +61,7 @@ TEST(SpecErrors, MissingFile) {
         parse_spec("no/such/spec.toml");
         FAIL();
     } catch (const SpecError& e) {
-        EXPECT_STREQ(e.what(), "no/such/spec.toml:0: cannot open the spec file [io]");
+        EXPECT_STREQ(e.what(), "no/such/spec.toml:0: cannot read the spec file: No such file or directory [io]");
         EXPECT_EQ(e.kind, "io");
     }
 }
@@ -101,7 +101,7 @@ TEST(SpecErrors, WrongLength) {
 
 TEST(SpecErrors, OutOfRange) {
     const std::string t = replace(paper_text(), "stiffness_n_per_m = [1.0e5, 1.0e5]", "stiffness_n_per_m = [1.0e5, -1.0]");
-    expect_error(t, "key 'environment.stiffness_n_per_m[1]': expected > 0, got -1");
+    expect_error(t, "key 'environment.stiffness_n_per_m[1]': expected a contact stiffness (soft foam to steel) in [1, 1e+09] N/m, got -1");
 }
 
 TEST(SpecErrors, UnstableWeight) {
@@ -127,7 +127,7 @@ TEST(SpecErrors, SingularJacobian) {
 
 TEST(SpecErrors, BadName) {
     const std::string t = replace(paper_text(), "name = \"lee_yae_example\"", "name = \"../evil\"");
-    expect_error(t, "bad.toml:" + std::to_string(line_of(t, "name = ")) + ": key 'name': expected letters, digits");
+    expect_error(t, "bad.toml:" + std::to_string(line_of(t, "name = ")) + ": key 'name': expected a lower-case C identifier");
 }
 
 TEST(Spec, OrderAutoAccepted) {

@@ -17,6 +17,7 @@
 #include "codegen/emit/emit.hpp"
 #include "codegen/emit/implementation.hpp"
 #include "codegen/emit/wplane_solver.hpp"
+#include "codegen/synth/spec.hpp"
 
 int main(int argc, char** argv) {
     CLI::App app{"hinfimpl: sampled-data design, reduction, verification and C emission of one design spec"};
@@ -41,11 +42,12 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         hc::impl::Inputs in;
         in.spec_path = spec;
+        in.spec_text = hc::read_spec_file(spec);
         in.out_dir = out;
         std::filesystem::create_directories(out);
         in.version = HC_CODEGEN_VERSION;
         in.force = force;
-        const hc::sd::DesignSpec ds = hc::sd::read_design_spec(spec);
+        const hc::sd::DesignSpec ds = hc::sd::read_design_spec_text(in.spec_text, spec);
         double backoff_used = 0;
         if (ds.impl.kind == "hinf") {
             const hc::impl::WplaneSolution c = hc::impl::continuous_design(ds.loop);

@@ -1,11 +1,11 @@
-// sha256.cpp: FIPS 180-4 SHA-256 of a byte string, for the banner of generated files.
+// sha256.cpp: see sha256.hpp.
 #include <cstdint>
 #include <cstdio>
 #include <string>
 
-#include "codegen/emit/emit.hpp"
+#include "sha256.hpp"
 
-namespace hc::emit {
+namespace hc {
 
 namespace {
 constexpr uint32_t K[64] = {
@@ -55,4 +55,4 @@ std::string sha256_hex(const std::string& bytes) {
     return std::string(out, 64);
 }
 
-}  // namespace hc::emit
+}  // namespace hc
