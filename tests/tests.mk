@@ -71,6 +71,8 @@ demo: deps
 	$(Q)$(MAKE) --no-print-directory hil-demo
 demo-build: $(DEMO_DEPS)
 TEST_SUITES += tests/tools/test_help.sh
+# no string reaches a shell anywhere in the tree (can/linux/README.md, "The rule for bad input")
+TEST_SUITES += tests/tools/test_no_shell.sh
 
 # make report: the README tables of figures (README.md, hostsim/README.md), generated from the
 # JSON that `make demo` and hinfgen wrote; nothing is typed by hand.

@@ -12,6 +12,11 @@ extern char **environ;
 
 int hc_spawn_wait(const char *const argv[], const char *stdout_path, const char *stderr_path)
 {
+    return hc_spawn_wait_in(argv, NULL, stdout_path, stderr_path);
+}
+
+int hc_spawn_wait_in(const char *const argv[], const char *cwd, const char *stdout_path, const char *stderr_path)
+{
     posix_spawn_file_actions_t fa;
     pid_t pid;
     int rc, st;
@@ -21,7 +26,14 @@ int hc_spawn_wait(const char *const argv[], const char *stdout_path, const char 
     if ((rc = posix_spawn_file_actions_init(&fa)) != 0) {
         return -rc;
     }
-    if (stdout_path) {
+    if (cwd) {
+        rc = posix_spawn_file_actions_addchdir_np(&fa, cwd);
+    }
+    /* the output files are opened after the chdir: relative names are relative to cwd */
+    if (rc == 0) {
+        rc = posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
+    }
+    if (rc == 0 && stdout_path) {
         rc = posix_spawn_file_actions_addopen(&fa, 1, stdout_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
     }
     if (rc == 0 && stderr_path) {

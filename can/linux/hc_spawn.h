@@ -14,8 +14,12 @@ extern "C" {
 /* Runs argv[0] (searched in PATH when it has no '/') with argv, waits for it. stdout_path /
  * stderr_path, when non-NULL, are created or truncated and receive the child's output. Returns
  * the exit status (0..255), 128 + N when the child died of signal N, or -errno when it could not
- * be started (-ENOENT: no such program). */
+ * be started (-ENOENT: no such program). stdin is /dev/null. */
 int hc_spawn_wait(const char *const argv[], const char *stdout_path, const char *stderr_path);
+
+/* The same, with the child started in folder cwd (NULL: the caller's; relative output paths are
+ * then relative to cwd) and its stdin from /dev/null, as hc_spawn_wait's is. */
+int hc_spawn_wait_in(const char *const argv[], const char *cwd, const char *stdout_path, const char *stderr_path);
 
 #ifdef __cplusplus
 }

@@ -27,6 +27,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "hc_key_file.hpp"
 
@@ -39,6 +40,9 @@ extern "C" {
 }
 
 namespace {
+
+// --replay re-sends at most this many command frames (a minute of the 4 command IDs at 1 kHz)
+constexpr size_t kMaxReplayFrames = 240000;
 
 int64_t mono_ns() {
     timespec ts;
@@ -167,7 +171,9 @@ int do_status(Bus &bus, double wait_s) {
     return 0;
 }
 
-int do_replay(Bus &bus, const std::string &path, hc_candump_log *log) {
+// The command frames of a candump log (a regular file or "-"), read whole before the bus is
+// opened: a bad file is refused without a frame on the bus.
+std::vector<hc_can_frame> read_replay(const std::string &path) {
     std::FILE *fp = stdin;
     if (path != "-") {
         const int orc = hc_input_fopen(path.c_str(), &fp);
@@ -176,20 +182,26 @@ int do_replay(Bus &bus, const std::string &path, hc_candump_log *log) {
     hc_candump_reader r;
     hc_candump_reader_init(&r, fp);
     hc_candump_rec rec;
-    int rc, sent = 0;
+    std::vector<hc_can_frame> frames;
+    int rc;
     while ((rc = hc_candump_next(&r, &rec)) != 0) {
-        if (rc < 0) {
+        if (rc < 0 || frames.size() >= kMaxReplayFrames) {
             if (fp != stdin) std::fclose(fp);
-            throw std::runtime_error(path + ":" + std::to_string(r.line_no) + ": " + hc_candump_strerror(rc));
+            throw std::runtime_error(path + ":" + std::to_string(r.line_no) + ": " +
+                                     (rc < 0 ? hc_candump_strerror(rc) : "more than the replay bound of frames"));
         }
-        const uint32_t id = rec.frame.id;
-        if (id < HC_CAN_ID_CMD_MODE || id > HC_CAN_ID_CMD_FZ_D) continue;
-        bus.send(rec.frame, log);
-        std::printf("replayed %s counter %u\n", cmd_name(id), rec.frame.data[1] & 15u);
-        ++sent;
+        if (rec.frame.id >= HC_CAN_ID_CMD_MODE && rec.frame.id <= HC_CAN_ID_CMD_FZ_D) frames.push_back(rec.frame);
     }
     if (fp != stdin) std::fclose(fp);
-    if (sent == 0) throw std::runtime_error(path + ": no command frames to replay");
+    if (frames.empty()) throw std::runtime_error(path + ": no command frames to replay");
+    return frames;
+}
+
+int do_replay(Bus &bus, const std::vector<hc_can_frame> &frames, hc_candump_log *log) {
+    for (const hc_can_frame &f : frames) {
+        bus.send(f, log);
+        std::printf("replayed %s counter %u\n", cmd_name(f.id), f.data[1] & 15u);
+    }
     return 0;
 }
 
@@ -297,6 +309,7 @@ int main(int argc, char **argv) {
     try {
         std::array<uint8_t, 16> key{};
         if (what != "status" && o.replay.empty()) key = hc::can::read_key_file(o.key_file);
+        const std::vector<hc_can_frame> replay = o.replay.empty() ? std::vector<hc_can_frame>() : read_replay(o.replay);
         Bus bus(o.ifname);
         hc_candump_log log{};
         hc_candump_log *lg = nullptr;
@@ -309,7 +322,7 @@ int main(int argc, char **argv) {
         if (what == "status")
             rc = do_status(bus, o.wait_s);
         else if (!o.replay.empty())
-            rc = do_replay(bus, o.replay, lg);
+            rc = do_replay(bus, replay, lg);
         else
             rc = do_command(bus, o, key, what, lg);
         key.fill(0);
