@@ -340,8 +340,8 @@ double impedance_gain(double kp, double kv, double stiffness, double zeta) {
 Outcome run_implementation(const Inputs& in) {
     const auto t0 = std::chrono::steady_clock::now();
     Outcome oc;
-    oc.spec = sd::read_design_spec_text(in.spec_text, in.spec_path);
-    oc.spec_sha256 = emit::sha256_hex(in.spec_text);
+    oc.spec = in.spec;
+    oc.spec_sha256 = in.spec.sha256;
     const sd::DesignSpec& ds = oc.spec;
     const sd::LoopSpec& s = ds.loop;
     const sd::ImplSpec& im = ds.impl;
@@ -613,7 +613,7 @@ Outcome run_implementation(const Inputs& in) {
     emit::DesignData dd;
     dd.name = im.name;
     dd.version = in.version;
-    dd.spec_path = in.spec_path;
+    dd.spec_path = in.spec.path;
     dd.spec_sha256 = oc.spec_sha256;
     dd.coeffs = co;
     dd.kp = s.kp;

@@ -43,8 +43,8 @@ struct WplaneSolution {
 using WplaneSolver = std::function<WplaneSolution(const StateSpace& pw, int nmeas, int ncon)>;
 
 struct Inputs {
-    std::string spec_path, out_dir, version = "0";
-    std::string spec_text;  // the spec file's text, as hc::read_spec_file read it (parsed here, never reread)
+    sd::DesignSpec spec;  // the parsed spec (sd::design_spec_of / read_design_spec)
+    std::string out_dir, version = "0";
     bool force = false;
     bool have_continuous = false;  // the continuous design from synthesis
     StateSpace h_continuous;       // H(s) of eq 10 (e -> y), may be unstable

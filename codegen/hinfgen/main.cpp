@@ -97,8 +97,7 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         hc::Report report;
         report.string("tool_version", "hinfgen " HC_CODEGEN_VERSION);  // beside the spec's hash (spec_sha256)
-        const std::string spec_text = hc::read_spec_file(spec_path);  // read once; every stage parses this text
-        const hc::Spec spec = hc::parse_spec_text(spec_text, spec_path);
+        const hc::Spec spec = hc::parse_spec(spec_path);  // read once, validated; every stage uses it
         if (!no_impl) hc::check_implementation_scope(spec);  // before synthesis, not after it
         if (out_dir.empty() && out_root.empty()) throw std::runtime_error("one of --out DIR or --out-root ROOT is required");
         if (out_dir.empty()) out_dir = out_root + "/" + spec.name;
@@ -120,12 +119,11 @@ int main(int argc, char** argv) {
         if (!no_impl) {
             const auto t1 = std::chrono::steady_clock::now();
             hc::impl::Inputs in;
-            in.spec_path = spec_path;
-            in.spec_text = spec_text;
+            in.spec = hc::sd::design_spec_of(spec);
             in.out_dir = out_dir;
             in.version = HC_CODEGEN_VERSION;
             in.force = force;
-            const hc::sd::DesignSpec ds = hc::sd::read_design_spec_text(spec_text, spec_path);
+            const hc::sd::DesignSpec& ds = in.spec;
             double backoff_used = 0;
             if (ds.impl.kind == "hinf") {
                 in.have_continuous = true;

@@ -543,7 +543,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
             }
         };
         integer("delay_steps", s.implementation.delay_steps, 20);
-        // order: an integer >= 0 or "auto" (= 0, chosen by reduction_tol), as the emit stage writes it.
+        // order: an integer >= 0 or "auto" (= -1, chosen by reduction_tol), as the emit stage writes it.
         if (const toml::node* n = r.get(im, "implementation", "order", false, "")) {
             if (n->is_string()) {
                 if (r.string(n, "implementation.order") != "auto")
@@ -577,12 +577,13 @@ Spec parse_root(const toml::table& root, const std::string& path) {
         // that a spec this gate accepts is never refused after synthesis)
         if (const toml::node* n = r.get(im, "implementation", "stiffness_range_n_per_m", false, "")) {
             const std::vector<double> v = r.numbers(n, "implementation.stiffness_range_n_per_m", 2);
+            s.implementation.stiffness_range_n_per_m = v;
             r.within(v, n, "implementation.stiffness_range_n_per_m", kStiffness);
             if (!(v[1] >= v[0]))
                 r.fail(n, "implementation.stiffness_range_n_per_m",
                        "expected [lo, hi] with lo <= hi, got [" + fmt(v[0]) + ", " + fmt(v[1]) + "]", "out_of_range");
         }
-        int grid_points = 2;
+        int& grid_points = s.implementation.stiffness_grid_points;
         integer("stiffness_grid_points", grid_points, 64);
         if (grid_points < 2)
             r.fail(r.get(im, "implementation", "stiffness_grid_points", false, ""), "implementation.stiffness_grid_points",
@@ -597,6 +598,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
         if (const toml::node* n = r.get(im, "implementation", "force_lowpass_backoff", false, "")) {
             const double b = r.number(n, "implementation.force_lowpass_backoff");
             r.range(b, 0.0, 0.05, true, false, n, "implementation.force_lowpass_backoff");
+            s.implementation.force_lowpass_backoff = b;
         }
     }
     if (const toml::table* cm = r.table("compensator", false)) {
@@ -618,6 +620,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
     // above the Nyquist frequency of that Ts
     for (double fc : lowpass_hz)
         r.range(fc, 0.0, 0.5 / s.implementation.ts_s, true, true, nlp, "implementation.force_lowpass_hz");
+    s.implementation.force_lowpass_hz = lowpass_hz;
     return s;
 }
 

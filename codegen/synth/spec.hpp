@@ -18,13 +18,12 @@
 //                  weight's |poles| and |zeros| in [1e-6, 1e8] rad/s, its peak gain <= 1e9
 //   [synthesis]    gamma_rel_tol in (0, 0.1], backoff in [0, 1)            (optional, defaults)
 //   [implementation]  ts_s in [5e-5, 0.1], delay_steps in 0..20, reduction_tol in [0, 10), order in
-//                  0..16 (0: automatic; may also be "auto"), tau_max_nm: n numbers in [1e-3, 1e5],
+//                  0..16 or "auto" (the default), tau_max_nm: n numbers in [1e-3, 1e5],
 //                  force_lowpass_hz in [1, 1e6] and below Nyquist, stiffness_range_n_per_m
 //                  [lo, hi] in [1, 1e9] N/m, stiffness_grid_points 2..64,
 //                  prewarp_rad_s in [0, pi/ts_s), chatter_limit > 0            (optional, defaults)
-//                  -- parsed and kept for the implementation stages (codegen/sampled/impl_spec.hpp
-//                  reads the same keys; the ranges here are the same, so a spec that passes here
-//                  is accepted there)
+//                  force_lowpass_backoff in (0, 0.05] -- kept for the implementation stages,
+//                  which take them from this type (codegen/sampled/impl_spec.hpp: design_spec_of)
 //   [compensator]  kind = "hinf" (default) or "constant"; gain_m_per_s2_per_n: n finite numbers,
 //                  required for "constant"                                     (optional)
 // n <= 6. Any other key, in any table, is an error (a typo is never silently ignored).
@@ -84,10 +83,14 @@ struct Spec {
         double ts_s = 0.001;
         int delay_steps = 1;
         double reduction_tol = 0.02;
-        int order = 0;                 // 0: chosen by reduction_tol
+        int order = -1;                // -1 ("auto"): chosen by reduction_tol
         std::vector<double> tau_max_nm;  // default 150 N m per joint
         double prewarp_rad_s = 0.0;
         double chatter_limit = 0.1;
+        std::vector<double> stiffness_range_n_per_m;  // empty: no stiffness-range check; else [lo, hi]
+        int stiffness_grid_points = 9;
+        std::vector<double> force_lowpass_hz;
+        double force_lowpass_backoff = 0.01;
     } implementation;
     std::string compensator_kind = "hinf";  // or "constant"
     std::vector<double> compensator_gain;    // m/s^2 per N, for "constant"

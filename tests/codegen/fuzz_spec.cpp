@@ -6,12 +6,9 @@
 //    "fuzz.toml:LINE: " and ends with " [kind]";
 //  - an accepted spec is finite and within its documented ranges (n in 1..6, stiffness, kv, kp,
 //    rho > 0, Lambda symmetric, ts_s in (0, 0.1]);
-//  - an accepted spec that passes check_implementation_scope is also accepted by the
-//    implementation stages' own reader (codegen/sampled/impl_spec.cpp, read_design_spec), with
-//    the same Ts, delay and stiffness: hinfgen never fails after synthesis on what the gate let
-//    through.
-#include <unistd.h>
-
+//  - an accepted spec that passes check_implementation_scope converts to the implementation
+//    stages' view (codegen/sampled/impl_spec.hpp, design_spec_of) with the same Ts, delay and
+//    stiffness, and every number within the gate's physical ranges.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -38,7 +35,8 @@ bool finite_all(const std::vector<double>& v) {
 const std::set<std::string> kKinds = {"io", "syntax", "missing_key", "unknown_key", "wrong_type", "wrong_dimension",
                                       "non_finite", "out_of_range", "bad_option", "bad_name", "improper_weight",
                                       "unstable_weight", "nonminimum_phase_weight", "unstable_G", "singular_jacobian",
-                                      "lambda_not_pd", "d12_rank_deficient", "ts_too_coarse", "unsupported"};
+                                      "lambda_not_pd", "d12_rank_deficient", "ts_too_coarse", "unsupported",
+                                      "zero_weight"};
 
 void check_error(const hc::SpecError& e) {
     const std::string m = e.what();
@@ -47,16 +45,6 @@ void check_error(const hc::SpecError& e) {
     const std::string tail = " [" + e.kind + "]";
     if (m.size() < tail.size() || m.compare(m.size() - tail.size(), tail.size(), tail) != 0)
         bad("message does not end with its kind", m);
-}
-
-// read_design_spec takes a path: the accepted text goes to a temporary file (rare: most inputs
-// are rejected before this).
-std::string temp_path() {
-    static std::string p = [] {
-        const char* d = std::getenv("TMPDIR");
-        return std::string(d && *d ? d : "/tmp") + "/fuzz_spec_" + std::to_string(getpid()) + ".toml";
-    }();
-    return p;
 }
 
 }  // namespace
@@ -85,23 +73,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         check_error(e);
         return 0;
     }
-    const std::string p = temp_path();
-    if (FILE* f = std::fopen(p.c_str(), "wb")) {
-        const bool ok = std::fwrite(data, 1, size, f) == size;
-        std::fclose(f);
-        if (!ok) return 0;
-    } else {
-        return 0;
-    }
     try {
-        const hc::sd::DesignSpec d = hc::sd::read_design_spec(p);
+        const hc::sd::DesignSpec d = hc::sd::design_spec_of(s);
         if (d.impl.ts_s != s.implementation.ts_s || d.impl.delay_steps != s.implementation.delay_steps ||
             d.loop.stiffness(0, 0) != s.stiffness_n_per_m[0] || d.loop.stiffness(1, 1) != s.stiffness_n_per_m[1])
-            bad("the two readers disagree on ts_s, delay_steps or the stiffness", text);
+            bad("the implementation view disagrees on ts_s, delay_steps or the stiffness", text);
+        if (!(d.impl.tau_max_nm[0] >= 1e-3 && d.impl.tau_max_nm[1] >= 1e-3 && d.impl.ts_s >= 5e-5))
+            bad("accepted a torque limit or a step out of range", text);
     } catch (const std::exception& e) {
-        std::remove(p.c_str());
         bad("the gate accepted a spec the implementation stages reject", std::string(e.what()) + "\n" + text);
     }
-    std::remove(p.c_str());
     return 0;
 }

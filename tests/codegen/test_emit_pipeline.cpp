@@ -28,8 +28,7 @@ static impl::WplaneSolver solver() { return impl::make_wplane_solver(1e-6, 1e-3)
 
 static impl::Inputs paper_inputs(const std::string& spec, const std::string& dir) {
     impl::Inputs in;
-    in.spec_path = spec;
-    in.spec_text = hc::read_spec_file(in.spec_path);
+    in.spec = sd::read_design_spec(spec);
     in.out_dir = dir;
     in.version = "test";
     in.solver = solver();
@@ -117,8 +116,7 @@ TEST_F(Paper, SameSpecGivesByteIdenticalC) {
 TEST(Pipeline, ConstantBaselineRunsTheSameVerification) {
     const std::string d = outdir("baseline");
     impl::Inputs in;
-    in.spec_path = "codegen/specs/impedance_baseline.toml";
-    in.spec_text = hc::read_spec_file(in.spec_path);
+    in.spec = sd::read_design_spec("codegen/specs/impedance_baseline.toml");
     in.out_dir = d;
     const impl::Outcome oc = impl::run_implementation(in);
     ASSERT_TRUE(oc.emitted.stable);
@@ -139,8 +137,7 @@ TEST(Pipeline, RefusesUnstableUnlessForced) {
     sub("gain_m_per_s2_per_n = [4.1633e-3, 4.1633e-3]", "gain_m_per_s2_per_n = [1.0, 1.0]");
     emit::write_file(spec, text);
     impl::Inputs in;
-    in.spec_path = spec;
-    in.spec_text = hc::read_spec_file(in.spec_path);
+    in.spec = sd::read_design_spec(spec);
     in.out_dir = d;
     try {
         impl::run_implementation(in);

@@ -35,8 +35,7 @@ class StiffnessRange : public ::testing::Test {
         std::filesystem::create_directories(*dir_);
         ds_ = new sd::DesignSpec(sd::read_design_spec(spec));
         impl::Inputs in;
-        in.spec_path = spec;
-        in.spec_text = hc::read_spec_file(in.spec_path);
+        in.spec = sd::read_design_spec(spec);
         in.out_dir = *dir_;
         in.version = "test";
         in.solver = impl::make_wplane_solver(1e-6, 1e-3);
@@ -184,8 +183,7 @@ TEST(Float32Bound, RefusesARealizationWhoseFloat32RecursionIsFarOff) {
     const std::string spec = "tests/codegen/emit_specs/high_dc_second_order.toml";
     const sd::DesignSpec ds = sd::read_design_spec(spec);
     impl::Inputs in;
-    in.spec_path = spec;
-    in.spec_text = hc::read_spec_file(in.spec_path);
+    in.spec = sd::read_design_spec(spec);
     in.out_dir = dir;
     in.version = "test";
     in.solver = impl::make_wplane_solver(1e-6, 1e-3);

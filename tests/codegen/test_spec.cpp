@@ -131,10 +131,10 @@ TEST(SpecErrors, BadName) {
 }
 
 TEST(Spec, OrderAutoAccepted) {
-    // The default spec says order = "auto" (0 in hc::Spec: chosen by the implementation stages).
+    // The default spec says order = "auto" (-1 in hc::Spec: chosen by the implementation stages).
     const std::string t = paper_text();
     EXPECT_NE(t.find("order = \"auto\""), std::string::npos) << "the default spec should say order = \"auto\"";
-    EXPECT_EQ(parse_spec_text(t, "x.toml").implementation.order, 0);
+    EXPECT_EQ(parse_spec_text(t, "x.toml").implementation.order, -1);
     EXPECT_EQ(parse_spec_text(replace(t, "order = \"auto\"", "order = 3"), "x.toml").implementation.order, 3);
     expect_error(replace(paper_text(), "order = \"auto\"", "order = \"big\""), "key 'implementation.order': expected an integer in [0, 16] or \"auto\", got \"big\" [bad_option]");
 }

@@ -41,13 +41,12 @@ int main(int argc, char** argv) {
     try {
         const auto t0 = std::chrono::steady_clock::now();
         hc::impl::Inputs in;
-        in.spec_path = spec;
-        in.spec_text = hc::read_spec_file(spec);
+        in.spec = hc::sd::read_design_spec(spec);
         in.out_dir = out;
         std::filesystem::create_directories(out);
         in.version = HC_CODEGEN_VERSION;
         in.force = force;
-        const hc::sd::DesignSpec ds = hc::sd::read_design_spec_text(in.spec_text, spec);
+        const hc::sd::DesignSpec& ds = in.spec;
         double backoff_used = 0;
         if (ds.impl.kind == "hinf") {
             const hc::impl::WplaneSolution c = hc::impl::continuous_design(ds.loop);
