@@ -9,7 +9,8 @@
 CPPFLAGS_codegen := -g0 -isystem /usr/include/eigen3 -Icodegen/lib -Icodegen/synth -Icodegen
 CODEGEN_TEST_CPPFLAGS := -g0 -isystem /usr/include/eigen3 -Icodegen/lib -Icodegen/synth -Icodegen
 
-HC_NUMERICS_SRCS := codegen/lib/linalg.cpp codegen/lib/ss_ops.cpp codegen/lib/norms.cpp codegen/lib/spawn.cpp
+HC_NUMERICS_SRCS := codegen/lib/linalg.cpp codegen/lib/ss_ops.cpp codegen/lib/norms.cpp codegen/lib/spawn.cpp \
+                    codegen/lib/margins.cpp
 HC_NUMERICS_LIB  := $(BUILD)/lib/libhc_numerics.a
 HC_SYNTH_SRCS    := $(wildcard codegen/synth/*.cpp)
 HC_SYNTH_LIB     := $(BUILD)/lib/libhc_synth.a

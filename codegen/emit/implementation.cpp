@@ -13,10 +13,12 @@
 #include <thread>
 
 #include "codegen/emit/antiwindup.hpp"
+#include "codegen/emit/bode_plot.hpp"
 #include "codegen/emit/emit.hpp"
 #include "codegen/lib/spawn.hpp"
 #include "codegen/reduce/reduce.hpp"
 #include "codegen/sampled/dsys.hpp"
+#include "codegen/sampled/loop_margins.hpp"
 
 namespace hc::impl {
 
@@ -73,16 +75,7 @@ std::string mat_json(const Eigen::Matrix2d& m) {
 }
 
 // e <- y part of the sampled analysis plant (discrete), the loop the compensator closes.
-StateSpace g22_sampled(const sd::LoopSpec& s) {
-    const StateSpace p = sd::analysis_plant(s);
-    StateSpace g;
-    g.ts = p.ts;
-    g.A = p.A;
-    g.B = p.B.middleCols(sd::kInY, 2);
-    g.C = p.C.middleRows(sd::kOutE, 2);
-    g.D = p.D.block(sd::kOutE, sd::kInY, 2, 2);
-    return g;
-}
+StateSpace g22_sampled(const sd::LoopSpec& s) { return sd::loop_plant(s); }
 
 // e <- y of the continuous loop of eq 2: e = E (r - x_e), G x_e = y  =>  e = -E G^-1 y.
 StateSpace g22_continuous(const sd::LoopSpec& s) {
@@ -217,62 +210,83 @@ void run_gnuplots(const std::string& dir, const std::vector<std::string>& names)
         fail("gnuplot failed on " + printable(dir) + "/{impl_*.gp}: " + emit::read_file(dir + "/impl_plots.gp.err"));
 }
 
+// Margins of the emitted loop, one row per axis, for report.md and the loop figure's title.
+std::string margins_text(const Margins& m) {
+    return "GM " + (std::isfinite(m.gain_margin_db) ? g6(m.gain_margin_db) + " dB at " + g6(m.phase_crossover_rad_s) + " rad/s"
+                                                    : std::string("inf (no phase crossover)")) +
+           ", PM " + (std::isfinite(m.phase_margin_deg) ? g6(m.phase_margin_deg) + " deg at " + g6(m.gain_crossover_rad_s) + " rad/s"
+                                                       : std::string("inf (no gain crossover)"));
+}
+
 void write_plots(const std::string& dir, const sd::DesignSpec& ds, const Candidate& chosen, const StateSpace& emitted_h,
-                 const Candidate* full, const Candidate* naive, double gamma_ref) {
+                 const Candidate* full, const Candidate* naive, double gamma_ref, const std::array<Margins, 2>& margins) {
     const sd::LoopSpec& s = ds.loop;
     const double T = s.ts_s, wn = M_PI / T;
     std::vector<std::string> gp;
+    const std::vector<double> ws = plot::log_grid(1e-2, wn, 801);
     // Bode of compensators, diagonal entries
     {
-        std::ostringstream o;
-        o << "# f_hz |H11|emitted |H22|emitted |H11|full |H22|full |H11|naive |H22|naive\n";
-        for (int i = 0; i <= 400; ++i) {
-            const double w = std::exp(std::log(0.01) + (std::log(wn) - std::log(0.01)) * i / 400.0);
-            const std::complex<double> z = std::polar(1.0, w * T);
-            const auto he = sd::eval(emitted_h, z);
-            o << w / (2 * M_PI) << " " << std::abs(he(0, 0)) << " " << std::abs(he(1, 1));
-            for (const Candidate* c : {full, naive}) {
-                if (c && c->h.nx() >= 0 && c->h.B.cols() == 2) {
-                    const auto h = sd::eval(c->h, z);
-                    o << " " << std::abs(h(0, 0)) << " " << std::abs(h(1, 1));
-                } else {
-                    o << " NaN NaN";
-                }
+        std::vector<plot::BodeCurve> cs;
+        auto add = [&](const StateSpace& h, const std::string& who, const char* style) {
+            plot::BodeCurve c11{who + " H11 (x)", {}, style}, c22{who + " H22 (z)", {}, style};
+            for (double w : ws) {
+                const auto v = sd::eval(h, std::polar(1.0, w * T));
+                c11.h.push_back(v(0, 0));
+                c22.h.push_back(v(1, 1));
             }
-            o << "\n";
-        }
-        emit::write_file(dir + "/impl_bode_compensator.dat", o.str());
-        add_gnuplot(dir, "impl_bode_compensator",
-                    "set terminal pngcairo size 900,600\nset output 'impl_bode_compensator.png'\nset logscale xy\n"
-                    "set grid\nset xlabel 'frequency (Hz)'\nset ylabel '|H| (m/s^2 per N)'\n"
-                    "set title 'Compensator " + printable(ds.impl.name) + ": emitted (" + chosen.path + " " + chosen.method + ", order " +
-                        std::to_string(chosen.order) + ") vs full order'\n"
-                    "plot 'impl_bode_compensator.dat' u 1:2 w l lw 2 t 'emitted H11', '' u 1:3 w l lw 2 t 'emitted H22', "
-                    "'' u 1:4 w l dt 2 t 'sampled full H11', '' u 1:5 w l dt 2 t 'sampled full H22', "
-                    "'' u 1:6 w l dt 3 t 'continuous path (Tustin) H11', '' u 1:7 w l dt 3 t 'continuous path (Tustin) H22'\n", gp);
+            cs.push_back(c11);
+            cs.push_back(c22);
+        };
+        add(emitted_h, "emitted", "lw 2");
+        if (full && full->h.B.cols() == 2) add(full->h, "sampled full order", "dt 2 lw 1");
+        if (naive && naive->h.B.cols() == 2) add(naive->h, "continuous path (Tustin)", "dt 3 lw 1");
+        plot::BodeFigure f;
+        f.name = "impl_bode_compensator";
+        f.title = "Compensator " + printable(ds.impl.name) + ": emitted (" + chosen.path + " " + chosen.method + ", order " +
+                  std::to_string(chosen.order) + "), e -> y";
+        f.magnitude = "|H| (dB re 1 m/s^2 per N)";
+        f.nyquist_rad_s = wn;
+        add_gnuplot(dir, f.name, plot::write_bode(dir, f, ws, cs), gp);
     }
-    // sensitivities against weights
+    // the loop of each axis, broken at the compensator output (codegen/sampled/loop_margins.hpp)
+    {
+        const sd::SampledLoop loop(s, emitted_h);
+        plot::BodeCurve lx{"L_x (x axis)", {}, "lw 2", &margins[0]}, lz{"L_z (z axis, force)", {}, "lw 2", &margins[1]};
+        for (double w : ws) {
+            lx.h.push_back(loop.at(0, w));
+            lz.h.push_back(loop.at(1, w));
+        }
+        plot::BodeFigure f;
+        f.name = "impl_bode_loop";
+        f.title = "Sampled loop of " + printable(ds.impl.name) + " (ts " + g6(T) + " s, delay " + std::to_string(s.delay_steps) +
+                  "), one axis at a time, broken at y";
+        f.magnitude = "|L| (dB)";
+        f.nyquist_rad_s = wn;
+        add_gnuplot(dir, f.name, plot::write_bode(dir, f, ws, {lx, lz}), gp);
+    }
+    // sensitivities against weights (magnitude)
     {
         const StateSpace cl = sd::closed_loop_analysis(s, emitted_h);
         const StateSpace w1x = sd::tustin(sd::tf_to_ss(s.w1x[0].num, s.w1x[0].den), T, s.prewarp_rad_s);
         const StateSpace w1f = sd::tustin(sd::tf_to_ss(s.w1f[1].num, s.w1f[1].den), T, s.prewarp_rad_s);
-        std::ostringstream o;
-        o << "# f_hz |Sxx11| 1/|W1x11| |Sff22| gamma/|W1f22|\n";
-        for (int i = 0; i <= 400; ++i) {
-            const double w = std::exp(std::log(0.001) + (std::log(wn) - std::log(0.001)) * i / 400.0);
+        plot::BodeCurve sxx{"|S_xx,11|", {}, "lw 2"}, wx{"1/|W1x,11|", {}, "dt 2 lw 1"}, sff{"|S_ff,22|", {}, "lw 2"},
+            wf{"gamma/|W1f,22|", {}, "dt 2 lw 1"};
+        for (double w : ws) {
             const std::complex<double> z = std::polar(1.0, w * T);
             const auto t = sd::eval(cl, z);
             const double ax = std::abs(sd::eval(w1x, z)(0, 0)), af = std::abs(sd::eval(w1f, z)(0, 0));
-            o << w / (2 * M_PI) << " " << std::abs(t(sd::kOutXe, sd::kInR)) << " " << (ax > 0 ? 1 / ax : NAN) << " "
-              << std::abs(t(sd::kOutFe + 1, sd::kInFdo + 1)) << " " << (af > 0 ? gamma_ref / af : NAN) << "\n";
+            sxx.h.push_back(std::abs(t(sd::kOutXe, sd::kInR)));
+            wx.h.push_back(ax > 0 ? 1 / ax : NAN);
+            sff.h.push_back(std::abs(t(sd::kOutFe + 1, sd::kInFdo + 1)));
+            wf.h.push_back(af > 0 ? gamma_ref / af : NAN);
         }
-        emit::write_file(dir + "/impl_sensitivity.dat", o.str());
-        add_gnuplot(dir, "impl_sensitivity",
-                    "set terminal pngcairo size 900,600\nset output 'impl_sensitivity.png'\nset logscale xy\nset grid\n"
-                    "set xlabel 'frequency (Hz)'\nset title 'Sampled loop (ts " + g6(T) + " s, delay " +
-                        std::to_string(s.delay_steps) + ") with the emitted compensator'\n"
-                    "plot 'impl_sensitivity.dat' u 1:2 w l lw 2 t '|S_xx,11|', '' u 1:3 w l dt 2 t '1/|W1x,11|', "
-                    "'' u 1:4 w l lw 2 t '|S_ff,22|', '' u 1:5 w l dt 2 t 'gamma/|W1f,22|'\n", gp);
+        plot::BodeFigure f;
+        f.name = "impl_sensitivity";
+        f.title = "Sampled loop (ts " + g6(T) + " s, delay " + std::to_string(s.delay_steps) + ") with the emitted compensator";
+        f.magnitude = "magnitude (dB)";
+        f.phase = false;
+        f.nyquist_rad_s = wn;
+        add_gnuplot(dir, f.name, plot::write_bode(dir, f, ws, {sxx, wx, sff, wf}), gp);
     }
     // force step: f_s,z and torques, emitted vs naive
     {
@@ -660,8 +674,12 @@ Outcome run_implementation(const Inputs& in) {
     em_c.order = oc.emitted_order;
     st.emission_s += since(te);
     const auto tp = Clock::now();
+    if (oc.emitted.stable) {
+        oc.emitted_margins = sd::sampled_loop_margins(s, back.h);
+        oc.have_margins = true;
+    }
     if (oc.emitted.stable)
-        write_plots(in.out_dir, ds, em_c, back.h, fs, nv, oc.emitted.gamma);
+        write_plots(in.out_dir, ds, em_c, back.h, fs, nv, oc.emitted.gamma, oc.emitted_margins);
     st.plots_s += since(tp);
     oc.time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     oc.stage_s = {{"sampled_synthesis_s", st.sampled_synthesis_s}, {"reduction_s", st.reduction_s},
@@ -715,6 +733,15 @@ Outcome run_implementation(const Inputs& in) {
         j.emplace_back("emitted_stiffness_stable", oc.emitted.stable && k.stable ? "true" : "false");
         j.emplace_back("emitted_stiffness_worst_max_abs_pole", num(k.worst_max_abs_pole));
     }
+    if (oc.have_margins)
+        for (int a = 0; a < 2; ++a) {
+            const Margins& m = oc.emitted_margins[static_cast<size_t>(a)];
+            const std::string p = a ? "loop_z_" : "loop_x_";
+            j.emplace_back(p + "gain_margin_db", num(m.gain_margin_db));
+            j.emplace_back(p + "phase_crossover_rad_s", num(m.phase_crossover_rad_s));
+            j.emplace_back(p + "phase_margin_deg", num(m.phase_margin_deg));
+            j.emplace_back(p + "gain_crossover_rad_s", num(m.gain_crossover_rad_s));
+        }
     j.emplace_back("golden_rel_err", num(gs.rel_err));
     j.emplace_back("golden_snr_db", num(gs.snr_db));
     j.emplace_back("hsv_sampled", vec_json(ps.hsv));
@@ -819,8 +846,13 @@ Outcome run_implementation(const Inputs& in) {
     }
     md << "\nGolden vectors: float32 recursion vs double convolution, max relative error " << g6(gs.rel_err) << ", SNR "
        << g6(gs.snr_db) << " dB (recommended tolerance " << g6(gs.tol_rel) << ", " << g6(gs.tol_snr_db) << " dB).\n\n";
+    if (oc.have_margins)
+        md << "**Margins** of the sampled loop with the emitted numbers, one axis at a time (broken at the compensator "
+              "output y, the other axis closed; codegen/sampled/loop_margins.hpp): x: "
+           << margins_text(oc.emitted_margins[0]) << "; z: " << margins_text(oc.emitted_margins[1]) << ".\n\n";
     if (oc.emitted.stable)
-        md << "![compensator Bode](impl_bode_compensator.png)\n\n![sampled-loop sensitivities](impl_sensitivity.png)\n\n"
+        md << "![compensator Bode](impl_bode_compensator.png)\n\n![sampled loop Bode with margins](impl_bode_loop.png)\n\n"
+              "![sampled-loop sensitivities](impl_sensitivity.png)\n\n"
               "![force step](impl_force_step.png)\n\n";
     md << "Implementation stages took " << g6(oc.time_s) << " s.\n";
     oc.markdown = md.str();

@@ -20,6 +20,7 @@
 // A compensator whose sampled loop (from the emitted numbers) is unstable is refused unless force.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <limits>
 #include <string>
@@ -27,6 +28,7 @@
 #include <vector>
 
 #include "codegen/emit/emit.hpp"
+#include "codegen/lib/margins.hpp"
 #include "codegen/lib/state_space.hpp"
 #include "codegen/sampled/contact_plant.hpp"
 #include "codegen/sampled/impl_spec.hpp"
@@ -102,6 +104,9 @@ struct Outcome {
     double float_err_modal = 0, float_err_balanced = 0;
     RealizationCheck modal_check, balanced_check;  // of the emitted candidate
     sd::LoopFigures emitted;           // from the re-read float32 coefficients
+    // the emitted loop's margins per axis (x, z), from the re-read numbers; set when it is stable
+    std::array<Margins, 2> emitted_margins{};
+    bool have_margins = false;
     sd::StiffnessCheck emitted_stiffness;  // the same, on the stiffness range (if set)
     int emitted_order = 0, full_order = 0;
     double golden_rel_err = 0, golden_snr_db = 0, golden_tol_rel = 0, golden_tol_snr_db = 0;

@@ -9,6 +9,8 @@
 #include <stdexcept>
 
 #include "codegen_version.h"
+#include "codegen/emit/bode_plot.hpp"
+#include "margins.hpp"
 #include "norms.hpp"
 #include "spawn.hpp"
 #include "ss_ops.hpp"
@@ -40,6 +42,13 @@ std::string fmt(double v, const char* f = "%.6g") {
     char b[64];
     std::snprintf(b, sizeof b, f, v);
     return b;
+}
+
+std::string margins_md(const Margins& m) {
+    return "GM " + (std::isfinite(m.gain_margin_db) ? fmt(m.gain_margin_db) + " dB at " + fmt(m.phase_crossover_rad_s) + " rad/s"
+                                                    : std::string("inf (no phase crossover)")) +
+           ", PM " + (std::isfinite(m.phase_margin_deg) ? fmt(m.phase_margin_deg) + " deg at " + fmt(m.gain_crossover_rad_s) + " rad/s"
+                                                       : std::string("inf (no gain crossover)"));
 }
 
 }  // namespace
@@ -127,31 +136,48 @@ ContinuousDesign run_synthesis_stage(const Spec& spec, const std::string& out, R
     rep.vector("h_hsv", hsv);
     rep.number("synthesis_s", d.synthesis_s);
 
-    // Figures 3 and 4: data, gnuplot script, PNGs.
-    const std::vector<double> ws = logspace(-3.0, 6.0, 901);
-    std::ostringstream dat;
-    dat << banner(spec, "#") << "# w_rad_s |Sxx11| 1/|W1x11| |Sff22| gamma/|W1f22|\n";
+    // The continuous loop of each axis, broken at the compensator output y with the other axes
+    // closed: e = -E G^-1 y (eq 2), y = H e (eq 10), M = H (-E G^-1) (codegen/lib/margins.hpp).
+    const FreqResp fh(d.H), fe(d.mm.EGinv);
+    auto loop_at = [&](int axis, double w) { return loop_at_a_time(-(fh.at_w(w) * fe.at_w(w)), axis); };
+    const Margins mx = loop_margins([&](double w) { return loop_at(ix, w); }, 1e-3, 1e7, 6000);
+    const Margins mz = loop_margins([&](double w) { return loop_at(iz, w); }, 1e-3, 1e7, 6000);
+    auto finite_or_null = [&](const std::string& key, double v) {
+        if (std::isfinite(v)) rep.number(key, v);
+        else rep.raw(key, "null");
+    };
+    for (const auto& [p, m] : {std::pair{std::string("continuous_loop_x_"), &mx}, std::pair{std::string("continuous_loop_z_"), &mz}}) {
+        finite_or_null(p + "gain_margin_db", m->gain_margin_db);
+        finite_or_null(p + "phase_crossover_rad_s", m->phase_crossover_rad_s);
+        finite_or_null(p + "phase_margin_deg", m->phase_margin_deg);
+        finite_or_null(p + "gain_crossover_rad_s", m->gain_crossover_rad_s);
+    }
+
+    // Figures 3 and 4 (magnitudes in dB) and the continuous loop (fig 5): data, one gnuplot
+    // script, PNGs (codegen/emit/bode_plot.hpp).
+    const std::vector<double> ws = plot::log_grid(1e-3, 1e6, 901);
     const TransferFunction& w1x = spec.w1x[static_cast<size_t>(ix)];
+    plot::BodeCurve sxx{"|S_xx,11|", {}, "lw 2"}, wx{"1/|W1x,11|", {}, "dt 2 lw 2"}, sff{"|S_ff,22|", {}, "lw 2"},
+        wg{"gamma/|W1f,22|", {}, "dt 2 lw 2"};
+    plot::BodeCurve lx{"L_x (x axis)", {}, "lw 2", &mx}, lz{"L_z (z axis, force)", {}, "lw 2", &mz};
     for (double w : ws) {
         const Sensitivities sq = sensitivities_from_q(spec, d.mm, d.Q, w);
         const double a = std::abs(eval_tf(w1x, w)), b = std::abs(eval_tf(wf, w));
-        dat << fmt(w, "%.9g") << " " << fmt(std::abs(sq.Sxx(ix, ix)), "%.9g") << " "
-            << (a > 0 ? fmt(1.0 / a, "%.9g") : "?") << " " << fmt(std::abs(sq.Sff(iz, iz)), "%.9g") << " "
-            << (b > 0 ? fmt(d.hinf.gamma_achieved / b, "%.9g") : "?") << "\n";
+        sxx.h.push_back(std::abs(sq.Sxx(ix, ix)));
+        wx.h.push_back(a > 0 ? 1.0 / a : NAN);
+        sff.h.push_back(std::abs(sq.Sff(iz, iz)));
+        wg.h.push_back(b > 0 ? d.hinf.gamma_achieved / b : NAN);
+        lx.h.push_back(loop_at(ix, w));
+        lz.h.push_back(loop_at(iz, w));
     }
-    write_file(out + "/sensitivity.dat", dat.str());
-    std::ostringstream gp;
-    gp << banner(spec, "#") << "set terminal pngcairo size 900,600 noenhanced\nset datafile missing '?'\n"
-       << "set logscale xy\nset grid\nset xlabel 'frequency (rad/s)'\nset format y '%.0e'\nset key bottom right\n"
-       << "set output 'fig3_sxx.png'\n"
-       << "set title 'Fig 3: position sensitivity S_xx,11 (" << printable(spec.name) << ")'\n"
-       << "plot 'sensitivity.dat' using 1:2 with lines lw 2 title '|S_xx,11|', "
-       << "'' using 1:3 with lines dt 2 lw 2 title '1/|W1x,11|'\n"
-       << "set output 'fig4_sff.png'\n"
-       << "set title 'Fig 4: force sensitivity S_ff,22 (" << printable(spec.name) << ")'\n"
-       << "plot 'sensitivity.dat' using 1:4 with lines lw 2 title '|S_ff,22|', "
-       << "'' using 1:5 with lines dt 2 lw 2 title 'gamma/|W1f,22|'\n";
-    write_file(out + "/figures.gp", gp.str());
+    const std::string head = banner(spec, "#"), name = printable(spec.name);
+    plot::BodeFigure f3{"fig3_sxx", head, "Fig 3: position sensitivity S_xx,11 (" + name + ")", "magnitude (dB)", false};
+    plot::BodeFigure f4{"fig4_sff", head, "Fig 4: force sensitivity S_ff,22 (" + name + ")", "magnitude (dB)", false};
+    plot::BodeFigure f5{"fig5_loop", head, "Continuous loop of " + name + " (eq 2 with H of eq 10), one axis at a time, broken at y",
+                        "|L| (dB)", true};
+    const std::string gp = plot::write_bode(out, f3, ws, {sxx, wx}) + "reset\n" + plot::write_bode(out, f4, ws, {sff, wg}) +
+                           "reset\n" + plot::write_bode(out, f5, ws, {lx, lz});
+    write_file(out + "/figures.gp", gp);
     if (plots) {
         // argv, in the output folder: the script names its files relative to it
         if (run_process({"gnuplot", "figures.gp"}, out, "", "figures.gp.err") != 0)
@@ -189,8 +215,10 @@ ContinuousDesign run_synthesis_stage(const Spec& spec, const std::string& out, R
        << " vs gamma), so it is not unique among near-optimal controllers; we do not tune toward the "
           "paper's value.\n\n"
        << "Poles of Q: " << qp.size() << ", fastest |p| = " << fmt(qp.size() ? qp.cwiseAbs().maxCoeff() : 0.0)
-       << " rad/s. Figures: fig3_sxx.png (|S_xx,11| with 1/|W1x,11|), fig4_sff.png (|S_ff,22| with "
-          "gamma/|W1f,22|).\n";
+       << " rad/s. Figures (magnitudes in dB, frequency in rad/s): fig3_sxx.png (|S_xx,11| with 1/|W1x,11|), "
+          "fig4_sff.png (|S_ff,22| with gamma/|W1f,22|), fig5_loop.png (the continuous loop per axis, margins marked).\n\n"
+       << "Margins of the continuous loop (no hold, no delay), one axis at a time, broken at y: x: " << margins_md(mx)
+       << "; z: " << margins_md(mz) << ".\n";
     write_file(out + "/report.md", md.str());
     return d;
 }

@@ -11,7 +11,8 @@ trap 'rm -rf "$out"' EXIT
 "$bin" --spec codegen/specs/lee_yae_example.toml --out "$out/paper" >"$out/log" 2>&1
 expect_eq "paper spec exits 0" 0 $?
 for k in gamma_lower_bound gamma_opt gamma_achieved q_order q_poles closed_loop_stable sff22_dc sxx11_dc \
-         q_dc h_dc h_poles h_hsv synthesis_s; do
+         q_dc h_dc h_poles h_hsv synthesis_s continuous_loop_z_gain_margin_db continuous_loop_z_phase_margin_deg \
+         loop_z_gain_margin_db loop_z_phase_crossover_rad_s loop_z_phase_margin_deg loop_z_gain_crossover_rad_s; do
   check "report.json has $k" grep -q "\"$k\": [-0-9\[tf]" "$out/paper/report.json"
 done
 check "no NaN/inf in report.json" bash -c "! grep -qiE ':[[:space:]]*\[?-?(nan|inf)' '$out/paper/report.json'"
@@ -20,7 +21,7 @@ g=$(sed -n 's/.*"gamma_opt": \([0-9.e+-]*\).*/\1/p' "$out/paper/report.json")
 check "gamma_opt >= 0.1 (got $g)" awk -v g="$g" 'BEGIN { exit !(g >= 0.1 && g < 0.101) }'
 t=$(sed -n 's/.*"synthesis_s": \([0-9.e+-]*\).*/\1/p' "$out/paper/report.json")
 check "synthesis under 1 s (got $t s)" awk -v t="$t" 'BEGIN { exit !(t < 1.0) }'
-for f in report.md fig3_sxx.png fig4_sff.png; do check "$f written" test -s "$out/paper/$f"; done
+for f in report.md fig3_sxx.png fig4_sff.png fig5_loop.png impl_bode_loop.png; do check "$f written" test -s "$out/paper/$f"; done
 check "report.md names the paper's S_ff,22(0)" grep -q "0.1064" "$out/paper/report.md"
 
 # --help and --version: stdout, exit 0; a usage error: stderr, exit 2.

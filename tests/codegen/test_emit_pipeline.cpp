@@ -93,13 +93,16 @@ TEST_F(Paper, ReportHasTheIssueFields) {
     for (const char* key : {"ts_s", "delay_steps", "gamma_opt_discrete", "gamma_emitted", "emitted_max_abs_pole",
                             "emitted_order", "full_order", "reduction_method", "sff22_dc_emitted", "sxx11_dc_emitted",
                             "step_peak_torque_nm", "step_settling_s", "nyquist_chatter", "naive_gamma",
-                            "naive_step_peak_torque_nm", "naive_nyquist_chatter", "candidates"}) {
+                            "naive_step_peak_torque_nm", "naive_nyquist_chatter", "candidates", "loop_z_gain_margin_db",
+                            "loop_z_phase_crossover_rad_s", "loop_z_phase_margin_deg", "loop_z_gain_crossover_rad_s",
+                            "loop_x_gain_margin_db", "loop_x_phase_margin_deg"}) {
         bool found = false;
         for (const auto& kv : oc_->json) found = found || kv.first == key;
         EXPECT_TRUE(found) << key;
     }
     for (const char* f : {"/compensator.h", "/compensator.c", "/compensator_golden.h", "/compensator_golden.c",
-                          "/sampled_dc.toml", "/impl_bode_compensator.png", "/impl_sensitivity.png", "/impl_force_step.png"})
+                          "/sampled_dc.toml", "/impl_bode_compensator.png", "/impl_bode_loop.png", "/impl_sensitivity.png",
+                          "/impl_force_step.png"})
         EXPECT_NO_THROW(emit::read_file(*dir_ + f)) << f;
 }
 

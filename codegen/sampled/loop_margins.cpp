@@ -1,0 +1,44 @@
+// loop_margins.cpp: see loop_margins.hpp.
+#include "codegen/sampled/loop_margins.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "codegen/sampled/dsys.hpp"
+
+namespace hc::sd {
+
+StateSpace loop_plant(const LoopSpec& s) {
+    const StateSpace p = analysis_plant(s);
+    StateSpace g;
+    g.ts = p.ts;
+    g.A = p.A;
+    g.B = p.B.middleCols(kInY, 2);
+    g.C = p.C.middleRows(kOutE, 2);
+    g.D = p.D.block(kOutE, kInY, 2, 2);
+    return g;
+}
+
+SampledLoop::SampledLoop(const LoopSpec& s, const StateSpace& h)
+    : g22_(loop_plant(s)), h_(h), ts_(s.ts_s), nyquist_(M_PI / s.ts_s) {
+    if (!(h.ts > 0) || std::abs(h.ts - s.ts_s) > 1e-6 * s.ts_s || h.B.cols() != 2 || h.C.rows() != 2 || h.D.rows() != 2 ||
+        h.D.cols() != 2)
+        throw std::invalid_argument("codegen/sampled/loop_margins.cpp: H must be discrete at ts " + std::to_string(s.ts_s) +
+                                    " s with 2 inputs and 2 outputs");
+}
+
+std::complex<double> SampledLoop::at(int axis, double w) const {
+    const std::complex<double> z = std::polar(1.0, w * ts_);
+    return loop_at_a_time(eval(h_, z) * eval(g22_, z), axis);
+}
+
+std::array<Margins, 2> sampled_loop_margins(const LoopSpec& s, const StateSpace& h) {
+    const SampledLoop l(s, h);
+    std::array<Margins, 2> m;
+    for (int axis = 0; axis < 2; ++axis)
+        m[static_cast<size_t>(axis)] =
+            loop_margins([&](double w) { return l.at(axis, w); }, 1e-2, (1.0 - 1e-9) * l.nyquist_rad_s());
+    return m;
+}
+
+}  // namespace hc::sd
