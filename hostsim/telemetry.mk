@@ -1,5 +1,5 @@
-# hostsim/telemetry.mk: LCM telemetry (issue 8). Owned by the telemetry engineer; hostsim.mk is
-# the hostsim engineer's. Everything lcm-gen writes goes to $(BUILD)/lcm/ (never committed).
+# hostsim/telemetry.mk: LCM telemetry (hostsim.mk builds the simulator itself). Everything
+# lcm-gen writes goes to $(BUILD)/lcm/ (never committed).
 #
 # For other .mk files (hostsim links the publisher):
 #   TELEM_INC     include flags for hc_telem.h and the generated types (and LCM's own)

@@ -1,4 +1,4 @@
-# tests/bench.mk: `make bench` (issue 10). Runs every benchmark once, prints one table (figure,
+# tests/bench.mk: `make bench`. Runs every benchmark once, prints one table (figure,
 # value, unit, target, met?, command) and writes $(BUILD)/bench/results.json. Not part of
 # `make test` (no timeouts); tests/bench/test_results.sh (a make test suite) checks the JSON of a
 # tiny run. Sizes of the runs: BENCH_STEPS (host control steps, default 1e6), BENCH_ODE_SUBSTEPS

@@ -1,5 +1,5 @@
-# tests/fuzz.mk: libFuzzer targets for the decoders of untrusted input other than can/'s (issue 9,
-# "Bad input and robustness of the tools"), built with clang, -fsanitize=fuzzer,address,undefined:
+# tests/fuzz.mk: libFuzzer targets for the decoders of untrusted input other than can/'s,
+# built with clang, -fsanitize=fuzzer,address,undefined:
 #   $(BIN)/fuzz_spec      hinfgen's spec reader, parse + validation (tests/codegen/fuzz_spec.cpp)
 #   $(BIN)/fuzz_scenario  the HIL scenario reader (tests/hostsim/fuzz_scenario.cpp)
 #   $(BIN)/fuzz_lcm_log   the LCM log reader behind lcm2csv (tests/telemetry/fuzz_lcm_log.c)

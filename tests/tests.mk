@@ -72,8 +72,9 @@ demo: deps
 demo-build: $(DEMO_DEPS)
 TEST_SUITES += tests/tools/test_help.sh
 
-# make report: the README tables of figures (README.md, hostsim/README.md), generated from the
-# JSON that `make demo` and hinfgen wrote; nothing is typed by hand.
+# make report: the README tables of figures (README.md, hostsim/README.md, hostsim/faults,
+# tests/bench, codegen/emit), generated from the JSON that `make demo`, `make gen` and hinfgen
+# wrote; nothing is typed by hand.
 .PHONY: report
 ## make report    rewrite the README tables of figures from build/gen/*/report.json and build/hil/*/summary.json
 ## HIL_DIR   the HIL runs `make report` reads [$(BUILD)/hil, make demo's]

@@ -3,7 +3,7 @@
 // (unwrapped along the grid) for loops and compensators, and, for a loop curve given its
 // margins (codegen/lib/margins.hpp), the margins marked: the 0 dB line and, at the phase
 // crossover, an arrow from |L| up to 0 dB labelled with the gain margin; the -180 deg line
-// (the branch nearest the curve) and, at the gain crossover, an arrow from -180 deg to the
+// (the multiple of 360 deg nearest the curve) and, at the gain crossover, an arrow from -180 deg to the
 // phase labelled with the phase margin.
 // Output: DIR/NAME.dat (column 1 w in rad/s, then per curve |h| in dB and, with phase, the
 // phase in deg; non-finite values as NaN, read as missing) and the gnuplot script text for

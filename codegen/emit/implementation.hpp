@@ -1,4 +1,4 @@
-// implementation.hpp: hinfgen's implementation stages (issue 4), run after synthesis:
+// implementation.hpp: hinfgen's implementation stages, run after synthesis:
 //   1. the sampled-data design at [implementation] ts_s / delay_steps: the discrete generalized
 //      plant of the loop that runs (codegen/sampled), mapped to the w-plane, solved by the
 //      standard-problem solver handed in, mapped back (H_d);

@@ -1,4 +1,4 @@
-// synthesis_stage.hpp: hinfgen's first stage (issue 3): the continuous design of the paper's
+// synthesis_stage.hpp: hinfgen's first stage: the continuous design of the paper's
 // force compensator, its figures and its report keys.
 #pragma once
 

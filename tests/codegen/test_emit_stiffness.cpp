@@ -3,7 +3,7 @@
 // compensator as emitted (float32 numbers re-read from compensator.c) keeps the contact-plant
 // loop stable on a grid of 25 stiffness values the test draws itself over the range, with the
 // x axis free and stiff; and the check can fail: the unfiltered candidate it rejected is
-// unstable at 1e6 N/m (the HIL's 489 bounces before this stage). The realization (issue 10):
+// unstable at 1e6 N/m (489 bounces in the HIL on that surface). The realization:
 // the emitted one is the block-diagonal modal form (the executor's O(nx) update), the loop checks
 // give the same figures for both realizations of the same H, and scaled_modal is an exact
 // power-of-2 rescaling of modal_form.
