@@ -144,7 +144,8 @@ std::string write_bode(const std::string& dir, const BodeFigure& fig, const std:
     gp << fig.header << "set terminal pngcairo size " << fig.width << "," << (fig.phase ? fig.height : fig.height * 3 / 4) << " noenhanced\n"
        << "set output " << quoted(fig.name + ".png") << "\nset datafile missing 'NaN'\nset logscale x\nset grid\n"
        << "set xrange [" << g(w.front(), "%.9g") << ":" << g(w.back(), "%.9g") << "]\n"
-       << "set format x '%.0e'\nset lmargin 12\nset rmargin 4\nset key outside top center horizontal maxcols 2 samplen 3\n";
+       << "set format x '%.0e'\nset lmargin 12\nset rmargin 4\n"
+       << "set key outside top center horizontal maxrows " << std::max<size_t>(1, (curves.size() + 1) / 2) << " samplen 2\nset offsets 0, 0, 3, 3\n";
     if (fig.phase) gp << "set multiplot layout 2,1 title " << quoted(fig.title) << "\nunset xlabel\n";
     else gp << "set title " << quoted(fig.title) << "\nset xlabel 'frequency (rad/s)'\n";
     gp << "set ylabel " << quoted(fig.magnitude) << "\n" << yrange
