@@ -10,9 +10,11 @@
 # As root it runs in a private network namespace (unshare -n, lo up with a multicast route), so
 # the check neither needs nor changes the host's routes and no other LCM traffic on the machine
 # gets in. SPY_ISOLATE=0 runs in the current namespace (the route must be there: lcm-route.sh).
-# Environment: TELEM_JAR, SPY_SHOT_WHEN (a bash condition polled every 0.2 s after CMD starts,
-# e.g. a log having grown: the screenshot waits for it, at most SPY_SHOT_WAIT_S [180] seconds
-# and never past CMD's end), SPY_SHOT_AFTER (seconds after that, default 2),
+# Environment: TELEM_JAR, SPY_SHOT_FILE and SPY_SHOT_BYTES (the screenshot waits, polling every
+# 0.2 s, until that file, e.g. the run's log, holds more than that many bytes: at most
+# SPY_SHOT_WAIT_S [180] seconds and never past CMD's end; data, never run as shell text),
+# SPY_SHOT_AFTER (seconds after that, default 2), SPY_SHOT_SETTLE_S (seconds between placing
+# the decoded views and the screenshot, default 1: a loaded machine repaints late),
 # SPY_OPEN (channels whose decoded view is opened, default "HC_CONTROLLER HC_TRUTH"),
 # SPY_CHANNELS (every channel CMD publishes, default "HC_BUS HC_CONTROLLER HC_TRUTH": lcm-spy
 # lists them sorted, which is how a row is found on the screen).
@@ -23,6 +25,9 @@ if [[ ${SPY_ISOLATE:-1} == 1 && $(id -u) -eq 0 && -z ${SPY_CHECK_INNER:-} ]]; th
   exec env SPY_CHECK_INNER=1 unshare -n "$here/spy-check.sh" "$@"
 fi
 out=$1; shift
+for v in SPY_SHOT_BYTES SPY_SHOT_WAIT_S SPY_SHOT_SETTLE_S; do
+  [[ ${!v:-0} =~ ^[0-9]+$ ]] || { echo "spy-check: $v must be a whole number" >&2; exit 2; }
+done
 mkdir -p "$out"
 for t in Xvfb xdotool import java lcm-logger; do
   command -v $t >/dev/null || { echo "spy-check: $t not found (xvfb xdotool imagemagick default-jre liblcm-bin)" >&2; exit 1; }
@@ -72,10 +77,10 @@ place "$main" 0 0 1280 160
 
 LCM_DEFAULT_URL=$url "$here/lcm-log.sh" "$out/spy-check.lcm" "$@" &
 lg=$!
-if [[ -n ${SPY_SHOT_WHEN:-} ]]; then
+if [[ -n ${SPY_SHOT_FILE:-} ]]; then
   for ((i = 0; i < ${SPY_SHOT_WAIT_S:-180} * 5; i++)); do
-    bash -c "$SPY_SHOT_WHEN" && break
-    kill -0 "$lg" 2>/dev/null || { echo "spy-check: CMD ended before SPY_SHOT_WHEN held" >&2; break; }
+    (($(stat -c %s -- "$SPY_SHOT_FILE" 2>/dev/null || echo 0) > ${SPY_SHOT_BYTES:-0})) && break
+    kill -0 "$lg" 2>/dev/null || { echo "spy-check: CMD ended before SPY_SHOT_FILE held SPY_SHOT_BYTES" >&2; break; }
     sleep 0.2
   done
 fi
@@ -97,7 +102,7 @@ for ch in ${SPY_OPEN:-HC_CONTROLLER HC_TRUTH}; do
     echo "spy-check: the decoded view of $ch did not open" >&2
   fi
 done
-sleep 1
+sleep "${SPY_SHOT_SETTLE_S:-1}"
 nice -n 10 import -window root "$out/lcm-spy.png"
 echo "spy-check: lcm-spy: $found; screenshot $out/lcm-spy.png" >&2
 wait "$lg"

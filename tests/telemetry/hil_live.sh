@@ -26,7 +26,7 @@ check "multicast route on lo" hostsim/telemetry/lcm-route.sh ensure
 run=$out/runs/contact_short
 
 # 1. live: the screenshot once about 60 of the 1000 steps are in run.lcm (~1.6 kB per step)
-SPY_SHOT_WHEN="(( \$(stat -c %s '$run/run.lcm' 2>/dev/null || echo 0) > 100000 ))" SPY_SHOT_AFTER=1 \
+SPY_SHOT_FILE=$run/run.lcm SPY_SHOT_BYTES=100000 SPY_SHOT_AFTER=1 \
   HIL_LIVE=1 hostsim/telemetry/spy-check.sh "$out/spy" hostsim/hil/hil.sh --out-root "$out/runs" \
   contact_short >"$out/live.txt" 2>&1
 expect_eq "HIL run under the live viewer: exit status" 0 $?
@@ -35,7 +35,7 @@ grep -q 'run `make spy` in another terminal' "$out/live.txt"
 expect_eq "hil.sh tells how to watch" 0 $?
 found=$(grep -o 'Found [0-9]* LCM types' "$out/spy/lcm-spy.log" 2>/dev/null | head -n1)
 expect_eq "lcm-spy found the project's types" "Found 3 LCM types" "$found"
-grep -q 'CMD ended before SPY_SHOT_WHEN' "$out/live.txt"
+grep -q 'CMD ended before SPY_SHOT_FILE' "$out/live.txt"
 expect_eq "the screenshot was started while the run was going (run.lcm > 100 kB before its end)" 1 $?
 grep -q 'decoded view of .* did not open' "$out/live.txt"
 expect_eq "decoded views opened" 1 $?
