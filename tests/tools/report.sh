@@ -13,6 +13,7 @@
 #   realization  one row per design: the emitted realization, float32 errors, loop margins
 #   synthesis    the paper's example's continuous design beside the paper's figures
 #                (codegen/README.md)
+#   sweep        BUILD/sweep/sweep.json of `make sweep` as codegen/sweep/hinfsweep.sh tabulates it
 # Exits 1, changing nothing, when a JSON file a table needs is missing (run `make demo` first).
 # Called by `make report`. Values are printed as the tools wrote them, rounded for reading.
 set -euo pipefail
@@ -140,6 +141,8 @@ table_synthesis() {
   echo "| synthesis time (parse excluded, verification included) | $(fmt %.3f "$(rjson "$r" synthesis_s)") s | - |"
 }
 
+table_sweep() { need "$build/sweep/sweep.json" && codegen/sweep/hinfsweep.sh --table "$build/sweep/sweep.json"; }
+
 table_bench() { need "$build/bench/table.md" && cat "$build/bench/table.md"; }
 table_faults() {
   local f
@@ -153,7 +156,7 @@ table_faults() {
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 made=0
-for t in headline hil emit realization synthesis faults bench; do
+for t in headline hil emit realization synthesis sweep faults bench; do
   if ( "table_$t" >"$tmp/$t.md" ); then made=$((made + 1)); else rm -f "$tmp/$t.md"; echo "report: table $t not made (inputs missing: make demo, make bench)" >&2; fi
 done
 ((made)) || exit 1
