@@ -1,8 +1,8 @@
-// hinfgen: the design tool. `hinfgen --spec FILE --out DIR` runs the stages in order and writes
-// everything for that design into DIR:
-//   1. synthesis (issue 3): model-matching plant (eqs 19-23), H-infinity gamma iteration, Q, H
+// hinfgen: the design tool. `hinfgen --spec FILE --out DIR` reads the spec once (hc::parse_spec:
+// validated at the gate), runs the stages in order and writes everything for that design into DIR:
+//   1. synthesis: model-matching plant (eqs 19-23), H-infinity gamma iteration, Q, H
 //      (eq 10), independent verification; report.json, report.md, fig3_sxx.png, fig4_sff.png
-//   2. implementation (issue 4): hc::impl::run_implementation (codegen/emit/implementation.hpp)
+//   2. implementation: hc::impl::run_implementation (codegen/emit/implementation.hpp)
 //      with this synthesis's H (eq 10) as the paper's continuous path and the w-plane solver for
 //      the sampled-data design: compensator.{h,c}, golden vectors, sampled_dc.toml; its fields
 //      join report.json and its section joins report.md. `--no-implementation` stops after 1.

@@ -1,7 +1,6 @@
 // spec.hpp: the design spec (TOML), parsed and validated.
 //
-// Schema (keys and meaning fixed by issue 3; codegen/specs/lee_yae_example.toml is the paper's
-// example, eqs 24-29). n = number of Cartesian axes = length of environment.stiffness_n_per_m.
+// Schema (codegen/specs/lee_yae_example.toml is the paper's example, eqs 24-29). n = number of Cartesian axes = length of environment.stiffness_n_per_m.
 //
 //   name = "..."                         [a-z_][a-z0-9_]*, at most 48 characters: names the output
 //                                        folder build/gen/<name>/ and the emitted C symbols
