@@ -73,7 +73,9 @@ int main(int argc, char** argv) {
     CLI::App app{"hinfgen: H-infinity force-compensator design from a TOML spec (Lee and Yae eqs 10-29)"};
     std::string spec_path, out_dir, out_root;
     bool no_plots = false, no_impl = false, force = false;
-    app.add_option("--spec", spec_path, "design spec (TOML)")->required();
+    bool schema = false;
+    app.add_option("--spec", spec_path, "design spec (TOML)");
+    app.add_flag("--schema", schema, "print every spec key with its type, unit, range, default and meaning (Markdown), and exit");
     auto* o1 = app.add_option("--out", out_dir, "output folder (created)");
     auto* o2 = app.add_option("--out-root", out_root, "write into ROOT/<spec name>/ instead of --out");
     o1->excludes(o2);
@@ -91,6 +93,14 @@ int main(int argc, char** argv) {
         return app.exit(e);
     } catch (const CLI::ParseError& e) {
         app.exit(e);
+        return 2;
+    }
+    if (schema) {
+        std::fputs(hc::schema_table().c_str(), stdout);
+        return 0;
+    }
+    if (spec_path.empty()) {
+        std::fprintf(stderr, "hinfgen: --spec FILE is required (or --schema)\nRun with --help for more information.\n");
         return 2;
     }
     try {

@@ -34,7 +34,7 @@ DesignSpec design_spec_of(const hc::Spec& sp) {
     im.delay_steps = si.delay_steps;
     im.reduction_tol = si.reduction_tol;
     im.order = si.order;
-    im.tau_max_nm = pair_of(si.tau_max_nm);
+    im.tau_max_nm = pair_of(si.tau_max_n_m);
     im.prewarp_rad_s = si.prewarp_rad_s;
     im.chatter_limit = si.chatter_limit;
     if (!si.stiffness_range_n_per_m.empty()) im.stiffness_range = pair_of(si.stiffness_range_n_per_m);

@@ -8,7 +8,7 @@
 //   delay_steps              samples-to-torque delay, steps
 //   reduction_tol            relative gamma tolerance of the order choice
 //   order                    "auto" (-1 here) or an integer: emit exactly that order
-//   tau_max_nm               joint torque limits (clipping; anti-windup)
+//   tau_max_n_m              joint torque limits (clipping; anti-windup)
 //   prewarp_rad_s            Tustin prewarp of weights and of the continuous path
 //   chatter_limit            admissible Nyquist torque component / step peak torque
 //   stiffness_range_n_per_m  optional [lo, hi]: every admissible candidate must keep the

@@ -30,7 +30,7 @@ StateSpace core(const Spec& s) {
     C.D = Mat::Zero(3 * n, n);
     for (int i = 0; i < n; ++i) {
         const double kp = s.kp[static_cast<size_t>(i)], kv = s.kv[static_cast<size_t>(i)];
-        const double m = s.mass_kg[static_cast<size_t>(i)], c = s.damping_ns_per_m[static_cast<size_t>(i)],
+        const double m = s.mass_kg[static_cast<size_t>(i)], c = s.damping_n_s_per_m[static_cast<size_t>(i)],
                      k = s.stiffness_n_per_m[static_cast<size_t>(i)];
         const int p = 2 * i, v = 2 * i + 1;
         C.A(p, v) = 1.0;
@@ -111,7 +111,7 @@ CMat e_at(const Spec& s, double w) {
     CMat E = CMat::Zero(s.n, s.n);
     for (int i = 0; i < s.n; ++i) {
         const size_t k = static_cast<size_t>(i);
-        E(i, i) = cplx(s.stiffness_n_per_m[k] - s.mass_kg[k] * w * w, s.damping_ns_per_m[k] * w);
+        E(i, i) = cplx(s.stiffness_n_per_m[k] - s.mass_kg[k] * w * w, s.damping_n_s_per_m[k] * w);
     }
     return E;
 }

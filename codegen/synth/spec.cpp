@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include "toml_checked.hpp"  // toml++ with its internal checks as exceptions
@@ -56,6 +57,82 @@ constexpr PhysRange kTs{5e-5, 0.1, false, "s", "a control step"};
 // float32 holds it with full precision (the firmware's limits are float32)
 constexpr PhysRange kTorque{1e-3, 1e5, false, "N m", "a joint torque limit"};
 constexpr PhysRange kLowpass{1.0, 1e6, false, "Hz", "a force low-pass corner (and below Nyquist)"};
+
+std::string range_text(const PhysRange& r) {
+    std::ostringstream m;
+    m << (r.lo_open ? "(" : "[") << r.lo << ", " << r.hi << "]";
+    return m.str();
+}
+
+// Keys renamed so that every key carries its unit the same way (N s/m -> _n_s_per_m, N m ->
+// _n_m): the old name is an error naming the new one.
+const std::map<std::string, std::string> kRenamed = {
+    {"environment.damping_ns_per_m", "environment.damping_n_s_per_m"},
+    {"implementation.tau_max_nm", "implementation.tau_max_n_m"},
+};
+
+}  // namespace
+
+// The schema: every key, in file order. known_keys() and `hinfgen --schema` read this table;
+// the ranges of physical quantities are the PhysRange constants above, which the checks use.
+const std::vector<SchemaKey>& spec_schema() {
+    static const std::vector<SchemaKey> k = {
+        {"name", "string", "", "[a-z_][a-z0-9_]*, at most 48 characters", "required",
+         "names the output folder build/gen/<name>/ and the emitted C symbols"},
+        {"environment.mass_kg", "n numbers", "kg", range_text(kMass), "required",
+         "environment mass per axis (eq 6); 0 for the implementation stages"},
+        {"environment.damping_n_s_per_m", "n numbers", "N s/m", range_text(kDamping), "required",
+         "environment damping per axis (eq 6); 0 for the implementation stages"},
+        {"environment.stiffness_n_per_m", "n numbers", "N/m", range_text(kStiffness), "required",
+         "surface stiffness E per axis (eqs 6, 24); its length sets n, 1 to 6 axes"},
+        {"target.kv", "n numbers", "1/s", range_text(kKv), "required", "G(s) = s^2 + kv s + kp per axis (eq 25)"},
+        {"target.kp", "n numbers", "1/s^2", range_text(kKp), "required", "G(s) = s^2 + kv s + kp per axis (eq 25)"},
+        {"arm.jacobian", "n x n numbers", "m/rad", "nonsingular, singular values in " + range_text(kJacobian), "required",
+         "J at the design configuration (eq 29)"},
+        {"arm.lambda", "n x n numbers", "kg", "symmetric positive definite, singular values in " + range_text(kLambda),
+         "required", "task-space inertia Lambda = J^-T M J^-1 (eqs 20, 29)"},
+        {"weights.w1x", "n tables {num, den}", "",
+         "proper, stable, minimum phase; |poles|, |zeros| in " + range_text(kWeightFreq) + " rad/s; peak gain <= 1e9",
+         "required", "position-error weight, descending powers of s; num = [0.0] is zero (eq 26)"},
+        {"weights.w1f", "n tables {num, den}", "", "as w1x; not every W1 entry zero", "required",
+         "force-error weight (eq 26)"},
+        {"weights.w2x", "string", "", "\"inverse_stiffness\"", "required", "W2x = E^-1 (eq 27)"},
+        {"weights.w2f", "string", "", "\"zero\"", "required", "W2f = 0 (eq 27)"},
+        {"weights.rho", "number", "", range_text(kRho), "required", "torque weight W3tau = rho I (eq 28)"},
+        {"synthesis.gamma_rel_tol", "number", "", "(0, 0.1]", "1e-6", "relative tolerance of the gamma bisection"},
+        {"synthesis.backoff", "number", "", "[0, 1)", "1e-3", "the central controller at (1 + backoff) gamma_opt"},
+        {"implementation.ts_s", "number", "s", range_text(kTs), "0.001", "control step of the firmware"},
+        {"implementation.delay_steps", "integer", "steps", "0 .. 20", "1", "samples-to-torque delay"},
+        {"implementation.reduction_tol", "number", "", "[0, 10)", "0.02", "relative gamma tolerance of the order choice"},
+        {"implementation.order", "integer or \"auto\"", "", "0 .. 16", "\"auto\"", "emit exactly this order"},
+        {"implementation.tau_max_n_m", "n numbers", "N m", range_text(kTorque), "150 each", "joint torque limits"},
+        {"implementation.prewarp_rad_s", "number", "rad/s", "[0, pi/ts_s)", "0", "Tustin prewarp frequency (0: none)"},
+        {"implementation.chatter_limit", "number", "", "> 0", "0.1",
+         "admissible Nyquist torque component / force-step peak torque"},
+        {"implementation.stiffness_range_n_per_m", "2 numbers", "N/m", range_text(kStiffness) + ", lo <= hi", "none",
+         "the emitted loop must be stable on this range of surface stiffness"},
+        {"implementation.stiffness_grid_points", "integer", "", "2 .. 64", "9", "log grid points of that range"},
+        {"implementation.force_lowpass_hz", "up to 8 numbers", "Hz", range_text(kLowpass) + ", below pi/ts_s", "none",
+         "candidates with a 2nd-order low-pass on the z force error"},
+        {"implementation.force_lowpass_backoff", "number", "", "(0, 0.05]", "0.01",
+         "gamma backoff of the design those low-pass candidates go with"},
+        {"compensator.kind", "string", "", "\"hinf\" or \"constant\"", "\"hinf\"", "constant: H = diag(gain), no synthesis"},
+        {"compensator.gain_m_per_s2_per_n", "n numbers", "m/s^2/N", "finite", "required for constant",
+         "the constant compensator's gains"},
+    };
+    return k;
+}
+
+std::string schema_table() {
+    std::ostringstream m;
+    m << "| key | type | unit | range | default | meaning |\n|---|---|---|---|---|---|\n";
+    for (const SchemaKey& e : spec_schema())
+        m << "| `" << e.key << "` | " << e.type << " | " << (e.unit.empty() ? "-" : e.unit) << " | " << e.range << " | "
+          << e.dflt << " | " << e.doc << " |\n";
+    return m.str();
+}
+
+namespace {
 
 std::string fmt(double v) {
     std::ostringstream s;
@@ -125,19 +202,36 @@ class Reader {
         }
     }
 
-    // Every key of t must be in known (typos are errors, never silently ignored).
-    void known_keys(const toml::table& t, const std::string& tname, std::initializer_list<const char*> known) const {
+    // Every key of t must be in known (typos are errors, never silently ignored); a renamed key
+    // names its new name.
+    void known_keys(const toml::table& t, const std::string& tname, const std::vector<std::string>& known) const {
         for (auto&& [k, v] : t) {
-            const std::string key(k.str());
-            if (std::find_if(known.begin(), known.end(), [&](const char* c) { return key == c; }) == known.end()) {
-                std::string list;
-                for (const char* c : known) list += std::string(list.empty() ? "" : ", ") + c;
-                fail(&v, tname.empty() ? key : tname + "." + key,
-                     "unknown key (known " + (tname.empty() ? std::string("at the top level") : "in [" + tname + "]") +
-                         ": " + list + ")",
-                     "unknown_key");
-            }
+            const std::string key(k.str()), full = tname.empty() ? key : tname + "." + key;
+            if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+            const auto rn = kRenamed.find(full);
+            if (rn != kRenamed.end())
+                fail(&v, full, "renamed: write '" + rn->second + "' (every key carries its unit: hinfgen --schema)",
+                     "renamed_key");
+            std::string list;
+            for (const std::string& c : known) list += (list.empty() ? "" : ", ") + c;
+            fail(&v, full,
+                 "unknown key (known " + (tname.empty() ? std::string("at the top level") : "in [" + tname + "]") +
+                     ": " + list + ")",
+                 "unknown_key");
         }
+    }
+
+    // The keys of table tname ("" for the top level: its keys and tables) in the schema.
+    void known_keys(const toml::table& t, const std::string& tname) const {
+        std::vector<std::string> known;
+        for (const SchemaKey& e : spec_schema()) {
+            const size_t dot = e.key.find('.');
+            const std::string table = dot == std::string::npos ? "" : e.key.substr(0, dot);
+            const std::string name = tname.empty() ? (dot == std::string::npos ? e.key : table) : e.key.substr(dot + 1);
+            if (table == tname || tname.empty())
+                if (std::find(known.begin(), known.end(), name) == known.end()) known.push_back(name);
+        }
+        known_keys(t, tname, known);
     }
 
     const toml::table* table(const std::string& name, bool required) const {
@@ -203,7 +297,7 @@ class Reader {
         if (!n->is_table())
             fail(n, full, "expected a table { num = [...], den = [...] }, got " + type_name(*n), "wrong_type");
         const toml::table* t = n->as_table();
-        known_keys(*t, full, {"num", "den"});
+        known_keys(*t, full, std::vector<std::string>{"num", "den"});
         TransferFunction f;
         const toml::node* nn = t->get("num");
         const toml::node* nd = t->get("den");
@@ -401,7 +495,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
     Spec s;
     Reader r(root, path, s);
     s.path = path;
-    r.known_keys(root, "", {"name", "environment", "target", "arm", "weights", "synthesis", "implementation", "compensator"});
+    r.known_keys(root, "");
     const toml::node* nn = r.get(&root, "", "name", true, "a string");
     s.name = r.string(nn, "name");
     // it names the output folder and the emitted C symbols (hc_design_<name>): a lower-case C
@@ -415,7 +509,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
                "bad_name");
 
     const toml::table* env = r.table("environment", true);
-    r.known_keys(*env, "environment", {"mass_kg", "damping_ns_per_m", "stiffness_n_per_m"});
+    r.known_keys(*env, "environment");
     const toml::node* nk = r.get(env, "environment", "stiffness_n_per_m", true, "an array of numbers, one per axis");
     s.stiffness_n_per_m = r.numbers(nk, "environment.stiffness_n_per_m", -1);
     s.n = static_cast<int>(s.stiffness_n_per_m.size());
@@ -428,12 +522,12 @@ Spec parse_root(const toml::table& root, const std::string& path) {
     const toml::node* nm = r.get(env, "environment", "mass_kg", true, per_axis);
     s.mass_kg = r.numbers(nm, "environment.mass_kg", s.n);
     r.within(s.mass_kg, nm, "environment.mass_kg", kMass);
-    const toml::node* nc = r.get(env, "environment", "damping_ns_per_m", true, per_axis);
-    s.damping_ns_per_m = r.numbers(nc, "environment.damping_ns_per_m", s.n);
-    r.within(s.damping_ns_per_m, nc, "environment.damping_ns_per_m", kDamping);
+    const toml::node* nc = r.get(env, "environment", "damping_n_s_per_m", true, per_axis);
+    s.damping_n_s_per_m = r.numbers(nc, "environment.damping_n_s_per_m", s.n);
+    r.within(s.damping_n_s_per_m, nc, "environment.damping_n_s_per_m", kDamping);
 
     const toml::table* tg = r.table("target", true);
-    r.known_keys(*tg, "target", {"kv", "kp"});
+    r.known_keys(*tg, "target");
     const std::string hurwitz =
         " (G(s) = s^2 + kv s + kp, eq 25, must have its roots in the open left half plane so that G^-1 and E G^-1 are "
         "stable and proper, the Lemma of eq 10)";
@@ -447,7 +541,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
     r.within(s.kp, nkp, "target.kp", kKp);
 
     const toml::table* arm = r.table("arm", true);
-    r.known_keys(*arm, "arm", {"jacobian", "lambda"});
+    r.known_keys(*arm, "arm");
     const std::string sq = "a " + std::to_string(s.n) + "x" + std::to_string(s.n) + " array of arrays";
     const toml::node* nj = r.get(arm, "arm", "jacobian", true, sq);
     s.jacobian = r.matrix(nj, "arm.jacobian", s.n);
@@ -470,7 +564,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
     }
 
     const toml::table* w = r.table("weights", true);
-    r.known_keys(*w, "weights", {"w1x", "w1f", "w2x", "w2f", "rho"});
+    r.known_keys(*w, "weights");
     const std::string tfs = "an array of " + std::to_string(s.n) + " tables { num = [...], den = [...] }";
     s.w1x = r.diag_tfs(r.get(w, "weights", "w1x", true, tfs), "weights.w1x", s.n);
     const toml::node* n1f = r.get(w, "weights", "w1f", true, tfs);
@@ -505,7 +599,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
     r.within({s.rho}, nr, "weights.rho", kRho);
 
     if (const toml::table* sy = r.table("synthesis", false)) {
-        r.known_keys(*sy, "synthesis", {"gamma_rel_tol", "backoff"});
+        r.known_keys(*sy, "synthesis");
         if (const toml::node* n = r.get(sy, "synthesis", "gamma_rel_tol", false, "")) {
             s.gamma_rel_tol = r.number(n, "synthesis.gamma_rel_tol");
             r.range(s.gamma_rel_tol, 0.0, 0.1, true, false, n, "synthesis.gamma_rel_tol");
@@ -515,15 +609,12 @@ Spec parse_root(const toml::table& root, const std::string& path) {
             r.range(s.backoff, 0.0, 1.0, false, true, n, "synthesis.backoff");
         }
     }
-    s.implementation.tau_max_nm.assign(static_cast<size_t>(s.n), 150.0);
+    s.implementation.tau_max_n_m.assign(static_cast<size_t>(s.n), 150.0);
     const toml::node* nts = nullptr;
     const toml::node* nlp = nullptr;  // implementation.force_lowpass_hz, checked against Nyquist last
     std::vector<double> lowpass_hz;
     if (const toml::table* im = r.table("implementation", false)) {
-        r.known_keys(*im, "implementation",
-                     {"ts_s", "delay_steps", "reduction_tol", "order", "tau_max_nm", "prewarp_rad_s", "chatter_limit",
-                      // read and range-checked by codegen/sampled/impl_spec.cpp (stiffness robustness)
-                      "stiffness_range_n_per_m", "stiffness_grid_points", "force_lowpass_hz", "force_lowpass_backoff"});
+        r.known_keys(*im, "implementation");
         s.implementation.present = true;
         if ((nts = r.get(im, "implementation", "ts_s", false, ""))) {
             s.implementation.ts_s = r.number(nts, "implementation.ts_s");
@@ -558,9 +649,9 @@ Spec parse_root(const toml::table& root, const std::string& path) {
             s.implementation.reduction_tol = r.number(n, "implementation.reduction_tol");
             r.range(s.implementation.reduction_tol, 0.0, 10.0, false, true, n, "implementation.reduction_tol");
         }
-        if (const toml::node* n = r.get(im, "implementation", "tau_max_nm", false, "")) {
-            s.implementation.tau_max_nm = r.numbers(n, "implementation.tau_max_nm", s.n);
-            r.within(s.implementation.tau_max_nm, n, "implementation.tau_max_nm", kTorque);
+        if (const toml::node* n = r.get(im, "implementation", "tau_max_n_m", false, "")) {
+            s.implementation.tau_max_n_m = r.numbers(n, "implementation.tau_max_n_m", s.n);
+            r.within(s.implementation.tau_max_n_m, n, "implementation.tau_max_n_m", kTorque);
         }
         if (const toml::node* n = r.get(im, "implementation", "prewarp_rad_s", false, "")) {
             s.implementation.prewarp_rad_s = r.number(n, "implementation.prewarp_rad_s");
@@ -602,7 +693,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
         }
     }
     if (const toml::table* cm = r.table("compensator", false)) {
-        r.known_keys(*cm, "compensator", {"kind", "gain_m_per_s2_per_n"});
+        r.known_keys(*cm, "compensator");
         if (const toml::node* n = r.get(cm, "compensator", "kind", false, "")) {
             s.compensator_kind = r.string(n, "compensator.kind");
             if (s.compensator_kind != "hinf" && s.compensator_kind != "constant")
@@ -672,8 +763,8 @@ void check_implementation_scope(const Spec& s) {
     if (s.n != 2)
         fail("environment.stiffness_n_per_m",
              "the implementation stages model 2 Cartesian axes (x, z), got " + std::to_string(s.n));
-    for (const char* k : {"environment.mass_kg", "environment.damping_ns_per_m"}) {
-        const std::vector<double>& v = std::string(k) == "environment.mass_kg" ? s.mass_kg : s.damping_ns_per_m;
+    for (const char* k : {"environment.mass_kg", "environment.damping_n_s_per_m"}) {
+        const std::vector<double>& v = std::string(k) == "environment.mass_kg" ? s.mass_kg : s.damping_n_s_per_m;
         for (double x : v)
             if (x != 0.0)
                 fail(k, "the sampled loop models a stiffness-only environment (eq 24): expected all 0.0, got " + fmt(x));

@@ -4,7 +4,7 @@
 //
 //   name = "..."                         [a-z_][a-z0-9_]*, at most 48 characters: names the output
 //                                        folder build/gen/<name>/ and the emitted C symbols
-//   [environment]  mass_kg, damping_ns_per_m, stiffness_n_per_m: n numbers each (eq 6, diagonal)
+//   [environment]  mass_kg, damping_n_s_per_m, stiffness_n_per_m: n numbers each (eq 6, diagonal)
 //                  mass in [0, 1e4] kg, damping in [0, 1e7] N s/m, stiffness in [1, 1e9] N/m
 //   [target]       kv in (0, 1e5] 1/s, kp in (0, 1e9] 1/s^2: n numbers (eq 25: G = s^2 + kv s + kp)
 //   [arm]          jacobian, lambda: n x n (eq 29), at the design configuration; singular values
@@ -17,7 +17,7 @@
 //                  weight's |poles| and |zeros| in [1e-6, 1e8] rad/s, its peak gain <= 1e9
 //   [synthesis]    gamma_rel_tol in (0, 0.1], backoff in [0, 1)            (optional, defaults)
 //   [implementation]  ts_s in [5e-5, 0.1], delay_steps in 0..20, reduction_tol in [0, 10), order in
-//                  0..16 or "auto" (the default), tau_max_nm: n numbers in [1e-3, 1e5],
+//                  0..16 or "auto" (the default), tau_max_n_m: n numbers in [1e-3, 1e5],
 //                  force_lowpass_hz in [1, 1e6] and below Nyquist, stiffness_range_n_per_m
 //                  [lo, hi] in [1, 1e9] N/m, stiffness_grid_points 2..64,
 //                  prewarp_rad_s in [0, pi/ts_s), chatter_limit > 0            (optional, defaults)
@@ -40,7 +40,8 @@
 // where kind (also SpecError::kind) names the class of error: io (not a regular file, larger
 // than kMaxSpecBytes, unreadable), syntax, missing_key,
 // unknown_key, wrong_type, wrong_dimension, non_finite, out_of_range, bad_option, bad_name,
-// improper_weight, unstable_weight, nonminimum_phase_weight, zero_weight, unstable_G, singular_jacobian,
+// renamed_key (an old key name: the message names the new one), improper_weight,
+// unstable_weight, nonminimum_phase_weight, zero_weight, unstable_G, singular_jacobian,
 // lambda_not_pd, d12_rank_deficient, ts_too_coarse, unsupported (implementation scope).
 #pragma once
 
@@ -68,7 +69,7 @@ struct Spec {
     std::string text_sha256;  // sha256 of the text it was parsed from (the banners and report.json)
     std::string name;
     int n = 0;         // axes
-    std::vector<double> mass_kg, damping_ns_per_m, stiffness_n_per_m;
+    std::vector<double> mass_kg, damping_n_s_per_m, stiffness_n_per_m;
     std::vector<double> kv, kp;
     Mat jacobian, lambda;
     std::vector<TransferFunction> w1x, w1f;
@@ -83,7 +84,7 @@ struct Spec {
         int delay_steps = 1;
         double reduction_tol = 0.02;
         int order = -1;                // -1 ("auto"): chosen by reduction_tol
-        std::vector<double> tau_max_nm;  // default 150 N m per joint
+        std::vector<double> tau_max_n_m;  // default 150 N m per joint
         double prewarp_rad_s = 0.0;
         double chatter_limit = 0.1;
         std::vector<double> stiffness_range_n_per_m;  // empty: no stiffness-range check; else [lo, hi]
@@ -97,6 +98,14 @@ struct Spec {
     std::map<std::string, int> key_lines;
 };
 
+// The schema: one row per key (table.key), in file order. The parser's known keys come from it
+// and `hinfgen --schema` prints it (schema_table: Markdown).
+struct SchemaKey {
+    std::string key, type, unit, range, dflt, doc;
+};
+const std::vector<SchemaKey>& spec_schema();
+std::string schema_table();
+
 // A spec file's text, read once through can/linux/hc_input: a regular file of at most
 // kMaxSpecBytes (a FIFO, a device, a folder or a larger file is SpecError [io], before a byte is
 // read). Every stage parses this one text; nothing opens the file again.
@@ -109,7 +118,7 @@ Spec parse_spec(const std::string& path);
 Spec parse_spec_text(const std::string& text, const std::string& path);
 
 // What the implementation stages (codegen/sampled, codegen/emit) support beyond the spec itself:
-// n = 2 axes (x, z), a stiffness-only environment (eq 24: mass_kg = damping_ns_per_m = 0) and
+// n = 2 axes (x, z), a stiffness-only environment (eq 24: mass_kg = damping_n_s_per_m = 0) and
 // |det J| >= 1e-9. Throws SpecError [unsupported] naming the key; hinfgen calls it before
 // synthesis unless --no-implementation.
 void check_implementation_scope(const Spec& spec);

@@ -36,7 +36,7 @@ const std::set<std::string> kKinds = {"io", "syntax", "missing_key", "unknown_ke
                                       "non_finite", "out_of_range", "bad_option", "bad_name", "improper_weight",
                                       "unstable_weight", "nonminimum_phase_weight", "unstable_G", "singular_jacobian",
                                       "lambda_not_pd", "d12_rank_deficient", "ts_too_coarse", "unsupported",
-                                      "zero_weight"};
+                                      "zero_weight", "renamed_key"};
 
 void check_error(const hc::SpecError& e) {
     const std::string m = e.what();

@@ -107,7 +107,7 @@ TEST(BadSpecs, EveryErrorClassOfTheIssueHasAFile) {
     for (const std::string& f : bad_specs()) kinds.insert(header(f).kind);
     for (const char* k : {"missing_key", "unknown_key", "wrong_dimension", "wrong_type", "non_finite", "unstable_weight",
                           "nonminimum_phase_weight", "improper_weight", "unstable_G", "d12_rank_deficient",
-                          "ts_too_coarse", "unsupported", "syntax"})
+                          "ts_too_coarse", "unsupported", "syntax", "zero_weight", "renamed_key", "bad_name"})
         EXPECT_TRUE(kinds.count(k)) << "no bad spec of kind " << k;
 }
 

@@ -2,7 +2,9 @@
 // each asserting file, line, key and expectation in the message.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "spec.hpp"
@@ -53,7 +55,7 @@ TEST(Spec, PaperExampleIsEqs24To29) {
     EXPECT_EQ(s.backoff, 1e-3);
     EXPECT_TRUE(s.implementation.present);
     EXPECT_EQ(s.implementation.ts_s, 0.001);
-    EXPECT_EQ(s.implementation.tau_max_nm[1], 150.0);
+    EXPECT_EQ(s.implementation.tau_max_n_m[1], 150.0);
 }
 
 TEST(SpecErrors, MissingFile) {
@@ -147,4 +149,39 @@ TEST(SpecErrors, ControlAndNonAsciiBytesAreSyntaxErrors) {
     expect_error("name\xc8\xbc = \"x\"\n", "bad.toml:1: TOML syntax error: byte 0xC8 at column 5");
     expect_error("name = \"x\"\x7f\n", "bad.toml:1: TOML syntax error: byte 0x7F at column 11");
     EXPECT_EQ(parse_spec_text(paper_text() + "\t\r\n", "x.toml").name, "lee_yae_example");  // tab, CR are fine
+}
+
+// The schema is the parser's list of keys: every key of every shipped spec is in it, every row
+// states its range and meaning, and an old key name is refused with its new name.
+TEST(Schema, ListsEveryKeyTheShippedSpecsUse) {
+    std::set<std::string> keys;
+    for (const SchemaKey& e : spec_schema()) {
+        EXPECT_TRUE(keys.insert(e.key).second) << "twice in the schema: " << e.key;
+        EXPECT_FALSE(e.range.empty() || e.doc.empty() || e.type.empty() || e.dflt.empty()) << e.key;
+    }
+    for (const char* f : {"codegen/specs/lee_yae_example.toml", "codegen/specs/lee_yae_high_dc.toml",
+                          "codegen/specs/impedance_baseline.toml"}) {
+        std::ifstream in(f);
+        std::string line, table;
+        while (std::getline(in, line)) {
+            if (line.empty() || line[0] == '#') continue;
+            if (line[0] == '[') {
+                table = line.substr(1, line.find(']') - 1);
+                continue;
+            }
+            const size_t eq = line.find(" = ");
+            if (eq == std::string::npos) continue;
+            const std::string key = (table.empty() ? "" : table + ".") + line.substr(0, line.find_first_of(" =\t"));
+            EXPECT_TRUE(keys.count(key)) << f << ": " << key << " is not in the schema";
+        }
+    }
+    const std::string table = schema_table();
+    EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), static_cast<long>(keys.size()) + 2);
+}
+
+TEST(Schema, AnOldKeyNameNamesTheNewOne) {
+    expect_error(replace(paper_text(), "tau_max_n_m = ", "tau_max_nm = "),
+                 "key 'implementation.tau_max_nm': renamed: write 'implementation.tau_max_n_m'");
+    expect_error(replace(paper_text(), "damping_n_s_per_m = ", "damping_ns_per_m = "),
+                 "key 'environment.damping_ns_per_m': renamed: write 'environment.damping_n_s_per_m'");
 }
