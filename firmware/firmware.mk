@@ -107,7 +107,7 @@ $(BUILD)/tests/firmware/test_fw_rt_stats: $(FWTEST_UTIL) $(FWCORE_LIB)
 TEST_SUITES += $(BUILD)/tests/firmware/test_fw_rt_stats
 
 # glue tests link the glue and can/proto too
-FWGLUE_TEST_NAMES := test_app test_cmd_budget
+FWGLUE_TEST_NAMES := test_app test_cmd_budget test_boot_epoch
 $(foreach t,$(FWGLUE_TEST_NAMES),$(eval EXTRA_CFLAGS_tests/firmware/$(t).c := $(FWTEST_INC) $(FWGLUE_INC)))
 $(FWGLUE_TEST_NAMES:%=$(BUILD)/tests/firmware/%): $(FWTEST_UTIL) $(FWGLUE_LIB) $(FWCORE_LIB) $(CANPROTO_LIB)
 TEST_SUITES += $(FWGLUE_TEST_NAMES:%=$(BUILD)/tests/firmware/%)
@@ -130,8 +130,9 @@ TEST_SUITES += $(BUILD)/tests/firmware/layering
 # generated registry ($(BUILD)/gen/firmware/hc_design_registry.c) lets --design pick one.
 FWLINUX_DIR  := firmware/platform/linux
 FWLINUX_INC  := $(FWGLUE_INC) $(CANLINUX_INC) -I$(FWLINUX_DIR)
-FWLINUX_OBJ  := $(BUILD)/obj/$(FWLINUX_DIR)/fw_linux.o
+FWLINUX_OBJ  := $(BUILD)/obj/$(FWLINUX_DIR)/fw_linux.o $(BUILD)/obj/$(FWLINUX_DIR)/epoch_file.o
 EXTRA_CFLAGS_$(FWLINUX_DIR)/fw_linux.c := $(FWLINUX_INC)
+EXTRA_CFLAGS_$(FWLINUX_DIR)/epoch_file.c := $(FWLINUX_INC)
 FW_REGISTRY_C := $(BUILD)/gen/firmware/hc_design_registry.c
 FW_DESIGN_OBJS := $(DESIGNS:%=$(BUILD)/fwgen/%/compensator.o)
 

@@ -176,6 +176,7 @@ int run(const Args &a) {
     if (rc == -EAFNOSUPPORT) throw std::runtime_error("this kernel has no CAN support (run inside tests/vm/with-vcan)");
     if (rc < 0) throw std::runtime_error("opening CAN interface " + a.ifname + ": " + std::strerror(-rc));
     hc::io::CanPort port(&link, key);
+    if (a.wait_controller_s > 0.0) port.set_epoch_wait(a.wait_controller_s);
     // The scenario's [[fault]] entries (hostsim/faults/README.md), between packer and link.
     hc::io::FaultInjector injector(sc.faults, sc.control_step_s);
     if (!sc.faults.empty()) port.set_injector(&injector, a.controller_pid, a.fault_wait_s);

@@ -292,7 +292,7 @@ int hc_can_unpack_heartbeat(const hc_can_frame *f, hc_msg_heartbeat *out)
 int hc_can_pack_cmd_fv(const hc_msg_cmd_fv *v, hc_can_frame *out)
 {
     const hc_can_message *m = msg_of(HC_CAN_ID_CMD_FV);
-    if (!v || !out || v->seq > 15u || v->cmd_index >= HC_CMD_FV_N_IDS) {
+    if (!v || !out || v->seq > 15u || v->cmd_index >= HC_CMD_FV_N_REPORTS) {
         return -EINVAL;
     }
     frame_begin(out, m, v->seq);

@@ -51,8 +51,9 @@ extern "C" {
 #endif
 
 /* 2: operator commands are authenticated (hc_can_secoc.h) and CMD_FV reports the freshness.
- * 3: SECURITY reports the command verification budget (lockouts, the latched event). */
-#define HC_PROTOCOL_VERSION 3u
+ * 3: SECURITY reports the command verification budget (lockouts, the latched event).
+ * 4: the command MAC covers the controller's boot epoch, reported in CMD_FV (cmd_index 5). */
+#define HC_PROTOCOL_VERSION 4u
 
 typedef struct hc_can_frame {
     uint32_t id;      /* 11-bit standard identifier */
@@ -166,16 +167,22 @@ typedef struct hc_msg_heartbeat {
     uint32_t uptime_ms;       /* since controller start, wraps after 49.7 days */
 } hc_msg_heartbeat;
 
-/* Freshness report (SecOC resynchronisation, hc_can_secoc.h): sent after each heartbeat, for one
- * command ID at a time in turn (CMD_MODE, CMD_X_D, ..., CMD_FZ_D: each every 5 heartbeats). An
- * operator that (re)starts sends last_fv + 1 next. Not authenticated: a forged report can only
- * make an operator's commands be refused (which bus flooding achieves anyway), never make the
- * controller accept anything. */
+/* Freshness report (SecOC resynchronisation, hc_can_secoc.h): sent after each heartbeat, in
+ * turn the boot epoch (cmd_index HC_CMD_FV_EPOCH, first after start) and each command ID
+ * (CMD_MODE, CMD_X_D, ..., CMD_FZ_D): each every 6 heartbeats. An operator that (re)starts
+ * signs with the reported epoch and sends last_fv + 1 next. Not authenticated: a forged report
+ * can only make an operator's commands be refused (which bus flooding achieves anyway), never
+ * make the controller accept anything. */
 #define HC_CMD_FV_N_IDS 5u   /* command IDs 0x080..0x084 */
+#define HC_CMD_FV_EPOCH 5u   /* cmd_index of the boot epoch report */
+#define HC_CMD_FV_N_REPORTS 6u
+#define HC_CMD_FV_NO_EPOCH 0xFFFFFFFFu  /* epoch report: no trusted epoch, every command refused */
 typedef struct hc_msg_cmd_fv {
     uint8_t seq;
-    uint8_t cmd_index;    /* 0..4: the command ID HC_CAN_ID_CMD_MODE + cmd_index */
-    uint32_t last_fv;     /* last accepted FV of that ID (the floor, 0 by default, if none yet) */
+    uint8_t cmd_index;    /* 0..4: the command ID HC_CAN_ID_CMD_MODE + cmd_index;
+                             HC_CMD_FV_EPOCH: last_fv is the boot epoch */
+    uint32_t last_fv;     /* last accepted FV of that ID (the floor, 0 by default, if none yet),
+                             or the boot epoch (firmware/glue/hc_boot_epoch.h) */
     uint8_t forged;       /* commands refused as forged (-EACCES), all IDs, saturating at 255 */
     uint8_t stale;        /* commands refused as replayed/stale (-ESTALE), all IDs, saturating */
 } hc_msg_cmd_fv;

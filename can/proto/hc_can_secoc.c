@@ -150,17 +150,24 @@ static int cmd_index(uint32_t id)
                                                                 : -1;
 }
 
-/* 24-bit truncated MAC over [id lo, id hi, data[1..4], fv LE] */
-static void frame_mac(const hc_cmac_key *k, const hc_can_frame *f, uint32_t fv, uint8_t out[3])
+static void put_le32(uint8_t *p, uint32_t v)
 {
-    uint8_t ad[10], t[16];
+    p[0] = (uint8_t)(v & 0xFFu);
+    p[1] = (uint8_t)((v >> 8) & 0xFFu);
+    p[2] = (uint8_t)((v >> 16) & 0xFFu);
+    p[3] = (uint8_t)((v >> 24) & 0xFFu);
+}
+
+/* 24-bit truncated MAC over [id lo, id hi, data[1..4], fv LE, epoch LE] */
+static void frame_mac(const hc_cmac_key *k, const hc_can_frame *f, uint32_t epoch, uint32_t fv,
+                      uint8_t out[3])
+{
+    uint8_t ad[14], t[16];
     ad[0] = (uint8_t)(f->id & 0xFFu);
     ad[1] = (uint8_t)((f->id >> 8) & 0xFFu);
     memcpy(ad + 2, f->data + 1, 4);
-    ad[6] = (uint8_t)(fv & 0xFFu);
-    ad[7] = (uint8_t)((fv >> 8) & 0xFFu);
-    ad[8] = (uint8_t)((fv >> 16) & 0xFFu);
-    ad[9] = (uint8_t)((fv >> 24) & 0xFFu);
+    put_le32(ad + 6, fv);
+    put_le32(ad + 10, epoch);
     hc_cmac(k, ad, sizeof ad, t);
     memcpy(out, t, 3);
 }
@@ -170,20 +177,21 @@ static int mac_equal(const uint8_t a[3], const uint8_t b[3])
     return ((a[0] ^ b[0]) | (a[1] ^ b[1]) | (a[2] ^ b[2])) == 0;
 }
 
-int hc_can_secoc_sign(const hc_cmac_key *k, uint32_t fv, hc_can_frame *f)
+int hc_can_secoc_sign(const hc_cmac_key *k, uint32_t epoch, uint32_t fv, hc_can_frame *f)
 {
     if (!k || !f || cmd_index(f->id) < 0 || f->len != HC_CAN_LEN_CMD ||
         (f->data[1] & 0x0Fu) != (fv & 0x0Fu) || fv == 0) {
         return -EINVAL;
     }
-    frame_mac(k, f, fv, f->data + 5);
+    frame_mac(k, f, epoch, fv, f->data + 5);
     f->data[0] = hc_can_frame_crc(f);
     return f->len;
 }
 
-void hc_can_secoc_rx_init(hc_can_secoc_rx *rx)
+void hc_can_secoc_rx_init(hc_can_secoc_rx *rx, uint32_t epoch)
 {
     memset(rx, 0, sizeof *rx);
+    rx->epoch = epoch;
 }
 
 int hc_can_secoc_verify(const hc_cmac_key *k, hc_can_secoc_rx *rx, const hc_can_frame *f,
@@ -211,7 +219,7 @@ int hc_can_secoc_verify(const hc_cmac_key *k, hc_can_secoc_rx *rx, const hc_can_
             return -ESTALE;
         }
     }
-    frame_mac(k, f, cand, mac);
+    frame_mac(k, f, rx->epoch, cand, mac);
     if (mac_equal(mac, f->data + 5)) {
         rx->last_fv[idx] = cand;
         rx->accepted++;
@@ -222,7 +230,7 @@ int hc_can_secoc_verify(const hc_cmac_key *k, hc_can_secoc_rx *rx, const hc_can_
     }
     if (cand >= 16u) { /* authentic but old: a replay of the frame 16 values back or earlier */
         uint32_t old = cand - 16u;
-        frame_mac(k, f, old, mac);
+        frame_mac(k, f, rx->epoch, old, mac);
         if (old != 0 && mac_equal(mac, f->data + 5)) {
             rx->replays++;
             return -ESTALE;

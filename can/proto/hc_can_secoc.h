@@ -3,9 +3,13 @@
  * 4 bits travel as the frame's sequence counter. Portable C99, no allocation; the key is passed
  * in by the caller and never stored outside the caller's hc_cmac_key, never printed.
  *
- * Authenticated data of a command frame (10 bytes):
- *     id & 0xff, id >> 8, data[1], data[2], data[3], data[4], FV (4 bytes, little-endian)
- * i.e. the ID, the counter and the 28 payload bits (bits 8..39), and the full FV. The MAC is
+ * Authenticated data of a command frame (14 bytes):
+ *     id & 0xff, id >> 8, data[1], data[2], data[3], data[4], FV (4 bytes, little-endian),
+ *     boot epoch (4 bytes, little-endian)
+ * i.e. the ID, the counter and the 28 payload bits (bits 8..39), the full FV and the
+ * controller's boot epoch (firmware/glue/hc_boot_epoch.h): the freshness value is the pair
+ * (epoch, FV), of which only the FV's low 4 bits travel. A frame signed in an earlier boot of
+ * the controller carries another epoch, so its MAC fails (-EACCES) whatever its FV. The MAC is
  * the first 3 bytes of the CMAC, stored in bits 40..63 as data[5] = cmac[0], data[6] =
  * cmac[1], data[7] = cmac[2]. The CRC (byte 0) is computed last, over the MAC too.
  *
@@ -51,20 +55,22 @@ void hc_cmac_wipe(hc_cmac_key *k);
 
 #define HC_SECOC_N_IDS 5u   /* HC_CAN_ID_CMD_MODE .. HC_CAN_ID_CMD_FZ_D */
 
-/* Sign a packed command frame: requires f->id to be a command ID, fv >= 1 (the sender's
- * freshness counter of that ID starts at 1 and grows by 1 per command) and
- * (f->data[1] & 15) == (fv & 15); writes the MAC and the CRC. Returns the frame length or
- * -EINVAL. */
-int hc_can_secoc_sign(const hc_cmac_key *k, uint32_t fv, hc_can_frame *f);
+/* Sign a packed command frame for the controller boot `epoch` (learnt from its CMD_FV
+ * report): requires f->id to be a command ID, fv >= 1 (the sender's freshness counter of that
+ * ID starts at 1 in each epoch and grows by 1 per command) and (f->data[1] & 15) == (fv & 15);
+ * writes the MAC and the CRC. Returns the frame length or -EINVAL. */
+int hc_can_secoc_sign(const hc_cmac_key *k, uint32_t epoch, uint32_t fv, hc_can_frame *f);
 
 typedef struct hc_can_secoc_rx {
+    uint32_t epoch;                     /* this boot's epoch, part of every MAC; 0 after init */
     uint32_t last_fv[HC_SECOC_N_IDS];   /* last accepted FV per command ID; 0 = none yet */
     uint32_t accepted;
     uint32_t mac_failures;              /* -EACCES */
     uint32_t replays;                   /* -ESTALE */
 } hc_can_secoc_rx;
 
-void hc_can_secoc_rx_init(hc_can_secoc_rx *rx);
+/* Zero counters and FVs, the given boot epoch. */
+void hc_can_secoc_rx_init(hc_can_secoc_rx *rx, uint32_t epoch);
 /* Verify a command frame whose CRC/E2E check already passed. 0 = authentic and fresh (the FV
  * is advanced, *fv_out (may be NULL) gets it), -ENOMSG = not a command ID, -EACCES, -ESTALE,
  * -EINVAL. The frame is then unpacked with hc_can_unpack_cmd_*(). */

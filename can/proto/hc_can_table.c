@@ -113,15 +113,18 @@ static const hc_can_signal sig_heartbeat[] = {
       "Time since controller start", NULL, 0 },
 };
 static const hc_can_value_name cmd_index_values[] = {
-    { 0, "CMD_MODE" }, { 1, "CMD_X_D" }, { 2, "CMD_Z_D" }, { 3, "CMD_FX_D" }, { 4, "CMD_FZ_D" }
+    { 0, "CMD_MODE" }, { 1, "CMD_X_D" }, { 2, "CMD_Z_D" }, { 3, "CMD_FX_D" }, { 4, "CMD_FZ_D" },
+    { 5, "BOOT_EPOCH" }
 };
 static const hc_can_signal sig_cmd_fv[] = {
     SIG_CRC, SIG_SEQ,
-    { "cmd_index", 12, 4, 0, HC_SIG_DATA, 1, 1, 0, 0, 4, "",
-      "Command ID reported: 0x080 + cmd_index", cmd_index_values, 5 },
+    { "cmd_index", 12, 4, 0, HC_SIG_DATA, 1, 1, 0, 0, 5, "",
+      "Command ID reported: 0x080 + cmd_index; 5: last_fv is the controller's boot epoch",
+      cmd_index_values, 6 },
     { "last_fv", 16, 32, 0, HC_SIG_DATA, 1, 1, 0, 0, 0xFFFFFFFFll, "",
-      "Last accepted freshness value of that command ID; the operator sends last_fv + 1", NULL,
-      0 },
+      "Last accepted freshness value of that command ID; the operator sends last_fv + 1. "
+      "BOOT_EPOCH: the epoch every command MAC of this boot covers (0xFFFFFFFF: none, every "
+      "command is refused)", NULL, 0 },
     { "forged", 48, 8, 0, HC_SIG_DATA, 1, 1, 0, 0, 255, "",
       "Commands refused for a wrong MAC (all IDs), saturating", NULL, 0 },
     { "stale", 56, 8, 0, HC_SIG_DATA, 1, 1, 0, 0, 255, "",

@@ -8,9 +8,11 @@
 //   hccmd --if vcan0 --key-file K setpoint x|z|fx|fz VALUE [--ramp-s S]    (m or N, ramp 0.1 s steps)
 //   hccmd --if vcan0 status                       the controller's heartbeat, CMD_FV and SECURITY reports
 //   hccmd --if vcan0 --replay FILE                re-send the command frames of a candump log as is
-// Freshness: by default the FV is the controller's last accepted FV of that ID + 1, read from its
-// CMD_FV report (one per heartbeat, each ID every 5 heartbeats: up to 0.5 s at 10 Hz; --wait-s).
-// --fv N uses N instead (an N not above the last accepted one is refused as stale: a test).
+// Freshness: the MAC covers the controller's boot epoch and the FV. By default both come from its
+// CMD_FV reports (one per heartbeat, the epoch and each ID every 6 heartbeats: up to 0.6 s at
+// 10 Hz; --wait-s): the epoch, and the ID's last accepted FV + 1. --fv N uses N and --epoch E
+// uses E instead (an N not above the last accepted one is refused as stale, a wrong E as
+// forged: tests).
 // --forge signs with a wrong key (the key with every byte inverted): refused as forged.
 // --bus-log FILE writes every sent frame in candump format (a capture for --replay; the same
 // option as hostsim's). --replay reads a regular file or stdin ("-").
@@ -109,42 +111,47 @@ class Bus {
     hc_can_link link_;
 };
 
-// The controller's last accepted FV of a command ID, from its CMD_FV reports.
-uint32_t last_fv_of(Bus &bus, uint32_t id, double wait_s) {
+// From the controller's CMD_FV reports: its boot epoch (when *epoch < 0) and the last accepted
+// FV of a command ID (when *last < 0), whichever are wanted.
+void freshness_of(Bus &bus, uint32_t id, double wait_s, long long *epoch, long long *last) {
     const int64_t end = mono_ns() + static_cast<int64_t>(wait_s * 1e9);
     hc_msg_cmd_fv v;
     hc_msg_heartbeat hb;
     bool have_hb = false;
-    while (mono_ns() < end) {
+    while ((*epoch < 0 || *last < 0) && mono_ns() < end) {
         if (!bus.next_report(static_cast<double>(end - mono_ns()) * 1e-9, &v, &hb, &have_hb)) break;
-        if (HC_CAN_ID_CMD_MODE + v.cmd_index == id) return v.last_fv;
+        if (v.cmd_index == HC_CMD_FV_EPOCH && *epoch < 0) *epoch = v.last_fv;
+        if (v.cmd_index < HC_SECOC_N_IDS && HC_CAN_ID_CMD_MODE + v.cmd_index == id && *last < 0)
+            *last = v.last_fv;
     }
+    if (*epoch >= 0 && *last >= 0) return;
     std::ostringstream os;
-    os << "no CMD_FV report of " << cmd_name(id) << " within " << wait_s << " s ("
+    os << "no CMD_FV report of " << (*epoch < 0 ? std::string("the boot epoch") : cmd_name(id))
+       << " within " << wait_s << " s ("
        << (have_hb ? "heartbeats seen: the controller speaks protocol " + std::to_string(hb.protocol_version)
                    : std::string("no heartbeat either: is the controller running?"))
-       << "); pass --fv N";
+       << "); pass " << (*epoch < 0 ? "--epoch E" : "--fv N");
     throw std::runtime_error(os.str());
 }
 
 struct Opts {
     std::string ifname = "vcan0", key_file, log, replay;
-    long long fv = 0;
+    long long fv = 0, epoch = -1;
     double wait_s = 1.5, ramp_s = 0.0, value = 0.0;
     bool forge = false;
     std::string axis;
 };
 
 int do_status(Bus &bus, double wait_s) {
-    // Every ID's report comes once per 5 heartbeats.
-    uint32_t last[HC_SECOC_N_IDS] = {0};
-    bool seen[HC_SECOC_N_IDS] = {false};
+    // Every ID's report, and the epoch's, comes once per 6 heartbeats.
+    uint32_t last[HC_CMD_FV_N_REPORTS] = {0};
+    bool seen[HC_CMD_FV_N_REPORTS] = {false};
     unsigned n_seen = 0;
     hc_msg_cmd_fv v{};
     hc_msg_heartbeat hb{};
     bool have_hb = false;
     const int64_t end = mono_ns() + static_cast<int64_t>(wait_s * 1e9);
-    while (n_seen < HC_SECOC_N_IDS && mono_ns() < end) {
+    while (n_seen < HC_CMD_FV_N_REPORTS && mono_ns() < end) {
         if (!bus.next_report(static_cast<double>(end - mono_ns()) * 1e-9, &v, &hb, &have_hb)) break;
         if (!seen[v.cmd_index]) ++n_seen;
         seen[v.cmd_index] = true;
@@ -160,6 +167,10 @@ int do_status(Bus &bus, double wait_s) {
         else
             std::printf("%s last_fv ? (no report)\n", cmd_name(HC_CAN_ID_CMD_MODE + i));
     }
+    if (seen[HC_CMD_FV_EPOCH])
+        std::printf("boot epoch %u\n", last[HC_CMD_FV_EPOCH]);
+    else
+        std::printf("boot epoch ? (no report)\n");
     if (n_seen) std::printf("rejected: forged %u stale %u\n", v.forged, v.stale);
     if (bus.have_security)
         std::printf("security: event %u locked 0x%02x lockouts %u locked_out %u\n", bus.security.event,
@@ -194,14 +205,14 @@ int do_replay(Bus &bus, const std::string &path, hc_candump_log *log) {
 }
 
 // Signs f (counter = fv's low bits) with the key, or with the inverted key for --forge.
-void sign(const Opts &o, std::array<uint8_t, 16> key, uint32_t fv, hc_can_frame *f) {
+void sign(const Opts &o, std::array<uint8_t, 16> key, uint32_t epoch, uint32_t fv, hc_can_frame *f) {
     if (o.forge)
         for (auto &b : key) b = static_cast<uint8_t>(~b);
     hc_cmac_key k;
     hc_cmac_init(&k, key.data());
     key.fill(0);
     f->data[1] = static_cast<uint8_t>((f->data[1] & 0xF0u) | (fv & 15u));
-    const int rc = hc_can_secoc_sign(&k, fv, f);
+    const int rc = hc_can_secoc_sign(&k, epoch, fv, f);
     hc_cmac_wipe(&k);
     if (rc < 0) throw std::runtime_error("signing the command failed");
 }
@@ -244,18 +255,18 @@ int do_command(Bus &bus, const Opts &o, std::array<uint8_t, 16> key, const std::
         if (hc_can_pack_cmd_mode(&m, &f) < 0) throw std::runtime_error("cannot pack the mode command");
         desc << "CMD_MODE " << what;
     }
-    uint32_t fv;
-    if (o.fv > 0) {
-        fv = static_cast<uint32_t>(o.fv);
-    } else {
-        const uint32_t last = last_fv_of(bus, id, o.wait_s);
-        if (last == UINT32_MAX) throw std::runtime_error("the controller's freshness counter is exhausted: rekey");
-        fv = last + 1;
-    }
-    sign(o, key, fv, &f);
+    long long epoch = o.epoch, last = o.fv > 0 ? o.fv - 1 : -1;
+    freshness_of(bus, id, o.wait_s, &epoch, &last);
+    if (epoch == HC_CMD_FV_NO_EPOCH)
+        throw std::runtime_error("the controller has no trusted boot epoch (its epoch store is corrupt "
+                                 "or used up): it refuses every command");
+    if (last >= UINT32_MAX) throw std::runtime_error("the controller's freshness counter is exhausted: rekey");
+    const auto fv = static_cast<uint32_t>(last + 1);
+    sign(o, key, static_cast<uint32_t>(epoch), fv, &f);
     key.fill(0);
     bus.send(f, log);
-    std::printf("sent %s fv %u%s\n", desc.str().c_str(), fv, o.forge ? " (forged: wrong key)" : "");
+    std::printf("sent %s epoch %lld fv %u%s\n", desc.str().c_str(), epoch, fv,
+                o.forge ? " (forged: wrong key)" : "");
     return 0;
 }
 
@@ -266,6 +277,8 @@ int main(int argc, char **argv) {
     Opts o;
     app.add_option("--if", o.ifname, "CAN interface")->capture_default_str();
     app.add_option("--key-file", o.key_file, "the 16-byte command key (HC_KEY_FILE; make links build/keys/hc_cmac.key to it)");
+    app.add_option("--epoch", o.epoch, "boot epoch to sign for (default: the controller's CMD_FV report)")
+        ->check(CLI::Range(0LL, 0xFFFFFFFFLL));
     app.add_option("--fv", o.fv, "freshness value to use (default: the controller's CMD_FV report + 1)")
         ->check(CLI::Range(1LL, 4294967295LL));
     app.add_option("--wait-s", o.wait_s, "how long to wait for the controller's reports")->capture_default_str()

@@ -22,6 +22,7 @@ void hc_app_config_default(hc_app_config *cfg, const hc_design *design)
     cfg->heartbeat_div = 100;
     cfg->telem_div = 20;
     cfg->secoc_key = NULL;
+    cfg->boot_epoch = 0;
     cfg->secoc_fv_floor = 0;
     cfg->max_cmd_failures_per_ms = 2;
     hc_cmd_budget_config_default(&cfg->cmd_budget);
@@ -42,10 +43,10 @@ int hc_app_init(hc_app *app, const hc_app_config *cfg, const hc_port *port)
     app->port = *port;
     hc_can_e2e_init(&app->e2e);
     hc_cmac_init(&app->cmac, cfg->secoc_key);
-    hc_can_secoc_rx_init(&app->secoc);
+    hc_can_secoc_rx_init(&app->secoc, cfg->boot_epoch);
     for (unsigned i = 0; i < HC_SECOC_N_IDS; ++i)
         app->secoc.last_fv[i] = cfg->secoc_fv_floor;
-    app->fv_report = 0;
+    app->fv_report = HC_CMD_FV_EPOCH;
     app->max_cmd_failures_per_ms = cfg->max_cmd_failures_per_ms;
     app->cmd_failures = 0;
     app->cmd_window_us = port->time_us(port->ctx);
@@ -114,6 +115,10 @@ static int verify_command(hc_app *app, const hc_can_frame *f)
 {
     const unsigned idx = (unsigned)(f->id - HC_CAN_ID_CMD_MODE);
     const uint64_t now = app->port.time_us(app->port.ctx);
+    if (app->secoc.epoch == HC_BOOT_EPOCH_NONE) {   /* not an attack: no budget, no AES */
+        app->count.cmds_no_epoch++;
+        return -ESTALE;
+    }
     if (hc_cmd_budget_locked(&app->budget, idx, now)) {
         app->count.cmds_locked++;
         return -EPERM;
@@ -249,14 +254,15 @@ static void send_heartbeat(hc_app *app, uint64_t now_us)
     app->t_last_heartbeat_us = now_us;
     app->since_heartbeat = 0;
 
-    /* the freshness report of one command ID, the IDs in turn (resynchronisation) */
+    /* the freshness report: the boot epoch, then each command ID, in turn (resynchronisation) */
     hc_msg_cmd_fv v;
     v.seq = next_seq(app, HC_APP_TX_CMD_FV);
     v.cmd_index = app->fv_report;
-    v.last_fv = app->secoc.last_fv[app->fv_report];
+    v.last_fv = app->fv_report == HC_CMD_FV_EPOCH ? app->secoc.epoch
+                                                   : app->secoc.last_fv[app->fv_report];
     v.forged = (uint8_t)(app->count.cmds_forged > 255u ? 255u : app->count.cmds_forged);
     v.stale = (uint8_t)(app->count.cmds_stale > 255u ? 255u : app->count.cmds_stale);
-    app->fv_report = (uint8_t)((app->fv_report + 1u) % HC_SECOC_N_IDS);
+    app->fv_report = (uint8_t)((app->fv_report + 1u) % HC_CMD_FV_N_REPORTS);
     send(app, hc_can_pack_cmd_fv(&v, &f), &f);
 
     /* the verification budget: the latched SECURITY event and the lockouts */

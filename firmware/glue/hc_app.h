@@ -19,8 +19,9 @@
  * keep CRC + counter only (firmware/glue/README.md says why).
  *
  * Sent: TORQUE once per step; HEARTBEAT every heartbeat_div steps (and from hc_app_idle when no
- * step ran for a heartbeat period), each followed by one CMD_FV (the last accepted FV of one
- * command ID, the IDs in turn, and the rejection counts: how an operator resynchronises) and one
+ * step ran for a heartbeat period), each followed by one CMD_FV (in turn the boot epoch, first,
+ * and the last accepted FV of each command ID, with the rejection counts: how an operator
+ * resynchronises) and one
  * SECURITY (the verification budget: latched event, active lockouts, counts);
  * TELEM_POS/FORCE/COMP/COUNTERS every telem_div steps.
  */
@@ -31,6 +32,7 @@
 
 #include "hc_can_e2e.h"
 #include "hc_can_msgs.h"
+#include "hc_boot_epoch.h"
 #include "hc_can_secoc.h"
 #include "hc_cmd_budget.h"
 #include "hc_ctrl.h"
@@ -43,6 +45,12 @@ typedef struct hc_app_config {
     const uint8_t *secoc_key; /* the 16-byte AES-128 command key, provisioned at build time
                                  (required: NULL fails hc_app_init; the default is NULL). Only
                                  its CMAC subkeys are kept; the platform owns the bytes. */
+    uint32_t boot_epoch;      /* this boot's epoch (hc_boot_epoch.h), covered by every command
+                                 MAC and reported in CMD_FV; the platform's store gives it, made
+                                 durable before hc_app_init. 0 (default): a platform without a
+                                 store (the unit tests). HC_BOOT_EPOCH_NONE: the store could not
+                                 give one, and every command is refused (-ESTALE,
+                                 cmds_no_epoch). */
     uint32_t secoc_fv_floor;  /* every command FV <= this is stale from the start; 0 (default)
                                  is the fresh-start rule: the first command of each ID may carry
                                  FV 1..16. See firmware/glue/README.md, "Resynchronisation". */
@@ -66,6 +74,7 @@ typedef struct hc_app_counters {
     uint32_t cmds_stale;      /* authentic but not fresh (-ESTALE): replayed or old FV */
     uint32_t cmds_throttled;  /* dropped unverified (-EBUSY): failure budget of the ms used */
     uint32_t cmds_locked;     /* dropped unverified (-EPERM): the ID or all IDs locked out */
+    uint32_t cmds_no_epoch;   /* dropped unverified (-ESTALE): no trusted boot epoch */
     uint32_t tx_frames;
     uint32_t tx_drops;        /* port->can_send failed */
     uint32_t overruns;        /* reported by the platform */
@@ -83,7 +92,7 @@ typedef struct hc_app {
     hc_cmac_key cmac;          /* CMAC subkeys of the command key */
     hc_can_secoc_rx secoc;     /* last accepted FV per command ID */
     hc_cmd_budget budget;      /* failed verifications, lockouts, the SECURITY event */
-    uint8_t fv_report;         /* command index of the next CMD_FV frame */
+    uint8_t fv_report;         /* cmd_index of the next CMD_FV frame (the epoch first) */
     uint16_t max_cmd_failures_per_ms;
     uint16_t cmd_failures;     /* failed verifications in the window starting at cmd_window_us */
     uint64_t cmd_window_us;

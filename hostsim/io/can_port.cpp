@@ -40,13 +40,19 @@ CanPort::~CanPort() {
 }
 
 uint32_t CanPort::take_fv(uint32_t id) {
+    if (!epoch_known_ && !wait_controller(epoch_wait_s_)) {
+        std::ostringstream os;
+        os << "can_port: no boot epoch report (CMD_FV) from the controller within " << epoch_wait_s_
+           << " s: a command cannot be signed without it";
+        throw std::runtime_error(os.str());
+    }
     uint32_t &fv = next_fv_[id - HC_CAN_ID_CMD_MODE];
     if (fv == 0) throw std::runtime_error("can_port: the 32-bit freshness counter is exhausted: rekey");
     return fv++;
 }
 
 void CanPort::sign_and_send(uint32_t fv, hc_can_frame &f) {
-    check_pack(hc_can_secoc_sign(&key_, fv, &f), "the MAC of a command");
+    check_pack(hc_can_secoc_sign(&key_, epoch_, fv, &f), "the MAC of a command");
     if (inj_) inj_->note_command(f);   // genuine commands, for replay/stale/forged faults
     send(f);
 }
@@ -201,6 +207,17 @@ bool CanPort::handle(const hc_can_frame &f, uint8_t seq, hc::sim::TorqueAnswer *
             ++tm_.cmd_fv_frames;
             tm_.cmds_forged = m.forged;
             tm_.cmds_stale = m.stale;
+            if (m.cmd_index == HC_CMD_FV_EPOCH) {
+                // A new boot of the controller: its FVs start again from the floor.
+                if (!epoch_known_ || m.last_fv != epoch_) {
+                    if (epoch_known_) ++st_.epoch_changes;
+                    epoch_ = m.last_fv;
+                    epoch_known_ = true;
+                    for (uint32_t &n : next_fv_) n = 1;
+                }
+                tm_.boot_epoch = m.last_fv;
+                return false;
+            }
             uint32_t &next = next_fv_[m.cmd_index];
             if (m.last_fv != UINT32_MAX && (next <= m.last_fv || next - m.last_fv > 16u)) {
                 next = m.last_fv + 1u;
@@ -265,14 +282,15 @@ hc::sim::TorqueWait CanPort::wait_torque(uint8_t seq, bool lockstep, double time
 bool CanPort::wait_controller(double timeout_s) {
     const int64_t end = mono_ns() + static_cast<int64_t>(timeout_s * 1e9);
     hc::sim::TorqueAnswer dummy;
-    const uint64_t before = st_.frames_received - st_.dropped;
+    const uint64_t before = st_.epoch_changes;
+    const bool known = epoch_known_;
     while (mono_ns() < end) {
         hc_can_frame f;
         int64_t t_ns = 0;
         const int rc = hc_can_link_recv(link_, &f, &t_ns, 50);
         if (rc == 1) {
             handle(f, 0xff, &dummy);
-            if (st_.frames_received - st_.dropped > before) return true;
+            if (epoch_known_ && (!known || st_.epoch_changes > before)) return true;
         } else if (rc < 0 && rc != -EINTR && rc != -EAGAIN) {
             std::ostringstream os;
             os << "can_port: receive failed while waiting for the controller (" << rc << ")";

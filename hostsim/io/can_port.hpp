@@ -28,6 +28,7 @@ struct PortStats {
     uint64_t torque_stale = 0;      // valid torque frames echoing another step (late)
     uint64_t dropped = 0;           // frames the E2E checker refused
     uint64_t fv_resyncs = 0;        // command FVs moved to a CMD_FV report's last_fv + 1
+    uint64_t epoch_changes = 0;     // CMD_FV epoch reports of a new controller boot
     uint64_t torque_injected_lost = 0;  // torque frames the fault injector took off the bus
     long first_fault_frame_step = -1;   // step during which the first torque frame flagged FAULT came
     int last_torque_mode = -1;          // mode in the last valid torque frame (any echo)
@@ -44,12 +45,17 @@ struct ControllerTelemetry {
     uint8_t mode = 0, fault_code = 0;
     uint64_t cmd_fv_frames = 0;     // CMD_FV reports seen
     uint8_t cmds_forged = 0, cmds_stale = 0;  // the firmware's SecOC rejections (saturating)
+    uint32_t boot_epoch = 0;        // the controller's boot epoch (CMD_FV), 0 before the report
 };
 
 class CanPort : public hc::sim::ControllerPort {
   public:
     // key: the operator-command key (HC_KEY_FILE); every command frame is signed with it
-    // (hc_can_secoc_sign), with per-ID freshness values starting at 1. Resynchronisation: a
+    // (hc_can_secoc_sign) for the controller's boot epoch, with per-ID freshness values starting
+    // at 1. The epoch comes from the controller's CMD_FV epoch report: the first command waits
+    // for it (wait_controller, up to set_epoch_wait's time, default 30 s; then it throws), and a
+    // report of another epoch (the controller restarted)
+    // moves every next FV back to 1. Resynchronisation: a
     // CMD_FV report whose last_fv is not behind us, or is more than the controller's window of
     // 16 behind our next FV (a controller that restarted), moves our next FV to last_fv + 1.
     CanPort(hc_can_link *link, const std::array<uint8_t, 16> &key);
@@ -60,8 +66,9 @@ class CanPort : public hc::sim::ControllerPort {
     void send_sensors(uint8_t seq, const hc::sim::SensorSample &s) override;
     hc::sim::TorqueWait wait_torque(uint8_t seq, bool lockstep, double timeout_s,
                                     int64_t deadline_ns, hc::sim::TorqueAnswer *out) override;
-    // Waits up to timeout_s for any valid frame from the controller (its heartbeat shows it is
-    // listening). Returns true when one came.
+    // Waits up to timeout_s for the controller's boot epoch (its CMD_FV epoch report, the first
+    // after its start; once one is known, for a report of another epoch: a restarted
+    // controller). Returns true when it came.
     bool wait_controller(double timeout_s);
     // Packs and unpacks the sample: what the controller receives.
     hc::sim::SensorSample as_received(const hc::sim::SensorSample &s) const override;
@@ -78,6 +85,7 @@ class CanPort : public hc::sim::ControllerPort {
         fault_wait_s_ = fault_wait_s;
     }
     void begin_step(long k) override;
+    void set_epoch_wait(double s) { epoch_wait_s_ = s; }
 
     const PortStats &stats() const { return st_; }
     const hc_can_e2e_rx &e2e() const { return rx_; }
@@ -94,6 +102,9 @@ class CanPort : public hc::sim::ControllerPort {
     long k_ = 0;
     hc_cmac_key key_;
     uint32_t next_fv_[HC_SECOC_N_IDS] = {1, 1, 1, 1, 1};  // mode, x, z, fx, fz
+    uint32_t epoch_ = 0;            // the controller's boot epoch, from CMD_FV
+    bool epoch_known_ = false;
+    double epoch_wait_s_ = 30.0;
     void send(const hc_can_frame &f);
     // The next FV of a command ID, advanced; its low 4 bits are the frame counter.
     uint32_t take_fv(uint32_t id);

@@ -232,7 +232,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *d, size_t n)
         hc_cmac_key k;
         hc_can_secoc_rx srx;
         hc_cmac_init(&k, key);
-        hc_can_secoc_rx_init(&srx);
+        hc_can_secoc_rx_init(&srx, 0);
         srx.last_fv[0] = (uint32_t)d[2] << 24 | (uint32_t)d[0];
         r = hc_can_secoc_verify(&k, &srx, &f, NULL);
         if (r != 0 && r != -ENOMSG && r != -EMSGSIZE && r != -EACCES && r != -ESTALE) {

@@ -249,8 +249,8 @@ static void test_golden_heartbeat(void **st)
     assert_int_equal(r.fault_code, 0x2A);
     assert_int_equal(r.protocol_version, 1);
     assert_int_equal(r.uptime_ms, 123456789u);
-    /* 3 since SECURITY reports the command verification budget */
-    assert_int_equal(HC_PROTOCOL_VERSION, 3);
+    /* 4 since the command MAC covers the boot epoch reported in CMD_FV */
+    assert_int_equal(HC_PROTOCOL_VERSION, 4);
 }
 
 static void test_golden_security(void **st)
@@ -294,12 +294,23 @@ static void test_golden_cmd_fv(void **st)
     assert_int_equal(r.last_fv, 0x12345678u);
     assert_int_equal(r.forged, 10);
     assert_int_equal(r.stale, 255);
-    v.cmd_index = 5;                       /* only the five command IDs */
+    v.cmd_index = 6;                       /* the five command IDs and the epoch only */
     assert_int_equal(hc_can_pack_cmd_fv(&v, &out), -EINVAL);
     bad = w;
-    bad.data[1] = 0x53;                    /* cmd_index 5 on the wire: out of range */
+    bad.data[1] = 0x63;                    /* cmd_index 6 on the wire: out of range */
     bad.data[0] = hc_can_frame_crc(&bad);
     assert_int_equal(hc_can_unpack_cmd_fv(&bad, &r), -ERANGE);
+    /* the epoch report: seq 3, cmd_index 5 (BOOT_EPOCH): byte1 = 0x53; epoch 7 at 16..47.
+     * CRC-8/SAE-J1850 over 01 01 53 07 00 00 00 00 00 (bitwise, in Python) = 0x09. */
+    {
+        hc_msg_cmd_fv e = { 3, HC_CMD_FV_EPOCH, 7u, 0, 0 };
+        hc_can_frame we = F("101#0953070000000000");
+        assert_int_equal(hc_can_pack_cmd_fv(&e, &out), 8);
+        assert_frame_eq(&we, &out);
+        assert_int_equal(hc_can_unpack_cmd_fv(&we, &r), 0);
+        assert_int_equal(r.cmd_index, HC_CMD_FV_EPOCH);
+        assert_int_equal(r.last_fv, 7u);
+    }
 }
 
 static void test_golden_telemetry(void **st)

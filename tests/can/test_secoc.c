@@ -98,8 +98,9 @@ static void init_key(hc_cmac_key *k)
 
 static void test_sign_golden(void **st)
 {
-    /* Authenticated data 80 00 | 11 00 00 00 | 01 00 00 00 (id, data[1..4], fv 1 LE):
-     * CMAC = 993df8..., so data[5..7] = 99 3D F8; CRC over 80 00 11 00 00 00 99 3D F8 = 0x5E. */
+    /* Authenticated data 80 00 | 11 00 00 00 | 01 00 00 00 | 00 00 00 00 (id, data[1..4],
+     * fv 1 LE, epoch 0 LE): CMAC (openssl mac -cipher AES-128-CBC CMAC) = b41805b0..., so
+     * data[5..7] = B4 18 05; CRC over 80 00 11 00 00 00 B4 18 05 = 0x01. */
     hc_cmac_key k;
     hc_msg_cmd_mode cm = { 1, HC_CMD_ARM };
     hc_msg_cmd_pos cp = { 2, 2.0f, 1.5f };
@@ -107,19 +108,23 @@ static void test_sign_golden(void **st)
     (void)st;
     init_key(&k);
     assert_int_equal(hc_can_pack_cmd_mode(&cm, &f), 8);
-    assert_int_equal(hc_can_secoc_sign(&k, 1, &f), 8);
-    assert_bytes("5E11000000993DF8", f.data, 8);
-    /* CMD_X_D golden of test_proto.c with fv 0x12345672 (low nibble 2 = seq) */
+    assert_int_equal(hc_can_secoc_sign(&k, 0, 1, &f), 8);
+    assert_bytes("0111000000B41805", f.data, 8);
+    /* the same with epoch 0x0A0B0C0D (0d 0c 0b 0a at the end): CMAC e966a486... */
+    assert_int_equal(hc_can_secoc_sign(&k, 0x0A0B0C0Du, 1, &f), 8);
+    assert_bytes("8411000000E966A4", f.data, 8);
+    /* CMD_X_D golden of test_proto.c with fv 0x12345672 (low nibble 2 = seq), epoch 0:
+     * CMAC of 81 00 02 D4 30 0F 72 56 34 12 00 00 00 00 = 5f8d46bd... */
     assert_int_equal(hc_can_pack_cmd_pos(HC_CAN_ID_CMD_X_D, &cp, &f), 8);
-    assert_int_equal(hc_can_secoc_sign(&k, 0x12345672u, &f), 8);
-    assert_bytes("8802D4300FE006F3", f.data, 8);
+    assert_int_equal(hc_can_secoc_sign(&k, 0, 0x12345672u, &f), 8);
+    assert_bytes("A402D4300F5F8D46", f.data, 8);
     /* still a valid frame for the E2E layer */
     assert_int_equal(hc_can_validate(&f, NULL), 0);
     /* counter and freshness must agree; fv 0 is reserved; only command IDs */
-    assert_int_equal(hc_can_secoc_sign(&k, 0x12345673u, &f), -EINVAL);
-    assert_int_equal(hc_can_secoc_sign(&k, 0, &f), -EINVAL);
+    assert_int_equal(hc_can_secoc_sign(&k, 0, 0x12345673u, &f), -EINVAL);
+    assert_int_equal(hc_can_secoc_sign(&k, 0, 0, &f), -EINVAL);
     f.id = HC_CAN_ID_TORQUE;
-    assert_int_equal(hc_can_secoc_sign(&k, 0x12345672u, &f), -EINVAL);
+    assert_int_equal(hc_can_secoc_sign(&k, 0, 0x12345672u, &f), -EINVAL);
 }
 
 static void signed_mode(const hc_cmac_key *k, uint32_t fv, uint8_t cmd, hc_can_frame *f)
@@ -128,7 +133,17 @@ static void signed_mode(const hc_cmac_key *k, uint32_t fv, uint8_t cmd, hc_can_f
     cm.seq = (uint8_t)(fv & 15u);
     cm.cmd = cmd;
     assert_int_equal(hc_can_pack_cmd_mode(&cm, f), 8);
-    assert_int_equal(hc_can_secoc_sign(k, fv, f), 8);
+    assert_int_equal(hc_can_secoc_sign(k, 0, fv, f), 8);
+}
+
+static void cm_epoch(const hc_cmac_key *k, uint32_t epoch, uint32_t fv, uint8_t cmd,
+                     hc_can_frame *f)
+{
+    hc_msg_cmd_mode cm;
+    cm.seq = (uint8_t)(fv & 15u);
+    cm.cmd = cmd;
+    assert_int_equal(hc_can_pack_cmd_mode(&cm, f), 8);
+    assert_int_equal(hc_can_secoc_sign(k, epoch, fv, f), 8);
 }
 
 static void test_verify(void **st)
@@ -141,7 +156,7 @@ static void test_verify(void **st)
     (void)st;
     init_key(&k);
     hc_cmac_init(&wrong, other);
-    hc_can_secoc_rx_init(&rx);
+    hc_can_secoc_rx_init(&rx, 0);
     signed_mode(&k, 1, HC_CMD_ARM, &f1);
     assert_int_equal(hc_can_secoc_verify(&k, &rx, &f1, &fv), 0);
     assert_int_equal(fv, 1);
@@ -167,7 +182,7 @@ static void test_verify(void **st)
     {
         hc_msg_cmd_pos cp = { 1, 0.5f, 0.0f };
         assert_int_equal(hc_can_pack_cmd_pos(HC_CAN_ID_CMD_X_D, &cp, &g), 8);
-        assert_int_equal(hc_can_secoc_sign(&k, 1, &g), 8);
+        assert_int_equal(hc_can_secoc_sign(&k, 0, 1, &g), 8);
         assert_int_equal(hc_can_secoc_verify(&k, &rx, &g, &fv), 0);
         assert_int_equal(fv, 1);
     }
@@ -180,6 +195,19 @@ static void test_verify(void **st)
     g.len = 7;
     assert_int_equal(hc_can_secoc_verify(&k, &rx, &g, NULL), -EMSGSIZE);
     assert_int_equal(hc_can_secoc_verify(NULL, &rx, &g, NULL), -EINVAL);
+    /* a frame signed in another boot epoch fails the MAC, whatever its FV */
+    {
+        hc_can_secoc_rx rx2;
+        hc_can_secoc_rx_init(&rx2, 8);
+        signed_mode(&k, 1, HC_CMD_ARM, &f); /* epoch 0 */
+        assert_int_equal(hc_can_secoc_verify(&k, &rx2, &f, NULL), -EACCES);
+        hc_can_secoc_rx_init(&rx2, 7);
+        cm_epoch(&k, 7, 1, HC_CMD_ARM, &f);
+        assert_int_equal(hc_can_secoc_verify(&k, &rx2, &f, NULL), 0);
+        hc_can_secoc_rx_init(&rx2, 8); /* the next boot: the epoch-7 frame is refused */
+        assert_int_equal(hc_can_secoc_verify(&k, &rx2, &f, NULL), -EACCES);
+        assert_int_equal(rx2.last_fv[0], 0);
+    }
     /* an exhausted 32-bit freshness counter is refused, never wrapped */
     rx.last_fv[0] = 0xFFFFFFF5u;
     signed_mode(&k, 0xFFFFFFF4u, HC_CMD_ARM, &f);

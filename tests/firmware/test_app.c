@@ -50,6 +50,7 @@ static const uint8_t test_key[16] = {0x2b, 0x7e, 0x15, 0x16, 0x28, 0xae, 0xd2, 0
                                      0xab, 0xf7, 0x15, 0x88, 0x09, 0xcf, 0x4f, 0x3c};
 static hc_cmac_key op_key;        /* the operator's copy */
 static uint32_t op_fv[HC_SECOC_N_IDS];   /* the operator's next FV per command ID */
+static uint32_t op_epoch;                /* the controller boot epoch the operator signs for */
 
 /* Sign a packed command frame with the operator's next FV of its ID (the counter is set to the
  * FV's low bits before the MAC and CRC). */
@@ -57,7 +58,7 @@ static uint32_t sign_next(hc_can_frame *f)
 {
     const uint32_t fv = op_fv[f->id - HC_CAN_ID_CMD_MODE]++;
     f->data[1] = (uint8_t)((f->data[1] & 0xF0u) | (fv & 15u));
-    assert_int_equal(HC_CAN_LEN_CMD, hc_can_secoc_sign(&op_key, fv, f));
+    assert_int_equal(HC_CAN_LEN_CMD, hc_can_secoc_sign(&op_key, op_epoch, fv, f));
     return fv;
 }
 
@@ -125,6 +126,7 @@ static int setup(void **state)
     memset(&fp, 0, sizeof fp);
     seq = 0;
     hc_cmac_init(&op_key, test_key);
+    op_epoch = 0;
     for (unsigned i = 0; i < HC_SECOC_N_IDS; ++i)
         op_fv[i] = 1;
     fw_test_design_init(&td, 0);
@@ -407,7 +409,7 @@ static void test_secoc_forged_rejected(void **state)
     hc_msg_cmd_mode m = {1, HC_CMD_ARM};
     hc_can_frame f;
     assert_true(hc_can_pack_cmd_mode(&m, &f) > 0);
-    assert_int_equal(HC_CAN_LEN_CMD, hc_can_secoc_sign(&wrong, 1, &f));
+    assert_int_equal(HC_CAN_LEN_CMD, hc_can_secoc_sign(&wrong, 0, 1, &f));
     expect_rejected(&f, -EACCES, "a command signed with the wrong key");
     EXPECT_EQ(HC_CTRL_DISABLED, app.ctrl.mode);
     /* no MAC at all (what pack alone gives), with a valid CRC */
@@ -488,6 +490,91 @@ static void test_secoc_replay_and_stale_rejected(void **state)
     sign_next(&f[5]);
     EXPECT_EQ(0, hc_app_rx(&app, &f[5]));
     EXPECT_EQ(HC_CTRL_ARMED, app.ctrl.mode);
+}
+
+static void init_with_epoch(uint32_t epoch)
+{
+    hc_app_config cfg;
+    hc_app_config_default(&cfg, &td.d);
+    cfg.secoc_key = test_key;
+    cfg.boot_epoch = epoch;
+    const hc_port port = {&fp, fake_send, fake_time, fake_panic};
+    assert_int_equal(0, hc_app_init(&app, &cfg, &port));
+    feed(0);
+    hc_app_step(&app);
+}
+
+/* A restart: the epochs come from a simulated two-slot store (hc_boot_epoch_start), as a
+ * platform does. Frames recorded in boot 1 (ARM, a setpoint) are refused in boot 2 as forged
+ * and change nothing; the operator that learns epoch 2 from CMD_FV commands again from FV 1. */
+static void test_boot_epoch_replay_across_restart(void **state)
+{
+    (void)state;
+    uint8_t slots[2][HC_BOOT_EPOCH_REC_LEN];
+    memset(slots, 0, sizeof slots);
+    hc_boot_epoch_start_result r;
+    assert_int_equal(0, hc_boot_epoch_start(slots[0], slots[1], &r));
+    memcpy(slots[r.write_slot], r.record, HC_BOOT_EPOCH_REC_LEN);
+    EXPECT_EQ(1, r.epoch);
+    init_with_epoch(r.epoch);
+    op_epoch = r.epoch;
+    const hc_can_frame arm = mode_frame(HC_CMD_ARM);
+    hc_can_frame z = zd_frame(0.9f);
+    sign_next(&z);
+    EXPECT_EQ(0, hc_app_rx(&app, &arm));
+    EXPECT_EQ(0, hc_app_rx(&app, &z));
+    EXPECT_EQ(HC_CTRL_ARMED, app.ctrl.mode);
+
+    assert_int_equal(0, hc_boot_epoch_start(slots[0], slots[1], &r));   /* the restart */
+    memcpy(slots[r.write_slot], r.record, HC_BOOT_EPOCH_REC_LEN);
+    EXPECT_EQ(2, r.epoch);
+    init_with_epoch(r.epoch);
+    expect_rejected(&arm, -EACCES, "ARM of the previous boot");
+    expect_rejected(&z, -EACCES, "setpoint of the previous boot");
+    EXPECT_EQ(HC_CTRL_DISABLED, app.ctrl.mode);
+    for (unsigned i = 0; i < HC_SECOC_N_IDS; ++i)
+        EXPECT_EQ(0, app.secoc.last_fv[i]);
+    /* the first CMD_FV after the start is the epoch report */
+    fp.now_us += 100000;
+    hc_app_idle(&app);
+    const hc_can_frame *f = last_tx(HC_CAN_ID_CMD_FV);
+    assert_non_null(f);
+    hc_msg_cmd_fv v;
+    assert_int_equal(0, hc_can_unpack_cmd_fv(f, &v));
+    EXPECT_EQ(HC_CMD_FV_EPOCH, v.cmd_index);
+    EXPECT_EQ(2, v.last_fv);
+    op_epoch = v.last_fv;
+    for (unsigned i = 0; i < HC_SECOC_N_IDS; ++i)
+        op_fv[i] = 1;
+    fp.now_us += 1000;
+    EXPECT_EQ(0, mode_cmd(HC_CMD_ARM));
+    EXPECT_EQ(HC_CTRL_ARMED, app.ctrl.mode);
+}
+
+/* No trusted epoch (a corrupt or used-up store): every command is refused unverified, counted
+ * in cmds_no_epoch, not an attack (no budget failure, no SECURITY event); the epoch report
+ * says so. */
+static void test_boot_epoch_none_refuses_all(void **state)
+{
+    (void)state;
+    init_with_epoch(HC_BOOT_EPOCH_NONE);
+    op_epoch = HC_BOOT_EPOCH_NONE;   /* even a frame signed for it */
+    for (int i = 0; i < 20; ++i) {
+        fp.now_us += 1000;
+        const hc_can_frame f = mode_frame(HC_CMD_ARM);
+        EXPECT_EQ(-ESTALE, hc_app_rx(&app, &f));
+    }
+    EXPECT_EQ(20, app.count.cmds_no_epoch);
+    EXPECT_EQ(0, app.count.cmds_forged + app.count.cmds_stale + app.count.cmds);
+    EXPECT_EQ(0, app.budget.security_event);
+    EXPECT_EQ(0, app.budget.lockouts);
+    EXPECT_EQ(HC_CTRL_DISABLED, app.ctrl.mode);
+    fp.now_us += 100000;
+    hc_app_idle(&app);
+    hc_msg_cmd_fv v;
+    assert_int_equal(0, hc_can_unpack_cmd_fv(last_tx(HC_CAN_ID_CMD_FV), &v));
+    EXPECT_EQ(HC_CMD_FV_EPOCH, v.cmd_index);
+    EXPECT_EQ(HC_CMD_FV_NO_EPOCH, v.last_fv);
 }
 
 /* Resynchronisation after a controller reboot with a floor: FVs of an earlier session (<= the
@@ -586,19 +673,20 @@ static void test_secoc_fv_report_resync(void **state)
     hc_can_frame forged;
     assert_true(hc_can_pack_cmd_mode(&m, &forged) > 0);
     EXPECT_EQ(-EACCES, hc_app_rx(&app, &forged));
-    uint32_t seen[HC_SECOC_N_IDS];
-    for (unsigned i = 0; i < HC_SECOC_N_IDS; ++i) {       /* 5 heartbeats: every ID once */
+    uint32_t seen[HC_CMD_FV_N_REPORTS];
+    for (unsigned i = 0; i < HC_CMD_FV_N_REPORTS; ++i) {  /* 6 heartbeats: epoch, every ID */
         fp.now_us += 100000;
         hc_app_idle(&app);
         const hc_can_frame *f = last_tx(HC_CAN_ID_CMD_FV);
         assert_non_null(f);
         hc_msg_cmd_fv v;
         assert_int_equal(0, hc_can_unpack_cmd_fv(f, &v));
-        EXPECT_EQ(i, v.cmd_index);
+        EXPECT_EQ(i == 0 ? HC_CMD_FV_EPOCH : i - 1, v.cmd_index);
         EXPECT_EQ(1, v.forged);
         EXPECT_EQ(1, v.stale);
         seen[v.cmd_index] = v.last_fv;
     }
+    EXPECT_EQ(0, seen[HC_CMD_FV_EPOCH]);                  /* the store-less default epoch */
     EXPECT_EQ(1, seen[0]);
     EXPECT_EQ(0, seen[HC_CAN_ID_CMD_X_D - HC_CAN_ID_CMD_MODE]);
     EXPECT_EQ(7, seen[HC_CAN_ID_CMD_Z_D - HC_CAN_ID_CMD_MODE]);
@@ -719,6 +807,8 @@ int main(void)
         cmocka_unit_test_setup(test_secoc_genuine_accepted, setup),
         cmocka_unit_test_setup(test_secoc_forged_rejected, setup),
         cmocka_unit_test_setup(test_secoc_replay_and_stale_rejected, setup),
+        cmocka_unit_test_setup(test_boot_epoch_replay_across_restart, setup),
+        cmocka_unit_test_setup(test_boot_epoch_none_refuses_all, setup),
         cmocka_unit_test_setup(test_secoc_floor, setup),
         cmocka_unit_test_setup(test_secoc_fv_report_resync, setup),
         cmocka_unit_test_setup(test_secoc_flood_throttled, setup),

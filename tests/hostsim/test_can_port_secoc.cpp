@@ -1,7 +1,9 @@
 // hostsim's CanPort as an operator: every command it sends is signed (can/proto/hc_can_secoc.h)
 // and verifies with the receiver's check; the fault injector's command attacks, sent on the
 // port's own path, are refused as the firmware must refuse them (forged: -EACCES; replayed,
-// stale: -ESTALE) and do not move its freshness values; CMD_FV reports resynchronise it. Both ends on an AF_UNIX
+// stale: -ESTALE) and do not move its freshness values; CMD_FV reports resynchronise it, and
+// its epoch report gives the boot epoch every MAC covers (no command before it; a new epoch
+// restarts the FVs at 1). Both ends on an AF_UNIX
 // SOCK_SEQPACKET pair (can/linux's fake CAN socket). Key: RFC 4493's example key.
 #include <gtest/gtest.h>
 
@@ -27,7 +29,7 @@ struct Pair {
         EXPECT_EQ(hc_can_link_adopt_fd(&port_end, sv[0], "fake0"), 0);
         EXPECT_EQ(hc_can_link_adopt_fd(&ctl_end, sv[1], "fake1"), 0);
         hc_cmac_init(&key, kKey.data());
-        hc_can_secoc_rx_init(&rx);
+        hc_can_secoc_rx_init(&rx, 0);
     }
     ~Pair() {
         hc_can_link_close(&port_end);
@@ -42,6 +44,12 @@ struct Pair {
         if (id_out) *id_out = f.id;
         return hc_can_secoc_verify(&key, &rx, &f, fv_out);
     }
+    // The controller's epoch report, then the port reads it (the first command waits for it).
+    void start(hc::io::CanPort &port, uint32_t epoch) {
+        hc_can_secoc_rx_init(&rx, epoch);
+        report(HC_CMD_FV_EPOCH, epoch);
+        EXPECT_TRUE(port.wait_controller(1.0));
+    }
     void report(uint8_t index, uint32_t last_fv) {
         hc_msg_cmd_fv v{report_seq, index, last_fv, 0, 0};
         report_seq = static_cast<uint8_t>((report_seq + 1) & 15);
@@ -54,6 +62,7 @@ struct Pair {
 TEST(CanPortSecoc, CommandsAreSignedWithFreshFvsFromOne) {
     Pair p;
     hc::io::CanPort port(&p.port_end, kKey);
+    p.start(port, 0);
     uint32_t fv = 0, id = 0;
     port.send_mode(HC_CMD_ARM);
     EXPECT_EQ(p.verify_next(&fv, &id), 0);
@@ -89,6 +98,7 @@ TEST(CanPortSecoc, InjectedCommandAttacksAreRefusedAndMoveNothing) {
     };
     hc::io::FaultInjector inj({at("stale_cmd", 0.002), at("replayed_cmd", 0.003), at("forged_cmd", 0.004)}, 1e-3);
     port.set_injector(&inj, 0, 0.25);
+    p.start(port, 3);
     uint32_t fv = 0;
     port.send_mode(HC_CMD_ARM);   // FV 1: the first mode command (stale_cmd re-sends it)
     EXPECT_EQ(p.verify_next(&fv), 0);
@@ -125,31 +135,76 @@ TEST(CanPortSecoc, InjectedCommandAttacksAreRefusedAndMoveNothing) {
     EXPECT_EQ(inj.total_injected(), 3);
 }
 
+// Lets the port read what the controller end sent (wait_torque handles every frame).
+void drain(hc::io::CanPort &port) {
+    hc::sim::TorqueAnswer ans;
+    EXPECT_EQ(port.wait_torque(0, true, 0.1, 0, &ans), hc::sim::TorqueWait::kMissed);
+}
+
 TEST(CanPortSecoc, CmdFvReportsResynchronise) {
     Pair p;
     hc::io::CanPort port(&p.port_end, kKey);
+    p.start(port, 0);
     uint32_t fv = 0;
     // the controller accepted 40 mode commands from someone else: continue at 41
     p.report(0, 40);
-    EXPECT_TRUE(port.wait_controller(0.5));
+    drain(port);
     EXPECT_EQ(port.stats().fv_resyncs, 1u);
-    EXPECT_EQ(port.telemetry().cmd_fv_frames, 1u);
+    EXPECT_EQ(port.telemetry().cmd_fv_frames, 2u);   // the epoch report and this one
     p.rx.last_fv[0] = 40;
     port.send_mode(HC_CMD_ARM);
     EXPECT_EQ(p.verify_next(&fv), 0);
     EXPECT_EQ(fv, 41u);
     // a report within the window behind us changes nothing
     p.report(0, 30);
-    EXPECT_TRUE(port.wait_controller(0.5));
+    drain(port);
     EXPECT_EQ(port.stats().fv_resyncs, 1u);
     // the controller restarted (last 0, we are 42): more than 16 ahead, back to 1
     p.report(0, 0);
-    EXPECT_TRUE(port.wait_controller(0.5));
+    drain(port);
     EXPECT_EQ(port.stats().fv_resyncs, 2u);
-    hc_can_secoc_rx_init(&p.rx);
+    hc_can_secoc_rx_init(&p.rx, 0);
     port.send_mode(HC_CMD_DISARM);
     EXPECT_EQ(p.verify_next(&fv), 0);
     EXPECT_EQ(fv, 1u);
+}
+
+// The boot epoch: commands are signed for the reported epoch; a report of a new epoch (the
+// controller restarted) moves every FV back to 1; a frame signed before it is refused after.
+TEST(CanPortSecoc, EpochReportsSetTheEpochAndRestartTheFvs) {
+    Pair p;
+    hc::io::CanPort port(&p.port_end, kKey);
+    p.start(port, 7);
+    EXPECT_EQ(port.telemetry().boot_epoch, 7u);
+    uint32_t fv = 0;
+    hc_can_frame old;
+    int64_t t;
+    port.send_mode(HC_CMD_ARM);
+    port.send_mode(HC_CMD_RUN);
+    EXPECT_EQ(hc_can_link_recv(&p.ctl_end, &old, &t, 1000), 1);   // the ARM of epoch 7
+    EXPECT_EQ(hc_can_secoc_verify(&p.key, &p.rx, &old, &fv), 0);
+    EXPECT_EQ(p.verify_next(&fv), 0);
+    EXPECT_EQ(fv, 2u);
+    p.report(HC_CMD_FV_EPOCH, 7);   // the same epoch again: nothing changes
+    drain(port);
+    EXPECT_EQ(port.stats().epoch_changes, 0u);
+    p.start(port, 8);               // the restart
+    EXPECT_EQ(port.stats().epoch_changes, 1u);
+    EXPECT_EQ(hc_can_secoc_verify(&p.key, &p.rx, &old, nullptr), -EACCES);
+    port.send_mode(HC_CMD_ARM);
+    EXPECT_EQ(p.verify_next(&fv), 0);
+    EXPECT_EQ(fv, 1u);
+}
+
+TEST(CanPortSecoc, NoEpochReportNoCommand) {
+    Pair p;
+    hc::io::CanPort port(&p.port_end, kKey);
+    port.set_epoch_wait(0.2);
+    p.report(0, 5);   // a command ID's report is not the epoch
+    EXPECT_THROW(port.send_mode(HC_CMD_ARM), std::runtime_error);
+    hc_can_frame f;
+    int64_t t;
+    EXPECT_EQ(hc_can_link_recv(&p.ctl_end, &f, &t, 0), 0);   // nothing was sent
 }
 
 }  // namespace

@@ -2,7 +2,7 @@
  *
  *   fw-linux --if vcan0 [--lockstep | --realtime] [--period-us 1000] [--design NAME]
  *            [--auto-run] [--target X,Z,FX,FZ [--ramp-s S]] [--max-steps N] [--fv-floor N]
- *            [--lockstep-miss-ms MS]
+ *            [--lockstep-miss-ms MS] [--epoch-file PATH]
  *
  * Lockstep (default): one control step per complete sensor step (both sensor frames with the same
  * counter), answered at once by the torque frame echoing that counter. Deterministic; never
@@ -25,7 +25,11 @@
  *   fw-linux: timing period_err_us p50 A p99 B max C wake_late_us p50 ... compute_us ... n N
  *   (one decimal each: a percentile is a 1 us bin edge clamped to the exact maximum)
  * Operator commands are authenticated with the build-time key (hc_secoc_key.h); --fv-floor N
- * makes command freshness values <= N stale from the start (default 0: fresh start).
+ * makes command freshness values <= N stale from the start (default 0: fresh start). Every start
+ * takes the next boot epoch from --epoch-file (epoch_file.h; default $HC_STATE_DIR/boot_epoch or
+ * ~/.local/state/hinfcontact/boot_epoch), written durably before the first frame is read, so a
+ * command signed before a restart is refused after it. A corrupt or used-up epoch file is
+ * reported on stderr and every command of the run is refused; a file system error exits 1.
  * SIGINT/SIGTERM end the loop; the counters are printed to stdout. Errors go to stderr with a
  * non-zero exit: a missing interface is "no CAN interface NAME".
  */
@@ -47,6 +51,7 @@
 #include "hc_cli.h"
 #include "hc_design_registry.h"
 #include "hc_secoc_key.h"
+#include "epoch_file.h"
 #include "fw_rt_stats.h"
 
 typedef struct fw_opts {
@@ -62,6 +67,7 @@ typedef struct fw_opts {
     long max_steps;         /* 0: unlimited */
     long miss_ms;           /* lockstep plant watchdog period; 0: off */
     long fv_floor;          /* --fv-floor: command FVs <= this are stale from the start */
+    const char *epoch_file; /* --epoch-file; NULL: epoch_file_default_path */
 } fw_opts;
 
 static volatile sig_atomic_t g_stop;   /* platform code: the one signal flag */
@@ -97,7 +103,8 @@ static void usage(FILE *to)
     fprintf(to,
             "usage: fw-linux --if IFNAME [--lockstep | --realtime] [--period-us US] [--design NAME]\n"
             "                [--auto-run] [--target X,Z,FX,FZ] [--ramp-s S] [--max-steps N]\n"
-            "                [--lockstep-miss-ms MS] [--fv-floor N] [--list-designs] [--version]\n"
+            "                [--lockstep-miss-ms MS] [--fv-floor N] [--epoch-file PATH]\n"
+            "                [--list-designs] [--version]\n"
             "  --lockstep     one step per complete sensor step (default; deterministic)\n"
             "  --realtime     a step every period at absolute deadlines\n"
             "  --period-us    step period (default: the design's ts; must equal it)\n"
@@ -108,7 +115,9 @@ static void usage(FILE *to)
             "  --lockstep-miss-ms  lockstep: a step without data after MS ms without a sensor\n"
             "                 step while armed or running (default 1000; 0: off)\n"
             "  --fv-floor     operator commands with a freshness value <= N are stale (default 0:\n"
-            "                 fresh start; set it above every FV of earlier sessions)\n");
+            "                 fresh start; set it above every FV of earlier sessions)\n"
+            "  --epoch-file   the boot epoch store (default $HC_STATE_DIR/boot_epoch, else\n"
+            "                 ~/.local/state/hinfcontact/boot_epoch)\n");
 }
 
 static void list_designs(FILE *to)
@@ -149,8 +158,9 @@ static int parse_args(int argc, char **argv, fw_opts *o)
         {"ramp-s", required_argument, 0, 'R'},    {"max-steps", required_argument, 0, 'm'},
         {"list-designs", no_argument, 0, 'L'},    {"help", no_argument, 0, 'h'},
         {"lockstep-miss-ms", required_argument, 0, 'M'}, {"fv-floor", required_argument, 0, 'V'},
-        {"version", no_argument, 0, 'v'}, {0, 0, 0, 0}};
-    *o = (fw_opts){NULL, -1, 0, 0, "lee_yae_example", 0, 0, {0, 0, 0, 0}, 2.0f, 0, 1000, 0};
+        {"version", no_argument, 0, 'v'}, {"epoch-file", required_argument, 0, 'E'},
+        {0, 0, 0, 0}};
+    *o = (fw_opts){NULL, -1, 0, 0, "lee_yae_example", 0, 0, {0, 0, 0, 0}, 2.0f, 0, 1000, 0, NULL};
     int c, modes = 0;
     long v;
     while ((c = getopt_long(argc, argv, "", longopts, NULL)) != -1) {
@@ -194,6 +204,7 @@ static int parse_args(int argc, char **argv, fw_opts *o)
             if (parse_long(optarg, 0, 0x7fffffffL, &v) < 0) goto bad_value;
             o->fv_floor = v;
             break;
+        case 'E': o->epoch_file = optarg; break;
         case 'L': list_designs(stdout); return 1;
         case 'h': usage(stdout); return 1;
         case 'v': printf("fw-linux %s\n", hc_cli_version()); return 1;
@@ -440,9 +451,11 @@ static void print_counters(const hc_app *app, const hc_can_link *link)
            c->steps, a->samples, c->missed, c->held, c->saturated, c->faults);
     printf("fw-linux: rx %" PRIu32 " rx_dropped %" PRIu32 " e2e_errors %" PRIu32
            " cmds %" PRIu32 " cmds_rejected %" PRIu32 " cmds_forged %" PRIu32
-           " cmds_stale %" PRIu32 " cmds_throttled %" PRIu32 " cmds_locked %" PRIu32 "\n",
+           " cmds_stale %" PRIu32 " cmds_throttled %" PRIu32 " cmds_locked %" PRIu32
+           " cmds_no_epoch %" PRIu32 "\n",
            a->rx_frames, a->rx_dropped, hc_can_e2e_total_errors(&app->e2e), a->cmds, c->rejected,
-           a->cmds_forged, a->cmds_stale, a->cmds_throttled, a->cmds_locked);
+           a->cmds_forged, a->cmds_stale, a->cmds_throttled, a->cmds_locked, a->cmds_no_epoch);
+    printf("fw-linux: boot_epoch %" PRIu32 "\n", app->secoc.epoch);
     printf("fw-linux: security event %u lockouts %" PRIu32 "\n", (unsigned)app->budget.security_event,
            app->budget.lockouts);
     printf("fw-linux: tx %" PRIu32 " tx_drops %" PRIu32 " overruns %" PRIu32 " late %" PRIu32
@@ -470,6 +483,34 @@ static void print_counters(const hc_app *app, const hc_can_link *link)
            s.gaps, s.lost, a->rx_unknown);
 }
 
+/* The epoch of this start from the store; -1 on a file system error (printed). A corrupt or
+ * used-up store gives HC_BOOT_EPOCH_NONE (printed): the run refuses every command. */
+static int boot_epoch(const fw_opts *o, uint32_t *epoch)
+{
+    char path[4096], why[4400];
+    const char *p = o->epoch_file;
+    if (p == NULL) {
+        if (epoch_file_default_path(path, sizeof path) < 0) {
+            fprintf(stderr, "fw-linux: no boot epoch file: set HC_STATE_DIR or HOME, or give "
+                            "--epoch-file\n");
+            return -1;
+        }
+        p = path;
+    }
+    int status;
+    const int rc = epoch_file_start(p, epoch, &status, why, sizeof why);
+    if (rc == -EBADMSG || rc == -ERANGE) {
+        fprintf(stderr, "fw-linux: %s\n", why);
+        return 0;
+    }
+    if (rc < 0) {
+        fprintf(stderr, "fw-linux: %s\n", why);
+        return -1;
+    }
+    fprintf(stderr, "fw-linux: %s\n", why);
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     fw_opts o;
@@ -486,6 +527,8 @@ int main(int argc, char **argv)
     hc_app_config_default(&cfg, design);
     cfg.secoc_key = hc_secoc_key;   /* provisioned at build time (firmware/port/hc_secoc_key.h) */
     cfg.secoc_fv_floor = (uint32_t)o.fv_floor;
+    if (boot_epoch(&o, &cfg.boot_epoch) < 0)
+        return 1;
     if (o.period_us != 0)
         cfg.ctrl.period_s = (float)o.period_us * 1e-6f;
     const long period_ns = (long)llroundf(cfg.ctrl.period_s * 1e9f);

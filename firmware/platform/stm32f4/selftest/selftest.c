@@ -170,13 +170,13 @@ static void selftest_secoc(void)
     hc_cmac(&k, msg, sizeof msg, mac);
     st_check("secoc.rfc4493_example2", memcmp(mac, want, sizeof want) == 0,
              "AES-CMAC(K, 16 bytes) differs from RFC 4493 section 4 example 2");
-    hc_can_secoc_rx_init(&rx);
+    hc_can_secoc_rx_init(&rx, 0);
     hc_can_frame f = {HC_CAN_ID_CMD_MODE, HC_CAN_LEN_CMD, {0}};
     int ok = 1;
     for (uint32_t fv = 1; fv <= 16u; ++fv) {
         hc_msg_cmd_mode m = {(uint8_t)(fv & 15u), HC_CMD_ARM};
         ok &= hc_can_pack_cmd_mode(&m, &f) == HC_CAN_LEN_CMD;
-        ok &= hc_can_secoc_sign(&k, fv, &f) == HC_CAN_LEN_CMD;
+        ok &= hc_can_secoc_sign(&k, 0, fv, &f) == HC_CAN_LEN_CMD;
         hc_probe(2u * HC_ST_REGION_VERIFY_OK);
         const int rc = hc_can_secoc_verify(&k, &rx, &f, NULL);
         hc_probe(2u * HC_ST_REGION_VERIFY_OK + 1u);
