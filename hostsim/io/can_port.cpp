@@ -151,6 +151,20 @@ void CanPort::begin_step(long k) {
     if (!inj_) return;
     const FaultActions a = inj_->begin_step(k);
     for (uint8_t c : a.mode_cmds) send_mode(c);
+    if (restart_pending_ && st_.epoch_changes > restart_epochs_) {
+        std::fprintf(stderr, "hostsim: restart_replay: new boot epoch %u at step %ld\n", epoch_, k);
+        restart_pending_ = false;
+        inj_->controller_restarted(k);
+    }
+    if (a.restart_controller) {
+        if (controller_pid_ <= 0) throw std::runtime_error("can_port: a restart_replay fault needs --controller-pid");
+        std::fprintf(stderr, "hostsim: restart_replay fault at step %ld: SIGKILL to the controller (pid %d)\n",
+                     k, controller_pid_);
+        if (::kill(controller_pid_, SIGKILL) != 0)
+            throw std::runtime_error(std::string("can_port: killing the controller failed: ") + std::strerror(errno));
+        restart_pending_ = true;
+        restart_epochs_ = st_.epoch_changes;
+    }
     if (a.kill_controller) {
         if (controller_pid_ <= 0) throw std::runtime_error("can_port: a kill_controller fault needs --controller-pid");
         if (::kill(controller_pid_, SIGKILL) != 0)

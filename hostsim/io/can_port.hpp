@@ -105,6 +105,8 @@ class CanPort : public hc::sim::ControllerPort {
     uint32_t epoch_ = 0;            // the controller's boot epoch, from CMD_FV
     bool epoch_known_ = false;
     double epoch_wait_s_ = 30.0;
+    bool restart_pending_ = false;   // restart_replay: killed, waiting for the new epoch
+    uint64_t restart_epochs_ = 0;
     void send(const hc_can_frame &f);
     // The next FV of a command ID, advanced; its low 4 bits are the frame counter.
     uint32_t take_fv(uint32_t id);

@@ -83,6 +83,10 @@ FaultActions FaultInjector::begin_step(long k) {
             controller_dead_ = true;
             ++x.injected;
             ++x.hits;
+        } else if (is(x.spec, "restart_replay") && k == x.k0) {
+            a.restart_controller = true;   // counted by the frames it replays
+            controller_dead_ = true;
+            ++x.hits;
         } else if (is(x.spec, "kill_plant") && k == x.k0) {
             a.kill_plant = true;
             ++x.injected;
@@ -217,6 +221,10 @@ std::vector<hc_can_frame> FaultInjector::sensor_frames(long k, const hc_can_fram
                 before.push_back(f);
                 ++x.injected;
             }
+        } else if (is(s, "restart_replay")) {
+            if (replay_from_k_ < 0 || k < replay_from_k_ || replayed_ >= cmd_all_.size()) continue;
+            before.push_back(cmd_all_[replayed_++]);   // recorded in the previous boot
+            ++x.injected;
         } else if (is(s, "nan") || is(s, "inf")) {
             if (!hit(x, k)) continue;
             // The wire's fixed-point force field (bits 48..63, 0.01 N, declared +-320 N) has no
@@ -259,7 +267,13 @@ bool FaultInjector::answer_expected(long k) {
     return true;
 }
 
+void FaultInjector::controller_restarted(long k) {
+    controller_dead_ = false;
+    replay_from_k_ = k + 1;
+}
+
 void FaultInjector::note_command(const hc_can_frame &f) {
+    if (replay_from_k_ < 0) cmd_all_.push_back(f);
     for (size_t i = 0; i < cmd_last_.size(); ++i)
         if (cmd_last_[i].id == f.id) {
             cmd_last_[i] = f;

@@ -29,6 +29,7 @@ namespace hc::io {
 
 struct FaultActions {
     bool kill_controller = false;
+    bool restart_controller = false;  // restart_replay: SIGKILL, the runner starts a new one
     bool kill_plant = false;
     std::vector<uint8_t> mode_cmds;   // hc_mode_cmd values to send before the sensors
 };
@@ -52,6 +53,10 @@ class FaultInjector {
     // with the next counter and a wrong MAC (AUTOSAR SecOC: the receiver rebuilds the FV from
     // the counter, so only the key could make that MAC).
     void note_command(const hc_can_frame &f);
+    // restart_replay, once the restarted controller reported its new boot epoch: the
+    // controller answers again, and every genuine command recorded before the restart is
+    // replayed byte for byte, one per step from the next step on (sensor_frames adds them).
+    void controller_restarted(long k);
 
     size_t size() const { return e_.size(); }
     const hc::sim::FaultSpec &spec(size_t i) const { return e_[i].spec; }
@@ -83,6 +88,9 @@ class FaultInjector {
     hc_can_frame history_[16][2]{};   // the genuine pairs of the last 16 steps, by k mod 16
     long have_history_ = 0;           // steps recorded
     std::vector<hc_can_frame> cmd_first_, cmd_last_;   // per command ID, in first-seen order
+    std::vector<hc_can_frame> cmd_all_;   // every genuine command, in order (restart_replay)
+    long replay_from_k_ = -1;             // restart_replay: first step of the replay
+    size_t replayed_ = 0;
     long pair_touched_k_ = -1;        // last step whose genuine pair was removed/held/altered
     bool controller_dead_ = false;
 

@@ -293,3 +293,43 @@ TEST(FaultInjector, CommandFaultsFromGenuineFrames) {
         EXPECT_EQ(inj.injected(0), 1) << k;
     }
 }
+
+// restart_replay: the kill at its step, no answer expected until the restart is seen, then
+// every genuine command recorded before the restart, in order, one per step, byte for byte;
+// commands after the restart are not replayed.
+TEST(FaultInjector, RestartReplaysEveryEarlierCommandOncePerStep) {
+    auto cmd = [](uint32_t id, uint8_t seq) {
+        hc_can_frame f{};
+        f.id = id;
+        f.len = 8;
+        f.data[1] = seq;
+        f.data[5] = static_cast<uint8_t>(0x40 + seq);
+        hc::io::fix_crc(&f);
+        return f;
+    };
+    const hc_can_frame c[3] = {cmd(HC_CAN_ID_CMD_Z_D, 1), cmd(HC_CAN_ID_CMD_FZ_D, 1), cmd(HC_CAN_ID_CMD_Z_D, 2)};
+    FaultInjector inj({spec("restart_replay", 0.002)}, kTs);
+    for (const auto &f : c) inj.note_command(f);
+    std::vector<std::vector<hc_can_frame>> bus;
+    for (long k = 0; k < 9; ++k) {
+        const auto a = inj.begin_step(k);
+        EXPECT_EQ(a.restart_controller, k == 2) << k;
+        EXPECT_FALSE(a.kill_controller) << k;
+        if (k == 4) {
+            inj.controller_restarted(k);   // the new epoch came during step 4
+            inj.note_command(cmd(HC_CAN_ID_CMD_MODE, 1));   // a genuine command of the new boot
+        }
+        hc_can_frame p[2];
+        pair_of(k, p);
+        bus.push_back(inj.sensor_frames(k, p));
+        EXPECT_EQ(inj.answer_expected(k), k < 2 || k >= 4) << k;
+    }
+    for (long k = 0; k < 9; ++k) {
+        const bool replay = k >= 5 && k <= 7;
+        ASSERT_EQ(bus[static_cast<size_t>(k)].size(), replay ? 3u : 2u) << k;
+        if (replay) {
+            EXPECT_TRUE(same(bus[static_cast<size_t>(k)][0], c[k - 5])) << k;
+        }
+    }
+    EXPECT_EQ(inj.injected(0), 3);
+}
