@@ -54,7 +54,7 @@ host_objs = $(patsubst %.c,$(BUILD)/obj/%.o,$(1))
 MCU_DESIGN ?= lee_yae_example
 MCU_ELF := $(MCU_OUT)/hinfcontact.elf
 MCU_PLATFORM_SRCS := $(MCU_DIR)/startup.S $(MCU_DIR)/clock.c $(MCU_DIR)/board_f405.c \
-  $(MCU_DIR)/bxcan.c $(MCU_DIR)/tim.c $(MCU_DIR)/main.c
+  $(MCU_DIR)/bxcan.c $(MCU_DIR)/tim.c $(MCU_DIR)/bkpsram.c $(MCU_DIR)/main.c
 MCU_CORE_SRCS := $(FWCORE_SRCS)
 MCU_GLUE_SRCS := $(FWGLUE_SRCS)
 MCU_PROTO_SRCS := $(CANPROTO_SRC)
@@ -231,6 +231,11 @@ EXTRA_CFLAGS_$(MCU_DIR)/tim.c := $(MCU_HOST_INC)
 EXTRA_CFLAGS_tests/firmware/test_mcu_bxcan.c := $(MCU_HOST_INC)
 $(BUILD)/tests/firmware/test_mcu_bxcan: $(BUILD)/obj/$(MCU_DIR)/bxcan.o $(BUILD)/obj/$(MCU_DIR)/tim.o
 TEST_SUITES += $(BUILD)/tests/firmware/test_mcu_bxcan
+# the backup SRAM epoch store over a RAM array (its register setup is the board's)
+EXTRA_CFLAGS_$(MCU_DIR)/bkpsram.c := $(MCU_HOST_INC) -Ifirmware/glue
+EXTRA_CFLAGS_tests/firmware/test_mcu_bkpsram.c := $(MCU_HOST_INC) -Ifirmware/glue
+$(BUILD)/tests/firmware/test_mcu_bkpsram: $(BUILD)/obj/$(MCU_DIR)/bkpsram.o $(FWGLUE_LIB) $(CANPROTO_LIB)
+TEST_SUITES += $(BUILD)/tests/firmware/test_mcu_bkpsram
 
 # ---- checks of the flash images and of the MCU build's layering ------------------------------
 MCU_IMAGES := $(MCU_PI_ELF) $(MCU_ELF)

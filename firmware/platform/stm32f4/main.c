@@ -15,6 +15,7 @@
  */
 #include <stdint.h>
 
+#include "bkpsram.h"
 #include "bxcan.h"
 #include "hc_app.h"
 #include "hc_port.h"
@@ -139,6 +140,12 @@ int main(void)
     hc_app_config app_cfg;
     hc_app_config_default(&app_cfg, design);
     app_cfg.secoc_key = hc_secoc_key;   /* provisioned at build time (HC_KEY_FILE) */
+    /* the boot epoch, durable before the first frame is read (bkpsram.h); a store that cannot
+     * give one leaves HC_BOOT_EPOCH_NONE: every command of this boot is refused */
+    if (hc_bkpsram_enable(hw->wait_ready, hw->ready_timeout) < 0 ||
+        hc_bkpsram_epoch((volatile uint32_t *)BKPSRAM_BASE, &app_cfg.boot_epoch) < 0) {
+        app_cfg.boot_epoch = HC_BOOT_EPOCH_NONE;
+    }
     if (hc_app_init(&g_app, &app_cfg, &port) < 0 ||
         hc_tim_step_init(TIM2, hc_stm32_tim_apb1_hz(hw), g_period_us) < 0) {
         stop_outputs();

@@ -52,6 +52,7 @@ typedef struct {
 #define RCC_AHB1ENR_GPIOAEN (1u << 0)
 #define RCC_AHB1ENR_GPIOBEN (1u << 1)
 #define RCC_AHB1ENR_GPIODEN (1u << 3)
+#define RCC_AHB1ENR_BKPSRAMEN (1u << 18)
 #define RCC_APB1ENR_TIM2EN  (1u << 0)
 #define RCC_APB1ENR_PWREN   (1u << 28)
 #define RCC_APB1ENR_CAN1EN  (1u << 25)
@@ -78,6 +79,9 @@ typedef struct {
     HC_REG CSR;
 } PWR_TypeDef;
 #define PWR_CR_VOS          (1u << 14)  /* scale 1: needed for 168 MHz */
+#define PWR_CR_DBP          (1u << 8)   /* backup domain write access */
+#define PWR_CSR_BRR         (1u << 3)   /* backup regulator ready */
+#define PWR_CSR_BRE         (1u << 9)   /* backup regulator on: backup SRAM kept on VBAT */
 
 /* ---- GPIO, RM0090 section 8.4 ------------------------------------------------------------ */
 typedef struct {
@@ -278,6 +282,7 @@ enum {
 #define GPIOD_BASE  0x40020C00u
 #define RCC_BASE    0x40023800u
 #define FLASH_R_BASE 0x40023C00u
+#define BKPSRAM_BASE 0x40024000u   /* 4 KB backup SRAM, RM0090 5.1.2 */
 
 #define TIM2   ((TIM_TypeDef *)TIM2_BASE)
 #define PWR    ((PWR_TypeDef *)PWR_BASE)
