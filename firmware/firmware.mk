@@ -173,6 +173,10 @@ $(FWLINUX_TESTDESIGN): $(FWLINUX_OBJ) $(BUILD)/obj/tests/firmware/fw_linux_test_
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lm
 $(BUILD)/tests/firmware/test_fw_linux: $(FWTEST_UTIL) $(CANLINUX_LIB) $(CANPROTO_LIB) | $(FWLINUX_TESTDESIGN)
 TEST_SUITES += $(BUILD)/tests/firmware/test_fw_linux
+# fw-linux's boot epoch file, in a temporary folder
+EXTRA_CFLAGS_tests/firmware/test_epoch_file.c := $(FWTEST_INC) $(FWLINUX_INC)
+$(BUILD)/tests/firmware/test_epoch_file: $(BUILD)/obj/$(FWLINUX_DIR)/epoch_file.o $(FWGLUE_LIB) $(CANPROTO_LIB)
+TEST_SUITES += $(BUILD)/tests/firmware/test_epoch_file
 
 # ---- generated designs: golden vectors and closed loop, one suite per design --------------
 define fw_golden_suite

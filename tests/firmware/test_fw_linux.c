@@ -313,6 +313,10 @@ int main(int argc, char **argv)
     snprintf(slash ? slash + 1 : prog, sizeof prog - (size_t)(slash ? slash + 1 - prog : 0),
              "fw-linux-testdesign");
     signal(SIGPIPE, SIG_IGN);
+    /* the programs' boot epoch file in a folder of this run, not the user's state */
+    char state[] = "/tmp/test_fw_linux.XXXXXX";
+    if (mkdtemp(state) == NULL || setenv("HC_STATE_DIR", state, 1) != 0)
+        return 1;
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_missing_interface),
         cmocka_unit_test(test_cli_errors),
@@ -320,5 +324,10 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_lockstep_closed_loop),
         cmocka_unit_test(test_lockstep_plant_watchdog),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    const int failed = cmocka_run_group_tests(tests, NULL, NULL);
+    char f[64];
+    snprintf(f, sizeof f, "%s/boot_epoch", state);
+    unlink(f);
+    rmdir(state);
+    return failed;
 }

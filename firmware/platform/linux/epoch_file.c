@@ -92,11 +92,12 @@ static int write_all(int fd, const uint8_t *p, size_t n)
     return 0;
 }
 
-/* write tmp, fsync, rename over path, fsync the folder */
+/* write PATH.tmp.PID, fsync, rename over path, fsync the folder */
 static int replace_file(const char *path, int dir_fd, const uint8_t buf[FILE_LEN])
 {
     char tmp[4096];
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp)
+    /* per process: a controller in another VM over the same 9p folder does not share the lock */
+    if (snprintf(tmp, sizeof tmp, "%s.tmp.%ld", path, (long)getpid()) >= (int)sizeof tmp)
         return -ENAMETOOLONG;
     const int fd = open(tmp, O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
     if (fd < 0)

@@ -1,7 +1,7 @@
 /* epoch_file.h: fw-linux's store of the boot epoch (firmware/glue/hc_boot_epoch.h): one file
  * holding the two 12-byte slots (24 bytes; a missing or empty file is two blank slots, any other
  * size two corrupt ones). At start: lock the folder (flock, so two controllers starting at once
- * get different epochs), read, decide (hc_boot_epoch_start), write the whole file to PATH.tmp,
+ * get different epochs), read, decide (hc_boot_epoch_start), write the whole file to PATH.tmp.PID,
  * fsync it, rename it over PATH, fsync the folder. A crash or power loss at any point leaves
  * either the old file or the new one, never a mix: the old epoch is read again and the same new
  * epoch is written again at the next start.
