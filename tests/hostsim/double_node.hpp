@@ -1,11 +1,13 @@
 // double_node.hpp: TEST DOUBLE controller node: the ImpedanceDouble (impedance_double.hpp)
 // behind can/'s frames and link. Unpacks operator commands and sensor steps, answers each
-// complete sensor step with a torque frame echoing its seq. Used by test_can_loop (fake CAN
+// complete sensor step with a torque frame echoing its seq, and reports boot epoch 0 in a
+// CMD_FV frame every 100 ms (hostsim signs no command before it knows the epoch). Used by test_can_loop (fake CAN
 // socket) and by build/tests/hostsim/ctl_double (a real vcan0), never by the real HIL, which
 // runs build/bin/fw-linux.
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <vector>
 
@@ -36,7 +38,16 @@ struct DoubleNode {
         uint8_t tseq = 0;
         hc::sim::SetpointCmd cmd;
         int parts = 0;
+        uint8_t fv_seq = 0;
+        auto next_report = std::chrono::steady_clock::now();
         while (!stop) {
+            if (std::chrono::steady_clock::now() >= next_report) {
+                hc_msg_cmd_fv v{fv_seq, HC_CMD_FV_EPOCH, 0, 0, 0};
+                fv_seq = static_cast<uint8_t>((fv_seq + 1) & 15);
+                hc_can_frame r;
+                if (hc_can_pack_cmd_fv(&v, &r) > 0) hc_can_link_send(&link, &r);
+                next_report += std::chrono::milliseconds(100);
+            }
             hc_can_frame f;
             int64_t t;
             if (hc_can_link_recv(&link, &f, &t, 20) != 1) continue;
