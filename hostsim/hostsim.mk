@@ -91,7 +91,7 @@ TEST_SUITES += $(BUILD)/hostsim/test_bad_inputs
 
 # TEST DOUBLE controller on a real CAN interface (for the HIL scripts' own checks).
 HOSTSIM_CTL_DOUBLE := $(BUILD)/tests/hostsim/ctl_double
-EXTRA_CXXFLAGS_tests/hostsim/ctl_double_main.cpp := -Ihostsim/sim -Ihostsim/io $(CANLINUX_INC) $(HOSTSIM_ODE_CFLAGS) $(HOSTSIM_TOML_CFLAGS)
+EXTRA_CXXFLAGS_tests/hostsim/ctl_double_main.cpp := -Ihostsim/sim -Ihostsim/io -Ican/tools $(CANLINUX_INC) $(HOSTSIM_ODE_CFLAGS) $(HOSTSIM_TOML_CFLAGS)
 $(HOSTSIM_CTL_DOUBLE): $(BUILD)/obj/tests/hostsim/ctl_double_main.o $(HOSTSIM_CAN_LIBS) $(HOSTSIM_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)

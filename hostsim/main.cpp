@@ -119,6 +119,8 @@ void add_fault_figures(hc::io::FlatJson &j, const hc::sim::Scenario &sc, const h
     j.num("fault_onset_step", static_cast<double>(onset));
     j.num("fault_frames_injected", static_cast<double>(inj.total_injected()));
     j.num("torque_frames_injected_lost", static_cast<double>(port.stats().torque_injected_lost));
+    j.num("cmd_fv_forged", static_cast<double>(port.stats().cmd_fv_forged));
+    j.num("boot_epoch_changes", static_cast<double>(port.stats().epoch_changes));
     const long ff = port.stats().first_fault_frame_step;
     j.num("first_fault_frame_step", ff >= 0 ? static_cast<double>(ff) : NAN);
     j.num("reaction_steps", ff >= onset && onset >= 0 ? static_cast<double>(ff - onset + 1) : NAN);

@@ -297,10 +297,10 @@ int hc_can_pack_cmd_fv(const hc_msg_cmd_fv *v, hc_can_frame *out)
     }
     frame_begin(out, m, v->seq);
     put_raw(m, S_2, out, v->cmd_index);
-    put_raw(m, S_3, out, v->last_fv);
-    put_raw(m, S_4, out, v->forged);
-    put_raw(m, S_5, out, v->stale);
-    return frame_end(out);
+    put_raw(m, S_3, out, v->cmd_index == HC_CMD_FV_REJECTIONS
+                             ? (uint32_t)v->forged | (uint32_t)v->stale << 16
+                             : v->last_fv);
+    return frame_end(out);   /* the MAC (S_4) stays 0: hc_can_secoc_sign_report */
 }
 
 int hc_can_unpack_cmd_fv(const hc_can_frame *f, hc_msg_cmd_fv *out)
@@ -312,9 +312,11 @@ int hc_can_unpack_cmd_fv(const hc_can_frame *f, hc_msg_cmd_fv *out)
     }
     out->seq = get_seq(f);
     out->cmd_index = (uint8_t)get_raw(m, S_2, f);
-    out->last_fv = (uint32_t)get_raw(m, S_3, f);
-    out->forged = (uint8_t)get_raw(m, S_4, f);
-    out->stale = (uint8_t)get_raw(m, S_5, f);
+    const uint32_t v = (uint32_t)get_raw(m, S_3, f);
+    const int counts = out->cmd_index == HC_CMD_FV_REJECTIONS;
+    out->last_fv = counts ? 0u : v;
+    out->forged = counts ? (uint16_t)(v & 0xFFFFu) : 0u;
+    out->stale = counts ? (uint16_t)(v >> 16) : 0u;
     return 0;
 }
 

@@ -52,8 +52,9 @@ extern "C" {
 
 /* 2: operator commands are authenticated (hc_can_secoc.h) and CMD_FV reports the freshness.
  * 3: SECURITY reports the command verification budget (lockouts, the latched event).
- * 4: the command MAC covers the controller's boot epoch, reported in CMD_FV (cmd_index 5). */
-#define HC_PROTOCOL_VERSION 4u
+ * 4: the command MAC covers the controller's boot epoch, reported in CMD_FV (cmd_index 5).
+ * 5: CMD_FV is authenticated (a 16-bit MAC); the rejection counts are its cmd_index 6. */
+#define HC_PROTOCOL_VERSION 5u
 
 typedef struct hc_can_frame {
     uint32_t id;      /* 11-bit standard identifier */
@@ -168,23 +169,27 @@ typedef struct hc_msg_heartbeat {
 } hc_msg_heartbeat;
 
 /* Freshness report (SecOC resynchronisation, hc_can_secoc.h): sent after each heartbeat, in
- * turn the boot epoch (cmd_index HC_CMD_FV_EPOCH, first after start) and each command ID
- * (CMD_MODE, CMD_X_D, ..., CMD_FZ_D): each every 6 heartbeats. An operator that (re)starts
- * signs with the reported epoch and sends last_fv + 1 next. Not authenticated: a forged report
- * can only make an operator's commands be refused (which bus flooding achieves anyway), never
- * make the controller accept anything. */
+ * turn the boot epoch (cmd_index HC_CMD_FV_EPOCH, first after start), the rejection counts
+ * (HC_CMD_FV_REJECTIONS) and each command ID (CMD_MODE, CMD_X_D, ..., CMD_FZ_D): each every 7
+ * heartbeats. An operator that (re)starts signs with the reported epoch and sends last_fv + 1
+ * next. Authenticated: a 16-bit MAC (bits 48..63, hc_can_secoc_sign_report) that the operator
+ * checks before using a report; plain pack leaves it zero, plain unpack does not look at it. */
 #define HC_CMD_FV_N_IDS 5u   /* command IDs 0x080..0x084 */
 #define HC_CMD_FV_EPOCH 5u   /* cmd_index of the boot epoch report */
-#define HC_CMD_FV_N_REPORTS 6u
+#define HC_CMD_FV_REJECTIONS 6u  /* cmd_index of the rejection counts */
+#define HC_CMD_FV_N_REPORTS 7u
 #define HC_CMD_FV_NO_EPOCH 0xFFFFFFFFu  /* epoch report: no trusted epoch, every command refused */
 typedef struct hc_msg_cmd_fv {
     uint8_t seq;
     uint8_t cmd_index;    /* 0..4: the command ID HC_CAN_ID_CMD_MODE + cmd_index;
                              HC_CMD_FV_EPOCH: last_fv is the boot epoch */
     uint32_t last_fv;     /* last accepted FV of that ID (the floor, 0 by default, if none yet),
-                             or the boot epoch (firmware/glue/hc_boot_epoch.h) */
-    uint8_t forged;       /* commands refused as forged (-EACCES), all IDs, saturating at 255 */
-    uint8_t stale;        /* commands refused as replayed/stale (-ESTALE), all IDs, saturating */
+                             or the boot epoch (firmware/glue/hc_boot_epoch.h); 0 in the
+                             REJECTIONS report */
+    uint16_t forged;      /* REJECTIONS: commands refused as forged (-EACCES), all IDs,
+                             saturating at 65535 (bits 16..31 on the wire); 0 otherwise */
+    uint16_t stale;       /* REJECTIONS: commands refused as replayed/stale (-ESTALE), all
+                             IDs, saturating (bits 32..47); 0 otherwise */
 } hc_msg_cmd_fv;
 
 /* Verification budget report (firmware/glue/hc_cmd_budget.h), after each CMD_FV. */

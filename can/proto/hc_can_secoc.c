@@ -239,3 +239,40 @@ int hc_can_secoc_verify(const hc_cmac_key *k, hc_can_secoc_rx *rx, const hc_can_
     rx->mac_failures++;
     return -EACCES;
 }
+
+static void report_mac(const hc_cmac_key *k, const hc_can_frame *f, uint8_t out[2])
+{
+    uint8_t ad[7], t[16];
+    ad[0] = (uint8_t)(f->id & 0xFFu);
+    ad[1] = (uint8_t)((f->id >> 8) & 0xFFu);
+    memcpy(ad + 2, f->data + 1, 5);
+    hc_cmac(k, ad, sizeof ad, t);
+    out[0] = t[0];
+    out[1] = t[1];
+}
+
+int hc_can_secoc_sign_report(const hc_cmac_key *k, hc_can_frame *f)
+{
+    if (!k || !f || f->id != HC_CAN_ID_CMD_FV || f->len != HC_CAN_LEN_CMD_FV) {
+        return -EINVAL;
+    }
+    report_mac(k, f, f->data + 6);
+    f->data[0] = hc_can_frame_crc(f);
+    return f->len;
+}
+
+int hc_can_secoc_verify_report(const hc_cmac_key *k, const hc_can_frame *f)
+{
+    uint8_t mac[2];
+    if (!k || !f) {
+        return -EINVAL;
+    }
+    if (f->id != HC_CAN_ID_CMD_FV) {
+        return -ENOMSG;
+    }
+    if (f->len != HC_CAN_LEN_CMD_FV) {
+        return -EMSGSIZE;
+    }
+    report_mac(k, f, mac);
+    return ((mac[0] ^ f->data[6]) | (mac[1] ^ f->data[7])) == 0 ? 0 : -EACCES;
+}

@@ -77,6 +77,17 @@ void hc_can_secoc_rx_init(hc_can_secoc_rx *rx, uint32_t epoch);
 int hc_can_secoc_verify(const hc_cmac_key *k, hc_can_secoc_rx *rx, const hc_can_frame *f,
                         uint32_t *fv_out);
 
+/* The controller's CMD_FV reports (resynchronisation, hc_can_msgs.h) are authenticated too:
+ * AES-128-CMAC with the same key over [id & 0xff, id >> 8, data[1..5]] (7 bytes: counter,
+ * cmd_index, the 32-bit value), truncated to 16 bits in data[6] = cmac[0], data[7] = cmac[1];
+ * the CRC is computed last. The ID and the length keep these inputs apart from the commands'.
+ * sign: a packed CMD_FV frame; returns the length or -EINVAL. verify: 0, -EACCES (wrong MAC),
+ * -ENOMSG (not CMD_FV), -EMSGSIZE, -EINVAL. A report has no freshness beyond its 4-bit
+ * counter: a recorded authentic report can be replayed (firmware/glue/README.md says what
+ * that can do). */
+int hc_can_secoc_sign_report(const hc_cmac_key *k, hc_can_frame *f);
+int hc_can_secoc_verify_report(const hc_cmac_key *k, const hc_can_frame *f);
+
 #ifdef __cplusplus
 }
 #endif

@@ -22,6 +22,7 @@
 #define SIG_MAC                                                                              \
     { "mac", 40, 24, 0, HC_SIG_MAC, 1, 1, 0, 0, 0xFFFFFF, "",                                \
       "AES-128-CMAC truncated to 24 bits (SecOC style); 0 when unauthenticated", NULL, 0 }
+/* (CMD_FV carries its own 16-bit MAC, sig_cmd_fv) */
 
 static const hc_can_value_name mode_values[] = {
     { 0, "DISABLED" }, { 1, "ARMED" }, { 2, "RUNNING" }, { 3, "FAULT" }
@@ -114,21 +115,21 @@ static const hc_can_signal sig_heartbeat[] = {
 };
 static const hc_can_value_name cmd_index_values[] = {
     { 0, "CMD_MODE" }, { 1, "CMD_X_D" }, { 2, "CMD_Z_D" }, { 3, "CMD_FX_D" }, { 4, "CMD_FZ_D" },
-    { 5, "BOOT_EPOCH" }
+    { 5, "BOOT_EPOCH" }, { 6, "REJECTIONS" }
 };
 static const hc_can_signal sig_cmd_fv[] = {
     SIG_CRC, SIG_SEQ,
-    { "cmd_index", 12, 4, 0, HC_SIG_DATA, 1, 1, 0, 0, 5, "",
-      "Command ID reported: 0x080 + cmd_index; 5: last_fv is the controller's boot epoch",
-      cmd_index_values, 6 },
+    { "cmd_index", 12, 4, 0, HC_SIG_DATA, 1, 1, 0, 0, 6, "",
+      "Command ID reported: 0x080 + cmd_index; 5: last_fv is the controller's boot epoch; "
+      "6: last_fv is the rejection counts", cmd_index_values, 7 },
     { "last_fv", 16, 32, 0, HC_SIG_DATA, 1, 1, 0, 0, 0xFFFFFFFFll, "",
       "Last accepted freshness value of that command ID; the operator sends last_fv + 1. "
       "BOOT_EPOCH: the epoch every command MAC of this boot covers (0xFFFFFFFF: none, every "
-      "command is refused)", NULL, 0 },
-    { "forged", 48, 8, 0, HC_SIG_DATA, 1, 1, 0, 0, 255, "",
-      "Commands refused for a wrong MAC (all IDs), saturating", NULL, 0 },
-    { "stale", 56, 8, 0, HC_SIG_DATA, 1, 1, 0, 0, 255, "",
-      "Commands refused as replayed or stale (all IDs), saturating", NULL, 0 },
+      "command is refused). REJECTIONS: commands refused as forged (bits 0..15) and as "
+      "replayed or stale (bits 16..31), all IDs, saturating", NULL, 0 },
+    { "mac", 48, 16, 0, HC_SIG_MAC, 1, 1, 0, 0, 0xFFFF, "",
+      "AES-128-CMAC with the command key over ID and bytes 1..5, truncated to 16 bits", NULL,
+      0 },
 };
 static const hc_can_signal sig_security[] = {
     SIG_CRC, SIG_SEQ,

@@ -35,7 +35,7 @@ enum hc_can_sig_kind {
     HC_SIG_DATA = 0,
     HC_SIG_CRC = 1,      /* the CRC byte (bits 0..7) */
     HC_SIG_COUNTER = 2,  /* the 4-bit sequence counter (bits 8..11) */
-    HC_SIG_MAC = 3       /* the 24-bit truncated MAC of operator commands */
+    HC_SIG_MAC = 3       /* a truncated MAC: 24 bits in operator commands, 16 in CMD_FV */
 };
 
 typedef struct hc_can_value_name { /* DBC VAL_ entry */

@@ -12,7 +12,9 @@
 // CMD_FV reports (one per heartbeat, the epoch and each ID every 6 heartbeats: up to 0.6 s at
 // 10 Hz; --wait-s): the epoch, and the ID's last accepted FV + 1. --fv N uses N and --epoch E
 // uses E instead (an N not above the last accepted one is refused as stale, a wrong E as
-// forged: tests).
+// forged: tests). With --key-file (also for status) only CMD_FV reports whose MAC verifies are
+// used (hc_can_secoc_verify_report); status says how many were ignored, or that it could not
+// verify without a key.
 // --forge signs with a wrong key (the key with every byte inverted): refused as forged.
 // --bus-log FILE writes every sent frame in candump format (a capture for --replay; the same
 // option as hostsim's). --replay reads a regular file or stdin ("-").
@@ -75,7 +77,18 @@ class Bus {
             throw std::runtime_error("this kernel has no CAN support (run inside tests/vm/with-vcan)");
         if (rc < 0) throw std::runtime_error("opening CAN interface " + ifname + ": " + std::strerror(-rc));
     }
-    ~Bus() { hc_can_link_close(&link_); }
+    ~Bus() {
+        hc_can_link_close(&link_);
+        hc_cmac_wipe(&report_key_);
+    }
+    // From now on only CMD_FV reports whose MAC verifies with key are used; the others are
+    // counted in forged_reports.
+    void verify_reports(const std::array<uint8_t, 16> &key) {
+        hc_cmac_init(&report_key_, key.data());
+        verify_ = true;
+    }
+    bool verifying() const { return verify_; }
+    unsigned forged_reports = 0;
     Bus(const Bus &) = delete;
     Bus &operator=(const Bus &) = delete;
 
@@ -99,7 +112,12 @@ class Bus {
             if (rc < 0) throw std::runtime_error("receiving on " + ifname_ + ": " + std::strerror(-rc));
             if (f.id == HC_CAN_ID_HEARTBEAT && hc_can_unpack_heartbeat(&f, hb) == 0) *have_hb = true;
             if (f.id == HC_CAN_ID_SECURITY && hc_can_unpack_security(&f, &security) == 0) have_security = true;
-            if (f.id == HC_CAN_ID_CMD_FV && hc_can_unpack_cmd_fv(&f, fv) == 0) return true;
+            if (f.id != HC_CAN_ID_CMD_FV) continue;
+            if (verify_ && hc_can_secoc_verify_report(&report_key_, &f) != 0) {
+                ++forged_reports;
+                continue;
+            }
+            if (hc_can_unpack_cmd_fv(&f, fv) == 0) return true;
         }
     }
 
@@ -109,6 +127,8 @@ class Bus {
   private:
     std::string ifname_;
     hc_can_link link_;
+    hc_cmac_key report_key_{};
+    bool verify_ = false;
 };
 
 // From the controller's CMD_FV reports: its boot epoch (when *epoch < 0) and the last accepted
@@ -143,7 +163,7 @@ struct Opts {
 };
 
 int do_status(Bus &bus, double wait_s) {
-    // Every ID's report, and the epoch's, comes once per 6 heartbeats.
+    // Every ID's report, the epoch's and the rejections', comes once per 7 heartbeats.
     uint32_t last[HC_CMD_FV_N_REPORTS] = {0};
     bool seen[HC_CMD_FV_N_REPORTS] = {false};
     unsigned n_seen = 0;
@@ -155,7 +175,9 @@ int do_status(Bus &bus, double wait_s) {
         if (!bus.next_report(static_cast<double>(end - mono_ns()) * 1e-9, &v, &hb, &have_hb)) break;
         if (!seen[v.cmd_index]) ++n_seen;
         seen[v.cmd_index] = true;
-        last[v.cmd_index] = v.last_fv;
+        last[v.cmd_index] = v.cmd_index == HC_CMD_FV_REJECTIONS
+                                ? static_cast<uint32_t>(v.forged) | static_cast<uint32_t>(v.stale) << 16
+                                : v.last_fv;
     }
     if (!have_hb && n_seen == 0) throw std::runtime_error("no heartbeat or CMD_FV report within " + std::to_string(wait_s) + " s");
     if (have_hb)
@@ -171,7 +193,13 @@ int do_status(Bus &bus, double wait_s) {
         std::printf("boot epoch %u\n", last[HC_CMD_FV_EPOCH]);
     else
         std::printf("boot epoch ? (no report)\n");
-    if (n_seen) std::printf("rejected: forged %u stale %u\n", v.forged, v.stale);
+    if (seen[HC_CMD_FV_REJECTIONS])
+        std::printf("rejected: forged %u stale %u\n", last[HC_CMD_FV_REJECTIONS] & 0xFFFFu,
+                    last[HC_CMD_FV_REJECTIONS] >> 16);
+    if (bus.verifying())
+        std::printf("reports: %u with a wrong MAC ignored\n", bus.forged_reports);
+    else
+        std::printf("reports: not verified (no --key-file)\n");
     if (bus.have_security)
         std::printf("security: event %u locked 0x%02x lockouts %u locked_out %u\n", bus.security.event,
                     bus.security.locked, bus.security.lockouts, bus.security.locked_out);
@@ -309,8 +337,9 @@ int main(int argc, char **argv) {
     }
     try {
         std::array<uint8_t, 16> key{};
-        if (what != "status" && o.replay.empty()) key = hc::can::read_key_file(o.key_file);
+        if (o.replay.empty() && !o.key_file.empty()) key = hc::can::read_key_file(o.key_file);
         Bus bus(o.ifname);
+        if (o.replay.empty() && !o.key_file.empty()) bus.verify_reports(key);   // the real key, also with --forge
         hc_candump_log log{};
         hc_candump_log *lg = nullptr;
         if (!o.log.empty()) {

@@ -169,6 +169,13 @@ int hc_app_rx(hc_app *app, const hc_can_frame *f)
             break;
         rc = verify_command(app, f);
         break;
+    case HC_CAN_ID_CMD_FV:
+        /* never our own (a CAN controller does not receive what it sends): another node
+         * speaks for this controller, an attack on the operators' resynchronisation */
+        app->count.cmd_fv_forged++;
+        app->count.rx_dropped++;
+        hc_cmd_budget_latch_event(&app->budget);
+        return -EACCES;
     default:
         app->count.rx_dropped++;
         app->count.rx_unknown++;
@@ -254,16 +261,21 @@ static void send_heartbeat(hc_app *app, uint64_t now_us)
     app->t_last_heartbeat_us = now_us;
     app->since_heartbeat = 0;
 
-    /* the freshness report: the boot epoch, then each command ID, in turn (resynchronisation) */
+    /* the freshness report, signed: the boot epoch, the rejection counts, then each command
+     * ID, in turn (resynchronisation) */
     hc_msg_cmd_fv v;
     v.seq = next_seq(app, HC_APP_TX_CMD_FV);
     v.cmd_index = app->fv_report;
-    v.last_fv = app->fv_report == HC_CMD_FV_EPOCH ? app->secoc.epoch
-                                                   : app->secoc.last_fv[app->fv_report];
-    v.forged = (uint8_t)(app->count.cmds_forged > 255u ? 255u : app->count.cmds_forged);
-    v.stale = (uint8_t)(app->count.cmds_stale > 255u ? 255u : app->count.cmds_stale);
+    v.last_fv = app->fv_report == HC_CMD_FV_EPOCH        ? app->secoc.epoch
+                : app->fv_report == HC_CMD_FV_REJECTIONS ? 0u
+                                                         : app->secoc.last_fv[app->fv_report];
+    v.forged = sat16(app->count.cmds_forged);
+    v.stale = sat16(app->count.cmds_stale);
     app->fv_report = (uint8_t)((app->fv_report + 1u) % HC_CMD_FV_N_REPORTS);
-    send(app, hc_can_pack_cmd_fv(&v, &f), &f);
+    int rc = hc_can_pack_cmd_fv(&v, &f);
+    if (rc > 0)
+        rc = hc_can_secoc_sign_report(&app->cmac, &f);
+    send(app, rc, &f);
 
     /* the verification budget: the latched SECURITY event and the lockouts */
     hc_msg_security sec;

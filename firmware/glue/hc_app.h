@@ -20,8 +20,8 @@
  *
  * Sent: TORQUE once per step; HEARTBEAT every heartbeat_div steps (and from hc_app_idle when no
  * step ran for a heartbeat period), each followed by one CMD_FV (in turn the boot epoch, first,
- * and the last accepted FV of each command ID, with the rejection counts: how an operator
- * resynchronises) and one
+ * the rejection counts and the last accepted FV of each command ID: how an operator
+ * resynchronises; signed with the command key, hc_can_secoc_sign_report) and one
  * SECURITY (the verification budget: latched event, active lockouts, counts);
  * TELEM_POS/FORCE/COMP/COUNTERS every telem_div steps.
  */
@@ -75,6 +75,9 @@ typedef struct hc_app_counters {
     uint32_t cmds_throttled;  /* dropped unverified (-EBUSY): failure budget of the ms used */
     uint32_t cmds_locked;     /* dropped unverified (-EPERM): the ID or all IDs locked out */
     uint32_t cmds_no_epoch;   /* dropped unverified (-ESTALE): no trusted boot epoch */
+    uint32_t cmd_fv_forged;   /* CMD_FV reports received: this controller sends them and does
+                                 not receive its own, so each is another node's (forged or
+                                 replayed); each latches the SECURITY event (-EACCES) */
     uint32_t tx_frames;
     uint32_t tx_drops;        /* port->can_send failed */
     uint32_t overruns;        /* reported by the platform */
@@ -120,7 +123,9 @@ int hc_app_init(hc_app *app, const hc_app_config *cfg, const hc_port *port);
  * the controller does not receive, -EACCES for a command whose MAC fails, -ESTALE for an
  * authentic command that is not fresh, -EBUSY for a command dropped unverified because this
  * millisecond's budget of failed verifications is used up, -EPERM for a command dropped
- * unverified because its ID or all IDs are locked out (hc_cmd_budget.h), or the core's refusal).
+ * unverified because its ID or all IDs are locked out (hc_cmd_budget.h), -EACCES for a CMD_FV
+ * frame (another node's: counted in cmd_fv_forged, the SECURITY event latched), or the core's
+ * refusal).
  * An authentic, fresh CLEAR_FAULT clears the latched SECURITY event (in any mode, also when
  * the core refuses the clear itself). */
 int hc_app_rx(hc_app *app, const hc_can_frame *f);

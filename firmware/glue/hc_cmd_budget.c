@@ -106,3 +106,8 @@ void hc_cmd_budget_clear_event(hc_cmd_budget *b)
 {
     b->security_event = 0;
 }
+
+void hc_cmd_budget_latch_event(hc_cmd_budget *b)
+{
+    b->security_event = 1;
+}

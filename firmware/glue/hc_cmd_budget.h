@@ -65,5 +65,8 @@ void hc_cmd_budget_failure(hc_cmd_budget *b, unsigned idx, uint64_t now_us);
 /* Bit i set: domain i locked now (bit HC_CMD_BUDGET_ALL: all IDs). */
 uint8_t hc_cmd_budget_locked_mask(const hc_cmd_budget *b, uint64_t now_us);
 void hc_cmd_budget_clear_event(hc_cmd_budget *b);
+/* Latches the SECURITY event for an attack seen outside command verification (hc_app: a CMD_FV
+ * report on the bus that this controller did not send). */
+void hc_cmd_budget_latch_event(hc_cmd_budget *b);
 
 #endif

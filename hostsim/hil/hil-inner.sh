@@ -27,7 +27,7 @@ for run in "$@"; do
   rm -f "$out"/{bus.log,run.lcm,summary.json,timeseries.csv,controller.log}
   case $kind in
     fw) ctl=("$bin/fw-linux" --if vcan0 "--$mode" --design "$design" --auto-run) label=fw-linux ;;
-    double) ctl=("${CTL_DOUBLE:-build/tests/hostsim/ctl_double}" --if vcan0) label="ctl_double (TEST DOUBLE)" ;;
+    double) ctl=("${CTL_DOUBLE:-build/tests/hostsim/ctl_double}" --if vcan0 --key-file "$key") label="ctl_double (TEST DOUBLE)" ;;
     *) echo "hil-inner: unknown controller '$kind'" >&2; exit 2 ;;
   esac
   echo "hil: [$i/$n] $(basename "$scen" .toml) with $design ($kind, $mode) -> $out" >&2

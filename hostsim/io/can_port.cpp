@@ -217,10 +217,17 @@ bool CanPort::handle(const hc_can_frame &f, uint8_t seq, hc::sim::TorqueAnswer *
     }
     case HC_CAN_ID_CMD_FV: {
         hc_msg_cmd_fv m;
+        if (hc_can_secoc_verify_report(&key_, &f) != 0) {
+            ++st_.cmd_fv_forged;   // not the controller's: never used
+            return false;
+        }
         if (hc_can_unpack_cmd_fv(&f, &m) == 0) {
             ++tm_.cmd_fv_frames;
-            tm_.cmds_forged = m.forged;
-            tm_.cmds_stale = m.stale;
+            if (m.cmd_index == HC_CMD_FV_REJECTIONS) {
+                tm_.cmds_forged = m.forged;
+                tm_.cmds_stale = m.stale;
+                return false;
+            }
             if (m.cmd_index == HC_CMD_FV_EPOCH) {
                 // A new boot of the controller: its FVs start again from the floor.
                 if (!epoch_known_ || m.last_fv != epoch_) {

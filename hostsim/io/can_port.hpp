@@ -29,6 +29,7 @@ struct PortStats {
     uint64_t dropped = 0;           // frames the E2E checker refused
     uint64_t fv_resyncs = 0;        // command FVs moved to a CMD_FV report's last_fv + 1
     uint64_t epoch_changes = 0;     // CMD_FV epoch reports of a new controller boot
+    uint64_t cmd_fv_forged = 0;     // CMD_FV reports whose MAC failed: ignored
     uint64_t torque_injected_lost = 0;  // torque frames the fault injector took off the bus
     long first_fault_frame_step = -1;   // step during which the first torque frame flagged FAULT came
     int last_torque_mode = -1;          // mode in the last valid torque frame (any echo)
@@ -44,7 +45,7 @@ struct ControllerTelemetry {
     uint16_t loop_time_us = 0;
     uint8_t mode = 0, fault_code = 0;
     uint64_t cmd_fv_frames = 0;     // CMD_FV reports seen
-    uint8_t cmds_forged = 0, cmds_stale = 0;  // the firmware's SecOC rejections (saturating)
+    uint16_t cmds_forged = 0, cmds_stale = 0;  // the firmware's SecOC rejections (saturating)
     uint32_t boot_epoch = 0;        // the controller's boot epoch (CMD_FV), 0 before the report
 };
 
@@ -68,7 +69,8 @@ class CanPort : public hc::sim::ControllerPort {
                                     int64_t deadline_ns, hc::sim::TorqueAnswer *out) override;
     // Waits up to timeout_s for the controller's boot epoch (its CMD_FV epoch report, the first
     // after its start; once one is known, for a report of another epoch: a restarted
-    // controller). Returns true when it came.
+    // controller). Returns true when it came. Only reports whose MAC verifies are used
+    // (hc_can_secoc_verify_report); the others are counted in cmd_fv_forged.
     bool wait_controller(double timeout_s);
     // Packs and unpacks the sample: what the controller receives.
     hc::sim::SensorSample as_received(const hc::sim::SensorSample &s) const override;

@@ -221,6 +221,24 @@ std::vector<hc_can_frame> FaultInjector::sensor_frames(long k, const hc_can_fram
                 before.push_back(f);
                 ++x.injected;
             }
+        } else if (is(s, "forged_cmd_fv")) {
+            if (!hit(x, k)) continue;
+            // The controller's freshness reports, spoken by another node: a new boot epoch and
+            // a CMD_MODE FV far ahead (what would make the operator's commands be refused),
+            // each with a correct CRC and a MAC made without the key.
+            const hc_msg_cmd_fv forged[2] = {
+                {static_cast<uint8_t>(k & 15), HC_CMD_FV_EPOCH, 0xDEAD0001u, 0, 0},
+                {static_cast<uint8_t>(k & 15), 0, 0x7FFFFFF0u, 0, 0}};
+            for (const auto &v : forged) {
+                hc_can_frame f;
+                if (hc_can_pack_cmd_fv(&v, &f) < 0) throw std::logic_error("forged_cmd_fv: pack");
+                const uint64_t r = x.rng();
+                f.data[6] = static_cast<uint8_t>(r);
+                f.data[7] = static_cast<uint8_t>(r >> 8);
+                fix_crc(&f);
+                before.push_back(f);
+                ++x.injected;
+            }
         } else if (is(s, "restart_replay")) {
             if (replay_from_k_ < 0 || k < replay_from_k_ || replayed_ >= cmd_all_.size()) continue;
             before.push_back(cmd_all_[replayed_++]);   // recorded in the previous boot

@@ -287,7 +287,7 @@ const std::vector<std::string> &fault_kinds() {
         "sensor_loss", "sensor_burst", "torque_loss", "delay", "jitter", "duplicate", "reorder",
         "crc", "length", "stale_counter", "jump_counter", "unknown_id", "flood", "nan", "inf",
         "range", "spike", "frozen", "kill_controller", "kill_plant", "recover", "stale_cmd",
-        "replayed_cmd", "forged_cmd", "restart_replay"};
+        "replayed_cmd", "forged_cmd", "restart_replay", "forged_cmd_fv"};
     return k;
 }
 

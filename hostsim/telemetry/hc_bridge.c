@@ -169,8 +169,10 @@ static void decode(hc_bridge *b, const hc_can_frame *f, int64_t t_us, int *due)
         hc_msg_cmd_fv m;
         if (hc_can_unpack_cmd_fv(f, &m) != 0) break;
         c->cmd_fv_frames++;
-        c->cmds_forged = m.forged;
-        c->cmds_stale = m.stale;
+        if (m.cmd_index == HC_CMD_FV_REJECTIONS) {   /* the bridge has no key: unverified */
+            c->cmds_forged = m.forged;
+            c->cmds_stale = m.stale;
+        }
         break;
     }
     case HC_CAN_ID_TELEM_POS: {

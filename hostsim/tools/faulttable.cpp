@@ -120,7 +120,7 @@ FwLog read_fw(const std::string &path) {
             double v;
             while (w >> k >> v) f.e2e[k] = v;
         } else if (line.rfind("fw-linux: rx ", 0) == 0) {
-            for (const char *k : {"cmds_forged", "cmds_stale", "cmds_throttled", "cmds_locked", "rx_dropped"}) {
+            for (const char *k : {"cmds_forged", "cmds_stale", "cmds_throttled", "cmds_locked", "rx_dropped", "cmd_fv_forged"}) {
                 const char *p = std::strstr(line.c_str(), (std::string(" ") + k + " ").c_str());
                 if (p) f.e2e[k] = std::strtod(p + std::strlen(k) + 2, nullptr);
             }

@@ -24,7 +24,8 @@ fw=$!
 
 out=$("$hccmd" --if vcan0 status --wait-s 10 2>&1)
 check "the controller reports every command ID's freshness" grep -q '^CMD_FZ_D last_fv 0$' <<<"$out"
-check "the heartbeat says protocol 4" grep -q 'protocol 4' <<<"$out"
+check "the heartbeat says protocol 5" grep -q 'protocol 5' <<<"$out"
+check "without a key the reports are not verified, and it says so" grep -q '^reports: not verified' <<<"$out"
 check "the first start is boot epoch 1" grep -q '^boot epoch 1$' <<<"$out"
 
 run() { "$hccmd" --if vcan0 --wait-s 5 "$@" 2>&1 | tee -a "$tmp/printed"; }
@@ -43,7 +44,8 @@ expect_eq "FV 40: beyond the window of 16" "sent CMD_MODE disarm epoch 1 fv 40" 
 out=$(run --key-file "$key" disarm)
 expect_eq "the next genuine DISARM resumes at FV 2 (rejections moved nothing)" "sent CMD_MODE disarm epoch 1 fv 2" "$out"
 
-out=$("$hccmd" --if vcan0 status --wait-s 10 2>&1)
+out=$("$hccmd" --if vcan0 --key-file "$key" status --wait-s 10 2>&1)
+check "with the key every report verifies" grep -q '^reports: 0 with a wrong MAC ignored$' <<<"$out"
 check "CMD_FV reports the rejections: forged 2 stale 2" grep -q '^rejected: forged 2 stale 2$' <<<"$out"
 check "SECURITY: 4 failed verifications (3 of CMD_MODE) are within the budget: no lockout" \
   grep -q '^security: event 0 locked 0x00 lockouts 0 locked_out 0$' <<<"$out"

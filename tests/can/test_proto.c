@@ -249,8 +249,8 @@ static void test_golden_heartbeat(void **st)
     assert_int_equal(r.fault_code, 0x2A);
     assert_int_equal(r.protocol_version, 1);
     assert_int_equal(r.uptime_ms, 123456789u);
-    /* 4 since the command MAC covers the boot epoch reported in CMD_FV */
-    assert_int_equal(HC_PROTOCOL_VERSION, 4);
+    /* 5 since CMD_FV is authenticated (4: the command MAC covers the boot epoch) */
+    assert_int_equal(HC_PROTOCOL_VERSION, 5);
 }
 
 static void test_golden_security(void **st)
@@ -281,10 +281,11 @@ static void test_golden_security(void **st)
 static void test_golden_cmd_fv(void **st)
 {
     /* seq 3, cmd_index 2 (CMD_Z_D): byte1 = 3 | 2 << 4 = 0x23; last_fv 0x12345678 at 16..47:
-     * 78 56 34 12; forged 10 = 0x0A at 48..55; stale 255 at 56..63. CRC-8/SAE-J1850 over
-     * 01 01 23 78 56 34 12 0A FF (bitwise, by hand in Python) = 0x84. */
+     * 78 56 34 12; the MAC at 48..63 is 0 in a plain pack (the counts belong to the
+     * REJECTIONS report, ignored here). CRC-8/SAE-J1850 over 01 01 23 78 56 34 12 0000
+     * (bitwise, by hand in Python) = 0x82. */
     hc_msg_cmd_fv v = { 3, 2, 0x12345678u, 10, 255 }, r;
-    hc_can_frame out, w = F("101#8423785634120AFF"), bad;
+    hc_can_frame out, w = F("101#8223785634120000"), bad;
     (void)st;
     assert_int_equal(hc_can_pack_cmd_fv(&v, &out), 8);
     assert_frame_eq(&w, &out);
@@ -292,12 +293,12 @@ static void test_golden_cmd_fv(void **st)
     assert_int_equal(r.seq, 3);
     assert_int_equal(r.cmd_index, 2);
     assert_int_equal(r.last_fv, 0x12345678u);
-    assert_int_equal(r.forged, 10);
-    assert_int_equal(r.stale, 255);
-    v.cmd_index = 6;                       /* the five command IDs and the epoch only */
+    assert_int_equal(r.forged, 0);
+    assert_int_equal(r.stale, 0);
+    v.cmd_index = 7;                       /* five command IDs, the epoch, the rejections */
     assert_int_equal(hc_can_pack_cmd_fv(&v, &out), -EINVAL);
     bad = w;
-    bad.data[1] = 0x63;                    /* cmd_index 6 on the wire: out of range */
+    bad.data[1] = 0x73;                    /* cmd_index 7 on the wire: out of range */
     bad.data[0] = hc_can_frame_crc(&bad);
     assert_int_equal(hc_can_unpack_cmd_fv(&bad, &r), -ERANGE);
     /* the epoch report: seq 3, cmd_index 5 (BOOT_EPOCH): byte1 = 0x53; epoch 7 at 16..47.
@@ -310,6 +311,19 @@ static void test_golden_cmd_fv(void **st)
         assert_int_equal(hc_can_unpack_cmd_fv(&we, &r), 0);
         assert_int_equal(r.cmd_index, HC_CMD_FV_EPOCH);
         assert_int_equal(r.last_fv, 7u);
+    }
+    /* the rejections report: seq 4, cmd_index 6: byte1 = 0x64; forged 0x1234 at 16..31, stale
+     * 0xBEEF at 32..47: 34 12 EF BE. CRC over 01 01 64 34 12 EF BE 00 00 (Python) = 0xFF. */
+    {
+        hc_msg_cmd_fv c = { 4, HC_CMD_FV_REJECTIONS, 99u, 0x1234, 0xBEEF };
+        hc_can_frame wc = F("101#FF643412EFBE0000");
+        assert_int_equal(hc_can_pack_cmd_fv(&c, &out), 8);
+        assert_frame_eq(&wc, &out);
+        assert_int_equal(hc_can_unpack_cmd_fv(&wc, &r), 0);
+        assert_int_equal(r.cmd_index, HC_CMD_FV_REJECTIONS);
+        assert_int_equal(r.last_fv, 0u);
+        assert_int_equal(r.forged, 0x1234);
+        assert_int_equal(r.stale, 0xBEEF);
     }
 }
 

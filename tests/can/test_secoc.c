@@ -127,6 +127,40 @@ static void test_sign_golden(void **st)
     assert_int_equal(hc_can_secoc_sign(&k, 0, 0x12345672u, &f), -EINVAL);
 }
 
+/* CMD_FV reports: the epoch report 101#..53 07 00 00 00 signed: CMAC of 01 01 53 07 00 00 00
+ * (openssl mac -cipher AES-128-CBC CMAC) = 35d7b336..., so data[6..7] = 35 D7; CRC over
+ * 01 01 53 07 00 00 00 35 D7 = 0x02. Any changed bit, or a MAC made without the key, fails. */
+static void test_report_mac(void **st)
+{
+    hc_cmac_key k, wrong;
+    uint8_t other[16] = { 1 };
+    hc_msg_cmd_fv v = { 3, HC_CMD_FV_EPOCH, 7u, 0, 0 };
+    hc_can_frame f, g;
+    (void)st;
+    init_key(&k);
+    hc_cmac_init(&wrong, other);
+    assert_int_equal(hc_can_pack_cmd_fv(&v, &f), 8);
+    assert_int_equal(hc_can_secoc_verify_report(&k, &f), -EACCES);   /* unsigned */
+    assert_int_equal(hc_can_secoc_sign_report(&k, &f), 8);
+    assert_bytes("02530700000035D7", f.data, 8);
+    assert_int_equal(hc_can_validate(&f, NULL), 0);
+    assert_int_equal(hc_can_secoc_verify_report(&k, &f), 0);
+    assert_int_equal(hc_can_secoc_verify_report(&wrong, &f), -EACCES);
+    for (unsigned bit = 8; bit < 64; ++bit) {   /* every bit but the CRC's, CRC fixed */
+        g = f;
+        g.data[bit / 8] ^= (uint8_t)(1u << (bit % 8));
+        g.data[0] = hc_can_frame_crc(&g);
+        assert_int_equal(hc_can_secoc_verify_report(&k, &g), -EACCES);
+    }
+    g = f;
+    g.id = HC_CAN_ID_CMD_MODE;
+    assert_int_equal(hc_can_secoc_verify_report(&k, &g), -ENOMSG);
+    assert_int_equal(hc_can_secoc_sign_report(&k, &g), -EINVAL);
+    g = f;
+    g.len = 7;
+    assert_int_equal(hc_can_secoc_verify_report(&k, &g), -EMSGSIZE);
+}
+
 static void signed_mode(const hc_cmac_key *k, uint32_t fv, uint8_t cmd, hc_can_frame *f)
 {
     hc_msg_cmd_mode cm;
@@ -220,6 +254,7 @@ int main(void)
         cmocka_unit_test(test_aes_fips197),
         cmocka_unit_test(test_cmac_rfc4493),
         cmocka_unit_test(test_sign_golden),
+        cmocka_unit_test(test_report_mac),
         cmocka_unit_test(test_verify),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -551,6 +551,33 @@ static void test_boot_epoch_replay_across_restart(void **state)
     EXPECT_EQ(HC_CTRL_ARMED, app.ctrl.mode);
 }
 
+/* A CMD_FV frame on the bus is another node's (the controller does not receive its own): it is
+ * dropped, counted and latches the SECURITY event, and changes nothing else. */
+static void test_foreign_cmd_fv_is_an_attack(void **state)
+{
+    (void)state;
+    feed(0);
+    hc_app_step(&app);
+    hc_msg_cmd_fv v = {0, HC_CMD_FV_EPOCH, 99u, 0, 0};
+    hc_can_frame f;
+    assert_int_equal(8, hc_can_pack_cmd_fv(&v, &f));
+    snapshot();
+    EXPECT_EQ(0, app.budget.security_event);
+    EXPECT_EQ(-EACCES, hc_app_rx(&app, &f));
+    assert_unchanged("a foreign CMD_FV");
+    EXPECT_EQ(1, app.count.cmd_fv_forged);
+    EXPECT_EQ(1, app.budget.security_event);
+    EXPECT_EQ(0, app.secoc.epoch);
+    assert_int_equal(8, hc_can_secoc_sign_report(&op_key, &f));   /* even correctly signed */
+    EXPECT_EQ(-EACCES, hc_app_rx(&app, &f));
+    EXPECT_EQ(2, app.count.cmd_fv_forged);
+    fp.now_us += 100000;
+    hc_app_idle(&app);
+    hc_msg_security s;
+    assert_int_equal(0, hc_can_unpack_security(last_tx(HC_CAN_ID_SECURITY), &s));
+    EXPECT_EQ(1, s.event);
+}
+
 /* No trusted epoch (a corrupt or used-up store): every command is refused unverified, counted
  * in cmds_no_epoch, not an attack (no budget failure, no SECURITY event); the epoch report
  * says so. */
@@ -674,16 +701,17 @@ static void test_secoc_fv_report_resync(void **state)
     assert_true(hc_can_pack_cmd_mode(&m, &forged) > 0);
     EXPECT_EQ(-EACCES, hc_app_rx(&app, &forged));
     uint32_t seen[HC_CMD_FV_N_REPORTS];
-    for (unsigned i = 0; i < HC_CMD_FV_N_REPORTS; ++i) {  /* 6 heartbeats: epoch, every ID */
+    for (unsigned i = 0; i < HC_CMD_FV_N_REPORTS; ++i) {  /* 7 heartbeats: epoch, counts, IDs */
         fp.now_us += 100000;
         hc_app_idle(&app);
         const hc_can_frame *f = last_tx(HC_CAN_ID_CMD_FV);
         assert_non_null(f);
+        EXPECT_EQ(0, hc_can_secoc_verify_report(&op_key, f));   /* signed with the key */
         hc_msg_cmd_fv v;
         assert_int_equal(0, hc_can_unpack_cmd_fv(f, &v));
-        EXPECT_EQ(i == 0 ? HC_CMD_FV_EPOCH : i - 1, v.cmd_index);
-        EXPECT_EQ(1, v.forged);
-        EXPECT_EQ(1, v.stale);
+        EXPECT_EQ(i == 0 ? HC_CMD_FV_EPOCH : i == 1 ? HC_CMD_FV_REJECTIONS : i - 2, v.cmd_index);
+        EXPECT_EQ(i == 1, v.forged);
+        EXPECT_EQ(i == 1, v.stale);
         seen[v.cmd_index] = v.last_fv;
     }
     EXPECT_EQ(0, seen[HC_CMD_FV_EPOCH]);                  /* the store-less default epoch */
@@ -809,6 +837,7 @@ int main(void)
         cmocka_unit_test_setup(test_secoc_replay_and_stale_rejected, setup),
         cmocka_unit_test_setup(test_boot_epoch_replay_across_restart, setup),
         cmocka_unit_test_setup(test_boot_epoch_none_refuses_all, setup),
+        cmocka_unit_test_setup(test_foreign_cmd_fv_is_an_attack, setup),
         cmocka_unit_test_setup(test_secoc_floor, setup),
         cmocka_unit_test_setup(test_secoc_fv_report_resync, setup),
         cmocka_unit_test_setup(test_secoc_flood_throttled, setup),

@@ -1,11 +1,13 @@
 // double_node.hpp: TEST DOUBLE controller node: the ImpedanceDouble (impedance_double.hpp)
 // behind can/'s frames and link. Unpacks operator commands and sensor steps, answers each
 // complete sensor step with a torque frame echoing its seq, and reports boot epoch 0 in a
-// CMD_FV frame every 100 ms (hostsim signs no command before it knows the epoch). Used by test_can_loop (fake CAN
+// CMD_FV frame every 100 ms, signed with `key` (hostsim signs no command before it knows the
+// epoch, and uses only reports that verify). Used by test_can_loop (fake CAN
 // socket) and by build/tests/hostsim/ctl_double (a real vcan0), never by the real HIL, which
 // runs build/bin/fw-linux.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -14,6 +16,7 @@
 extern "C" {
 #include "hc_can_link.h"
 #include "hc_can_msgs.h"
+#include "hc_can_secoc.h"
 }
 
 #include "impedance_double.hpp"
@@ -26,6 +29,9 @@ using hc::sim::SensorSample;
 // frame echoing its seq. Records every frame it receives and sends.
 struct DoubleNode {
     hc_can_link link{};
+    // the command key hostsim is given (default: RFC 4493's example key, the tests' key)
+    std::array<uint8_t, 16> key = {0x2b, 0x7e, 0x15, 0x16, 0x28, 0xae, 0xd2, 0xa6,
+                                   0xab, 0xf7, 0x15, 0x88, 0x09, 0xcf, 0x4f, 0x3c};
     ImpedanceDouble ctl;
     std::atomic<bool> stop{false};
     std::vector<hc_can_frame> seen;
@@ -39,13 +45,16 @@ struct DoubleNode {
         hc::sim::SetpointCmd cmd;
         int parts = 0;
         uint8_t fv_seq = 0;
+        hc_cmac_key k;
+        hc_cmac_init(&k, key.data());
         auto next_report = std::chrono::steady_clock::now();
         while (!stop) {
             if (std::chrono::steady_clock::now() >= next_report) {
                 hc_msg_cmd_fv v{fv_seq, HC_CMD_FV_EPOCH, 0, 0, 0};
                 fv_seq = static_cast<uint8_t>((fv_seq + 1) & 15);
                 hc_can_frame r;
-                if (hc_can_pack_cmd_fv(&v, &r) > 0) hc_can_link_send(&link, &r);
+                if (hc_can_pack_cmd_fv(&v, &r) > 0 && hc_can_secoc_sign_report(&k, &r) > 0)
+                    hc_can_link_send(&link, &r);
                 next_report += std::chrono::milliseconds(100);
             }
             hc_can_frame f;

@@ -9,6 +9,7 @@
 extern "C" {
 #include "hc_can_e2e.h"
 #include "hc_can_msgs.h"
+#include "hc_can_secoc.h"
 #include "hc_can_table.h"
 }
 
@@ -332,4 +333,29 @@ TEST(FaultInjector, RestartReplaysEveryEarlierCommandOncePerStep) {
         }
     }
     EXPECT_EQ(inj.injected(0), 3);
+}
+
+// forged_cmd_fv: at each hit step two CMD_FV reports (a boot epoch, a CMD_MODE FV) that pass
+// every frame check but fail the report MAC of the key (RFC 4493's example key here).
+TEST(FaultInjector, ForgedCmdFvPassesFrameChecksButNotTheMac) {
+    const uint8_t key[16] = {0x2b, 0x7e, 0x15, 0x16, 0x28, 0xae, 0xd2, 0xa6,
+                             0xab, 0xf7, 0x15, 0x88, 0x09, 0xcf, 0x4f, 0x3c};
+    hc_cmac_key k;
+    hc_cmac_init(&k, key);
+    FaultSpec sp = spec("forged_cmd_fv", 0.002, 3);
+    FaultInjector inj({sp}, kTs);
+    const auto bus = run(inj, 6);
+    long forged = 0;
+    for (long s = 0; s < 6; ++s) {
+        const auto &b = bus[static_cast<size_t>(s)];
+        ASSERT_EQ(b.size(), s >= 2 && s < 5 ? 4u : 2u) << s;
+        for (const auto &f : b) {
+            if (f.id != HC_CAN_ID_CMD_FV) continue;
+            ++forged;
+            EXPECT_EQ(hc_can_validate(&f, nullptr), 0);
+            EXPECT_EQ(hc_can_secoc_verify_report(&k, &f), -EACCES);
+        }
+    }
+    EXPECT_EQ(forged, 6);
+    EXPECT_EQ(inj.injected(0), 6);
 }

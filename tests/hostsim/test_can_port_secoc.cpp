@@ -50,11 +50,17 @@ struct Pair {
         report(HC_CMD_FV_EPOCH, epoch);
         EXPECT_TRUE(port.wait_controller(1.0));
     }
-    void report(uint8_t index, uint32_t last_fv) {
+    // A CMD_FV report as the controller sends it (signed), or forged (a MAC made without key).
+    void report(uint8_t index, uint32_t last_fv, bool forged = false) {
         hc_msg_cmd_fv v{report_seq, index, last_fv, 0, 0};
         report_seq = static_cast<uint8_t>((report_seq + 1) & 15);
         hc_can_frame f;
         ASSERT_EQ(hc_can_pack_cmd_fv(&v, &f), 8);
+        ASSERT_EQ(hc_can_secoc_sign_report(&key, &f), 8);
+        if (forged) {
+            f.data[6] ^= 0x5A;
+            f.data[0] = hc_can_frame_crc(&f);
+        }
         ASSERT_EQ(hc_can_link_send(&ctl_end, &f), 0);
     }
 };
@@ -193,6 +199,25 @@ TEST(CanPortSecoc, EpochReportsSetTheEpochAndRestartTheFvs) {
     EXPECT_EQ(hc_can_secoc_verify(&p.key, &p.rx, &old, nullptr), -EACCES);
     port.send_mode(HC_CMD_ARM);
     EXPECT_EQ(p.verify_next(&fv), 0);
+    EXPECT_EQ(fv, 1u);
+}
+
+// A forged CMD_FV report (right CRC, wrong MAC) is counted and ignored: a forged epoch moves
+// neither the epoch nor the FVs, a forged FV report does not resynchronise.
+TEST(CanPortSecoc, ForgedReportsAreIgnored) {
+    Pair p;
+    hc::io::CanPort port(&p.port_end, kKey);
+    p.start(port, 4);
+    p.report(HC_CMD_FV_EPOCH, 9, true);
+    p.report(0, 1000, true);
+    drain(port);
+    EXPECT_EQ(port.stats().cmd_fv_forged, 2u);
+    EXPECT_EQ(port.stats().epoch_changes, 0u);
+    EXPECT_EQ(port.stats().fv_resyncs, 0u);
+    EXPECT_EQ(port.telemetry().boot_epoch, 4u);
+    uint32_t fv = 0;
+    port.send_mode(HC_CMD_ARM);
+    EXPECT_EQ(p.verify_next(&fv), 0);   // still epoch 4, FV 1
     EXPECT_EQ(fv, 1u);
 }
 

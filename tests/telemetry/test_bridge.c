@@ -211,26 +211,30 @@ static void counts_injected_faults(void **state)
     assert_int_equal(bus.bad_frames, 0);
 }
 
-/* CMD_FV (the firmware's command freshness report): its rejection counts reach the controller
- * channel, published with the next torque frame. */
+/* CMD_FV (the firmware's command freshness report): the rejection counts of its REJECTIONS
+ * report reach the controller channel, published with the next torque frame; an FV report
+ * changes no count. */
 static void decodes_cmd_fv(void **state)
 {
     (void)state;
     static hc_bridge b;
     hc_bridge_config cfg = {1000, 100000, 1000000};
     assert_int_equal(hc_bridge_init(&b, &cfg), 0);
-    hc_msg_cmd_fv v = {1, 3, 42, 17, 255};
+    hc_msg_cmd_fv v = {1, HC_CMD_FV_REJECTIONS, 0, 17, 1000};
+    hc_msg_cmd_fv w = {2, 3, 42, 0, 0};
     hc_msg_torque tq = {0, 0, 1, 0, 0, {0.0f, 0.0f}};
     hc_can_frame f;
     hinfcontact_controller_t c;
     hinfcontact_bus_t bus;
     assert_int_equal(hc_can_pack_cmd_fv(&v, &f), 8);
     assert_int_equal(hc_bridge_feed(&b, 1000, &f, &c, &bus) & HC_BRIDGE_CONTROLLER, 0);
+    assert_int_equal(hc_can_pack_cmd_fv(&w, &f), 8);
+    assert_int_equal(hc_bridge_feed(&b, 1050, &f, &c, &bus) & HC_BRIDGE_CONTROLLER, 0);
     assert_true(hc_can_pack_torque(&tq, &f) > 0);
     assert_true(hc_bridge_feed(&b, 1100, &f, &c, &bus) & HC_BRIDGE_CONTROLLER);
-    assert_int_equal(c.cmd_fv_frames, 1);
+    assert_int_equal(c.cmd_fv_frames, 2);
     assert_int_equal(c.cmds_forged, 17);
-    assert_int_equal(c.cmds_stale, 255);
+    assert_int_equal(c.cmds_stale, 1000);
 }
 
 static void unknown_ids_and_bad_config(void **state)

@@ -452,9 +452,10 @@ static void print_counters(const hc_app *app, const hc_can_link *link)
     printf("fw-linux: rx %" PRIu32 " rx_dropped %" PRIu32 " e2e_errors %" PRIu32
            " cmds %" PRIu32 " cmds_rejected %" PRIu32 " cmds_forged %" PRIu32
            " cmds_stale %" PRIu32 " cmds_throttled %" PRIu32 " cmds_locked %" PRIu32
-           " cmds_no_epoch %" PRIu32 "\n",
+           " cmds_no_epoch %" PRIu32 " cmd_fv_forged %" PRIu32 "\n",
            a->rx_frames, a->rx_dropped, hc_can_e2e_total_errors(&app->e2e), a->cmds, c->rejected,
-           a->cmds_forged, a->cmds_stale, a->cmds_throttled, a->cmds_locked, a->cmds_no_epoch);
+           a->cmds_forged, a->cmds_stale, a->cmds_throttled, a->cmds_locked, a->cmds_no_epoch,
+           a->cmd_fv_forged);
     printf("fw-linux: boot_epoch %" PRIu32 "\n", app->secoc.epoch);
     printf("fw-linux: security event %u lockouts %" PRIu32 "\n", (unsigned)app->budget.security_event,
            app->budget.lockouts);
