@@ -152,6 +152,29 @@ void add_fault_figures(hc::io::FlatJson &j, const hc::sim::Scenario &sc, const h
     j.boolean("contact_held", contact_before && held && last_k >= onset);
     j.num("plant_zero_torque_step", zero_step >= 0 ? static_cast<double>(zero_step) : NAN);
     j.num("scenario_steps", std::round(sc.duration_s / sc.control_step_s));
+    // A dropped surface: how far the tool went past where the surface was (below the contact
+    // height of the tip over the old surface), its peak speed and when it came to rest (|v_z|
+    // below 1 mm/s for the rest of the run), from the onset on.
+    double drop = 0.0;
+    for (size_t i = 0; i < inj.size(); ++i)
+        if (inj.spec(i).kind == "surface_drop") drop += inj.spec(i).value;
+    if (drop > 0.0 && onset >= 0) {
+        const double z_contact = sc.surface.z_m + sc.tool_radius_m;
+        double past = 0.0, vmax = 0.0;
+        long last_moving = onset;
+        for (const auto &s : rec) {
+            if (s.k < onset) continue;
+            past = std::max(past, z_contact - s.truth.tip_m[1]);
+            const double v = std::fabs(s.truth.tip_vel_m_s[1]);
+            vmax = std::max(vmax, v);
+            if (v >= 1e-3) last_moving = s.k;
+        }
+        const bool rests = !rec.empty() && last_moving < rec.back().k;
+        j.num("surface_drop_m", drop);
+        j.num("surface_overshoot_m", past);
+        j.num("surface_peak_speed_m_s", vmax);
+        j.num("surface_rest_s", rests ? static_cast<double>(last_moving + 1 - onset) * sc.control_step_s : NAN);
+    }
 }
 
 int run(const Args &a) {

@@ -88,6 +88,7 @@ class CanPort : public hc::sim::ControllerPort {
     }
     void begin_step(long k) override;
     void set_epoch_wait(double s) { epoch_wait_s_ = s; }
+    double surface_drop_m(long k) const override { return inj_ ? inj_->surface_drop_m(k) : 0.0; }
 
     const PortStats &stats() const { return st_; }
     const hc_can_e2e_rx &e2e() const { return rx_; }

@@ -83,6 +83,9 @@ FaultActions FaultInjector::begin_step(long k) {
             controller_dead_ = true;
             ++x.injected;
             ++x.hits;
+        } else if (is(x.spec, "surface_drop") && k == x.k0) {
+            ++x.injected;   // the surface moved (hostsim's world, surface_drop_m)
+            ++x.hits;
         } else if (is(x.spec, "restart_replay") && k == x.k0) {
             a.restart_controller = true;   // counted by the frames it replays
             controller_dead_ = true;
@@ -283,6 +286,13 @@ bool FaultInjector::answer_expected(long k) {
     for (auto &x : e_)
         if (is(x.spec, "torque_loss") && hit(x, k)) return false;
     return true;
+}
+
+double FaultInjector::surface_drop_m(long k) const {
+    double d = 0.0;
+    for (const auto &x : e_)
+        if (is(x.spec, "surface_drop") && k >= x.k0) d += x.spec.value;
+    return d;
 }
 
 void FaultInjector::controller_restarted(long k) {

@@ -57,6 +57,8 @@ class FaultInjector {
     // controller answers again, and every genuine command recorded before the restart is
     // replayed byte for byte, one per step from the next step on (sensor_frames adds them).
     void controller_restarted(long k);
+    // surface_drop: the surface is `value` m below its height from the entry's step on.
+    double surface_drop_m(long k) const;
 
     size_t size() const { return e_.size(); }
     const hc::sim::FaultSpec &spec(size_t i) const { return e_[i].spec; }

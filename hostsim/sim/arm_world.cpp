@@ -209,6 +209,12 @@ ArmWorld::~ArmWorld() = default;
 
 double ArmWorld::contact_tip_z_m() const { return impl_->surface.z_m + impl_->radius; }
 
+void ArmWorld::set_surface_z(double z_m) {
+    if (!std::isfinite(z_m)) throw std::invalid_argument("ArmWorld: surface height must be finite");
+    impl_->surface.z_m = z_m;
+    dGeomPlaneSetParams(impl_->plane, 0, 0, 1, z_m);
+}
+
 void ArmWorld::step(const Vec2 &tau) {
     Impl &w = *impl_;
     dJointGroupEmpty(w.contacts);

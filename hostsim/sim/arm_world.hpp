@@ -76,6 +76,9 @@ class ArmWorld {
     double physics_step_s() const { return h_s_; }
     // Contact height of the tip (sphere centre) at zero penetration: x_o of eq 5 in z.
     double contact_tip_z_m() const;
+    // Moves the plane to height z_m (dGeomPlaneSetParams; a surface that drops away or rises),
+    // from the next substep on. Throws on a non-finite height.
+    void set_surface_z(double z_m);
 
   private:
     struct Impl;

@@ -66,6 +66,7 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
         }
     }
     long miss_run = 0;
+    double surface_drop = 0.0;   // below sc.surface.z_m now
     double last_sensed_fz_n = first.sensed.f_n[1];
     res.roundtrip_ns.reserve(static_cast<size_t>(n_steps));
     if (!opt.lockstep) {
@@ -98,6 +99,11 @@ LoopResult run_plant(const Scenario &sc, ControllerPort &port, const LoopOptions
             w = first_wait;
         } else {
             port.begin_step(k);
+            const double drop = port.surface_drop_m(k);
+            if (drop != surface_drop) {
+                world.set_surface_z(sc.surface.z_m - drop);
+                surface_drop = drop;
+            }
             while (next_cmd < sc.setpoints.size()) {
                 const SetpointCmd &c = sc.setpoints[next_cmd];
                 // a contact event waits for the sensed force of the last step to reach its threshold

@@ -40,6 +40,12 @@ class ControllerPort {
     // Called once at the start of control step k, before its commands and sensor frames (the
     // fault injector's clock; hostsim/io/fault_injector.hpp).
     virtual void begin_step(long k) { (void)k; }
+    // How far the surface is below its scenario height during step k (a surface_drop fault;
+    // called after begin_step(k)); 0 by default.
+    virtual double surface_drop_m(long k) const {
+        (void)k;
+        return 0.0;
+    }
     virtual void send_command(const SetpointCmd &cmd) = 0;
     virtual void send_sensors(uint8_t seq, const SensorSample &s) = 0;
     // Lockstep: wait up to timeout_s of wall time for the torque echoing seq.

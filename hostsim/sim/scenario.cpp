@@ -203,6 +203,8 @@ void parse_faults(const Ctx &c, const toml::table &t, Scenario &s) {
         if (f.frame != "both" && f.frame != "s1" && f.frame != "s2")
             c.fail(e.get("frame")->source(), "'frame' must be \"both\", \"s1\" or \"s2\"");
         f.seed = static_cast<unsigned long long>(get_num(c, e, "seed", 1.0, 0.0, 9007199254740992.0));
+        if (f.kind == "surface_drop" && !(f.value > 0.0 && f.value <= 1.0))
+            c.fail(e.source(), "[[fault]] surface_drop: 'value' (the drop in m) must be in (0, 1]");
         if ((f.kind == "spike" || f.kind == "range") && !e.get("value"))
             c.fail(e.source(), "[[fault]] kind '" + f.kind + "' needs 'value'");
         if (f.kind == "range" && std::fabs(f.value) <= 3.14159265358979)
@@ -231,7 +233,7 @@ void parse_expect(const Ctx &c, const toml::table &t, Scenario &s) {
     const toml::table *e = sub(c, t, "expect");
     if (!e) return;
     check_keys(c, *e, "[expect]", {"measure", "detected_by", "detected_pct_min", "final_mode", "fault",
-                                   "excursion_max_n", "contact_held", "reaction_min_steps",
+                                   "excursion_max_n", "overshoot_max_m", "contact_held", "reaction_min_steps",
                                    "reaction_max_steps", "hostsim_exit", "fw_exit_mode",
                                    "fw_missed_steps", "fw_hold_gravity", "security_event", "note"});
     FaultExpect &x = s.expect;
@@ -250,6 +252,7 @@ void parse_expect(const Ctx &c, const toml::table &t, Scenario &s) {
             c.fail(e->get(k)->source(), std::string("[expect] ") + k + " must be DISABLED, ARMED, RUNNING or FAULT");
     x.fault = get_str(c, *e, "fault", "");
     x.excursion_max_n = get_num(c, *e, "excursion_max_n", NAN, 0.0);
+    x.overshoot_max_m = get_num(c, *e, "overshoot_max_m", NAN, 0.0);
     if (const toml::node *n = e->get("contact_held")) {
         auto b = n->value_exact<bool>();
         if (!b) c.fail(n->source(), "'contact_held' must be true or false");
@@ -287,7 +290,7 @@ const std::vector<std::string> &fault_kinds() {
         "sensor_loss", "sensor_burst", "torque_loss", "delay", "jitter", "duplicate", "reorder",
         "crc", "length", "stale_counter", "jump_counter", "unknown_id", "flood", "nan", "inf",
         "range", "spike", "frozen", "kill_controller", "kill_plant", "recover", "stale_cmd",
-        "replayed_cmd", "forged_cmd", "restart_replay", "forged_cmd_fv"};
+        "replayed_cmd", "forged_cmd", "restart_replay", "forged_cmd_fv", "surface_drop"};
     return k;
 }
 

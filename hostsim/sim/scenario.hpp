@@ -78,6 +78,7 @@ struct FaultExpect {
     std::string final_mode;          // HC mode name of the last torque frame
     std::string fault;               // latched during the run: a fault name, or "none"
     double excursion_max_n = NAN;
+    double overshoot_max_m = NAN;    // surface_drop: the tool past the old surface at most this
     int contact_held = -1;           // 1: in contact at every step after the onset
     double reaction_min_steps = NAN, reaction_max_steps = NAN;
     bool reaction_max_watchdog = false;  // reaction_max_steps = "watchdog": the plant watchdog's bound

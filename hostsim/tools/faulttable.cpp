@@ -410,6 +410,13 @@ void check_row(const Row &r) {
         const std::string got = r.fault_in_run ? r.fault_name : "none";
         check(got == x.fault, r, "fault latched during the run: " + x.fault, got);
     }
+    if (std::isfinite(x.overshoot_max_m)) {
+        const double o = num(r.sum, "surface_overshoot_m");
+        check(o <= x.overshoot_max_m, r, "tool past the old surface <= " + fmt(1e3 * x.overshoot_max_m, "%g") + " mm",
+              std::isfinite(o) ? fmt(1e3 * o, "%.2f") + " mm, peak speed " + fmt(num(r.sum, "surface_peak_speed_m_s"), "%.3f") +
+                                     " m/s, at rest after " + fmt(num(r.sum, "surface_rest_s"), "%.3f") + " s"
+                               : std::string("no surface_overshoot_m"));
+    }
     if (std::isfinite(x.excursion_max_n))
         check(r.excursion <= x.excursion_max_n, r, "peak force excursion <= " + fmt(x.excursion_max_n, "%g") + " N",
               fmt(r.excursion, "%.3f") + " N");

@@ -359,3 +359,18 @@ TEST(FaultInjector, ForgedCmdFvPassesFrameChecksButNotTheMac) {
     EXPECT_EQ(forged, 6);
     EXPECT_EQ(inj.injected(0), 6);
 }
+
+// surface_drop: 0 before its step, its value from then on (the loop moves the ODE plane by
+// it), counted once; the frames are not touched.
+TEST(FaultInjector, SurfaceDropFromItsStepOn) {
+    FaultSpec sp = spec("surface_drop", 0.003);
+    sp.value = 0.05;
+    FaultInjector inj({sp}, kTs);
+    const auto bus = run(inj, 6);
+    for (long k = 0; k < 6; ++k) {
+        EXPECT_DOUBLE_EQ(inj.surface_drop_m(k), k < 3 ? 0.0 : 0.05) << k;
+        EXPECT_EQ(bus[static_cast<size_t>(k)].size(), 2u) << k;
+        EXPECT_TRUE(inj.answer_expected(k)) << k;
+    }
+    EXPECT_EQ(inj.injected(0), 1);
+}
