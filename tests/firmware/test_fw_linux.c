@@ -15,6 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -228,6 +229,57 @@ static void test_realtime_runs(void **state)
     assert_true(v[0] < 1000.0);
 }
 
+/* One realtime run of 20 steps with --epoch-file path; its output in out. */
+static int run_with_epoch_file(const char *path, char *out, size_t n)
+{
+    int sv[2];
+    assert_int_equal(0, socketpair(AF_UNIX, SOCK_SEQPACKET, 0, sv));
+    char fdarg[16], parg[256];
+    snprintf(fdarg, sizeof fdarg, "%d", sv[1]);
+    snprintf(parg, sizeof parg, "%s", path);
+    char *argv[] = {prog, "--fd", fdarg, "--realtime", "--design", "test_gain", "--max-steps", "20",
+                    "--epoch-file", parg, NULL};
+    pid_t pid;
+    int ofd;
+    run_capture(argv, sv[1], NULL, 0, &pid, &ofd);
+    close(sv[1]);
+    int st;
+    waitpid(pid, &st, 0);
+    const ssize_t r = pread(ofd, out, n - 1, 0);
+    out[r > 0 ? r : 0] = '\0';
+    close(ofd);
+    close(sv[0]);
+    return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+/* The boot epoch across starts (--epoch-file): 1, then 2; a corrupt file is reported by name,
+ * the run goes on refusing every command (epoch 0xFFFFFFFF), and the file is left as it was. */
+static void test_boot_epoch_across_starts(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/fw_linux_epoch_XXXXXX", path[128], out[8192];
+    assert_non_null(mkdtemp(dir));
+    snprintf(path, sizeof path, "%s/boot_epoch", dir);
+    EXPECT_EQ(0, run_with_epoch_file(path, out, sizeof out));
+    assert_non_null(strstr(out, "fw-linux: boot epoch 1 (first start)"));
+    assert_non_null(strstr(out, "fw-linux: boot_epoch 1\n"));
+    EXPECT_EQ(0, run_with_epoch_file(path, out, sizeof out));
+    assert_non_null(strstr(out, "fw-linux: boot_epoch 2\n"));
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    fputs("HCBE!", f);
+    fclose(f);
+    EXPECT_EQ(0, run_with_epoch_file(path, out, sizeof out));
+    print_message("%s", out);
+    assert_non_null(strstr(out, "is corrupt (no valid record): every command is refused"));
+    assert_non_null(strstr(out, "fw-linux: boot_epoch 4294967295\n"));
+    struct stat sb;
+    assert_int_equal(0, stat(path, &sb));
+    EXPECT_EQ(5, sb.st_size);
+    unlink(path);
+    rmdir(dir);
+}
+
 /* The lockstep plant watchdog (--lockstep-miss-ms): the plant sends 200 steps with the arm at
  * rest at q0, then goes silent. After 3 periods of 50 ms (max_missed_steps + 1) without a
  * sensor step, and not before, fw-linux latches SENSOR_TIMEOUT and sends one torque frame with
@@ -321,6 +373,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_missing_interface),
         cmocka_unit_test(test_cli_errors),
         cmocka_unit_test(test_realtime_runs),
+        cmocka_unit_test(test_boot_epoch_across_starts),
         cmocka_unit_test(test_lockstep_closed_loop),
         cmocka_unit_test(test_lockstep_plant_watchdog),
     };

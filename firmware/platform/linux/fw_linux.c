@@ -528,8 +528,6 @@ int main(int argc, char **argv)
     hc_app_config_default(&cfg, design);
     cfg.secoc_key = hc_secoc_key;   /* provisioned at build time (firmware/port/hc_secoc_key.h) */
     cfg.secoc_fv_floor = (uint32_t)o.fv_floor;
-    if (boot_epoch(&o, &cfg.boot_epoch) < 0)
-        return 1;
     if (o.period_us != 0)
         cfg.ctrl.period_s = (float)o.period_us * 1e-6f;
     const long period_ns = (long)llroundf(cfg.ctrl.period_s * 1e9f);
@@ -561,6 +559,12 @@ int main(int argc, char **argv)
         return 1;
     }
 
+    /* the epoch last, after every argument and the link are known good: a start that fails
+     * before this uses none up */
+    if (boot_epoch(&o, &cfg.boot_epoch) < 0) {
+        hc_can_link_close(&link);
+        return 1;
+    }
     const hc_port port = {&link, link_send, now_us, die};
     static hc_app app;
     rc = hc_app_init(&app, &cfg, &port);
