@@ -44,8 +44,13 @@ for d in paper_contact paper_contact_event-lee_yae_high_dc; do
     check "$d/$f written" test -s "$root/$d/$f"
   done
 done
-# Determinism: the loop frames of two runs, timestamps stripped.
-loop_frames() { sed -n 's/^([0-9.]*) [^ ]* \(01[01]#\|020#\|08[0-4]#\)/\1/p' "$1"; }
+# Determinism: the loop frames of two runs, timestamps stripped. Command frames (0x080-0x084)
+# carry a MAC over the controller's boot epoch, which every start of fw-linux advances: they
+# are compared without their CRC and MAC bytes (counter and payload, bytes 1..4).
+loop_frames() {
+  sed -n -e 's/^([0-9.]*) [^ ]* \(01[01]#\|020#\)/\1/p' \
+    -e 's/^([0-9.]*) [^ ]* \(08[0-4]#\)..\(........\).*/\1\2/p' "$1"
+}
 a=$root/contact_short-a/bus.log b=$root/contact_short-b/bus.log
 if [[ -s $a && -s $b ]]; then
   na=$(loop_frames "$a" | wc -l)
