@@ -107,7 +107,7 @@ $(BUILD)/tests/firmware/test_fw_rt_stats: $(FWTEST_UTIL) $(FWCORE_LIB)
 TEST_SUITES += $(BUILD)/tests/firmware/test_fw_rt_stats
 
 # glue tests link the glue and can/proto too
-FWGLUE_TEST_NAMES := test_app test_cmd_budget
+FWGLUE_TEST_NAMES := test_app test_cmd_budget test_boot_epoch
 $(foreach t,$(FWGLUE_TEST_NAMES),$(eval EXTRA_CFLAGS_tests/firmware/$(t).c := $(FWTEST_INC) $(FWGLUE_INC)))
 $(FWGLUE_TEST_NAMES:%=$(BUILD)/tests/firmware/%): $(FWTEST_UTIL) $(FWGLUE_LIB) $(FWCORE_LIB) $(CANPROTO_LIB)
 TEST_SUITES += $(FWGLUE_TEST_NAMES:%=$(BUILD)/tests/firmware/%)
@@ -130,8 +130,9 @@ TEST_SUITES += $(BUILD)/tests/firmware/layering
 # generated registry ($(BUILD)/gen/firmware/hc_design_registry.c) lets --design pick one.
 FWLINUX_DIR  := firmware/platform/linux
 FWLINUX_INC  := $(FWGLUE_INC) $(CANLINUX_INC) -I$(FWLINUX_DIR)
-FWLINUX_OBJ  := $(BUILD)/obj/$(FWLINUX_DIR)/fw_linux.o
+FWLINUX_OBJ  := $(BUILD)/obj/$(FWLINUX_DIR)/fw_linux.o $(BUILD)/obj/$(FWLINUX_DIR)/epoch_file.o
 EXTRA_CFLAGS_$(FWLINUX_DIR)/fw_linux.c := $(FWLINUX_INC)
+EXTRA_CFLAGS_$(FWLINUX_DIR)/epoch_file.c := $(FWLINUX_INC)
 FW_REGISTRY_C := $(BUILD)/gen/firmware/hc_design_registry.c
 FW_DESIGN_OBJS := $(DESIGNS:%=$(BUILD)/fwgen/%/compensator.o)
 
@@ -172,6 +173,10 @@ $(FWLINUX_TESTDESIGN): $(FWLINUX_OBJ) $(BUILD)/obj/tests/firmware/fw_linux_test_
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lm
 $(BUILD)/tests/firmware/test_fw_linux: $(FWTEST_UTIL) $(CANLINUX_LIB) $(CANPROTO_LIB) | $(FWLINUX_TESTDESIGN)
 TEST_SUITES += $(BUILD)/tests/firmware/test_fw_linux
+# fw-linux's boot epoch file, in a temporary folder
+EXTRA_CFLAGS_tests/firmware/test_epoch_file.c := $(FWTEST_INC) $(FWLINUX_INC)
+$(BUILD)/tests/firmware/test_epoch_file: $(BUILD)/obj/$(FWLINUX_DIR)/epoch_file.o $(FWGLUE_LIB) $(CANPROTO_LIB)
+TEST_SUITES += $(BUILD)/tests/firmware/test_epoch_file
 
 # ---- generated designs: golden vectors and closed loop, one suite per design --------------
 define fw_golden_suite

@@ -83,6 +83,13 @@ FaultActions FaultInjector::begin_step(long k) {
             controller_dead_ = true;
             ++x.injected;
             ++x.hits;
+        } else if (is(x.spec, "surface_drop") && k == x.k0) {
+            ++x.injected;   // the surface moved (hostsim's world, surface_drop_m)
+            ++x.hits;
+        } else if (is(x.spec, "restart_replay") && k == x.k0) {
+            a.restart_controller = true;   // counted by the frames it replays
+            controller_dead_ = true;
+            ++x.hits;
         } else if (is(x.spec, "kill_plant") && k == x.k0) {
             a.kill_plant = true;
             ++x.injected;
@@ -217,6 +224,28 @@ std::vector<hc_can_frame> FaultInjector::sensor_frames(long k, const hc_can_fram
                 before.push_back(f);
                 ++x.injected;
             }
+        } else if (is(s, "forged_cmd_fv")) {
+            if (!hit(x, k)) continue;
+            // The controller's freshness reports, spoken by another node: a new boot epoch and
+            // a CMD_MODE FV far ahead (what would make the operator's commands be refused),
+            // each with a correct CRC and a MAC made without the key.
+            const hc_msg_cmd_fv forged[2] = {
+                {static_cast<uint8_t>(k & 15), HC_CMD_FV_EPOCH, 0xDEAD0001u, 0, 0},
+                {static_cast<uint8_t>(k & 15), 0, 0x7FFFFFF0u, 0, 0}};
+            for (const auto &v : forged) {
+                hc_can_frame f;
+                if (hc_can_pack_cmd_fv(&v, &f) < 0) throw std::logic_error("forged_cmd_fv: pack");
+                const uint64_t r = x.rng();
+                f.data[6] = static_cast<uint8_t>(r);
+                f.data[7] = static_cast<uint8_t>(r >> 8);
+                fix_crc(&f);
+                before.push_back(f);
+                ++x.injected;
+            }
+        } else if (is(s, "restart_replay")) {
+            if (replay_from_k_ < 0 || k < replay_from_k_ || replayed_ >= cmd_all_.size()) continue;
+            before.push_back(cmd_all_[replayed_++]);   // recorded in the previous boot
+            ++x.injected;
         } else if (is(s, "nan") || is(s, "inf")) {
             if (!hit(x, k)) continue;
             // The wire's fixed-point force field (bits 48..63, 0.01 N, declared +-320 N) has no
@@ -259,7 +288,20 @@ bool FaultInjector::answer_expected(long k) {
     return true;
 }
 
+double FaultInjector::surface_drop_m(long k) const {
+    double d = 0.0;
+    for (const auto &x : e_)
+        if (is(x.spec, "surface_drop") && k >= x.k0) d += x.spec.value;
+    return d;
+}
+
+void FaultInjector::controller_restarted(long k) {
+    controller_dead_ = false;
+    replay_from_k_ = k + 1;
+}
+
 void FaultInjector::note_command(const hc_can_frame &f) {
+    if (replay_from_k_ < 0) cmd_all_.push_back(f);
     for (size_t i = 0; i < cmd_last_.size(); ++i)
         if (cmd_last_[i].id == f.id) {
             cmd_last_[i] = f;

@@ -9,6 +9,7 @@
 extern "C" {
 #include "hc_can_e2e.h"
 #include "hc_can_msgs.h"
+#include "hc_can_secoc.h"
 #include "hc_can_table.h"
 }
 
@@ -292,4 +293,84 @@ TEST(FaultInjector, CommandFaultsFromGenuineFrames) {
         }
         EXPECT_EQ(inj.injected(0), 1) << k;
     }
+}
+
+// restart_replay: the kill at its step, no answer expected until the restart is seen, then
+// every genuine command recorded before the restart, in order, one per step, byte for byte;
+// commands after the restart are not replayed.
+TEST(FaultInjector, RestartReplaysEveryEarlierCommandOncePerStep) {
+    auto cmd = [](uint32_t id, uint8_t seq) {
+        hc_can_frame f{};
+        f.id = id;
+        f.len = 8;
+        f.data[1] = seq;
+        f.data[5] = static_cast<uint8_t>(0x40 + seq);
+        hc::io::fix_crc(&f);
+        return f;
+    };
+    const hc_can_frame c[3] = {cmd(HC_CAN_ID_CMD_Z_D, 1), cmd(HC_CAN_ID_CMD_FZ_D, 1), cmd(HC_CAN_ID_CMD_Z_D, 2)};
+    FaultInjector inj({spec("restart_replay", 0.002)}, kTs);
+    for (const auto &f : c) inj.note_command(f);
+    std::vector<std::vector<hc_can_frame>> bus;
+    for (long k = 0; k < 9; ++k) {
+        const auto a = inj.begin_step(k);
+        EXPECT_EQ(a.restart_controller, k == 2) << k;
+        EXPECT_FALSE(a.kill_controller) << k;
+        if (k == 4) {
+            inj.controller_restarted(k);   // the new epoch came during step 4
+            inj.note_command(cmd(HC_CAN_ID_CMD_MODE, 1));   // a genuine command of the new boot
+        }
+        hc_can_frame p[2];
+        pair_of(k, p);
+        bus.push_back(inj.sensor_frames(k, p));
+        EXPECT_EQ(inj.answer_expected(k), k < 2 || k >= 4) << k;
+    }
+    for (long k = 0; k < 9; ++k) {
+        const bool replay = k >= 5 && k <= 7;
+        ASSERT_EQ(bus[static_cast<size_t>(k)].size(), replay ? 3u : 2u) << k;
+        if (replay) {
+            EXPECT_TRUE(same(bus[static_cast<size_t>(k)][0], c[k - 5])) << k;
+        }
+    }
+    EXPECT_EQ(inj.injected(0), 3);
+}
+
+// forged_cmd_fv: at each hit step two CMD_FV reports (a boot epoch, a CMD_MODE FV) that pass
+// every frame check but fail the report MAC of the key (RFC 4493's example key here).
+TEST(FaultInjector, ForgedCmdFvPassesFrameChecksButNotTheMac) {
+    const uint8_t key[16] = {0x2b, 0x7e, 0x15, 0x16, 0x28, 0xae, 0xd2, 0xa6,
+                             0xab, 0xf7, 0x15, 0x88, 0x09, 0xcf, 0x4f, 0x3c};
+    hc_cmac_key k;
+    hc_cmac_init(&k, key);
+    FaultSpec sp = spec("forged_cmd_fv", 0.002, 3);
+    FaultInjector inj({sp}, kTs);
+    const auto bus = run(inj, 6);
+    long forged = 0;
+    for (long s = 0; s < 6; ++s) {
+        const auto &b = bus[static_cast<size_t>(s)];
+        ASSERT_EQ(b.size(), s >= 2 && s < 5 ? 4u : 2u) << s;
+        for (const auto &f : b) {
+            if (f.id != HC_CAN_ID_CMD_FV) continue;
+            ++forged;
+            EXPECT_EQ(hc_can_validate(&f, nullptr), 0);
+            EXPECT_EQ(hc_can_secoc_verify_report(&k, &f), -EACCES);
+        }
+    }
+    EXPECT_EQ(forged, 6);
+    EXPECT_EQ(inj.injected(0), 6);
+}
+
+// surface_drop: 0 before its step, its value from then on (the loop moves the ODE plane by
+// it), counted once; the frames are not touched.
+TEST(FaultInjector, SurfaceDropFromItsStepOn) {
+    FaultSpec sp = spec("surface_drop", 0.003);
+    sp.value = 0.05;
+    FaultInjector inj({sp}, kTs);
+    const auto bus = run(inj, 6);
+    for (long k = 0; k < 6; ++k) {
+        EXPECT_DOUBLE_EQ(inj.surface_drop_m(k), k < 3 ? 0.0 : 0.05) << k;
+        EXPECT_EQ(bus[static_cast<size_t>(k)].size(), 2u) << k;
+        EXPECT_TRUE(inj.answer_expected(k)) << k;
+    }
+    EXPECT_EQ(inj.injected(0), 1);
 }
