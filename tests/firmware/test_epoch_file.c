@@ -6,6 +6,7 @@
  * with one bad record repaired with an epoch skipped. */
 #define _GNU_SOURCE
 #include <errno.h>
+#include <ftw.h>
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -33,12 +34,18 @@ static int setup(void **s)
     return 0;
 }
 
+static int remove_entry(const char *p, const struct stat *st, int flag, struct FTW *f)
+{
+    (void)st;
+    (void)flag;
+    (void)f;
+    return remove(p);
+}
+
 static int teardown(void **s)
 {
     (void)s;
-    char cmd[160];
-    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);   /* our own mkdtemp name */
-    return system(cmd) == 0 ? 0 : -1;
+    return nftw(dir, remove_entry, 8, FTW_DEPTH | FTW_PHYS) == 0 ? 0 : -1;  /* rm -r, no shell */
 }
 
 static long file_size(const char *p, mode_t *mode)
