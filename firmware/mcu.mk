@@ -153,11 +153,13 @@ $(MCU_OUT)/host/obj/gen/%.o: $(BUILD)/gen/%.c
 	$(Q)$(CC) $(CFLAGS) -Ifirmware/core -I$(<D) -c $< -o $@
 
 MCU_ST_PORTABLE := $(MCU_ST_DIR)/selftest.c $(MCU_ST_DIR)/selftest_core.c $(MCU_ST_DIR)/scenario.c \
-  $(MCU_ST_DIR)/st_design.c $(MCU_ST_DESIGN_SRCS)
+  $(MCU_ST_DIR)/st_design.c $(MCU_ST_DIR)/st_epoch.c $(MCU_ST_DESIGN_SRCS)
+# the boot epoch store the self-test runs (st_epoch.c): the flash image's code, on both CPUs
+MCU_ST_EPOCH_SRCS := $(MCU_DIR)/bkpsram.c firmware/glue/hc_boot_epoch.c
 MCU_ST_GEN := $(MCU_OUT)/gen/st_sequence.c
 MCU_ST_SRCS := $(MCU_DIR)/startup.S $(MCU_DIR)/clock.c $(MCU_DIR)/board_qemu.c \
   $(MCU_DIR)/semihost.c $(MCU_DIR)/qemu/probe.S $(MCU_ST_DIR)/selftest_mcu.c \
-  $(MCU_ST_PORTABLE) $(MCU_CORE_SRCS) $(MCU_PROTO_SRCS)
+  $(MCU_ST_PORTABLE) $(MCU_ST_EPOCH_SRCS) $(MCU_CORE_SRCS) $(MCU_PROTO_SRCS)
 MCU_ST_ELF := $(MCU_OUT)/selftest/hinfcontact-selftest.elf
 
 $(MCU_ST_ELF): $(call mcu_objs,$(MCU_ST_SRCS) $(MCU_ST_GEN)) $(MCU_ST_GEN_MCU_OBJS) $(MCU_DIR)/stm32f405.ld
@@ -169,6 +171,7 @@ $(MCU_ST_ELF): $(call mcu_objs,$(MCU_ST_SRCS) $(MCU_ST_GEN)) $(MCU_ST_GEN_MCU_OB
 MCU_ST_HOST_INC := -Ifirmware/core -Ican/proto -I$(MCU_ST_DIR)
 $(foreach s,$(MCU_ST_PORTABLE) $(MCU_ST_DIR)/selftest_host.c $(MCU_ST_DIR)/record.c $(MCU_ST_DIR)/plant.c,\
   $(eval EXTRA_CFLAGS_$(s) += $(MCU_ST_HOST_INC)))
+EXTRA_CFLAGS_$(MCU_ST_DIR)/st_epoch.c += -I$(MCU_DIR) -Ifirmware/glue
 MCU_HOST_CORE_OBJS := $(MCU_CORE_SRCS:%.c=$(BUILD)/obj/%.o)
 
 # The recorder: the host core in closed loop with the plant writes the replayed sequence.
@@ -192,7 +195,8 @@ $(MCU_OUT)/host/obj/st_sequence.o: $(MCU_ST_GEN)
 # The host half: the same portable self-test source compiled by gcc for x86-64.
 MCU_ST_HOST := $(BIN)/mcu-selftest-host
 $(MCU_ST_HOST): $(call host_objs,$(MCU_ST_PORTABLE) $(MCU_ST_DIR)/selftest_host.c) \
-  $(MCU_OUT)/host/obj/st_sequence.o $(MCU_ST_GEN_HOST_OBJS) $(MCU_HOST_CORE_OBJS) $(CANPROTO_LIB)
+  $(MCU_OUT)/host/obj/st_sequence.o $(MCU_ST_GEN_HOST_OBJS) $(MCU_HOST_CORE_OBJS) \
+  $(BUILD)/obj/$(MCU_DIR)/bkpsram.o $(FWGLUE_LIB) $(CANPROTO_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lm

@@ -208,6 +208,7 @@ int hc_selftest_run(void)
     selftest_libm();
     selftest_secoc();
     hc_selftest_core();
+    hc_selftest_epoch_store();
     hc_st_uint("selftest.failures", (unsigned long)g_failures);
     return g_failures;
 }
