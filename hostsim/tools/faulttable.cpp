@@ -5,7 +5,7 @@
 // fw-linux's "FAULT ... latched" line and its exit counters, sensor_e2e), what the plant saw
 // (summary.json) and every frame on the bus (bus.log, candump), and prints one row per case:
 // frames injected, detected (%), reaction (steps), peak force excursion (N), final state,
-// contact held. --json writes the same rows as a JSON array of objects. --check also checks each
+// contact held, lockouts, and for a surface drop the travel past the old surface. --json writes the same rows as a JSON array of objects. --check also checks each
 // case's required outcome, its [expect] table (data in the case file, scenario.hpp
 // FaultExpect), and prints PASS/FAIL lines; exit 1 if any failed. No fault kind is special here.
 // Peak force excursion: the largest |f_z - f_z of the fault-free run| (ROOT/fault_base/, same
@@ -366,6 +366,15 @@ std::string fmt(double v, const char *f) {
     return b;
 }
 
+// A surface-drop case: the tool's travel past where the surface was, its peak speed and the time
+// to rest (hostsim's summary.json); "-" for the other cases.
+std::string surface_cell(const Row &r) {
+    const double o = num(r.sum, "surface_overshoot_m");
+    if (!std::isfinite(o)) return "-";
+    return fmt(1e3 * o, "%.2f") + " (peak " + fmt(num(r.sum, "surface_peak_speed_m_s"), "%.3f") + " m/s, at rest after " +
+           fmt(num(r.sum, "surface_rest_s"), "%.2f") + " s)";
+}
+
 std::string jnum(double v) {
     if (!std::isfinite(v)) return "null";
     char b[64];
@@ -484,15 +493,16 @@ int main(int argc, char **argv) {
         g_base_fz = read_fz(root + "/fault_base/timeseries.csv");
         std::vector<Row> rows;
         for (const auto &c : cases) rows.push_back(build(root, c));
-        std::printf("| case | fault | frames injected | detected (%%) | reaction (steps) | peak force excursion (N) | final state | contact held | lockouts |\n");
-        std::printf("|---|---|---|---|---|---|---|---|---|\n");
+        std::printf("| case | fault | frames injected | detected (%%) | reaction (steps) | peak force excursion (N) | final state | contact held | lockouts | past the old surface (mm) |\n");
+        std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
         for (const auto &r : rows)
-            std::printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", r.name.c_str(), r.kinds.c_str(),
+            std::printf("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n", r.name.c_str(), r.kinds.c_str(),
                         fmt(r.injected, "%.0f").c_str(),
                         std::isfinite(r.detected_pct) ? fmt(r.detected_pct, "%.0f").c_str() : ("n/a (" + (r.note.empty() ? "not measured" : r.note) + ")").c_str(),
                         fmt(r.reaction, "%.0f").c_str(), fmt(r.excursion, "%.2f").c_str(), r.final_state.c_str(),
                         r.contact_held < 0 ? "-" : (r.contact_held ? "y" : "n"),
-                        r.fw.lockouts < 0 ? "-" : (std::to_string(r.fw.lockouts) + (r.fw.security_event == 1 ? " (SECURITY)" : "")).c_str());
+                        r.fw.lockouts < 0 ? "-" : (std::to_string(r.fw.lockouts) + (r.fw.security_event == 1 ? " (SECURITY)" : "")).c_str(),
+                        surface_cell(r).c_str());
         if (!json.empty()) {
             std::ofstream o(json);
             if (!o) throw std::runtime_error(json + ": cannot write");
@@ -506,6 +516,9 @@ int main(int argc, char **argv) {
                   << (r.contact_held < 0 ? "null" : (r.contact_held ? "true" : "false"))
                   << ", \"fault_latched\": " << jstr(r.fault_name) << ", \"lockouts\": " << jnum(r.fw.lockouts < 0 ? NAN : r.fw.lockouts)
                   << ", \"security_event\": " << (r.fw.security_event < 0 ? "null" : (r.fw.security_event ? "true" : "false"))
+                  << ", \"surface_overshoot_m\": " << jnum(num(r.sum, "surface_overshoot_m"))
+                  << ", \"surface_peak_speed_m_s\": " << jnum(num(r.sum, "surface_peak_speed_m_s"))
+                  << ", \"surface_rest_s\": " << jnum(num(r.sum, "surface_rest_s"))
                   << ", \"note\": " << jstr(r.note) << "}"
                   << (i + 1 < rows.size() ? "," : "") << "\n";
             }
