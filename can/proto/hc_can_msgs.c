@@ -300,7 +300,8 @@ int hc_can_pack_cmd_fv(const hc_msg_cmd_fv *v, hc_can_frame *out)
     put_raw(m, S_3, out, v->cmd_index == HC_CMD_FV_REJECTIONS
                              ? (uint32_t)v->forged | (uint32_t)v->stale << 16
                              : v->last_fv);
-    return frame_end(out);   /* the MAC (S_4) stays 0: hc_can_secoc_sign_report */
+    put_raw(m, S_4, out, v->mac);   /* 0 when hc_can_secoc_sign_report signs it next */
+    return frame_end(out);
 }
 
 int hc_can_unpack_cmd_fv(const hc_can_frame *f, hc_msg_cmd_fv *out)
@@ -317,6 +318,7 @@ int hc_can_unpack_cmd_fv(const hc_can_frame *f, hc_msg_cmd_fv *out)
     out->last_fv = counts ? 0u : v;
     out->forged = counts ? (uint16_t)(v & 0xFFFFu) : 0u;
     out->stale = counts ? (uint16_t)(v >> 16) : 0u;
+    out->mac = (uint16_t)get_raw(m, S_4, f);
     return 0;
 }
 

@@ -173,7 +173,8 @@ typedef struct hc_msg_heartbeat {
  * (HC_CMD_FV_REJECTIONS) and each command ID (CMD_MODE, CMD_X_D, ..., CMD_FZ_D): each every 7
  * heartbeats. An operator that (re)starts signs with the reported epoch and sends last_fv + 1
  * next. Authenticated: a 16-bit MAC (bits 48..63, hc_can_secoc_sign_report) that the operator
- * checks before using a report; plain pack leaves it zero, plain unpack does not look at it. */
+ * checks before using a report (hc_can_secoc_verify_report). Unpack copies it into mac without
+ * checking it; pack writes mac as given (0 when the caller signs afterwards). */
 #define HC_CMD_FV_N_IDS 5u   /* command IDs 0x080..0x084 */
 #define HC_CMD_FV_EPOCH 5u   /* cmd_index of the boot epoch report */
 #define HC_CMD_FV_REJECTIONS 6u  /* cmd_index of the rejection counts */
@@ -190,6 +191,7 @@ typedef struct hc_msg_cmd_fv {
                              saturating at 65535 (bits 16..31 on the wire); 0 otherwise */
     uint16_t stale;       /* REJECTIONS: commands refused as replayed/stale (-ESTALE), all
                              IDs, saturating (bits 32..47); 0 otherwise */
+    uint16_t mac;         /* the report's 16-bit MAC as on the wire (bits 48..63) */
 } hc_msg_cmd_fv;
 
 /* Verification budget report (firmware/glue/hc_cmd_budget.h), after each CMD_FV. */

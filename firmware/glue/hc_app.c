@@ -271,6 +271,7 @@ static void send_heartbeat(hc_app *app, uint64_t now_us)
                                                          : app->secoc.last_fv[app->fv_report];
     v.forged = sat16(app->count.cmds_forged);
     v.stale = sat16(app->count.cmds_stale);
+    v.mac = 0;   /* hc_can_secoc_sign_report writes it */
     app->fv_report = (uint8_t)((app->fv_report + 1u) % HC_CMD_FV_N_REPORTS);
     int rc = hc_can_pack_cmd_fv(&v, &f);
     if (rc > 0)

@@ -230,8 +230,8 @@ std::vector<hc_can_frame> FaultInjector::sensor_frames(long k, const hc_can_fram
             // a CMD_MODE FV far ahead (what would make the operator's commands be refused),
             // each with a correct CRC and a MAC made without the key.
             const hc_msg_cmd_fv forged[2] = {
-                {static_cast<uint8_t>(k & 15), HC_CMD_FV_EPOCH, 0xDEAD0001u, 0, 0},
-                {static_cast<uint8_t>(k & 15), 0, 0x7FFFFFF0u, 0, 0}};
+                {static_cast<uint8_t>(k & 15), HC_CMD_FV_EPOCH, 0xDEAD0001u, 0, 0, 0},
+                {static_cast<uint8_t>(k & 15), 0, 0x7FFFFFF0u, 0, 0, 0}};
             for (const auto &v : forged) {
                 hc_can_frame f;
                 if (hc_can_pack_cmd_fv(&v, &f) < 0) throw std::logic_error("forged_cmd_fv: pack");

@@ -284,7 +284,7 @@ static void test_golden_cmd_fv(void **st)
      * 78 56 34 12; the MAC at 48..63 is 0 in a plain pack (the counts belong to the
      * REJECTIONS report, ignored here). CRC-8/SAE-J1850 over 01 01 23 78 56 34 12 0000
      * (bitwise, by hand in Python) = 0x82. */
-    hc_msg_cmd_fv v = { 3, 2, 0x12345678u, 10, 255 }, r;
+    hc_msg_cmd_fv v = { 3, 2, 0x12345678u, 10, 255, 0 }, r;
     hc_can_frame out, w = F("101#8223785634120000"), bad;
     (void)st;
     assert_int_equal(hc_can_pack_cmd_fv(&v, &out), 8);
@@ -295,6 +295,18 @@ static void test_golden_cmd_fv(void **st)
     assert_int_equal(r.last_fv, 0x12345678u);
     assert_int_equal(r.forged, 0);
     assert_int_equal(r.stale, 0);
+    assert_int_equal(r.mac, 0);
+    {   /* a signed report: its MAC is read as it is and written back the same */
+        hc_can_frame sgn = w, again;
+        hc_msg_cmd_fv u;
+        sgn.data[6] = 0x0a;
+        sgn.data[7] = 0xff;
+        sgn.data[0] = hc_can_frame_crc(&sgn);
+        assert_int_equal(hc_can_unpack_cmd_fv(&sgn, &u), 0);
+        assert_int_not_equal(u.mac, 0);
+        assert_int_equal(hc_can_pack_cmd_fv(&u, &again), 8);
+        assert_frame_eq(&sgn, &again);
+    }
     v.cmd_index = 7;                       /* five command IDs, the epoch, the rejections */
     assert_int_equal(hc_can_pack_cmd_fv(&v, &out), -EINVAL);
     bad = w;
@@ -304,7 +316,7 @@ static void test_golden_cmd_fv(void **st)
     /* the epoch report: seq 3, cmd_index 5 (BOOT_EPOCH): byte1 = 0x53; epoch 7 at 16..47.
      * CRC-8/SAE-J1850 over 01 01 53 07 00 00 00 00 00 (bitwise, in Python) = 0x09. */
     {
-        hc_msg_cmd_fv e = { 3, HC_CMD_FV_EPOCH, 7u, 0, 0 };
+        hc_msg_cmd_fv e = { 3, HC_CMD_FV_EPOCH, 7u, 0, 0, 0 };
         hc_can_frame we = F("101#0953070000000000");
         assert_int_equal(hc_can_pack_cmd_fv(&e, &out), 8);
         assert_frame_eq(&we, &out);
@@ -315,7 +327,7 @@ static void test_golden_cmd_fv(void **st)
     /* the rejections report: seq 4, cmd_index 6: byte1 = 0x64; forged 0x1234 at 16..31, stale
      * 0xBEEF at 32..47: 34 12 EF BE. CRC over 01 01 64 34 12 EF BE 00 00 (Python) = 0xFF. */
     {
-        hc_msg_cmd_fv c = { 4, HC_CMD_FV_REJECTIONS, 99u, 0x1234, 0xBEEF };
+        hc_msg_cmd_fv c = { 4, HC_CMD_FV_REJECTIONS, 99u, 0x1234, 0xBEEF, 0 };
         hc_can_frame wc = F("101#FF643412EFBE0000");
         assert_int_equal(hc_can_pack_cmd_fv(&c, &out), 8);
         assert_frame_eq(&wc, &out);

@@ -134,7 +134,7 @@ static void test_report_mac(void **st)
 {
     hc_cmac_key k, wrong;
     uint8_t other[16] = { 1 };
-    hc_msg_cmd_fv v = { 3, HC_CMD_FV_EPOCH, 7u, 0, 0 };
+    hc_msg_cmd_fv v = { 3, HC_CMD_FV_EPOCH, 7u, 0, 0, 0 };
     hc_can_frame f, g;
     (void)st;
     init_key(&k);

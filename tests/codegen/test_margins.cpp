@@ -25,7 +25,8 @@ const cd j(0.0, 1.0);
 TEST(LoopMargins, IntegratorLagHasClosedFormPhaseMarginAndNoGainMargin) {
     // L = k / (s (s + a)): |L| = 1 at wc^2 = (sqrt(a^4 + 4 k^2) - a^2) / 2, PM = atan(a / wc);
     // the phase tends to -180 deg and never reaches it: GM infinite.
-    for (auto [k, a] : {std::pair{1.0, 1.0}, std::pair{100.0, 2.0}, std::pair{4e4, 300.0}}) {
+    for (const auto& ka : {std::pair{1.0, 1.0}, std::pair{100.0, 2.0}, std::pair{4e4, 300.0}}) {
+        const double k = ka.first, a = ka.second;  // not a structured binding: C++17 lambdas cannot capture one
         const Margins m = loop_margins([&](double w) { return k / (j * w * (j * w + a)); }, 1e-3, 1e6);
         const double wc = std::sqrt((std::sqrt(a * a * a * a + 4 * k * k) - a * a) / 2);
         EXPECT_NEAR(m.gain_crossover_rad_s, wc, 1e-9 * wc) << "k " << k << " a " << a;

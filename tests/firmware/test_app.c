@@ -558,7 +558,7 @@ static void test_foreign_cmd_fv_is_an_attack(void **state)
     (void)state;
     feed(0);
     hc_app_step(&app);
-    hc_msg_cmd_fv v = {0, HC_CMD_FV_EPOCH, 99u, 0, 0};
+    hc_msg_cmd_fv v = {0, HC_CMD_FV_EPOCH, 99u, 0, 0, 0};
     hc_can_frame f;
     assert_int_equal(8, hc_can_pack_cmd_fv(&v, &f));
     snapshot();

@@ -50,7 +50,7 @@ struct DoubleNode {
         auto next_report = std::chrono::steady_clock::now();
         while (!stop) {
             if (std::chrono::steady_clock::now() >= next_report) {
-                hc_msg_cmd_fv v{fv_seq, HC_CMD_FV_EPOCH, 0, 0, 0};
+                hc_msg_cmd_fv v{fv_seq, HC_CMD_FV_EPOCH, 0, 0, 0, 0};
                 fv_seq = static_cast<uint8_t>((fv_seq + 1) & 15);
                 hc_can_frame r;
                 if (hc_can_pack_cmd_fv(&v, &r) > 0 && hc_can_secoc_sign_report(&k, &r) > 0)

@@ -52,7 +52,7 @@ struct Pair {
     }
     // A CMD_FV report as the controller sends it (signed), or forged (a MAC made without key).
     void report(uint8_t index, uint32_t last_fv, bool forged = false) {
-        hc_msg_cmd_fv v{report_seq, index, last_fv, 0, 0};
+        hc_msg_cmd_fv v{report_seq, index, last_fv, 0, 0, 0};
         report_seq = static_cast<uint8_t>((report_seq + 1) & 15);
         hc_can_frame f;
         ASSERT_EQ(hc_can_pack_cmd_fv(&v, &f), 8);

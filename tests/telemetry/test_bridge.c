@@ -220,8 +220,8 @@ static void decodes_cmd_fv(void **state)
     static hc_bridge b;
     hc_bridge_config cfg = {1000, 100000, 1000000};
     assert_int_equal(hc_bridge_init(&b, &cfg), 0);
-    hc_msg_cmd_fv v = {1, HC_CMD_FV_REJECTIONS, 0, 17, 1000};
-    hc_msg_cmd_fv w = {2, 3, 42, 0, 0};
+    hc_msg_cmd_fv v = {1, HC_CMD_FV_REJECTIONS, 0, 17, 1000, 0};
+    hc_msg_cmd_fv w = {2, 3, 42, 0, 0, 0};
     hc_msg_torque tq = {0, 0, 1, 0, 0, {0.0f, 0.0f}};
     hc_can_frame f;
     hinfcontact_controller_t c;
