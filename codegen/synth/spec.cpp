@@ -58,6 +58,26 @@ constexpr PhysRange kTs{5e-5, 0.1, false, "s", "a control step"};
 constexpr PhysRange kTorque{1e-3, 1e5, false, "N m", "a joint torque limit"};
 constexpr PhysRange kLowpass{1.0, 1e6, false, "Hz", "a force low-pass corner (and below Nyquist)"};
 
+// The ranges of the dimensionless tuning numbers and the integer keys: the schema's text and the
+// checks both read these.
+struct Interval {
+    double lo, hi;
+    bool lo_open, hi_open;
+};
+constexpr Interval kGammaRelTol{0.0, 0.1, true, false};
+constexpr Interval kBackoff{0.0, 1.0, false, true};
+constexpr Interval kReductionTol{0.0, 10.0, false, true};
+constexpr Interval kLowpassBackoff{0.0, 0.05, true, false};
+constexpr int kMaxDelaySteps = 20, kMaxOrder = 16, kMinGridPoints = 2, kMaxGridPoints = 64;
+
+std::string range_text(const Interval& r) {
+    std::ostringstream m;
+    m << (r.lo_open ? "(" : "[") << r.lo << ", " << r.hi << (r.hi_open ? ")" : "]");
+    return m.str();
+}
+
+std::string int_range_text(int lo, int hi) { return std::to_string(lo) + " .. " + std::to_string(hi); }
+
 std::string range_text(const PhysRange& r) {
     std::ostringstream m;
     m << (r.lo_open ? "(" : "[") << r.lo << ", " << r.hi << "]";
@@ -99,22 +119,22 @@ const std::vector<SchemaKey>& spec_schema() {
         {"weights.w2x", "string", "", "\"inverse_stiffness\"", "required", "W2x = E^-1 (eq 27)"},
         {"weights.w2f", "string", "", "\"zero\"", "required", "W2f = 0 (eq 27)"},
         {"weights.rho", "number", "", range_text(kRho), "required", "torque weight W3tau = rho I (eq 28)"},
-        {"synthesis.gamma_rel_tol", "number", "", "(0, 0.1]", "1e-6", "relative tolerance of the gamma bisection"},
-        {"synthesis.backoff", "number", "", "[0, 1)", "1e-3", "the central controller at (1 + backoff) gamma_opt"},
+        {"synthesis.gamma_rel_tol", "number", "", range_text(kGammaRelTol), "1e-6", "relative tolerance of the gamma bisection"},
+        {"synthesis.backoff", "number", "", range_text(kBackoff), "1e-3", "the central controller at (1 + backoff) gamma_opt"},
         {"implementation.ts_s", "number", "s", range_text(kTs), "0.001", "control step of the firmware"},
-        {"implementation.delay_steps", "integer", "steps", "0 .. 20", "1", "samples-to-torque delay"},
-        {"implementation.reduction_tol", "number", "", "[0, 10)", "0.02", "relative gamma tolerance of the order choice"},
-        {"implementation.order", "integer or \"auto\"", "", "0 .. 16", "\"auto\"", "emit exactly this order"},
+        {"implementation.delay_steps", "integer", "steps", int_range_text(0, kMaxDelaySteps), "1", "samples-to-torque delay"},
+        {"implementation.reduction_tol", "number", "", range_text(kReductionTol), "0.02", "relative gamma tolerance of the order choice"},
+        {"implementation.order", "integer or \"auto\"", "", int_range_text(0, kMaxOrder), "\"auto\"", "emit exactly this order"},
         {"implementation.tau_max_n_m", "n numbers", "N m", range_text(kTorque), "150 each", "joint torque limits"},
         {"implementation.prewarp_rad_s", "number", "rad/s", "[0, pi/ts_s)", "0", "Tustin prewarp frequency (0: none)"},
         {"implementation.chatter_limit", "number", "", "> 0", "0.1",
          "admissible Nyquist torque component / force-step peak torque"},
         {"implementation.stiffness_range_n_per_m", "2 numbers", "N/m", range_text(kStiffness) + ", lo <= hi", "none",
          "the emitted loop must be stable on this range of surface stiffness"},
-        {"implementation.stiffness_grid_points", "integer", "", "2 .. 64", "9", "log grid points of that range"},
+        {"implementation.stiffness_grid_points", "integer", "", int_range_text(kMinGridPoints, kMaxGridPoints), "9", "log grid points of that range"},
         {"implementation.force_lowpass_hz", "up to 8 numbers", "Hz", range_text(kLowpass) + ", below pi/ts_s", "none",
          "candidates with a 2nd-order low-pass on the z force error"},
-        {"implementation.force_lowpass_backoff", "number", "", "(0, 0.05]", "0.01",
+        {"implementation.force_lowpass_backoff", "number", "", range_text(kLowpassBackoff), "0.01",
          "gamma backoff of the design those low-pass candidates go with"},
         {"compensator.kind", "string", "", "\"hinf\" or \"constant\"", "\"hinf\"", "constant: H = diag(gain), no synthesis"},
         {"compensator.gain_m_per_s2_per_n", "n numbers", "m/s^2/N", "finite", "required for constant",
@@ -377,6 +397,10 @@ class Reader {
         for (double v : {sv.maxCoeff(), sv.minCoeff()}) within({v}, n, full, pr);
     }
 
+    void range(double v, const Interval& iv, const toml::node* n, const std::string& full) const {
+        range(v, iv.lo, iv.hi, iv.lo_open, iv.hi_open, n, full);
+    }
+
     void range(double v, double lo, double hi, bool lo_open, bool hi_open, const toml::node* n, const std::string& full) const {
         if ((lo_open ? !(v > lo) : !(v >= lo)) || (hi_open ? !(v < hi) : !(v <= hi)))
             fail(n, full,
@@ -602,11 +626,11 @@ Spec parse_root(const toml::table& root, const std::string& path) {
         r.known_keys(*sy, "synthesis");
         if (const toml::node* n = r.get(sy, "synthesis", "gamma_rel_tol", false, "")) {
             s.gamma_rel_tol = r.number(n, "synthesis.gamma_rel_tol");
-            r.range(s.gamma_rel_tol, 0.0, 0.1, true, false, n, "synthesis.gamma_rel_tol");
+            r.range(s.gamma_rel_tol, kGammaRelTol, n, "synthesis.gamma_rel_tol");
         }
         if (const toml::node* n = r.get(sy, "synthesis", "backoff", false, "")) {
             s.backoff = r.number(n, "synthesis.backoff");
-            r.range(s.backoff, 0.0, 1.0, false, true, n, "synthesis.backoff");
+            r.range(s.backoff, kBackoff, n, "synthesis.backoff");
         }
     }
     s.implementation.tau_max_n_m.assign(static_cast<size_t>(s.n), 150.0);
@@ -633,21 +657,21 @@ Spec parse_root(const toml::table& root, const std::string& path) {
                 out = static_cast<int>(v);
             }
         };
-        integer("delay_steps", s.implementation.delay_steps, 20);
+        integer("delay_steps", s.implementation.delay_steps, kMaxDelaySteps);
         // order: an integer >= 0 or "auto" (= -1, chosen by reduction_tol), as the emit stage writes it.
         if (const toml::node* n = r.get(im, "implementation", "order", false, "")) {
             if (n->is_string()) {
                 if (r.string(n, "implementation.order") != "auto")
                     r.fail(n, "implementation.order",
-                           "expected an integer in [0, 16] or \"auto\", got \"" + r.string(n, "implementation.order") + "\"",
+                           "expected an integer in [0, " + std::to_string(kMaxOrder) + "] or \"auto\", got \"" + r.string(n, "implementation.order") + "\"",
                            "bad_option");
             } else {
-                integer("order", s.implementation.order, 16);
+                integer("order", s.implementation.order, kMaxOrder);
             }
         }
         if (const toml::node* n = r.get(im, "implementation", "reduction_tol", false, "")) {
             s.implementation.reduction_tol = r.number(n, "implementation.reduction_tol");
-            r.range(s.implementation.reduction_tol, 0.0, 10.0, false, true, n, "implementation.reduction_tol");
+            r.range(s.implementation.reduction_tol, kReductionTol, n, "implementation.reduction_tol");
         }
         if (const toml::node* n = r.get(im, "implementation", "tau_max_n_m", false, "")) {
             s.implementation.tau_max_n_m = r.numbers(n, "implementation.tau_max_n_m", s.n);
@@ -675,10 +699,11 @@ Spec parse_root(const toml::table& root, const std::string& path) {
                        "expected [lo, hi] with lo <= hi, got [" + fmt(v[0]) + ", " + fmt(v[1]) + "]", "out_of_range");
         }
         int& grid_points = s.implementation.stiffness_grid_points;
-        integer("stiffness_grid_points", grid_points, 64);
-        if (grid_points < 2)
+        integer("stiffness_grid_points", grid_points, kMaxGridPoints);
+        if (grid_points < kMinGridPoints)
             r.fail(r.get(im, "implementation", "stiffness_grid_points", false, ""), "implementation.stiffness_grid_points",
-                   "expected an integer in [2, 64], got " + std::to_string(grid_points), "out_of_range");
+                   "expected an integer in [" + std::to_string(kMinGridPoints) + ", " + std::to_string(kMaxGridPoints) +
+                       "], got " + std::to_string(grid_points), "out_of_range");
         if ((nlp = r.get(im, "implementation", "force_lowpass_hz", false, ""))) {
             lowpass_hz = r.numbers(nlp, "implementation.force_lowpass_hz", -1);
             r.within(lowpass_hz, nlp, "implementation.force_lowpass_hz", kLowpass);
@@ -688,7 +713,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
         }
         if (const toml::node* n = r.get(im, "implementation", "force_lowpass_backoff", false, "")) {
             const double b = r.number(n, "implementation.force_lowpass_backoff");
-            r.range(b, 0.0, 0.05, true, false, n, "implementation.force_lowpass_backoff");
+            r.range(b, kLowpassBackoff, n, "implementation.force_lowpass_backoff");
             s.implementation.force_lowpass_backoff = b;
         }
     }
