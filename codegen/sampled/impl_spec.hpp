@@ -3,24 +3,8 @@
 // made from the one parsed and validated spec (hc::Spec, codegen/synth/spec.hpp: the schema,
 // the ranges, the defaults and the errors are there); nothing here reads TOML.
 //
-// [implementation] (defaults in hc::Spec::Implementation)
-//   ts_s                     firmware step, s
-//   delay_steps              samples-to-torque delay, steps
-//   reduction_tol            relative gamma tolerance of the order choice
-//   order                    "auto" (-1 here) or an integer: emit exactly that order
-//   tau_max_n_m              joint torque limits (clipping; anti-windup)
-//   prewarp_rad_s            Tustin prewarp of weights and of the continuous path
-//   chatter_limit            admissible Nyquist torque component / step peak torque
-//   stiffness_range_n_per_m  optional [lo, hi]: every admissible candidate must keep the
-//                            contact-plant loop (contact_plant.hpp) stable on a log grid of
-//                            surface stiffness over [lo, hi] (absent: no check)
-//   stiffness_grid_points    points of that grid
-//   force_lowpass_hz         extra candidates: the sampled designs with a 2nd-order low-pass
-//                            (Butterworth) on the z force error, one per frequency
-//   force_lowpass_backoff    gamma backoff of the rho x100 design those filters go with
-// [compensator]
-//   kind                     "hinf" or "constant": H = diag(gain), no synthesis
-//   gain_m_per_s2_per_n      [g_x, g_z] for kind = "constant"
+// The keys, their units, ranges, defaults and meaning: hc::spec_schema() (`hinfgen --schema`).
+// ImplSpec::order is -1 for "auto"; stiffness_range {0, 0} means no stiffness-range check.
 #pragma once
 
 #include <array>
