@@ -44,6 +44,17 @@ std::string fmt(double v, const char* f = "%.6g") {
     return b;
 }
 
+// The transposed system (A^T, C^T, B^T, D^T): G^T(s) through another realization.
+StateSpace transposed(const StateSpace& g) {
+    StateSpace t;
+    t.ts = g.ts;
+    t.A = g.A.transpose();
+    t.B = g.C.transpose();
+    t.C = g.B.transpose();
+    t.D = g.D.transpose();
+    return t;
+}
+
 std::string margins_md(const Margins& m) {
     return "GM " + (std::isfinite(m.gain_margin_db) ? fmt(m.gain_margin_db) + " dB at " + fmt(m.phase_crossover_rad_s) + " rad/s"
                                                     : std::string("inf (no phase crossover)")) +
@@ -65,6 +76,7 @@ ContinuousDesign run_synthesis_stage(const Spec& spec, const std::string& out, R
     const double cl_norm = hinf_norm(CL).value;
     // Dense grid: |W1f,zz S_ff,zz| and |W1x,xx S_xx,xx W2x| (from Q by eq 12) and from H by eq 9.
     double wf_peak = 0.0, wx_peak = 0.0, route_diff = 0.0, wf_excess = 0.0;
+    const FreqResp eg_resp(d.mm.EGinv), q_resp(d.Q), qt_resp(transposed(d.Q));
     for (double w : logspace(-4.0, 7.0, 2201)) {
         const Sensitivities sq = sensitivities_from_q(spec, d.mm, d.Q, w);
         const Sensitivities sh = sensitivities_from_h(spec, d.mm, d.H, w);
@@ -72,9 +84,15 @@ ContinuousDesign run_synthesis_stage(const Spec& spec, const std::string& out, R
         const double v = std::abs(wfz * sq.Sff(iz, iz));
         wf_peak = std::max(wf_peak, v);
         // S_ff = I - E G^-1 Q cancels: its evaluation error is ~ 4e-6 |W1f| |E G^-1 Q| (Q evaluations
-        // through different realizations agree to ~2e-6 relative; README), plus 1e-6 relative.
-        const CMat egq = FreqResp(d.mm.EGinv).at_w(w) * FreqResp(d.Q).at_w(w);
-        const double allow = d.hinf.gamma_achieved * (1.0 + 1e-6) + 4e-6 * std::abs(wfz) * std::abs(egq(iz, iz));
+        // through different realizations agree to ~2e-6 relative; README), plus 1e-6 relative,
+        // plus twice the measured evaluation error: E G^-1 times the difference of Q evaluated
+        // through two realizations (Q and its transpose, transposed back). A Q whose DC gain sits
+        // 1e5 below its feedthrough (E = 1e7 N/m, rho = 1e-6) evaluates to ~5e-10 of |D|, which
+        // E G^-1 = 2.5e4 turns into 4e-5 of |W1f S_ff|.
+        const CMat eg = eg_resp.at_w(w), q = q_resp.at_w(w);
+        const CMat egq = eg * q, egdq = eg * (q - qt_resp.at_w(w).transpose());
+        const double allow = d.hinf.gamma_achieved * (1.0 + 1e-6) + 4e-6 * std::abs(wfz) * std::abs(egq(iz, iz)) +
+                             2.0 * std::abs(wfz) * std::abs(egdq(iz, iz));
         wf_excess = std::max(wf_excess, v - allow);
         wx_peak = std::max(wx_peak, std::abs(eval_tf(spec.w1x[static_cast<size_t>(ix)], w) * sq.Sxx(ix, ix) /
                                              spec.stiffness_n_per_m[static_cast<size_t>(ix)]));

@@ -141,6 +141,27 @@ Sensitivities sensitivities_from_h(const Spec& s, const ModelMatching& mm, const
     return r;
 }
 
+namespace {
+// A minimal realization of G that keeps the closed loop's norm: minreal's staircase tolerance is
+// relative to ||[A B]||, and a controller with poles near -3e6 and a DC gain 1e5 times below its
+// feedthrough (E = 1e7 N/m, rho = 1e-6) lost, at the default tolerance, the state of Hankel value
+// 9e-6 that carries Q_zz(0): the loop from that Q had ||W1f S_ff|| 14.5 where K's has 0.100.
+// H at that tolerance (order 4 instead of 6) gave a loop norm of 0.129 for 0.100. Tighter
+// tolerances are tried in turn; G as it is when none keeps the norm to 1e-3 relative. (Rounding
+// alone moves the norm of H's loop, closed through E G^-1, by 1e-5 .. 2e-4 relative: measured at
+// E = 1e6 and 1e7 N/m; a dropped state that matters moves it by 30 % and more.)
+template <class LoopOf>
+StateSpace minimal_keeping_norm(const StateSpace& G, double norm, const LoopOf& loop_of) {
+    for (double tol : {0.0, 1e-13, 1e-14, 1e-15}) {
+        const StateSpace R = minreal(G, tol);
+        if (R.nx() == G.nx()) return G;
+        const StateSpace cl = loop_of(R);
+        if (is_stable(cl) && std::abs(hinf_norm(cl).value - norm) <= 1e-3 * norm) return R;
+    }
+    return G;
+}
+}  // namespace
+
 ContinuousDesign design_continuous(const Spec& s) {
     const auto t0 = std::chrono::steady_clock::now();
     ContinuousDesign d;
@@ -149,8 +170,13 @@ ContinuousDesign design_continuous(const Spec& s) {
     o.gamma_rel_tol = s.gamma_rel_tol;
     o.backoff = s.backoff;
     d.hinf = hinf_synthesize(d.mm.P, d.mm.nmeas, d.mm.ncon, o);
-    d.Q = minreal(d.hinf.K);
-    d.H = minreal(compensator_from_q(d.mm, d.Q));
+    const double g = d.hinf.gamma_achieved;
+    const ModelMatching& mm = d.mm;
+    d.Q = minimal_keeping_norm(d.hinf.K, g, [&](const StateSpace& q) { return lft(mm.P, q, mm.nmeas, mm.ncon); });
+    // H's loop through eq 11 (Q = H (I + E G^-1 H)^-1), so the same norm must come back
+    d.H = minimal_keeping_norm(compensator_from_q(mm, d.Q), g, [&](const StateSpace& h) {
+        return lft(mm.P, feedback(h, mm.EGinv, -1), mm.nmeas, mm.ncon);
+    });
     d.synthesis_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return d;
 }

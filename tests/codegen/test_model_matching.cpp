@@ -89,3 +89,32 @@ TEST(PaperDesign, WeightedForceBelowGammaOnDenseGrid) {
 TEST(PaperDesign, SynthesisUnderOneSecond) {
     EXPECT_LT(design().synthesis_s, 1.0);
 }
+
+// A stiff surface with the paper's rho (E = 1e7 N/m, rho = 1e-6): Q's DC gain sits 1e5 below its
+// feedthrough, so a minimal realization that drops a weakly coupled state loses it. The DC value
+// of S_ff,zz = 1 - (E/kp) Q_zz(0) (closed form of E G^-1 at s = 0, W1f,zz(0) = 1) must stay below
+// gamma, and the loop from the returned Q must keep the norm the synthesis measured.
+TEST(StiffSurface, MinimalQKeepsTheLoop) {
+    std::string text = read_spec_file("codegen/specs/lee_yae_example.toml");
+    auto replace = [&](const std::string& from, const std::string& to) {
+        const size_t at = text.find(from);
+        ASSERT_NE(at, std::string::npos) << from;
+        text.replace(at, from.size(), to);
+    };
+    replace("stiffness_n_per_m = [1.0e5, 1.0e5]", "stiffness_n_per_m = [1.0e7, 1.0e7]");
+    replace("ts_s = 0.001", "ts_s = 0.0001");  // the contact mode (6250 rad/s) below Nyquist
+    replace("stiffness_range_n_per_m = [1.0e4, 1.0e6]", "");
+    replace("stiffness_grid_points = 9", "");
+    replace("force_lowpass_hz = [120.0]", "");
+    const Spec s = parse_spec_text(text, "stiff.toml");
+    const ContinuousDesign d = design_continuous(s);
+    EXPECT_TRUE(is_stable(d.Q));
+    EXPECT_TRUE(is_stable(d.H));
+    const StateSpace cl = lft(d.mm.P, d.Q, 2, 2);
+    ASSERT_TRUE(is_stable(cl));
+    EXPECT_NEAR(hinf_norm(cl).value, d.hinf.gamma_achieved, 1e-6 * d.hinf.gamma_achieved);
+    const double q_zz = FreqResp(d.Q).at_w(0.0)(1, 1).real();
+    const double s_ff_dc = std::abs(1.0 - 1.0e7 / 400.0 * q_zz);
+    EXPECT_LE(s_ff_dc, d.hinf.gamma_achieved * (1 + 1e-3)) << "Q_zz(0) = " << q_zz;
+    EXPECT_GE(s_ff_dc, 0.05) << "the force weight's DC gain 1 and gamma ~0.1: S_ff(0) near gamma, not 0";
+}
