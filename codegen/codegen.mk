@@ -4,7 +4,8 @@
 #   $(BUILD)/lib/libhc_numerics.a  codegen/lib: StateSpace operations, Schur/Lyapunov/Riccati,
 #                                   frequency response and norms
 #   $(BUILD)/lib/libhc_synth.a     codegen/synth: H-infinity standard problem, spec parser,
-#                                   model-matching plant of the paper (eqs 10-12, 19-23)
+#                                   model-matching plant of the paper (eqs 10-12, 19-23);
+#                                   codegen/robot: the arm from its URDF (J, M, Lambda)
 
 CPPFLAGS_codegen := -g0 -isystem /usr/include/eigen3 -Icodegen/lib -Icodegen/synth -Icodegen
 CODEGEN_TEST_CPPFLAGS := -g0 -isystem /usr/include/eigen3 -Icodegen/lib -Icodegen/synth -Icodegen
@@ -12,7 +13,11 @@ CODEGEN_TEST_CPPFLAGS := -g0 -isystem /usr/include/eigen3 -Icodegen/lib -Icodege
 HC_NUMERICS_SRCS := codegen/lib/linalg.cpp codegen/lib/ss_ops.cpp codegen/lib/norms.cpp codegen/lib/spawn.cpp \
                     codegen/lib/sha256.cpp codegen/lib/margins.cpp
 HC_NUMERICS_LIB  := $(BUILD)/lib/libhc_numerics.a
-HC_SYNTH_SRCS    := $(wildcard codegen/synth/*.cpp)
+HC_SYNTH_SRCS    := $(wildcard codegen/synth/*.cpp) codegen/robot/robot.cpp
+# codegen/robot: urdfdom reads the robot description, KDL computes J and M (no pkg-config file:
+# Debian's kdl_parser.pc names ROS's pluginlib)
+HC_ROBOT_LDLIBS  := -lkdl_parser -lorocos-kdl -lurdfdom_model
+TEST_LDLIBS_codegen := $(HC_ROBOT_LDLIBS)
 HC_SYNTH_LIB     := $(BUILD)/lib/libhc_synth.a
 
 # can/linux's hc_spawn and hc_input: the tree's one way to start a program and to read an input

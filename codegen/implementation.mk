@@ -36,7 +36,7 @@ HINFGEN_SRCS := codegen/hinfgen/main.cpp codegen/hinfgen/synthesis_stage.cpp
 $(BIN)/hinfgen: $(HINFGEN_SRCS:%.cpp=$(BUILD)/obj/%.o) $(CODEGEN_LIBS)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
-	$(Q)$(CXX) $(LDFLAGS) $^ -o $@
+	$(Q)$(CXX) $(LDFLAGS) $^ -o $@ $(HC_ROBOT_LDLIBS)
 ALL_TARGETS += $(BIN)/hinfgen
 
 # End-to-end shell suite of the hinfgen CLI (paper spec, bad spec, assumption violation).
@@ -52,7 +52,7 @@ TEST_SUITES += $(BUILD)/tests/codegen/hinfgen_cli
 $(BIN)/hinfimpl: $(BUILD)/obj/codegen/emit/cli/hinfimpl.o $(CODEGEN_LIBS)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
-	$(Q)$(CXX) $(LDFLAGS) $^ -o $@
+	$(Q)$(CXX) $(LDFLAGS) $^ -o $@ $(HC_ROBOT_LDLIBS)
 ALL_TARGETS += $(BIN)/hinfimpl
 
 ## make gen       hinfgen on every spec of DESIGNS (and SPEC) into $(BUILD)/gen/<name>/
@@ -60,7 +60,7 @@ ALL_TARGETS += $(BIN)/hinfimpl
 # the name from the spec).
 IMPL_GEN_OUT := $(DESIGNS:%=$(BUILD)/gen/%/compensator.c)
 $(BUILD)/gen/%/compensator.c $(BUILD)/gen/%/compensator.h $(BUILD)/gen/%/compensator_golden.c \
-  $(BUILD)/gen/%/compensator_golden.h: codegen/specs/%.toml $(BIN)/hinfgen
+  $(BUILD)/gen/%/compensator_golden.h: codegen/specs/%.toml $(wildcard codegen/robots/*.urdf) $(BIN)/hinfgen
 	$(call say,HINFGEN,$(BUILD)/gen/$*)
 	@mkdir -p $(BUILD)/gen/$*
 	$(Q)$(BIN)/hinfgen --spec $< --out $(BUILD)/gen/$*

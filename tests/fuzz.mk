@@ -54,7 +54,7 @@ FUZZ_SPEC_LIBS := $(BUILD)/obj/codegen/sampled/sampled_loop.o $(BUILD)/obj/codeg
 $(BIN)/fuzz_spec: $(call fuzz_objs,$(FUZZ_SPEC_SRCS)) $(FUZZ_SPEC_LIBS)
 	$(call say,FUZZ-LD,$@)
 	@mkdir -p $(@D)
-	$(Q)$(FUZZ_CLANGXX) $(FUZZ_LDFLAGS) $^ -o $@
+	$(Q)$(FUZZ_CLANGXX) $(FUZZ_LDFLAGS) $^ -o $@ $(HC_ROBOT_LDLIBS)
 
 FUZZ_SCENARIO_SRCS := tests/hostsim/fuzz_scenario.cpp hostsim/sim/scenario.cpp can/linux/hc_input.c
 $(BIN)/fuzz_scenario: $(call fuzz_objs,$(FUZZ_SCENARIO_SRCS)) $(HOSTSIM_LIB)

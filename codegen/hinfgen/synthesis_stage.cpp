@@ -55,6 +55,26 @@ StateSpace transposed(const StateSpace& g) {
     return t;
 }
 
+// The arm at the design configuration, computed from the robot description: J and Lambda
+// (rows of arrays) and the description itself (name, sha256 of the file, joints with limits).
+void robot_report(const Spec& spec, Report& rep) {
+    const Spec::Arm& a = spec.arm;
+    rep.matrix("jacobian", spec.jacobian);
+    rep.matrix("lambda", spec.lambda);
+    rep.number("jacobian_condition", a.jacobian_condition);
+    std::string joints = "[";
+    for (size_t i = 0; i < a.robot.joints.size(); ++i) {
+        const robot::Joint& j = a.robot.joints[i];
+        auto lim = [](double v) { return std::isfinite(v) ? Report::num(v) : std::string("null"); };
+        joints += std::string(i ? ", " : "") + "{\"name\": " + Report::quote(j.name) + ", \"type\": " + Report::quote(j.type) +
+                  ", \"lower\": " + lim(j.lower) + ", \"upper\": " + lim(j.upper) + ", \"velocity\": " + Report::num(j.velocity) +
+                  ", \"effort\": " + Report::num(j.effort) + ", \"design_q\": " + Report::num(a.design_q_rad[i]) + "}";
+    }
+    rep.raw("robot", "{\"name\": " + Report::quote(a.robot.name) + ", \"urdf\": " + Report::quote(a.urdf) +
+                         ", \"sha256\": " + Report::quote(a.robot.sha256) + ", \"base_link\": " + Report::quote(a.robot.base_link) +
+                         ", \"tool_link\": " + Report::quote(a.robot.tool_link) + ", \"joints\": " + joints + "]}");
+}
+
 std::string margins_md(const Margins& m) {
     return "GM " + (std::isfinite(m.gain_margin_db) ? fmt(m.gain_margin_db) + " dB at " + fmt(m.phase_crossover_rad_s) + " rad/s"
                                                     : std::string("inf (no phase crossover)")) +
@@ -113,6 +133,7 @@ ContinuousDesign run_synthesis_stage(const Spec& spec, const std::string& out, R
     rep.string("name", spec.name);
     rep.string("spec", spec.path);
     rep.string("generator", kToolVersion);
+    robot_report(spec, rep);
     rep.number("gamma_lower_bound", d.hinf.gamma_lower_bound);
     rep.number("gamma_lower_bound_w1f_inf", wf_inf);
     rep.number("gamma_opt", d.hinf.gamma_opt);

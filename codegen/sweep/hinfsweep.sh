@@ -85,6 +85,14 @@ if [ -z "$points" ]; then
 fi
 mkdir -p "$out/points" || exit 2
 
+# The base spec's robot description, as an absolute path: the point specs live under $out.
+urdf_rel=$(sed -n 's/^urdf = "\([^"]*\)".*/\1/p' "$base" | head -1)
+case $urdf_rel in
+  /*) urdf_abs=$urdf_rel ;;
+  *) urdf_abs=$(realpath -m "$(dirname "$base")/$urdf_rel") ;;
+esac
+case $urdf_abs in *'"'*|*'|'*|*'\'*) echo "hinfsweep: $urdf_abs: a path with \", | or \\ cannot be written into a spec" >&2; exit 2 ;; esac
+
 # One point: writes $out/points/<tag>.json (one line) from the child's exit status and report.
 run_point() {
   local e=$1 ts=$2 d=$3 r=$4
@@ -94,6 +102,7 @@ run_point() {
   log="$dir.log"
   rm -rf "$dir"
   sed -e "s/^stiffness_n_per_m = .*/stiffness_n_per_m = [$e, $e]/" -e "s/^ts_s = .*/ts_s = $ts/" \
+      -e "s|^urdf = .*|urdf = \"$urdf_abs\"|" \
       -e "s/^delay_steps = .*/delay_steps = $d/" -e "s/^rho = .*/rho = $r/" \
       -e '/^stiffness_range_n_per_m/d' -e '/^stiffness_grid_points/d' "$base" >"$spec"
   timeout "$timeout_s" "$hinfgen" --spec "$spec" --out "$dir" --no-plots >"$log" 2>&1

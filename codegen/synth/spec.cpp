@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <filesystem>
 #include <cstdlib>
 #include <cstdio>
 #include <fstream>
@@ -68,6 +69,7 @@ constexpr Interval kGammaRelTol{0.0, 0.1, true, false};
 constexpr Interval kBackoff{0.0, 1.0, false, true};
 constexpr Interval kReductionTol{0.0, 10.0, false, true};
 constexpr Interval kLowpassBackoff{0.0, 0.05, true, false};
+constexpr Interval kJacobianCondition{1.0, 1e12, false, false};
 constexpr int kMaxDelaySteps = 20, kMaxOrder = 16, kMinGridPoints = 2, kMaxGridPoints = 64;
 
 std::string range_text(const Interval& r) {
@@ -86,6 +88,14 @@ std::string range_text(const PhysRange& r) {
 
 // Keys renamed so that every key carries its unit the same way (N s/m -> _n_s_per_m, N m ->
 // _n_m): the old name is an error naming the new one.
+// Keys whose value the tool now computes: the message says what to write instead.
+const std::map<std::string, std::string> kRemoved = {
+    {"arm.jacobian", "J is computed from the robot description: write arm.urdf, arm.tool_link, arm.design_q_rad and "
+                     "arm.task_axes instead (report.json shows the computed jacobian)"},
+    {"arm.lambda", "Lambda is computed from the robot description: write arm.urdf, arm.tool_link, arm.design_q_rad "
+                   "and arm.task_axes instead (report.json shows the computed lambda)"},
+};
+
 const std::map<std::string, std::string> kRenamed = {
     {"environment.damping_ns_per_m", "environment.damping_n_s_per_m"},
     {"implementation.tau_max_nm", "implementation.tau_max_n_m"},
@@ -107,10 +117,16 @@ const std::vector<SchemaKey>& spec_schema() {
          "surface stiffness E per axis (eqs 6, 24); its length sets n, 1 to 6 axes"},
         {"target.kv", "n numbers", "1/s", range_text(kKv), "required", "G(s) = s^2 + kv s + kp per axis (eq 25)"},
         {"target.kp", "n numbers", "1/s^2", range_text(kKp), "required", "G(s) = s^2 + kv s + kp per axis (eq 25)"},
-        {"arm.jacobian", "n x n numbers", "m/rad", "nonsingular, singular values in " + range_text(kJacobian), "required",
-         "J at the design configuration (eq 29)"},
-        {"arm.lambda", "n x n numbers", "kg", "symmetric positive definite, singular values in " + range_text(kLambda),
-         "required", "task-space inertia Lambda = J^-T M J^-1 (eqs 20, 29)"},
+        {"arm.urdf", "string", "", "a regular file of at most 1 MiB", "required",
+         "the robot description (URDF), relative to the spec file: a serial chain, n moving joints"},
+        {"arm.tool_link", "string", "", "a link of the description", "required",
+         "the end-effector link: the chain runs from the description's root link to it"},
+        {"arm.design_q_rad", "n numbers", "rad (m for prismatic)", "within the joint limits", "required",
+         "the design configuration: J and Lambda = (J M^-1 J^T)^-1 there (eq 29) go into report.json"},
+        {"arm.task_axes", "n strings", "", "distinct, each \"x\", \"y\" or \"z\"", "required",
+         "the Cartesian axis of each environment entry: a translation of the tool link along the root frame's axis"},
+        {"arm.max_jacobian_condition", "number", "", range_text(kJacobianCondition), "100",
+         "refuse a design configuration with cond(J) above this (near a singularity)"},
         {"weights.w1x", "n tables {num, den}", "",
          "proper, stable, minimum phase; |poles|, |zeros| in " + range_text(kWeightFreq) + " rad/s; peak gain <= 1e9",
          "required", "position-error weight, descending powers of s; num = [0.0] is zero (eq 26)"},
@@ -228,6 +244,8 @@ class Reader {
         for (auto&& [k, v] : t) {
             const std::string key(k.str()), full = tname.empty() ? key : tname + "." + key;
             if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+            const auto rm = kRemoved.find(full);
+            if (rm != kRemoved.end()) fail(&v, full, "removed: " + rm->second, "removed_key");
             const auto rn = kRenamed.find(full);
             if (rn != kRenamed.end())
                 fail(&v, full, "renamed: write '" + rn->second + "' (every key carries its unit: hinfgen --schema)",
@@ -515,6 +533,78 @@ void check_sampling(const Reader& r, const Spec& s, const toml::node* nts) {
     }
 }
 
+// The robot description's path: relative to the spec file's folder (absolute as it is).
+std::string beside(const std::string& spec_path, const std::string& rel) {
+    if (!rel.empty() && rel[0] == '/') return rel;
+    return (std::filesystem::path(spec_path).parent_path() / rel).lexically_normal().string();
+}
+
+// [arm]: the robot description, the tool link, the design configuration and the task axes; J and
+// Lambda there are computed (codegen/robot) and checked against the same ranges as before.
+void read_arm(const Reader& r, const toml::table* arm, Spec& s, const std::string& path) {
+    Spec::Arm& a = s.arm;
+    const toml::node* nu = r.get(arm, "arm", "urdf", true, "the robot description's path (a string)");
+    const std::string rel = r.string(nu, "arm.urdf");
+    if (rel.empty() || rel.size() > 4096 || rel.find('\0') != std::string::npos)
+        r.fail(nu, "arm.urdf", "expected a path of 1 to 4096 characters", "out_of_range");
+    a.urdf = beside(path, rel);
+    const toml::node* nt = r.get(arm, "arm", "tool_link", true, "the end-effector link's name (a string)");
+    a.tool_link = r.string(nt, "arm.tool_link");
+    const toml::node* nq = r.get(arm, "arm", "design_q_rad", true, "an array of joint positions");
+    a.design_q_rad = r.numbers(nq, "arm.design_q_rad", -1);
+    const toml::node* na = r.get(arm, "arm", "task_axes", true, "an array of \"x\", \"y\" or \"z\"");
+    if (!na->is_array()) r.fail(na, "arm.task_axes", "expected an array of strings", "wrong_type");
+    for (size_t i = 0; i < na->as_array()->size(); ++i) {
+        const std::string ax = r.string(na->as_array()->get(i), "arm.task_axes");
+        if (robot::task_row(ax) < 0) r.fail(na, "arm.task_axes", "unknown axis \"" + ax + "\" (expected x, y or z)", "bad_option");
+        for (const std::string& b : a.task_axes)
+            if (b == ax) r.fail(na, "arm.task_axes", "axis \"" + ax + "\" twice", "bad_option");
+        a.task_axes.push_back(ax);
+    }
+    if (static_cast<int>(a.task_axes.size()) != s.n)
+        r.fail(na, "arm.task_axes",
+               "expected " + std::to_string(s.n) + " axes (one per environment entry), got " + std::to_string(a.task_axes.size()),
+               "wrong_dimension");
+    if (const toml::node* nc = r.get(arm, "arm", "max_jacobian_condition", false, "a number")) {
+        a.max_jacobian_condition = r.number(nc, "arm.max_jacobian_condition");
+        r.range(a.max_jacobian_condition, kJacobianCondition, nc, "arm.max_jacobian_condition");
+    }
+    // the description's own errors at arm.urdf, the configuration's at arm.design_q_rad
+    auto rethrow_at = [&](const toml::node* at, const std::string& key, const SpecError& e) {
+        std::string m = e.what();  // ends in " [kind]": r.fail adds it again
+        const std::string tail = " [" + e.kind + "]";
+        if (m.size() >= tail.size() && m.compare(m.size() - tail.size(), tail.size(), tail) == 0) m.resize(m.size() - tail.size());
+        r.fail(at, key, m, e.kind);
+    };
+    try {
+        a.robot = robot::load_robot(a.urdf, a.tool_link);
+    } catch (const SpecError& e) {
+        rethrow_at(nu, "arm.urdf", e);
+    }
+    if (a.design_q_rad.size() != a.robot.joints.size())
+        r.fail(nq, "arm.design_q_rad",
+               "expected " + std::to_string(a.robot.joints.size()) + " entries (one per moving joint of " + a.robot.name +
+                   "), got " + std::to_string(a.design_q_rad.size()),
+               "wrong_dimension");
+    for (size_t i = 0; i < a.robot.joints.size(); ++i) {
+        const robot::Joint& j = a.robot.joints[i];
+        if (!(a.design_q_rad[i] >= j.lower && a.design_q_rad[i] <= j.upper))
+            r.fail(nq, "arm.design_q_rad[" + std::to_string(i) + "]",
+                   fmt(a.design_q_rad[i]) + " is outside joint '" + j.name + "''s limits [" + fmt(j.lower) + ", " + fmt(j.upper) + "]",
+                   "out_of_range");
+    }
+    try {
+        const robot::Pose p = robot::at_pose(a.robot, a.design_q_rad, a.task_axes, a.max_jacobian_condition);
+        s.jacobian = p.jacobian;
+        s.lambda = p.lambda;
+        a.jacobian_condition = p.jacobian_condition;
+    } catch (const SpecError& e) {
+        rethrow_at(e.kind == "singular_jacobian" ? nq : nu, e.kind == "singular_jacobian" ? "arm.design_q_rad" : "arm.urdf", e);
+    }
+    r.singular_values_within(s.jacobian, nq, "arm.design_q_rad", kJacobian);
+    r.singular_values_within(s.lambda, nq, "arm.design_q_rad", kLambda);
+}
+
 Spec parse_root(const toml::table& root, const std::string& path) {
     Spec s;
     Reader r(root, path, s);
@@ -566,26 +656,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
 
     const toml::table* arm = r.table("arm", true);
     r.known_keys(*arm, "arm");
-    const std::string sq = "a " + std::to_string(s.n) + "x" + std::to_string(s.n) + " array of arrays";
-    const toml::node* nj = r.get(arm, "arm", "jacobian", true, sq);
-    s.jacobian = r.matrix(nj, "arm.jacobian", s.n);
-    {
-        const double det = s.jacobian.determinant();
-        if (!std::isfinite(det) || std::abs(det) < 1e-9 * std::pow(std::max(1e-300, s.jacobian.norm()), s.n))
-            r.fail(nj, "arm.jacobian", "expected a nonsingular Jacobian (the design configuration is singular)",
-                   "singular_jacobian");
-        r.singular_values_within(s.jacobian, nj, "arm.jacobian", kJacobian);
-    }
-    const toml::node* nl = r.get(arm, "arm", "lambda", true, sq);
-    s.lambda = r.matrix(nl, "arm.lambda", s.n);
-    {
-        if (!std::isfinite(s.lambda.norm()) || (s.lambda - s.lambda.transpose()).norm() > 1e-3 * s.lambda.norm())
-            r.fail(nl, "arm.lambda", "expected a symmetric matrix (Lambda = J^-T M J^-1, eq 20)", "lambda_not_pd");
-        Eigen::SelfAdjointEigenSolver<Mat> es(0.5 * (s.lambda + s.lambda.transpose()), Eigen::EigenvaluesOnly);
-        if (es.info() != Eigen::Success || !(es.eigenvalues().minCoeff() > 0.0))
-            r.fail(nl, "arm.lambda", "expected a positive definite matrix (Lambda = J^-T M J^-1, eq 20)", "lambda_not_pd");
-        r.singular_values_within(s.lambda, nl, "arm.lambda", kLambda);
-    }
+    read_arm(r, arm, s, path);
 
     const toml::table* w = r.table("weights", true);
     r.known_keys(*w, "weights");
@@ -763,12 +834,12 @@ Spec parse_spec_text(const std::string& text, const std::string& path) {
     return s;
 }
 
-std::string read_spec_file(const std::string& path) {
+std::string read_spec_file(const std::string& path, const std::string& what) {
     char* text = nullptr;
     size_t len = 0;
     const int rc = hc_input_read(path.c_str(), kMaxSpecBytes, &text, &len);
     if (rc != 0)
-        throw SpecError(printable(path) + ":0: cannot read the spec file: " + hc_input_strerror(rc) +
+        throw SpecError(printable(path) + ":0: cannot read " + what + ": " + hc_input_strerror(rc) +
                             (rc == -EFBIG ? " of " + std::to_string(kMaxSpecBytes) + " bytes" : std::string()),
                         "io");
     std::string s(text, len);

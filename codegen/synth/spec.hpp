@@ -7,8 +7,11 @@
 //   [environment]  mass_kg, damping_n_s_per_m, stiffness_n_per_m: n numbers each (eq 6, diagonal)
 //                  mass in [0, 1e4] kg, damping in [0, 1e7] N s/m, stiffness in [1, 1e9] N/m
 //   [target]       kv in (0, 1e5] 1/s, kp in (0, 1e9] 1/s^2: n numbers (eq 25: G = s^2 + kv s + kp)
-//   [arm]          jacobian, lambda: n x n (eq 29), at the design configuration; singular values
-//                  of J in [1e-6, 1e3] m/rad, of Lambda in [1e-6, 1e6] kg
+//   [arm]          urdf (the robot description, relative to the spec file), tool_link,
+//                  design_q_rad (one per joint, within the joint limits), task_axes (n of "x",
+//                  "y", "z"), max_jacobian_condition (default 100): J and Lambda at the design
+//                  configuration (eq 29) are computed from the description (codegen/robot);
+//                  singular values of J in [1e-6, 1e3] m/rad, of Lambda in [1e-6, 1e6] kg
 //   [weights]      w1x, w1f: n diagonal entries { num = [...], den = [...] } (descending powers
 //                  of s; num = [0.0] is a zero entry); each proper and stable (eqs 26)
 //                  w2x = "inverse_stiffness" (eq 27: W2x = E^-1, so E W2x = I)
@@ -40,9 +43,12 @@
 // where kind (also SpecError::kind) names the class of error: io (not a regular file, larger
 // than kMaxSpecBytes, unreadable), syntax, missing_key,
 // unknown_key, wrong_type, wrong_dimension, non_finite, out_of_range, bad_option, bad_name,
-// renamed_key (an old key name: the message names the new one), improper_weight,
+// renamed_key (an old key name: the message names the new one), removed_key (a key whose value
+// is now computed: the message says what to write), improper_weight,
 // unstable_weight, nonminimum_phase_weight, zero_weight, unstable_G, singular_jacobian,
-// lambda_not_pd, d12_rank_deficient, ts_too_coarse, unsupported (implementation scope).
+// lambda_not_pd, d12_rank_deficient, ts_too_coarse, unsupported (implementation scope); from the
+// robot description (codegen/robot/robot.hpp, "FILE: element: ..."): robot_syntax, tool_link,
+// joint_type, joint_limits, no_inertia, bad_mass, inertia_not_pd.
 #pragma once
 
 #include <map>
@@ -50,6 +56,7 @@
 #include <string>
 #include <vector>
 
+#include "codegen/robot/robot.hpp"
 #include "linalg.hpp"
 
 namespace hc {
@@ -71,7 +78,16 @@ struct Spec {
     int n = 0;         // axes
     std::vector<double> mass_kg, damping_n_s_per_m, stiffness_n_per_m;
     std::vector<double> kv, kp;
-    Mat jacobian, lambda;
+    Mat jacobian, lambda;  // at the design configuration, computed from the robot description
+    struct Arm {
+        std::string urdf;                    // resolved path of the robot description
+        std::string tool_link;
+        std::vector<double> design_q_rad;
+        std::vector<std::string> task_axes;  // n of "x", "y", "z"
+        double max_jacobian_condition = 100.0;
+        robot::Robot robot;
+        double jacobian_condition = 0.0;
+    } arm;
     std::vector<TransferFunction> w1x, w1f;
     std::string w2x = "inverse_stiffness";
     std::string w2f = "zero";
@@ -110,7 +126,7 @@ std::string schema_table();
 // kMaxSpecBytes (a FIFO, a device, a folder or a larger file is SpecError [io], before a byte is
 // read). Every stage parses this one text; nothing opens the file again.
 constexpr size_t kMaxSpecBytes = 1u << 20;
-std::string read_spec_file(const std::string& path);
+std::string read_spec_file(const std::string& path, const std::string& what = "the spec file");
 
 // read_spec_file, then parse_spec_text.
 Spec parse_spec(const std::string& path);

@@ -48,7 +48,10 @@ check "usage error on stderr" test -s "$out/usage.err"
 # a comment end; the output folder's name holds a shell command too.
 evil="$out/ev'\$(touch PWNED1)'*/
 !touch PWNED2"
-mkdir -p "$evil" && cp codegen/specs/lee_yae_example.toml "$evil/spec.toml"
+# a copy of a spec elsewhere names its robot description by an absolute path
+robots=$(realpath codegen/robots)
+copy_spec() { sed "s|^urdf = \"../robots/|urdf = \"$robots/|" "$1"; }
+mkdir -p "$evil" && copy_spec codegen/specs/lee_yae_example.toml >"$evil/spec.toml"
 abs_bin=$(realpath "$bin")
 ( cd "$out" && "$abs_bin" --spec "$evil/spec.toml" --out "$evil/o';touch PWNED3;'" >"$out/evil.log" 2>&1 )
 expect_eq "hostile paths: exit 0" 0 $?
@@ -58,7 +61,7 @@ check "hostile paths: no comment end in the generated C" \
   bash -c "! grep -q '\*/.*touch' \"\$1/compensator.c\" && gcc -fsyntax-only -Ifirmware/core -x c \"\$1/compensator.c\"" _ "$evil/o';touch PWNED3;'"
 
 # Bad spec: exits non-zero, message names file, line and key.
-sed 's/^rho = 1.0e-6.*/rho = -1.0/' codegen/specs/lee_yae_example.toml >"$out/bad.toml"
+copy_spec codegen/specs/lee_yae_example.toml | sed 's/^rho = 1.0e-6.*/rho = -1.0/' >"$out/bad.toml"
 "$bin" --spec "$out/bad.toml" --out "$out/bad" >"$out/badlog" 2>&1
 rc=$?
 check "bad spec exits non-zero (rc $rc)" test "$rc" -ne 0
@@ -67,7 +70,7 @@ check "bad spec message names file:line and key" grep -q "bad.toml:$line: key 'w
 check "bad spec writes no report" test ! -e "$out/bad/report.json"
 
 # Standard-assumption violation diagnosed by name, before synthesis: rho so small that D12 loses rank.
-sed 's/^rho = 1.0e-6.*/rho = 1.0e-300/' codegen/specs/lee_yae_example.toml >"$out/rank.toml"
+copy_spec codegen/specs/lee_yae_example.toml | sed 's/^rho = 1.0e-6.*/rho = 1.0e-300/' >"$out/rank.toml"
 "$bin" --spec "$out/rank.toml" --out "$out/rank" >"$out/ranklog" 2>&1
 check "D12 rank violation exits non-zero" test $? -ne 0
 check "D12 rank violation is named" grep -q "does not have full column rank.*\[d12_rank_deficient\]" "$out/ranklog"

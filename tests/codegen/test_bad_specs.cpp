@@ -107,7 +107,9 @@ TEST(BadSpecs, EveryErrorClassOfTheIssueHasAFile) {
     for (const std::string& f : bad_specs()) kinds.insert(header(f).kind);
     for (const char* k : {"missing_key", "unknown_key", "wrong_dimension", "wrong_type", "non_finite", "unstable_weight",
                           "nonminimum_phase_weight", "improper_weight", "unstable_G", "d12_rank_deficient",
-                          "ts_too_coarse", "unsupported", "syntax", "zero_weight", "renamed_key", "bad_name"})
+                          "ts_too_coarse", "unsupported", "syntax", "zero_weight", "renamed_key", "bad_name", "removed_key",
+                          "singular_jacobian", "robot_syntax", "tool_link", "joint_type", "joint_limits", "no_inertia",
+                          "bad_mass", "inertia_not_pd", "io"})
         EXPECT_TRUE(kinds.count(k)) << "no bad spec of kind " << k;
 }
 
@@ -124,11 +126,13 @@ TEST(BadSpecs, TheProjectSpecsPass) {
 // lambda_min = (tr - sqrt(tr^2 - 4 det)) / 2. The check must pass just below pi/omega_E and fail
 // just above.
 TEST(BadSpecs, ContactModeBoundaryIsNyquist) {
-    const double l11 = 0.6805, l12 = -0.5773, l22 = 1.0417, k = 1e5;
+    // Lambda of the paper's arm at (60 deg, -120 deg) in closed form: J = [0 sqrt3; 2 1],
+    // M = [25/6 1/12; 1/12 13/12], (J M^-1 J^T)^-1 = [49/72 -1/sqrt3; -1/sqrt3 25/24] (eq 29: 0.6805, -0.5773, 1.0417)
+    const double l11 = 49.0 / 72.0, l12 = -1.0 / std::sqrt(3.0), l22 = 25.0 / 24.0, k = 1e5;
     const double tr = l11 + l22, det = l11 * l22 - l12 * l12;
     const double lmin = 0.5 * (tr - std::sqrt(tr * tr - 4.0 * det));
     const double w = std::sqrt(k / lmin), ts_max = M_PI / w;
-    EXPECT_NEAR(w, 624.74, 0.01);  // sqrt(1e5 / 0.25621)
+    EXPECT_NEAR(w, 624.77, 0.01);  // sqrt(1e5 / 0.25619)
     auto with_ts = [&](double ts) {
         std::ostringstream l;
         l.precision(17);
@@ -137,9 +141,9 @@ TEST(BadSpecs, ContactModeBoundaryIsNyquist) {
         // own error); this test is about the contact mode, so the filter goes to 1 Hz
         return set_line(set_line(paper_text(), "force_lowpass_hz", "force_lowpass_hz = [1.0]"), "ts_s", l.str());
     };
-    EXPECT_NO_THROW(parse_spec_text(with_ts(0.999 * ts_max), "x.toml"));
+    EXPECT_NO_THROW(parse_spec_text(with_ts(0.999 * ts_max), "codegen/specs/x.toml"));
     try {
-        parse_spec_text(with_ts(1.001 * ts_max), "x.toml");
+        parse_spec_text(with_ts(1.001 * ts_max), "codegen/specs/x.toml");
         FAIL() << "ts_s = " << 1.001 * ts_max << " accepted; the contact mode is " << w << " rad/s";
     } catch (const SpecError& e) {
         EXPECT_EQ(e.kind, "ts_too_coarse") << e.what();
@@ -154,9 +158,9 @@ TEST(BadSpecs, SampledTargetBoundaryIsJury) {
     std::string t = set_line(paper_text(), "stiffness_n_per_m", "stiffness_n_per_m = [100.0, 100.0]");
     t = set_line(t, "force_lowpass_hz", "force_lowpass_hz = [1.0]");  // below Nyquist at 0.05 s
     t = set_line(t, "delay_steps", "delay_steps = 0");
-    EXPECT_NO_THROW(parse_spec_text(set_line(t, "ts_s", "ts_s = 0.0495"), "x.toml"));
+    EXPECT_NO_THROW(parse_spec_text(set_line(t, "ts_s", "ts_s = 0.0495"), "codegen/specs/x.toml"));
     try {
-        parse_spec_text(set_line(t, "ts_s", "ts_s = 0.0505"), "x.toml");
+        parse_spec_text(set_line(t, "ts_s", "ts_s = 0.0505"), "codegen/specs/x.toml");
         FAIL() << "ts_s = 0.0505 s accepted; kv T = 2.02 > 2";
     } catch (const SpecError& e) {
         EXPECT_EQ(e.kind, "ts_too_coarse") << e.what();

@@ -138,6 +138,8 @@ TEST(Pipeline, RefusesUnstableUnlessForced) {
     auto sub = [&](const std::string& a, const std::string& b) { text.replace(text.find(a), a.size(), b); };
     sub("name = \"impedance_baseline\"", "name = \"too_stiff\"");
     sub("gain_m_per_s2_per_n = [4.1633e-3, 4.1633e-3]", "gain_m_per_s2_per_n = [1.0, 1.0]");
+    // the copy lives elsewhere: its robot description by an absolute path
+    sub("urdf = \"../robots/", "urdf = \"" + std::filesystem::absolute("codegen/robots").string() + "/");
     emit::write_file(spec, text);
     impl::Inputs in;
     in.spec = sd::read_design_spec(spec);

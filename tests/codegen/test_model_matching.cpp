@@ -106,7 +106,7 @@ TEST(StiffSurface, MinimalQKeepsTheLoop) {
     replace("stiffness_range_n_per_m = [1.0e4, 1.0e6]", "");
     replace("stiffness_grid_points = 9", "");
     replace("force_lowpass_hz = [120.0]", "");
-    const Spec s = parse_spec_text(text, "stiff.toml");
+    const Spec s = parse_spec_text(text, "codegen/specs/stiff.toml");
     const ContinuousDesign d = design_continuous(s);
     EXPECT_TRUE(is_stable(d.Q));
     EXPECT_TRUE(is_stable(d.H));

@@ -32,7 +32,7 @@ int line_of(const std::string& t, const std::string& what) {
 }
 void expect_error(const std::string& text, const std::string& want) {
     try {
-        parse_spec_text(text, "bad.toml");
+        parse_spec_text(text, "codegen/specs/bad.toml");
         FAIL() << "expected SpecError containing: " << want;
     } catch (const SpecError& e) {
         EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << "expected: " << want << "\n got: " << e.what();
@@ -47,8 +47,15 @@ TEST(Spec, PaperExampleIsEqs24To29) {
     EXPECT_EQ(s.stiffness_n_per_m[0], 1e5);
     EXPECT_EQ(s.kv[1], 40.0);
     EXPECT_EQ(s.kp[0], 400.0);
-    EXPECT_EQ(s.jacobian(0, 1), 1.7321);
-    EXPECT_EQ(s.lambda(1, 1), 1.0417);
+    // eq 29's printed digits, from the robot description at q = (60 deg, -120 deg)
+    const double j29[2][2] = {{0.0, 1.7321}, {2.0, 1.0}}, l29[2][2] = {{0.6805, -0.5773}, {-0.5773, 1.0417}};
+    for (int i = 0; i < 2; ++i)
+        for (int k = 0; k < 2; ++k) {
+            EXPECT_NEAR(s.jacobian(i, k), j29[i][k], 5e-5) << i << k;
+            EXPECT_NEAR(s.lambda(i, k), l29[i][k], 1e-4) << i << k;  // 0.680556 prints as 0.6805 in the paper
+        }
+    EXPECT_EQ(s.arm.robot.name, "lee_yae_2link");
+    EXPECT_EQ(s.arm.robot.joints.size(), 2u);
     EXPECT_TRUE(s.w1x[1].is_zero());
     EXPECT_EQ(s.w1f[1].num[0], 0.01);
     EXPECT_EQ(s.rho, 1e-6);
@@ -123,8 +130,10 @@ TEST(SpecErrors, UnknownOption) {
 }
 
 TEST(SpecErrors, SingularJacobian) {
-    const std::string t = replace(paper_text(), "jacobian = [[0.0, 1.7321], [2.0, 1.0]]", "jacobian = [[1.0, 2.0], [2.0, 4.0]]");
-    expect_error(t, "key 'arm.jacobian': expected a nonsingular Jacobian");
+    // q2 = 0: the arm stretched out, J singular
+    const std::string t = replace(paper_text(), "design_q_rad = [1.0471975511965976, -2.0943951023931953]",
+                                  "design_q_rad = [1.0471975511965976, 0.0]");
+    expect_error(t, "key 'arm.design_q_rad': codegen/robots/lee_yae_2link.urdf: chain 'base' .. 'tool': the design configuration is singular");
 }
 
 TEST(SpecErrors, BadName) {
@@ -136,8 +145,8 @@ TEST(Spec, OrderAutoAccepted) {
     // The default spec says order = "auto" (-1 in hc::Spec: chosen by the implementation stages).
     const std::string t = paper_text();
     EXPECT_NE(t.find("order = \"auto\""), std::string::npos) << "the default spec should say order = \"auto\"";
-    EXPECT_EQ(parse_spec_text(t, "x.toml").implementation.order, -1);
-    EXPECT_EQ(parse_spec_text(replace(t, "order = \"auto\"", "order = 3"), "x.toml").implementation.order, 3);
+    EXPECT_EQ(parse_spec_text(t, "codegen/specs/x.toml").implementation.order, -1);
+    EXPECT_EQ(parse_spec_text(replace(t, "order = \"auto\"", "order = 3"), "codegen/specs/x.toml").implementation.order, 3);
     expect_error(replace(paper_text(), "order = \"auto\"", "order = \"big\""), "key 'implementation.order': expected an integer in [0, 16] or \"auto\", got \"big\" [bad_option]");
 }
 
@@ -148,7 +157,7 @@ TEST(SpecErrors, ControlAndNonAsciiBytesAreSyntaxErrors) {
     expect_error(std::string("name = \"x\"\n[\0", 13), "bad.toml:2: TOML syntax error: byte 0x00 at column 2: spec files are ASCII text");
     expect_error("name\xc8\xbc = \"x\"\n", "bad.toml:1: TOML syntax error: byte 0xC8 at column 5");
     expect_error("name = \"x\"\x7f\n", "bad.toml:1: TOML syntax error: byte 0x7F at column 11");
-    EXPECT_EQ(parse_spec_text(paper_text() + "\t\r\n", "x.toml").name, "lee_yae_example");  // tab, CR are fine
+    EXPECT_EQ(parse_spec_text(paper_text() + "\t\r\n", "codegen/specs/x.toml").name, "lee_yae_example");  // tab, CR are fine
 }
 
 // The schema is the parser's list of keys: every key of every shipped spec is in it, every row

@@ -1,0 +1,172 @@
+// robot.cpp: see robot.hpp.
+#include "codegen/robot/robot.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <cmath>
+#include <kdl/chain.hpp>
+#include <kdl/chaindynparam.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <kdl/tree.hpp>
+#include <kdl_parser/kdl_parser.hpp>
+#include <limits>
+#include <sstream>
+#include <urdf_parser/urdf_parser.h>
+
+#include "codegen/lib/sha256.hpp"
+#include "spec.hpp"
+
+namespace hc::robot {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& path, const std::string& element, const std::string& what, const std::string& kind) {
+    throw SpecError(path + ": " + element + ": " + what, kind);
+}
+
+std::string num(double v) {
+    std::ostringstream m;
+    m.precision(6);
+    m << v;
+    return m.str();
+}
+
+// A link moved by a joint carries mass: a positive mass and a physically possible inertia tensor
+// (positive definite, principal moments satisfying the triangle inequality).
+void check_inertial(const std::string& path, const urdf::Link& link) {
+    const std::string el = "link '" + link.name + "'";
+    if (!link.inertial)
+        fail(path, el, "no <inertial>: every link moved by a joint needs its mass, centre of mass and inertia tensor",
+             "no_inertia");
+    const urdf::Inertial& in = *link.inertial;
+    if (!std::isfinite(in.mass) || !(in.mass > 0.0))
+        fail(path, el, "<mass value> = " + num(in.mass) + " kg: expected a positive mass", "bad_mass");
+    Eigen::Matrix3d t;
+    t << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+    if (!t.allFinite()) fail(path, el, "<inertia>: non-finite entries", "inertia_not_pd");
+    const Eigen::Vector3d p = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(t, Eigen::EigenvaluesOnly).eigenvalues();
+    if (!(p(0) > 0.0))
+        fail(path, el, "<inertia>: not positive definite (principal moments " + num(p(0)) + ", " + num(p(1)) + ", " +
+                           num(p(2)) + " kg m^2)", "inertia_not_pd");
+    if (p(0) + p(1) < p(2) * (1.0 - 1e-9))
+        fail(path, el, "<inertia>: principal moments " + num(p(0)) + ", " + num(p(1)) + ", " + num(p(2)) +
+                           " kg m^2 violate I1 + I2 >= I3: no rigid body has them", "inertia_not_pd");
+}
+
+Joint joint_of(const std::string& path, const urdf::Joint& j) {
+    const std::string el = "joint '" + j.name + "'";
+    Joint r;
+    r.name = j.name;
+    switch (j.type) {
+        case urdf::Joint::REVOLUTE: r.type = "revolute"; break;
+        case urdf::Joint::CONTINUOUS: r.type = "continuous"; break;
+        case urdf::Joint::PRISMATIC: r.type = "prismatic"; break;
+        default:
+            fail(path, el, "joint type not supported on the chain (revolute, continuous, prismatic and fixed are)",
+                 "joint_type");
+    }
+    if (!j.limits) fail(path, el, "no <limit>: velocity and effort limits are needed by the firmware's guard", "joint_limits");
+    r.lower = r.type == "continuous" ? -std::numeric_limits<double>::infinity() : j.limits->lower;
+    r.upper = r.type == "continuous" ? std::numeric_limits<double>::infinity() : j.limits->upper;
+    r.velocity = j.limits->velocity;
+    r.effort = j.limits->effort;
+    if (!(r.velocity > 0.0) || !(r.effort > 0.0) || !std::isfinite(r.velocity) || !std::isfinite(r.effort))
+        fail(path, el, "<limit velocity> and <limit effort> must be positive and finite (got " + num(r.velocity) + ", " +
+                           num(r.effort) + ")", "joint_limits");
+    if (r.type != "continuous" && !(r.lower < r.upper))
+        fail(path, el, "<limit lower> must be below <limit upper> (got " + num(r.lower) + ", " + num(r.upper) + ")",
+             "joint_limits");
+    return r;
+}
+
+}  // namespace
+
+int task_row(const std::string& axis) {
+    if (axis == "x") return 0;
+    if (axis == "y") return 1;
+    if (axis == "z") return 2;
+    return -1;
+}
+
+Robot load_robot(const std::string& urdf_path, const std::string& tool_link) {
+    const std::string text = read_spec_file(urdf_path, "the robot description");
+    const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(text);
+    if (!model) fail(urdf_path, "<robot>", "not a valid URDF robot description (urdfdom could not parse it)", "robot_syntax");
+    Robot r;
+    r.name = model->getName();
+    r.path = urdf_path;
+    r.sha256 = sha256_hex(text);
+    r.base_link = model->getRoot()->name;
+    r.tool_link = tool_link;
+    urdf::LinkConstSharedPtr link = model->getLink(tool_link);
+    if (!link) {
+        std::string names;
+        std::vector<urdf::LinkSharedPtr> links;
+        model->getLinks(links);
+        for (const auto& l : links) names += (names.empty() ? "" : ", ") + l->name;
+        fail(urdf_path, "link '" + tool_link + "'", "not in the description (its links: " + names + "); set arm.tool_link",
+             "tool_link");
+    }
+    // Tool to root, then reversed: the moving joints and the links they move.
+    std::vector<urdf::LinkConstSharedPtr> chain_links;
+    for (urdf::LinkConstSharedPtr l = link; l && l->parent_joint; l = l->getParent()) chain_links.push_back(l);
+    bool moved = false;
+    for (auto it = chain_links.rbegin(); it != chain_links.rend(); ++it) {
+        const urdf::Joint& j = *(*it)->parent_joint;
+        if (j.type != urdf::Joint::FIXED) {
+            r.joints.push_back(joint_of(urdf_path, j));
+            moved = true;
+            check_inertial(urdf_path, **it);
+        } else if (moved && (*it)->inertial) {
+            check_inertial(urdf_path, **it);  // a rigidly attached body: its mass must be sane too
+        }
+    }
+    if (r.joints.empty()) fail(urdf_path, "link '" + tool_link + "'", "no moving joint between the root link and it", "tool_link");
+    KDL::Tree tree;
+    if (!kdl_parser::treeFromUrdfModel(*model, tree)) fail(urdf_path, "<robot>", "KDL could not build the kinematic tree", "robot_syntax");
+    auto chain = std::make_shared<KDL::Chain>();
+    if (!tree.getChain(r.base_link, tool_link, *chain)) fail(urdf_path, "link '" + tool_link + "'", "no chain from the root link", "tool_link");
+    if (static_cast<size_t>(chain->getNrOfJoints()) != r.joints.size())
+        fail(urdf_path, "<robot>", "KDL counts " + std::to_string(chain->getNrOfJoints()) + " joints on the chain, the description " +
+                                       std::to_string(r.joints.size()), "robot_syntax");
+    r.chain = chain;
+    return r;
+}
+
+Pose at_pose(const Robot& robot, const std::vector<double>& q, const std::vector<std::string>& task_axes, double max_condition) {
+    const unsigned n = robot.chain->getNrOfJoints();
+    const std::string el = "chain '" + robot.base_link + "' .. '" + robot.tool_link + "'";
+    if (task_axes.size() != n)
+        fail(robot.path, el,
+             std::to_string(n) + " moving joints for " + std::to_string(task_axes.size()) + " task axes: the method needs a " +
+                 "non-redundant arm (as many joints as task axes; eqs 3-4 invert J)",
+             "wrong_dimension");
+    if (q.size() != n) fail(robot.path, el, "design_q_rad has " + std::to_string(q.size()) + " entries for " + std::to_string(n) + " joints", "wrong_dimension");
+    KDL::JntArray jq(n);
+    for (unsigned i = 0; i < n; ++i) jq(i) = q[i];
+    KDL::Jacobian jk(n);
+    KDL::JntSpaceInertiaMatrix mk(n);
+    if (KDL::ChainJntToJacSolver(*robot.chain).JntToJac(jq, jk) < 0 ||
+        KDL::ChainDynParam(*robot.chain, KDL::Vector(0.0, 0.0, -9.81)).JntToMass(jq, mk) < 0)
+        fail(robot.path, el, "KDL could not evaluate the Jacobian or the inertia matrix", "robot_syntax");
+    Pose p;
+    p.jacobian.resize(n, n);
+    for (unsigned a = 0; a < n; ++a) {
+        const int row = task_row(task_axes[a]);
+        for (unsigned j = 0; j < n; ++j) p.jacobian(a, j) = jk(static_cast<unsigned>(row), j);
+    }
+    p.mass = mk.data;
+    const Eigen::JacobiSVD<Mat> sv(p.jacobian);
+    const double smin = sv.singularValues().minCoeff(), smax = sv.singularValues().maxCoeff();
+    p.jacobian_condition = smin > 0.0 ? smax / smin : std::numeric_limits<double>::infinity();
+    if (!(p.jacobian_condition <= max_condition))
+        fail(robot.path, el, "the design configuration is singular or ill-conditioned: cond(J) = " + num(p.jacobian_condition) +
+                                 " above arm.max_jacobian_condition = " + num(max_condition) +
+                                 " (choose another arm.design_q_rad, or raise the limit)",
+             "singular_jacobian");
+    p.lambda = (p.jacobian * p.mass.inverse() * p.jacobian.transpose()).inverse();
+    p.lambda = 0.5 * (p.lambda + p.lambda.transpose());
+    return p;
+}
+
+}  // namespace hc::robot
