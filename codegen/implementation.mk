@@ -8,7 +8,7 @@
 #   DESIGNS       spec basenames under codegen/specs/ that `make gen` builds into
 #                 $(BUILD)/gen/<name>/ (the firmware build links every one of them)
 
-IMPL_SRCS := $(sort $(wildcard codegen/sampled/*.cpp codegen/reduce/*.cpp codegen/emit/*.cpp))
+IMPL_SRCS := $(sort $(wildcard codegen/sampled/*.cpp codegen/reduce/*.cpp codegen/emit/*.cpp codegen/emit/pipeline/*.cpp))
 IMPL_OBJS := $(IMPL_SRCS:%.cpp=$(BUILD)/obj/%.o)
 HC_IMPL_LIB := $(BUILD)/lib/libhc_impl.a
 $(HC_IMPL_LIB): $(IMPL_OBJS)

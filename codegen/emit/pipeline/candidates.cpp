@@ -1,0 +1,88 @@
+// candidates.cpp: see candidates.hpp.
+#include "codegen/emit/pipeline/candidates.hpp"
+
+#include <chrono>
+#include <exception>
+
+#include "codegen/emit/pipeline/text.hpp"
+#include "codegen/sampled/dsys.hpp"
+
+namespace hc::impl {
+
+namespace {
+
+constexpr const char* kFile = "codegen/emit/pipeline/candidates.cpp";
+using Clock = std::chrono::steady_clock;
+
+// The w-plane design of loop s, mapped back to the z-plane at the loop's Ts.
+StateSpace sampled_design(const sd::LoopSpec& s, const WplaneSolver& solve, double* gamma_opt) {
+    const WplaneSolution sol = solve(sd::to_wplane(sd::generalized_plant(s)), 2, 2);
+    if (gamma_opt) *gamma_opt = sol.gamma_opt;
+    return sd::from_wplane(sol.k, s.ts_s);
+}
+
+// The rho x100 designs with the force low-pass, one per force_lowpass_hz entry.
+std::vector<Design> lowpass_designs(const Inputs& in, const sd::LoopSpec& s2) {
+    const sd::ImplSpec& im = in.spec.impl;
+    std::vector<Design> out;
+    double used = im.force_lowpass_backoff;
+    try {
+        const StateSpace pw = sd::to_wplane(sd::generalized_plant(s2));
+        const WplaneSolution sol = in.solver_at ? in.solver_at(pw, im.force_lowpass_backoff, &used) : in.solver(pw, 2, 2);
+        const StateSpace h = sd::from_wplane(sol.k, s2.ts_s);
+        for (double fc : im.force_lowpass_hz)
+            out.push_back({"sampled_rho100_b" + g6(used) + "_lp" + g6(fc) + "hz", sd::with_force_lowpass(h, fc),
+                           Reductions::closed_loop_only, ""});
+    } catch (const std::exception& e) {  // a failed design is a candidate with its reason
+        out.clear();
+        for (double fc : im.force_lowpass_hz)
+            out.push_back({"sampled_rho100_b" + g6(used) + "_lp" + g6(fc) + "hz", StateSpace{}, Reductions::closed_loop_only,
+                           std::string("failed: design (rho x100, backoff ") + g6(im.force_lowpass_backoff) + ", low-pass " +
+                               g6(fc) + " Hz): " + e.what()});
+    }
+    return out;
+}
+
+void add_sampled(const Inputs& in, Designs& d) {
+    const sd::LoopSpec& s = in.spec.loop;
+    d.list.push_back({kPathSampled, sampled_design(s, in.solver, &d.gamma_opt_discrete), Reductions::all, ""});
+    sd::LoopSpec s2 = s;
+    s2.rho *= 100.0;
+    try {
+        d.list.push_back({"sampled_rho100", sampled_design(s2, in.solver, nullptr), Reductions::all, ""});
+    } catch (const std::exception& e) {  // a failed design is a candidate with its reason
+        d.list.push_back({"sampled_rho100", StateSpace{}, Reductions::all, std::string("failed: design (rho x100): ") + e.what()});
+    }
+    if (!in.spec.impl.force_lowpass_hz.empty())
+        for (Design& x : lowpass_designs(in, s2)) d.list.push_back(std::move(x));
+}
+
+}  // namespace
+
+Designs design_candidates(const Inputs& in) {
+    const sd::LoopSpec& s = in.spec.loop;
+    const sd::ImplSpec& im = in.spec.impl;
+    Designs d;
+    if (im.kind == "constant") {
+        d.list.push_back({kPathConstant, sd::gain(Eigen::Vector2d(im.gain[0], im.gain[1]).asDiagonal(), s.ts_s), Reductions::none, ""});
+        return d;
+    }
+    const auto t0 = Clock::now();
+    if (in.solver) add_sampled(in, d);
+    d.synthesis_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (in.have_continuous) d.list.push_back({kPathContinuous, in.h_continuous, Reductions::all, ""});
+    if (d.list.empty()) fail_in(kFile, "no design: neither a sampled-data solver nor a continuous design was given");
+    return d;
+}
+
+}  // namespace hc::impl
+
+namespace hc::impl {
+
+const Candidate* full_of(const std::vector<Candidate>& cs, const std::string& path) {
+    for (const Candidate& c : cs)
+        if (c.path == path && c.full) return &c;
+    return nullptr;
+}
+
+}  // namespace hc::impl

@@ -1,0 +1,140 @@
+// realize.cpp: see realize.hpp.
+#include "codegen/emit/pipeline/realize.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <functional>
+
+#include "codegen/emit/antiwindup.hpp"
+#include "codegen/emit/pipeline/text.hpp"
+#include "codegen/reduce/reduce.hpp"
+#include "codegen/sampled/dsys.hpp"
+#include "codegen/sampled/loop_margins.hpp"
+
+namespace hc::impl {
+
+using Eigen::MatrixXd;
+
+namespace {
+
+// Float32 error of a realization: golden input, convolution in double vs float32 recursion.
+double float_error(const StateSpace& h, emit::Coeffs* out) {
+    const MatrixXd l = emit::antiwindup_gain(h);
+    const emit::Coeffs c = emit::round_to_float(h, l);
+    const MatrixXd u = emit::golden_input(h.ts, 500, 1000);
+    // the reference is the double-precision realization before rounding: this measures both the
+    // coefficient rounding and the float32 arithmetic of the realization
+    const MatrixXd y = emit::convolution_response(h, u);
+    const MatrixXd y32 = emit::float32_recursion(c, u);
+    const double peak = std::max(y.cwiseAbs().maxCoeff(), 1e-300);
+    if (out) *out = c;
+    return (y32 - y).cwiseAbs().maxCoeff() / peak;
+}
+
+// The loop checks of the float32 numbers r.k of a realization of c (realize.hpp).
+void loop_checks(RealizationCheck& r, const Candidate& c, const sd::DesignSpec& ds) {
+    const sd::LoopSpec& s = ds.loop;
+    const sd::ImplSpec& im = ds.impl;
+    r.cl_max_abs_pole = sd::max_abs_pole(sd::closed_loop_analysis(s, r.k.h).A);
+    if (!(r.cl_max_abs_pole < 1.0)) {
+        r.note = "sampled loop unstable with the float32 numbers (max |z| " + g6(r.cl_max_abs_pole) + ")";
+        return;
+    }
+    if (im.has_stiffness_range() && c.stiffness_stable) {
+        const sd::StiffnessCheck sk = sd::stiffness_check(s, r.k.h, im.stiffness_range[0], im.stiffness_range[1], im.stiffness_grid_points);
+        r.stiffness_worst = sk.worst_max_abs_pole;
+        r.stiffness_stable = sk.stable;
+        if (!sk.stable) {
+            r.note = "unstable on the stiffness range with the float32 numbers (max |z| " + g6(sk.worst_max_abs_pole) +
+                     " at E_z = " + g6(sk.worst_stiffness) + " N/m, E_x = " + g6(sk.worst_ex) + " N/m)";
+            return;
+        }
+    }
+    r.ok = true;
+}
+
+RealizationCheck check(const Candidate& c, const sd::DesignSpec& ds, const std::function<StateSpace()>& make) {
+    RealizationCheck r;
+    try {
+        const StateSpace h = make();
+        if (h.nx() != c.h.nx()) {
+            r.note = "order " + std::to_string(h.nx()) + " instead of " + std::to_string(c.h.nx());
+            return r;
+        }
+        r.err = float_error(h, &r.k);
+    } catch (const std::exception& e) {  // this realization fails: its reason, the other one is still tried
+        r.note = std::string("failed: ") + e.what();
+        return r;
+    }
+    if (!std::isfinite(r.err)) {
+        r.note = "non-finite float32 error";
+        return r;
+    }
+    if (!(r.err <= kMaxFloat32RelErr)) {
+        r.note = "float32 recursion error " + g6(r.err) + " above " + g6(kMaxFloat32RelErr);
+        return r;
+    }
+    loop_checks(r, c, ds);
+    return r;
+}
+
+StateSpace balanced_of(const StateSpace& h, const sd::LoopSpec& s) {
+    return sd::max_abs_pole(h.A) < 1.0 ? red::balance(h) : red::closed_loop_reduction(h, sd::loop_plant(s), static_cast<int>(h.nx()));
+}
+
+}  // namespace
+
+StateSpace scaled_modal(const StateSpace& h) {
+    StateSpace m = red::modal_form(h);
+    const Eigen::Index n = m.nx();
+    for (Eigen::Index i = 0; i < n;) {
+        const Eigen::Index bs = i + 1 < n && (m.A(i, i + 1) != 0.0 || m.A(i + 1, i) != 0.0) ? 2 : 1;
+        const double nb = m.B.middleRows(i, bs).norm(), nc = m.C.middleCols(i, bs).norm();
+        if (nb > 0 && nc > 0 && std::isfinite(nb / nc)) {
+            const double t = std::ldexp(1.0, static_cast<int>(std::lround(0.5 * std::log2(nb / nc))));
+            m.B.middleRows(i, bs) /= t;
+            m.C.middleCols(i, bs) *= t;
+        }
+        i += bs;
+    }
+    return m;
+}
+
+Realization realize(const std::vector<Candidate>& cs, const std::vector<Ranked>& ranked, const sd::DesignSpec& ds) {
+    Realization out;
+    for (const Ranked& rk : ranked) {
+        const Candidate& c = cs[rk.index];
+        out.pick = rk.index;
+        out.ranked = rk;
+        if (c.h.nx() == 0) {
+            out.coeffs = emit::round_to_float(c.h, MatrixXd::Zero(0, 2));
+            out.kind = "gain";
+            out.passed = true;
+            return out;
+        }
+        out.modal = check(c, ds, [&] { return scaled_modal(c.h); });
+        out.balanced = check(c, ds, [&] { return balanced_of(c.h, ds.loop); });
+        if (out.modal.ok || out.balanced.ok) {
+            const bool use_modal = out.modal.ok && (!out.balanced.ok || out.modal.err <= kModalErrFactor * out.balanced.err);
+            out.kind = use_modal ? "modal" : "balanced";
+            out.coeffs = use_modal ? out.modal.k : out.balanced.k;
+            out.passed = true;
+            return out;
+        }
+        out.rejected.emplace_back(rk.index, "no float32-rounded realization passes the loop checks (modal: " + out.modal.note +
+                                                "; balanced: " + out.balanced.note + ")");
+    }
+    // nothing survives rounding: the first ranked candidate, refused by the driver unless --force
+    const Candidate& f = cs[ranked.front().index];
+    out.pick = ranked.front().index;
+    out.ranked = ranked.front();
+    out.modal = check(f, ds, [&] { return scaled_modal(f.h); });
+    out.balanced = check(f, ds, [&] { return balanced_of(f.h, ds.loop); });
+    const bool modal = std::isfinite(out.modal.err);
+    out.coeffs = modal ? out.modal.k : emit::round_to_float(f.h, MatrixXd::Zero(f.h.nx(), 2));
+    out.kind = modal ? "modal" : "as designed";
+    return out;
+}
+
+}  // namespace hc::impl

@@ -1,0 +1,109 @@
+// reduce.cpp: see reduce.hpp.
+#include "codegen/emit/pipeline/reduce.hpp"
+
+#include <exception>
+#include <functional>
+
+#include "codegen/reduce/reduce.hpp"
+#include "codegen/sampled/dsys.hpp"
+#include "codegen/sampled/loop_margins.hpp"
+
+namespace hc::impl {
+
+namespace {
+
+// e <- y of the loop the compensator closes: the sampled analysis plant's (discrete H) or, for
+// a continuous H, eq 2's: e = E (r - x_e), G x_e = y  =>  e = -E G^-1 y.
+StateSpace g22_of(const sd::LoopSpec& s, bool continuous) {
+    if (!continuous) return sd::loop_plant(s);
+    StateSpace g = sd::append(sd::tf_to_ss({-s.stiffness(0, 0)}, {1.0, s.kv[0], s.kp[0]}),
+                              sd::tf_to_ss({-s.stiffness(1, 1)}, {1.0, s.kv[1], s.kp[1]}));
+    g.ts = 0.0;
+    return g;
+}
+
+Candidate failed(const std::string& path, const std::string& method, int order, const std::string& why) {
+    Candidate c;
+    c.path = path;
+    c.method = method;
+    c.order = order;
+    c.full = method == "full" || method == "gain";
+    c.failure = why;
+    c.fig = failed_figures();
+    return c;
+}
+
+// Builds one candidate: make() then Tustin for a continuous design; its failure if either throws.
+Candidate made(const std::string& path, const std::string& method, int order, const std::function<StateSpace()>& make,
+               const std::function<StateSpace(const StateSpace&)>& to_d) {
+    try {
+        Candidate c;
+        c.path = path;
+        c.method = method;
+        c.full = method == "full" || method == "gain";
+        c.h = to_d(make());
+        c.order = static_cast<int>(c.h.nx());
+        return c;
+    } catch (const std::exception& e) {  // a failed reduction is a candidate with its reason
+        return failed(path, method, order, std::string("failed: ") + e.what());
+    }
+}
+
+}  // namespace
+
+sd::LoopFigures failed_figures() {
+    // every member set: LoopFigures{} leaves Eigen's fixed-size matrices uninitialized
+    sd::LoopFigures f;
+    f.stable = false;
+    f.gamma = std::numeric_limits<double>::infinity();
+    f.sff = f.sfx = f.sxx = f.sxf = Eigen::Matrix2d::Zero();
+    return f;
+}
+
+Reduced reduce(const Design& d, const sd::DesignSpec& ds) {
+    Reduced out;
+    const char* full_method = d.reductions == Reductions::none ? "gain" : "full";
+    if (!d.failure.empty()) {
+        out.candidates.push_back(failed(d.path, full_method, -1, d.failure));
+        return out;
+    }
+    const sd::LoopSpec& s = ds.loop;
+    const bool cont = !d.h.is_discrete();
+    const StateSpace& hfull = d.h;
+    auto to_d = [&](const StateSpace& h) { return cont ? sd::tustin(h, s.ts_s, ds.impl.prewarp_rad_s) : h; };
+    const int n = static_cast<int>(hfull.nx());
+    out.candidates.push_back(made(d.path, full_method, n, [&] { return hfull; }, to_d));
+    if (d.reductions == Reductions::none) return out;
+    const bool open_loop = d.reductions == Reductions::all;
+    const StateSpace g22 = g22_of(s, cont);
+    red::Split sp;
+    bool split_ok = open_loop;
+    if (open_loop) try {
+        sp = red::split_stable(hfull);
+        out.hsv.hsv = red::hankel_sv(sp.stable);
+    } catch (const std::exception& e) {  // no bt/bsp: one candidate per method says why
+        split_ok = false;
+        for (const char* m : {"bt", "bsp"})
+            out.candidates.push_back(failed(d.path, m, -1, std::string("failed: stable/unstable split or Hankel values: ") + e.what()));
+    }
+    bool cl_ok = true;
+    try {
+        out.hsv.clhsv = red::closed_loop_hsv(hfull, g22);
+    } catch (const std::exception& e) {  // no clbt: one candidate says why
+        cl_ok = false;
+        out.hsv.clhsv.resize(0);
+        out.candidates.push_back(failed(d.path, "clbt", -1, std::string("failed: closed-loop Hankel values: ") + e.what()));
+    }
+    if (cl_ok && out.hsv.clhsv.size() == 0) cl_ok = false;
+    const int nu = split_ok ? static_cast<int>(sp.unstable.nx()) : 0;
+    for (int r = 0; r < n; ++r) {
+        if (split_ok && r >= nu && r - nu < sp.stable.nx()) {
+            out.candidates.push_back(made(d.path, "bt", r, [&] { return red::add(red::balanced_truncation(sp.stable, r - nu), sp.unstable); }, to_d));
+            out.candidates.push_back(made(d.path, "bsp", r, [&] { return red::add(red::balanced_spa(sp.stable, r - nu), sp.unstable); }, to_d));
+        }
+        if (cl_ok) out.candidates.push_back(made(d.path, "clbt", r, [&] { return red::closed_loop_reduction(hfull, g22, r); }, to_d));
+    }
+    return out;
+}
+
+}  // namespace hc::impl

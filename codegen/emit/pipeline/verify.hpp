@@ -1,0 +1,28 @@
+// verify.hpp: the measurements of the implementation pipeline.
+//   measure (stage 3): every built candidate in the sampled loop (sd::evaluate: stability,
+//     weighted gamma, DC sensitivities, force step torque, Nyquist chatter), and with
+//     [implementation] stiffness_range_n_per_m every stable one on the contact plant over that
+//     range (sd::stiffness_check). An evaluation that throws makes the candidate failed, with
+//     the message.
+//   verify_emitted (after emission): the figures of the re-read float32 numbers: the stiffness
+//     range and the margins per axis.
+#pragma once
+
+#include <vector>
+
+#include "codegen/emit/pipeline/types.hpp"
+
+namespace hc::impl {
+
+// The candidates with their figures (in the same order); the sampled loops run on up to two
+// threads (independent evaluations, stored in order).
+std::vector<Candidate> measure(std::vector<Candidate> cs, const sd::DesignSpec& ds);
+
+struct EmittedChecks {
+    std::array<Margins, 2> margins{};  // per axis (x, z); set when the loop is stable
+    bool have_margins = false;
+    sd::StiffnessCheck stiffness;      // set with a stiffness range and a stable loop
+};
+EmittedChecks verify_emitted(const StateSpace& emitted_h, const sd::LoopFigures& emitted, const sd::DesignSpec& ds);
+
+}  // namespace hc::impl
