@@ -24,6 +24,26 @@ check "synthesis under 1 s (got $t s)" awk -v t="$t" 'BEGIN { exit !(t < 1.0) }'
 for f in report.md fig3_sxx.png fig4_sff.png fig5_loop.png impl_bode_loop.png; do check "$f written" test -s "$out/paper/$f"; done
 check "report.md names the paper's S_ff,22(0)" grep -q "0.1064" "$out/paper/report.md"
 
+# report.json's candidate table (codegen/emit/pipeline/report.hpp): every candidate has its
+# figures, the emitted one is rank 1, every other one has a non-empty reason, ranks are 1..N once.
+sed -n 's/^  "candidates": \[{\(.*\)}\],\{0,1\}$/{\1}/p' "$out/paper/report.json" | sed 's/}, {"path": /}\n{"path": /g' >"$out/cands"
+n=$(wc -l <"$out/cands")
+total=$(sed -n 's/^  "candidates_total": \([0-9]*\).*/\1/p' "$out/paper/report.json")
+expect_eq "report.json: candidates_total is the number of candidate objects" "$total" "$n"
+check "report.json: at least 10 candidates ($n)" test "$n" -ge 10
+for k in name path method order gamma stable max_abs_pole step_peak_torque_nm nyquist_chatter_torque_nm stiffness_checked \
+         stiffness_stable stiffness_worst_n_per_m admissible chosen rank reason; do
+  check "report.json: every candidate has $k" bash -c "! grep -v '\"$k\": ' '$out/cands' | grep -q ."
+done
+expect_eq "report.json: one candidate is chosen" 1 "$(grep -c '"chosen": true' "$out/cands")"
+check "report.json: the chosen one is rank 1" bash -c "grep '\"chosen\": true' '$out/cands' | grep -q '\"rank\": 1, '"
+check "report.json: the chosen one is the emitted path and order" bash -c \
+  "grep '\"chosen\": true' '$out/cands' | grep -qF \"\\\"name\\\": \\\"\$(sed -n 's/^  \"emitted_path\": \"\(.*\)\",/\1/p' '$out/paper/report.json')/\""
+check "report.json: every other candidate has a non-empty reason" bash -c "! grep '\"chosen\": false' '$out/cands' | grep -q '\"reason\": \"\"'"
+ranks=$(grep -o '"rank": [0-9][0-9]*' "$out/cands" | cut -d' ' -f2 | sort -n | tr '\n' ' ')
+expect_eq "report.json: ranks are 1..N, each once" "$(seq -s ' ' 1 "$(grep -c '"rank": [0-9]' "$out/cands")") " "$ranks"
+check "report.md: the candidates table has rank and reason" grep -q '| rank | admissible / reason |' "$out/paper/report.md"
+
 # --help and --version: stdout, exit 0; a usage error: stderr, exit 2.
 "$bin" --help >"$out/help.out" 2>"$out/help.err"
 expect_eq "--help exits 0" 0 $?

@@ -153,3 +153,47 @@ TEST(Pipeline, RefusesUnstableUnlessForced) {
     EXPECT_FALSE(oc.emitted.stable);
     EXPECT_NO_THROW(emit::read_file(d + "/compensator.c"));
 }
+
+// A design whose solver throws is a candidate with the solver's message as its reason (counted in
+// report.json), not dropped: the rho x100 design and the low-pass one of the shipped spec, with a
+// solver that refuses every design after the first (the spec's own, which defines the optimum).
+TEST(Pipeline, FailedDesignsStayCandidatesWithTheirReason) {
+    impl::Inputs in = paper_inputs("codegen/specs/lee_yae_example.toml", outdir("failed_designs"));
+    const impl::WplaneSolver real = solver();
+    int calls = 0;
+    in.solver = [&](const StateSpace& pw, int nmeas, int ncon) {
+        if (calls++ == 0) return real(pw, nmeas, ncon);
+        throw std::runtime_error("test: the solver refuses this design");
+    };
+    in.solver_at = [](const StateSpace&, double, double*) -> impl::WplaneSolution {
+        throw std::runtime_error("test: the solver refuses the low-pass design");
+    };
+    in.force = true;  // without the low-pass designs nothing is stable on the spec's stiffness range
+    const impl::Outcome oc = impl::run_implementation(in);
+    int failed = 0;
+    bool rho100 = false, lowpass = false;
+    for (const impl::Candidate& c : oc.candidates) {
+        if (c.failure.empty()) continue;
+        ++failed;
+        EXPECT_FALSE(c.admissible);
+        EXPECT_EQ(c.rank, 0);
+        EXPECT_EQ(c.note, c.failure);
+        if (c.path == "sampled_rho100") {
+            rho100 = true;
+            EXPECT_EQ(c.failure, "failed: design (rho x100): test: the solver refuses this design");
+        }
+        if (c.path == "sampled_rho100_b0.01_lp120hz") {
+            lowpass = true;
+            EXPECT_EQ(c.failure, "failed: design (rho x100, backoff 0.01, low-pass 120 Hz): test: the solver refuses the low-pass design");
+        }
+    }
+    EXPECT_TRUE(rho100);
+    EXPECT_TRUE(lowpass);
+    EXPECT_EQ(failed, 2);
+    EXPECT_TRUE(oc.candidates[oc.chosen].failure.empty());
+    EXPECT_EQ(oc.candidates[oc.chosen].rank, 1);
+    bool counted = false;
+    for (const auto& kv : oc.json)
+        if (kv.first == "candidates_failed") counted = kv.second == "2";
+    EXPECT_TRUE(counted);
+}
