@@ -1,6 +1,7 @@
 # codegen/implementation.mk: the implementation stages of hinfgen (sampled-data design in
 # codegen/sampled, order reduction in codegen/reduce, C emission and golden vectors in
-# codegen/emit), the hinfgen and hinfimpl tools, `make gen`, and every codegen test suite.
+# codegen/emit, the pipeline of stages in codegen/emit/pipeline), the hinfgen and hinfimpl tools,
+# `make gen`, and every codegen test suite.
 # Reads codegen/codegen.mk's libraries.
 #
 #   HC_IMPL_LIB   $(BUILD)/lib/libhc_impl.a: the implementation stages

@@ -31,8 +31,11 @@ WplaneSolution solve(const StateSpace& p, int nmeas, int ncon, double tol, doubl
             if (used) *used = b;
             return WplaneSolution{r.gamma_opt, r.K};
         } catch (const HinfAssumptionError&) {
-            throw;
+            throw;  // a fact about the problem: no backoff changes it
         } catch (const std::exception& e) {
+            // expected: NumericsError (the backed-off gamma infeasible, or hinf.cpp's verification refusing
+            // the central controller) or HinfInfeasible at this backoff; the next backoff is tried, the last
+            // message is kept for the refusal below: nothing is lost
             last = e.what();
         }
     }
