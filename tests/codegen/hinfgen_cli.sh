@@ -37,7 +37,7 @@ for k in name path method order gamma stable max_abs_pole step_peak_torque_nm ny
 done
 expect_eq "report.json: one candidate is chosen" 1 "$(grep -c '"chosen": true' "$out/cands")"
 check "report.json: the chosen one is rank 1" bash -c "grep '\"chosen\": true' '$out/cands' | grep -q '\"rank\": 1, '"
-check "report.json: the chosen one is the emitted path and order" bash -c \
+check "report.json: the chosen one is on the emitted path" bash -c \
   "grep '\"chosen\": true' '$out/cands' | grep -qF \"\\\"name\\\": \\\"\$(sed -n 's/^  \"emitted_path\": \"\(.*\)\",/\1/p' '$out/paper/report.json')/\""
 check "report.json: every other candidate has a non-empty reason" bash -c "! grep '\"chosen\": false' '$out/cands' | grep -q '\"reason\": \"\"'"
 ranks=$(grep -o '"rank": [0-9][0-9]*' "$out/cands" | cut -d' ' -f2 | sort -n | tr '\n' ' ')
