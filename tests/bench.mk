@@ -25,11 +25,11 @@ BENCH_RT_WALL_S ?= 60
 
 # ---- host step benchmark: the core + the MCU self-test's plant, scenario and design (the same
 # design objects as the self-test: the generated MCU_DESIGN when codegen can make it) -----------
-BENCH_FW_INC := -Ifirmware/core -Ican/proto -I$(MCU_ST_DIR)
+BENCH_FW_INC := -Ifirmware/core -Ican/proto -Ican/linux -I$(MCU_ST_DIR)
 EXTRA_CFLAGS_firmware/bench/host_step_bench.c := $(BENCH_FW_INC)
 $(BIN)/fw-step-bench: $(BUILD)/obj/firmware/bench/host_step_bench.o \
   $(call host_objs,$(MCU_ST_DIR)/plant.c $(MCU_ST_DIR)/scenario.c $(MCU_ST_DIR)/st_design.c \
-  $(MCU_ST_DESIGN_SRCS)) $(MCU_ST_GEN_HOST_OBJS) $(MCU_HOST_CORE_OBJS) $(CANPROTO_LIB)
+  $(MCU_ST_DESIGN_SRCS)) $(MCU_ST_GEN_HOST_OBJS) $(MCU_HOST_CORE_OBJS) $(CANPROTO_LIB) $(CANLINUX_LIB)
 	$(call say,LD,$@)
 	@mkdir -p $(@D)
 	$(Q)$(CC) $(LDFLAGS) -o $@ $^ -lm

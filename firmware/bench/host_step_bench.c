@@ -24,6 +24,7 @@
 #include <time.h>
 
 #include "hc_arm.h"
+#include "hc_cli.h"
 #include "hc_comp.h"
 #include "hc_ctrl.h"
 #include "plant.h"
@@ -68,11 +69,13 @@ static volatile float g_sink;
 
 int main(int argc, char **argv)
 {
+    static const char usage[] =
+        "usage: fw-step-bench [STEPS >= 2400] (default 1000000)\n"
+        "  host nanoseconds per control step of the firmware core (tests/bench/README.md)\n";
     unsigned long steps = 1000000ul;
-    if (argc > 2 || (argc == 2 && (steps = strtoul(argv[1], NULL, 10)) < 2400ul)) {
-        fprintf(stderr, "usage: %s [STEPS >= 2400] (default 1000000)\n", argv[0]);
-        return 2;
-    }
+    if (hc_cli_info(argc, argv, "fw-step-bench", usage)) return 0;
+    if (argc > 2 || (argc == 2 && (steps = strtoul(argv[1], NULL, 10)) < 2400ul))
+        return hc_cli_usage_error("fw-step-bench", usage, argc > 2 ? "too many arguments" : "STEPS must be a number >= 2400");
     for (int r = 0; r < R_COUNT; ++r) {
         g_ns[r] = malloc(steps * sizeof(uint32_t));
         if (!g_ns[r]) {
