@@ -70,6 +70,7 @@ Realization choose(const Inputs& in, Outcome& oc, StageTimes& st) {
     const Designs designs = design_candidates(in);
     st.sampled_synthesis_s = designs.synthesis_s;
     oc.gamma_opt_discrete = designs.gamma_opt_discrete;
+    oc.sampled_backoff = designs.sampled_backoff;
     auto t = Clock::now();
     std::vector<Candidate> cs = reduce_all(designs, oc);
     st.reduction_s += since(t);

@@ -29,7 +29,7 @@ WplaneSolution solve(const StateSpace& p, int nmeas, int ncon, double tol, doubl
             o.balance_controller = false;  // see HinfOptions: the balanced K destabilizes the sampled loop
             const HinfResult r = hinf_synthesize(p, nmeas, ncon, o);
             if (used) *used = b;
-            return WplaneSolution{r.gamma_opt, r.K};
+            return WplaneSolution{r.gamma_opt, r.K, b};
         } catch (const HinfAssumptionError&) {
             throw;  // a fact about the problem: no backoff changes it
         } catch (const std::exception& e) {

@@ -134,12 +134,11 @@ int main(int argc, char** argv) {
             in.version = HC_CODEGEN_VERSION;
             in.force = force;
             const hc::sd::DesignSpec& ds = in.spec;
-            double backoff_used = 0;
             if (ds.impl.kind == "hinf") {
                 in.have_continuous = true;
                 in.h_continuous = design.H;  // eq 10, the paper's compensator
                 in.gamma_opt_continuous = design.hinf.gamma_opt;
-                in.solver = hc::impl::make_wplane_solver(spec.gamma_rel_tol, spec.backoff, &backoff_used);
+                in.solver = hc::impl::make_wplane_solver(spec.gamma_rel_tol, spec.backoff);
                 const double tol = spec.gamma_rel_tol;
                 in.solver_at = [tol](const hc::StateSpace& pw, double b, double* used) {
                     return hc::impl::make_wplane_solver(tol, b, used)(pw, 2, 2);
@@ -149,7 +148,7 @@ int main(int argc, char** argv) {
             stages.insert(stages.end(), oc.stage_s.begin(), oc.stage_s.end());
             report.string("spec_sha256", oc.spec_sha256);
             for (const auto& kv : oc.json) report.raw(kv.first, kv.second);
-            if (ds.impl.kind == "hinf") report.number("sampled_backoff", backoff_used);
+            if (ds.impl.kind == "hinf") report.number("sampled_backoff", oc.sampled_backoff);
             const double impl_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
             report.number("implementation_s", impl_s);
             std::ifstream md_in(out_dir + "/report.md");

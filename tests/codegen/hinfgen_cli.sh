@@ -123,4 +123,23 @@ for f in tests/codegen/bad_specs/*.toml; do
     bash -c '[[ "$1" == "$2"* && "$1" == *" [$3]" ]]' _ "$got" "$head" "$kind"
   check "$b: nothing synthesized or written" bash -c "! grep -q gamma_opt '$out/$b.log' && test ! -e '$out/bad_$b/report.json'"
 done
+# The choice does not hang on a rounding of the data: the paper's J and Lambda as printed (eq 29,
+# four digits) and a quarter of the way to their exact values (sqrt3; 49/72, -1/sqrt3, 25/24) make the solver
+# settle on different backoffs (0.009 and 0.001); the emitted design must be the same.
+robots_dir=$(realpath codegen/robots)
+for v in printed quarter; do
+  case $v in
+    printed) jac='[[0.0, 1.7321], [2.0, 1.0]]'; lam='[[0.6805, -0.5773], [-0.5773, 1.0417]]' ;;
+    quarter) jac='[[0.0, 1.7320877018922194], [2.0, 1.0]]'
+             lam='[[0.68051388888888886, -0.57731256729740643], [-0.57731256729740643, 1.0416916666666667]]' ;;
+  esac
+  sed -e "s|^jacobian = .*|jacobian = $jac|" -e "s|^lambda = .*|lambda = $lam|" tests/codegen/emit_specs/paper_1ms.toml >"$out/round_$v.toml"
+  "$bin" --spec "$out/round_$v.toml" --out "$out/round_$v" --no-plots >"$out/round_$v.log" 2>&1
+  expect_eq "rounded Lambda ($v): exit 0" 0 $?
+done
+pick() { sed -n 's/.*: emitted \([^ ]*\) order \([0-9]*\).*/\1 \2/p' "$out/round_$1.log"; }
+expect_eq "the same design for the printed and the less rounded Lambda" "$(pick printed)" "$(pick quarter)"
+check "the two settled on different backoffs (the case this guards)" \
+  bash -c '! cmp -s <(grep "\"sampled_backoff\"" "$1") <(grep "\"sampled_backoff\"" "$2")' _ "$out/round_printed/report.json" "$out/round_quarter/report.json"
+
 finish

@@ -166,12 +166,12 @@ TEST(Pipeline, FailedDesignsStayCandidatesWithTheirReason) {
         throw std::runtime_error("test: the solver refuses this design");
     };
     in.solver_at = [](const StateSpace&, double, double*) -> impl::WplaneSolution {
-        throw std::runtime_error("test: the solver refuses the low-pass design");
+        throw std::runtime_error("test: the solver refuses every design at a given backoff");
     };
     in.force = true;  // without the low-pass designs nothing is stable on the spec's stiffness range
     const impl::Outcome oc = impl::run_implementation(in);
     int failed = 0;
-    bool rho100 = false, lowpass = false;
+    bool rho100 = false, lowpass = false, rung = false;
     for (const impl::Candidate& c : oc.candidates) {
         if (c.failure.empty()) continue;
         ++failed;
@@ -184,16 +184,22 @@ TEST(Pipeline, FailedDesignsStayCandidatesWithTheirReason) {
         }
         if (c.path == "sampled_rho100_b0.01_lp120hz") {
             lowpass = true;
-            EXPECT_EQ(c.failure, "failed: design (rho x100, backoff 0.01, low-pass 120 Hz): test: the solver refuses the low-pass design");
+            EXPECT_EQ(c.failure, "failed: design (rho x100, backoff 0.01, low-pass 120 Hz): test: the solver refuses every design at a given backoff");
+        }
+        if (c.path.rfind("sampled_b", 0) == 0) {  // the rung above the backoff "sampled" settled on
+            rung = true;
+            EXPECT_EQ(c.failure.rfind("failed: design (backoff ", 0), 0u) << c.failure;
+            EXPECT_NE(c.failure.find("): test: the solver refuses every design at a given backoff"), std::string::npos) << c.failure;
         }
     }
     EXPECT_TRUE(rho100);
     EXPECT_TRUE(lowpass);
-    EXPECT_EQ(failed, 2);
+    EXPECT_TRUE(rung);
+    EXPECT_EQ(failed, 3);  // rho x100, its low-pass design, the sampled design's next backoff rung
     EXPECT_TRUE(oc.candidates[oc.chosen].failure.empty());
     EXPECT_EQ(oc.candidates[oc.chosen].rank, 1);
     bool counted = false;
     for (const auto& kv : oc.json)
-        if (kv.first == "candidates_failed") counted = kv.second == "2";
+        if (kv.first == "candidates_failed") counted = kv.second == "3";
     EXPECT_TRUE(counted);
 }

@@ -47,13 +47,15 @@ int main(int argc, char** argv) {
         in.version = HC_CODEGEN_VERSION;
         in.force = force;
         const hc::sd::DesignSpec& ds = in.spec;
-        double backoff_used = 0;
         if (ds.impl.kind == "hinf") {
             const hc::impl::WplaneSolution c = hc::impl::continuous_design(ds.loop);
             in.have_continuous = true;
             in.h_continuous = c.k;
             in.gamma_opt_continuous = c.gamma_opt;
-            in.solver = hc::impl::make_wplane_solver(1e-6, 1e-3, &backoff_used);
+            in.solver = hc::impl::make_wplane_solver(1e-6, 1e-3);
+            in.solver_at = [](const hc::StateSpace& pw, double b, double* used) {
+                return hc::impl::make_wplane_solver(1e-6, b, used)(pw, 2, 2);
+            };
         }
         hc::impl::Outcome oc = hc::impl::run_implementation(in);
         const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -63,7 +65,7 @@ int main(int argc, char** argv) {
             char b[40];
             std::snprintf(b, sizeof b, "%.17g", in.gamma_opt_continuous);
             j << ",\n  \"gamma_opt_continuous_same_loop\": " << b;
-            std::snprintf(b, sizeof b, "%.17g", backoff_used);
+            std::snprintf(b, sizeof b, "%.17g", oc.sampled_backoff);
             j << ",\n  \"sampled_backoff\": " << b;
         }
         for (const auto& kv : oc.json) j << ",\n  \"" << kv.first << "\": " << kv.second;

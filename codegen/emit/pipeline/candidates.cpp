@@ -15,10 +15,38 @@ constexpr const char* kFile = "codegen/emit/pipeline/candidates.cpp";
 using Clock = std::chrono::steady_clock;
 
 // The w-plane design of loop s, mapped back to the z-plane at the loop's Ts.
-StateSpace sampled_design(const sd::LoopSpec& s, const WplaneSolver& solve, double* gamma_opt) {
+StateSpace sampled_design(const sd::LoopSpec& s, const WplaneSolver& solve, double* gamma_opt, double* backoff) {
     const WplaneSolution sol = solve(sd::to_wplane(sd::generalized_plant(s)), 2, 2);
     if (gamma_opt) *gamma_opt = sol.gamma_opt;
+    if (backoff) *backoff = sol.backoff;
     return sd::from_wplane(sol.k, s.ts_s);
+}
+
+// The same design at the next two rungs of the solver's backoff ladder (x3 each, up to 5%)
+// above the one it settled on, as candidates "<path>_b<backoff>" (closed-loop reductions). Near
+// gamma_opt the central controller is ill-determined: whether the solver accepts it at the
+// spec's backoff can change with a rounding of the data (the paper's Lambda printed to four
+// digits or computed: 1e-16 apart in J), and the accepted controller then has a lightly damped
+// pole pair near Nyquist (force-step torque 110 N m against 36 at the next rung). With the rungs
+// above as candidates, the selection sees the better damped designs either way.
+void add_backoff_rungs(const Inputs& in, const sd::LoopSpec& s, const std::string& path, double settled, Designs& d) {
+    if (!in.solver_at || !(settled > 0.0)) return;
+    const StateSpace pw = sd::to_wplane(sd::generalized_plant(s));
+    double b = settled;
+    for (int k = 0; k < 2; ++k) {
+        b *= 3.0;
+        if (b > 0.05 * 1.0001) return;
+        const std::string name = path + "_b" + g6(b);
+        try {
+            double used = b;
+            const WplaneSolution sol = in.solver_at(pw, b, &used);
+            if (used != b) return;  // refused at b: the next rung is tried by the solver itself
+            d.list.push_back({name, sd::from_wplane(sol.k, s.ts_s), Reductions::closed_loop_only, ""});
+        } catch (const std::exception& e) {  // a failed design is a candidate with its reason
+            d.list.push_back({name, StateSpace{}, Reductions::closed_loop_only, std::string("failed: design (backoff ") + g6(b) + "): " + e.what()});
+            return;
+        }
+    }
 }
 
 // The rho x100 designs with the force low-pass, one per force_lowpass_hz entry.
@@ -45,11 +73,14 @@ std::vector<Design> lowpass_designs(const Inputs& in, const sd::LoopSpec& s2) {
 
 void add_sampled(const Inputs& in, Designs& d) {
     const sd::LoopSpec& s = in.spec.loop;
-    d.list.push_back({kPathSampled, sampled_design(s, in.solver, &d.gamma_opt_discrete), Reductions::all, ""});
+    d.list.push_back({kPathSampled, sampled_design(s, in.solver, &d.gamma_opt_discrete, &d.sampled_backoff), Reductions::all, ""});
+    add_backoff_rungs(in, s, kPathSampled, d.sampled_backoff, d);
     sd::LoopSpec s2 = s;
     s2.rho *= 100.0;
     try {
-        d.list.push_back({"sampled_rho100", sampled_design(s2, in.solver, nullptr), Reductions::all, ""});
+        double b = 0.0;
+        d.list.push_back({"sampled_rho100", sampled_design(s2, in.solver, nullptr, &b), Reductions::all, ""});
+        add_backoff_rungs(in, s2, "sampled_rho100", b, d);
     } catch (const std::exception& e) {  // a failed design is a candidate with its reason
         d.list.push_back({"sampled_rho100", StateSpace{}, Reductions::all, std::string("failed: design (rho x100): ") + e.what()});
     }

@@ -7,6 +7,9 @@
 //     force error ahead of it ("sampled_rho100_b<backoff>_lp<fc>hz": rolls off H where a stiffer
 //     surface's contact mode sits, codegen/sampled/README.md "Stiffness robustness"; closed-loop
 //     reductions only, the open-loop ones of the filtered H were all unstable);
+//   each of "sampled" and "sampled_rho100" also at the next two rungs of the solver's backoff
+//     ladder above the one it settled on ("<path>_b<backoff>", closed-loop reductions only; why:
+//     candidates.cpp, add_backoff_rungs);
 //   with the continuous design from synthesis: the paper's path ("naive": H of eq 10, reduced,
 //     then Tustin).
 // The first sampled design defines gamma_opt_discrete, the reference of every comparison: its
@@ -28,6 +31,7 @@ inline const char* const kPathConstant = "constant";
 struct Designs {
     std::vector<Design> list;         // in the order above
     double gamma_opt_discrete = 0.0;  // of "sampled"; 0 without a solver
+    double sampled_backoff = 0.0;     // the backoff "sampled" was formed at
     double synthesis_s = 0.0;         // wall time in the solver
 };
 

@@ -24,6 +24,7 @@ namespace hc::impl {
 struct WplaneSolution {
     double gamma_opt = 0.0;
     StateSpace k;
+    double backoff = 0.0;  // the backoff the central controller was formed at
 };
 using WplaneSolver = std::function<WplaneSolution(const StateSpace& pw, int nmeas, int ncon)>;
 
@@ -107,6 +108,7 @@ struct Outcome {
     sd::DesignSpec spec;
     std::string spec_sha256;
     double gamma_opt_discrete = 0.0;  // 0 if no sampled design
+    double sampled_backoff = 0.0;     // the backoff of the "sampled" design (0 if none)
     std::vector<Candidate> candidates;
     int chosen = -1;
     std::string reason;
