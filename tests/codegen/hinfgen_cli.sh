@@ -24,6 +24,26 @@ check "synthesis under 1 s (got $t s)" awk -v t="$t" 'BEGIN { exit !(t < 1.0) }'
 for f in report.md fig3_sxx.png fig4_sff.png fig5_loop.png impl_bode_loop.png; do check "$f written" test -s "$out/paper/$f"; done
 check "report.md names the paper's S_ff,22(0)" grep -q "0.1064" "$out/paper/report.md"
 
+# report.json's candidate table (codegen/emit/pipeline/report.hpp): every candidate has its
+# figures, the emitted one is rank 1, every other one has a non-empty reason, ranks are 1..N once.
+sed -n 's/^  "candidates": \[{\(.*\)}\],\{0,1\}$/{\1}/p' "$out/paper/report.json" | sed 's/}, {"path": /}\n{"path": /g' >"$out/cands"
+n=$(wc -l <"$out/cands")
+total=$(sed -n 's/^  "candidates_total": \([0-9]*\).*/\1/p' "$out/paper/report.json")
+expect_eq "report.json: candidates_total is the number of candidate objects" "$total" "$n"
+check "report.json: at least 10 candidates ($n)" test "$n" -ge 10
+for k in name path method order gamma stable max_abs_pole step_peak_torque_nm nyquist_chatter_torque_nm stiffness_checked \
+         stiffness_stable stiffness_worst_n_per_m admissible chosen rank reason; do
+  check "report.json: every candidate has $k" bash -c "! grep -v '\"$k\": ' '$out/cands' | grep -q ."
+done
+expect_eq "report.json: one candidate is chosen" 1 "$(grep -c '"chosen": true' "$out/cands")"
+check "report.json: the chosen one is rank 1" bash -c "grep '\"chosen\": true' '$out/cands' | grep -q '\"rank\": 1, '"
+check "report.json: the chosen one is on the emitted path" bash -c \
+  "grep '\"chosen\": true' '$out/cands' | grep -qF \"\\\"name\\\": \\\"\$(sed -n 's/^  \"emitted_path\": \"\(.*\)\",/\1/p' '$out/paper/report.json')/\""
+check "report.json: every other candidate has a non-empty reason" bash -c "! grep '\"chosen\": false' '$out/cands' | grep -q '\"reason\": \"\"'"
+ranks=$(grep -o '"rank": [0-9][0-9]*' "$out/cands" | cut -d' ' -f2 | sort -n | tr '\n' ' ')
+expect_eq "report.json: ranks are 1..N, each once" "$(seq -s ' ' 1 "$(grep -c '"rank": [0-9]' "$out/cands")") " "$ranks"
+check "report.md: the candidates table has rank and reason" grep -q '| rank | admissible / reason |' "$out/paper/report.md"
+
 # --help and --version: stdout, exit 0; a usage error: stderr, exit 2.
 "$bin" --help >"$out/help.out" 2>"$out/help.err"
 expect_eq "--help exits 0" 0 $?
@@ -106,4 +126,23 @@ for f in tests/codegen/bad_specs/*.toml; do
     bash -c '[[ "$1" == "$2"* && "$1" == *" [$3]" ]]' _ "$got" "$head" "$kind"
   check "$b: nothing synthesized or written" bash -c "! grep -q gamma_opt '$out/$b.log' && test ! -e '$out/bad_$b/report.json'"
 done
+# The choice does not hang on a rounding of the data: the paper's J and Lambda as printed (eq 29,
+# four digits) and a quarter of the way to their exact values (sqrt3; 49/72, -1/sqrt3, 25/24) make the solver
+# settle on different backoffs (0.009 and 0.001); the emitted design must be the same.
+robots_dir=$(realpath codegen/robots)
+for v in printed quarter; do
+  case $v in
+    printed) jac='[[0.0, 1.7321], [2.0, 1.0]]'; lam='[[0.6805, -0.5773], [-0.5773, 1.0417]]' ;;
+    quarter) jac='[[0.0, 1.7320877018922194], [2.0, 1.0]]'
+             lam='[[0.68051388888888886, -0.57731256729740643], [-0.57731256729740643, 1.0416916666666667]]' ;;
+  esac
+  sed -e "s|^jacobian = .*|jacobian = $jac|" -e "s|^lambda = .*|lambda = $lam|" tests/codegen/emit_specs/paper_1ms.toml >"$out/round_$v.toml"
+  "$bin" --spec "$out/round_$v.toml" --out "$out/round_$v" --no-plots >"$out/round_$v.log" 2>&1
+  expect_eq "rounded Lambda ($v): exit 0" 0 $?
+done
+pick() { sed -n 's/.*: emitted \([^ ]*\) order \([0-9]*\).*/\1 \2/p' "$out/round_$1.log"; }
+expect_eq "the same design for the printed and the less rounded Lambda" "$(pick printed)" "$(pick quarter)"
+check "the two settled on different backoffs (the case this guards)" \
+  bash -c '! cmp -s <(grep "\"sampled_backoff\"" "$1") <(grep "\"sampled_backoff\"" "$2")' _ "$out/round_printed/report.json" "$out/round_quarter/report.json"
+
 finish
