@@ -22,6 +22,12 @@
 
 namespace hc {
 
+double Spec::Implementation::tau_max_over_joints_n_m() const {
+    double m = 0.0;  // every limit is >= 1e-3 N m (the schema's range); 0 only without joints
+    for (double t : tau_max_n_m) m = std::max(m, t);
+    return m;
+}
+
 bool TransferFunction::is_zero() const {
     for (double c : num)
         if (c != 0.0) return false;

@@ -91,6 +91,10 @@ struct Spec {
         int stiffness_grid_points = 9;
         std::vector<double> force_lowpass_hz;
         double force_lowpass_backoff = 0.01;
+        // Facts the implementation stages derive from the fields above (no copies of them):
+        bool has_stiffness_range() const { return !stiffness_range_n_per_m.empty(); }
+        // The force-step torque limit of the selection: the largest joint's tau_max_n_m.
+        double tau_max_over_joints_n_m() const;
     } implementation;
     std::string compensator_kind = "hinf";  // or "constant"
     std::vector<double> compensator_gain;    // m/s^2 per N, for "constant"
