@@ -23,10 +23,10 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // Stage 2 over every design, in order; the Hankel values of the two reference paths into oc.
-std::vector<Candidate> reduce_all(const Designs& designs, Outcome& oc) {
+std::vector<Candidate> reduce_all(const Designs& designs, const Inputs& in, Outcome& oc) {
     std::vector<Candidate> out;
     for (const Design& d : designs.list) {
-        Reduced r = reduce(d, oc.spec);
+        Reduced r = reduce(d, in);
         if (d.path == kPathSampled) oc.hsv_sampled = r.hsv.hsv, oc.clhsv_sampled = r.hsv.clhsv;
         if (d.path == kPathContinuous) oc.hsv_naive = r.hsv.hsv, oc.clhsv_naive = r.hsv.clhsv;
         out.insert(out.end(), r.candidates.begin(), r.candidates.end());
@@ -54,9 +54,9 @@ void apply_verdicts(std::vector<Candidate>& cs, const Selection& sel, const Real
 }
 
 // Not meeting what the spec asks is an error unless the caller asked to emit anyway.
-void refuse_fallback(const Outcome& oc, const SelectionCriteria& cr) {
+void refuse_fallback(const std::string& name, const Outcome& oc, const SelectionCriteria& cr) {
     const Candidate& ch = oc.candidates[oc.chosen];
-    fail_in(kFile, "refusing to emit " + oc.spec.impl.name + ": no candidate meets every criterion of the spec (" + oc.reason +
+    fail_in(kFile, "refusing to emit " + name + ": no candidate meets every criterion of the spec (" + oc.reason +
                        "); the best fallback, " + ch.path + "/" + ch.method + " order " + std::to_string(ch.order) + ": gamma " +
                        g6(ch.fig.gamma) + " against the sampled-data optimum " + g6(oc.gamma_opt_discrete) + " (reduction_tol " +
                        g6(cr.reduction_tol) + "), force-step peak torque " + g6(ch.fig.step_peak_torque_nm) + " N m (tau_max " +
@@ -71,18 +71,18 @@ Realization choose(const Inputs& in, Outcome& oc, StageTimes& st) {
     st.sampled_synthesis_s = designs.synthesis_s;
     oc.gamma_opt_discrete = designs.gamma_opt_discrete;
     auto t = Clock::now();
-    std::vector<Candidate> cs = reduce_all(designs, oc);
+    std::vector<Candidate> cs = reduce_all(designs, in, oc);
     st.reduction_s += since(t);
     t = Clock::now();
-    oc.candidates = measure(std::move(cs), oc.spec);
-    const SelectionCriteria cr = criteria_of(oc.spec.impl);
+    oc.candidates = measure(std::move(cs), in);
+    const SelectionCriteria cr = criteria_of(in.spec.implementation);
     const Selection sel = select(oc.candidates, cr);
     if (sel.ranked.empty()) {
         std::string why;
         for (const Candidate& c : oc.candidates) why += "; " + c.path + "/" + c.method + ": " + c.failure;
-        fail_in(kFile, "no candidate of " + oc.spec.impl.name + " could be built" + why);
+        fail_in(kFile, "no candidate of " + in.spec.name + " could be built" + why);
     }
-    Realization re = realize(oc.candidates, sel.ranked, oc.spec);
+    Realization re = realize(oc.candidates, sel.ranked, in);
     st.verification_s += since(t);
     apply_verdicts(oc.candidates, sel, re);
     oc.chosen = re.pick;
@@ -94,7 +94,7 @@ Realization choose(const Inputs& in, Outcome& oc, StageTimes& st) {
     oc.balanced_check = re.balanced;
     oc.float_err_modal = re.kind == "gain" ? 0.0 : re.modal.err;
     oc.float_err_balanced = re.kind == "gain" ? 0.0 : re.balanced.err;
-    if (!(re.passed && re.ranked.tier == kAdmissible) && !in.force) refuse_fallback(oc, cr);
+    if (!(re.passed && re.ranked.tier == kAdmissible) && !in.force) refuse_fallback(in.spec.name, oc, cr);
     return re;
 }
 
@@ -115,25 +115,23 @@ double impedance_gain(double kp, double kv, double stiffness, double zeta) {
 Outcome run_implementation(const Inputs& in) {
     const auto t0 = Clock::now();
     Outcome oc;
-    oc.spec = in.spec;
-    oc.spec_sha256 = in.spec.sha256;
-    const sd::DesignSpec& ds = oc.spec;
-    emit::check_name(ds.impl.name);
+    const hc::Spec& spec = in.spec;
+    emit::check_name(spec.name);
     StageTimes st;
     const Realization re = choose(in, oc, st);
     const Candidate& ch = oc.candidates[oc.chosen];
     // verification before writing, from the float32 numbers
     auto t = Clock::now();
-    const sd::LoopFigures pre = sd::evaluate(ds.loop, re.coeffs.h, 2.0);
+    const sd::LoopFigures pre = sd::evaluate(in.loop, re.coeffs.h, 2.0);
     st.verification_s += since(t);
     if (!pre.stable && !in.force)
-        fail_in(kFile, "refusing to emit " + ds.impl.name + ": the sampled loop with the float32 coefficients is unstable (max |z| = " +
+        fail_in(kFile, "refusing to emit " + spec.name + ": the sampled loop with the float32 coefficients is unstable (max |z| = " +
                            g6(pre.max_abs_pole) + "); rerun with --force to emit anyway");
     t = Clock::now();
-    const References refs = references_of(oc.candidates, ds.impl.reduction_tol);
+    const References refs = references_of(oc.candidates, spec.implementation.reduction_tol);
     oc.emitted_order = ch.h.nx() == 0 ? 0 : static_cast<int>(re.coeffs.h.nx());
     oc.full_order = refs.sampled_full ? refs.sampled_full->order : (refs.naive_full ? refs.naive_full->order : 0);
-    const Emission em = emit_design(in.out_dir, design_data(ds, oc.spec_sha256, re.coeffs, pre, facts_of(in, oc)), pre, ds.loop);
+    const Emission em = emit_design(in.out_dir, design_data(in, re.coeffs, pre, facts_of(in, oc)), pre, in.loop);
     // em.back is bit for bit re.coeffs (checked) and evaluate is a function of its inputs: the
     // figures of the re-read numbers are pre's
     oc.emitted = pre;
@@ -143,7 +141,7 @@ Outcome run_implementation(const Inputs& in) {
     oc.golden_tol_snr_db = em.golden.tol_snr_db;
     st.emission_s += since(t);
     t = Clock::now();
-    const EmittedChecks ec = verify_emitted(em.back.h, oc.emitted, ds);
+    const EmittedChecks ec = verify_emitted(em.back.h, oc.emitted, in);
     oc.emitted_stiffness = ec.stiffness;
     oc.emitted_margins = ec.margins;
     oc.have_margins = ec.have_margins;
@@ -153,13 +151,13 @@ Outcome run_implementation(const Inputs& in) {
         Candidate em_c = ch;
         em_c.fig = oc.emitted;
         em_c.order = oc.emitted_order;
-        write_plots(in.out_dir, ds, em_c, em.back.h, refs.sampled_full, refs.naive, oc.emitted.gamma, oc.emitted_margins);
+        write_plots(in.out_dir, in, em_c, em.back.h, refs.sampled_full, refs.naive, oc.emitted.gamma, oc.emitted_margins);
     }
     st.plots_s += since(t);
     oc.time_s = since(t0);
     oc.stage_s = {{"sampled_synthesis_s", st.sampled_synthesis_s}, {"reduction_s", st.reduction_s},
                   {"verification_s", st.verification_s}, {"emission_s", st.emission_s}, {"plots_s", st.plots_s}};
-    const ReportContext cx{criteria_of(ds.impl), in.have_continuous, in.gamma_opt_continuous};
+    const ReportContext cx{spec, criteria_of(spec.implementation), in.have_continuous, in.gamma_opt_continuous};
     oc.json = report_json(oc, cx);
     oc.markdown = report_markdown(oc, cx);
     return oc;

@@ -27,7 +27,6 @@
 #include "codegen/emit/emit.hpp"
 #include "codegen/emit/implementation.hpp"
 #include "codegen/emit/wplane_solver.hpp"
-#include "codegen/sampled/impl_spec.hpp"
 #include <fstream>
 #include <sstream>
 
@@ -128,14 +127,12 @@ int main(int argc, char** argv) {
                     design.hinf.gamma_opt, design.hinf.gamma_achieved, design.synthesis_s);
         if (!no_impl) {
             const auto t1 = std::chrono::steady_clock::now();
-            hc::impl::Inputs in;
-            in.spec = hc::sd::design_spec_of(spec);
+            hc::impl::Inputs in(spec);
             in.out_dir = out_dir;
             in.version = HC_CODEGEN_VERSION;
             in.force = force;
-            const hc::sd::DesignSpec& ds = in.spec;
             double backoff_used = 0;
-            if (ds.impl.kind == "hinf") {
+            if (spec.compensator_kind == "hinf") {
                 in.have_continuous = true;
                 in.h_continuous = design.H;  // eq 10, the paper's compensator
                 in.gamma_opt_continuous = design.hinf.gamma_opt;
@@ -147,9 +144,9 @@ int main(int argc, char** argv) {
             }
             const hc::impl::Outcome oc = hc::impl::run_implementation(in);
             stages.insert(stages.end(), oc.stage_s.begin(), oc.stage_s.end());
-            report.string("spec_sha256", oc.spec_sha256);
+            report.string("spec_sha256", spec.text_sha256);
             for (const auto& kv : oc.json) report.raw(kv.first, kv.second);
-            if (ds.impl.kind == "hinf") report.number("sampled_backoff", backoff_used);
+            if (spec.compensator_kind == "hinf") report.number("sampled_backoff", backoff_used);
             const double impl_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
             report.number("implementation_s", impl_s);
             std::ifstream md_in(out_dir + "/report.md");

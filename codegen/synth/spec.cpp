@@ -694,7 +694,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
                 r.fail(n, "implementation.chatter_limit", "expected > 0, got " + fmt(s.implementation.chatter_limit),
                        "out_of_range");
         }
-        // Stiffness robustness (codegen/sampled/impl_spec.cpp reads them; the same limits here, so
+        // Stiffness robustness (the implementation stages read them from Spec::Implementation; the same limits here, so
         // that a spec this gate accepts is never refused after synthesis)
         if (const toml::node* n = r.get(im, "implementation", "stiffness_range_n_per_m", false, "")) {
             const std::vector<double> v = r.numbers(n, "implementation.stiffness_range_n_per_m", 2);
@@ -802,7 +802,7 @@ void check_implementation_scope(const Spec& s) {
     }
     if (std::abs(s.jacobian.determinant()) < 1e-9)
         fail("arm.jacobian", "|det J| = " + fmt(std::abs(s.jacobian.determinant())) +
-                                 " is below the 1e-9 the sampled loop accepts (codegen/sampled/impl_spec.cpp)");
+                                 " is below the 1e-9 the implementation stages accept");
 }
 
 }  // namespace hc

@@ -21,8 +21,8 @@
 //                  force_lowpass_hz in [1, 1e6] and below Nyquist, stiffness_range_n_per_m
 //                  [lo, hi] in [1, 1e9] N/m, stiffness_grid_points 2..64,
 //                  prewarp_rad_s in [0, pi/ts_s), chatter_limit > 0            (optional, defaults)
-//                  force_lowpass_backoff in (0, 0.05] -- kept for the implementation stages,
-//                  which take them from this type (codegen/sampled/impl_spec.hpp: design_spec_of)
+//                  force_lowpass_backoff in (0, 0.05]; the implementation stages read them here
+//                  (codegen/emit/pipeline/types.hpp, impl::Inputs holds this Spec)
 //   [compensator]  kind = "hinf" (default) or "constant"; gain_m_per_s2_per_n: n finite numbers,
 //                  required for "constant"                                     (optional)
 // n <= 6. Any other key, in any table, is an error (a typo is never silently ignored).

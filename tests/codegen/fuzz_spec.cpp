@@ -6,9 +6,9 @@
 //    "fuzz.toml:LINE: " and ends with " [kind]";
 //  - an accepted spec is finite and within its documented ranges (n in 1..6, stiffness, kv, kp,
 //    rho > 0, Lambda symmetric, ts_s in (0, 0.1]);
-//  - an accepted spec that passes check_implementation_scope converts to the implementation
-//    stages' view (codegen/sampled/impl_spec.hpp, design_spec_of) with the same Ts, delay and
-//    stiffness, and every number within the gate's physical ranges.
+//  - an accepted spec that passes check_implementation_scope gives the sampled loop's model
+//    (codegen/sampled/loop_from_spec.hpp, loop_of) with the same Ts, delay, stiffness and rho,
+//    W2x = E^-1 finite, and its torque limits within the gate's physical ranges.
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -16,7 +16,7 @@
 #include <set>
 #include <string>
 
-#include "codegen/sampled/impl_spec.hpp"
+#include "codegen/sampled/loop_from_spec.hpp"
 #include "spec.hpp"
 
 namespace {
@@ -74,11 +74,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         return 0;
     }
     try {
-        const hc::sd::DesignSpec d = hc::sd::design_spec_of(s);
-        if (d.impl.ts_s != s.implementation.ts_s || d.impl.delay_steps != s.implementation.delay_steps ||
-            d.loop.stiffness(0, 0) != s.stiffness_n_per_m[0] || d.loop.stiffness(1, 1) != s.stiffness_n_per_m[1])
-            bad("the implementation view disagrees on ts_s, delay_steps or the stiffness", text);
-        if (!(d.impl.tau_max_nm[0] >= 1e-3 && d.impl.tau_max_nm[1] >= 1e-3 && d.impl.ts_s >= 5e-5))
+        const hc::sd::LoopSpec l = hc::sd::loop_of(s);
+        if (l.ts_s != s.implementation.ts_s || l.delay_steps != s.implementation.delay_steps ||
+            l.stiffness(0, 0) != s.stiffness_n_per_m[0] || l.stiffness(1, 1) != s.stiffness_n_per_m[1] || l.rho != s.rho)
+            bad("the sampled loop disagrees on ts_s, delay_steps, the stiffness or rho", text);
+        if (!l.w2x.allFinite()) bad("W2x = E^-1 not finite", text);
+        const std::vector<double>& tau = s.implementation.tau_max_n_m;
+        if (tau.size() != 2 || !(tau[0] >= 1e-3 && tau[1] >= 1e-3 && s.implementation.ts_s >= 5e-5))
             bad("accepted a torque limit or a step out of range", text);
     } catch (const std::exception& e) {
         bad("the gate accepted a spec the implementation stages reject", std::string(e.what()) + "\n" + text);

@@ -27,14 +27,12 @@ static std::string outdir(const std::string& tag) {
 static impl::WplaneSolver solver() { return impl::make_wplane_solver(1e-6, 1e-3); }
 
 static impl::Inputs paper_inputs(const std::string& spec, const std::string& dir) {
-    impl::Inputs in;
-    in.spec = sd::read_design_spec(spec);
+    impl::Inputs in(hc::parse_spec(spec));
     in.out_dir = dir;
     in.version = "test";
     in.solver = solver();
     // the continuous path: H(s) for the same loop without hold and delay
-    const sd::DesignSpec ds = sd::read_design_spec(spec);
-    const impl::WplaneSolution rc = impl::continuous_design(ds.loop);
+    const impl::WplaneSolution rc = impl::continuous_design(in.loop, in.spec.gamma_rel_tol, in.spec.backoff);
     in.have_continuous = true;
     in.h_continuous = rc.k;
     in.gamma_opt_continuous = rc.gamma_opt;
@@ -118,8 +116,7 @@ TEST_F(Paper, SameSpecGivesByteIdenticalC) {
 
 TEST(Pipeline, ConstantBaselineRunsTheSameVerification) {
     const std::string d = outdir("baseline");
-    impl::Inputs in;
-    in.spec = sd::read_design_spec("codegen/specs/impedance_baseline.toml");
+    impl::Inputs in(hc::parse_spec("codegen/specs/impedance_baseline.toml"));
     in.out_dir = d;
     const impl::Outcome oc = impl::run_implementation(in);
     ASSERT_TRUE(oc.emitted.stable);
@@ -139,8 +136,7 @@ TEST(Pipeline, RefusesUnstableUnlessForced) {
     sub("name = \"impedance_baseline\"", "name = \"too_stiff\"");
     sub("gain_m_per_s2_per_n = [4.1633e-3, 4.1633e-3]", "gain_m_per_s2_per_n = [1.0, 1.0]");
     emit::write_file(spec, text);
-    impl::Inputs in;
-    in.spec = sd::read_design_spec(spec);
+    impl::Inputs in(hc::parse_spec(spec));
     in.out_dir = d;
     try {
         impl::run_implementation(in);

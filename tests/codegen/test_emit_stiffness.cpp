@@ -33,14 +33,13 @@ class StiffnessRange : public ::testing::Test {
         dir_ = new std::string(std::string(b ? b : "build") + "/test-tmp/stiffness_range");
         std::filesystem::remove_all(*dir_);
         std::filesystem::create_directories(*dir_);
-        ds_ = new sd::DesignSpec(sd::read_design_spec(spec));
-        impl::Inputs in;
-        in.spec = sd::read_design_spec(spec);
+        in_ = new impl::Inputs(hc::parse_spec(spec));
+        impl::Inputs& in = *in_;
         in.out_dir = *dir_;
         in.version = "test";
         in.solver = impl::make_wplane_solver(1e-6, 1e-3);
         in.solver_at = [](const StateSpace& pw, double bo, double* used) { return impl::make_wplane_solver(1e-6, bo, used)(pw, 2, 2); };
-        const impl::WplaneSolution rc = impl::continuous_design(ds_->loop);
+        const impl::WplaneSolution rc = impl::continuous_design(in.loop, in.spec.gamma_rel_tol, in.spec.backoff);
         in.have_continuous = true;
         in.h_continuous = rc.k;
         in.gamma_opt_continuous = rc.gamma_opt;
@@ -48,30 +47,31 @@ class StiffnessRange : public ::testing::Test {
     }
     static void TearDownTestSuite() {
         delete oc_;
-        delete ds_;
+        delete in_;
         delete dir_;
     }
     static constexpr const char* spec = "codegen/specs/lee_yae_example.toml";
     static std::string* dir_;
-    static sd::DesignSpec* ds_;
+    static impl::Inputs* in_;
     static impl::Outcome* oc_;
 };
 std::string* StiffnessRange::dir_ = nullptr;
-sd::DesignSpec* StiffnessRange::ds_ = nullptr;
+impl::Inputs* StiffnessRange::in_ = nullptr;
 impl::Outcome* StiffnessRange::oc_ = nullptr;
 
 TEST_F(StiffnessRange, EmittedFloat32CompensatorIsStableOverTheRange) {
     const std::string& dir = *dir_;
-    const sd::DesignSpec& ds = *ds_;
-    ASSERT_TRUE(ds.impl.has_stiffness_range());
+    const impl::Inputs& in = *in_;
+    const hc::Spec::Implementation& im = in.spec.implementation;
+    ASSERT_TRUE(im.has_stiffness_range());
     const impl::Outcome& oc = *oc_;
-    const emit::Coeffs back = emit::read_compensator(dir + "/compensator.c", ds.impl.name);
-    const double lo = ds.impl.stiffness_range[0], hi = ds.impl.stiffness_range[1];
-    for (double ex : {0.0, ds.loop.stiffness(0, 0)})
+    const emit::Coeffs back = emit::read_compensator(dir + "/compensator.c", in.spec.name);
+    const double lo = im.stiffness_range_n_per_m[0], hi = im.stiffness_range_n_per_m[1];
+    for (double ex : {0.0, in.loop.stiffness(0, 0)})
         for (int i = 0; i < 25; ++i) {
             const double k = lo * std::pow(hi / lo, i / 24.0);
             const Eigen::Matrix2d e = Eigen::Vector2d(ex, k).asDiagonal();
-            const double m = sd::max_abs_pole(sd::closed_loop_contact(ds.loop, e, back.h).A);
+            const double m = sd::max_abs_pole(sd::closed_loop_contact(in.loop, e, back.h).A);
             EXPECT_LT(m, 1.0) << "E_z " << k << " N/m, E_x " << ex << " N/m: max |z| " << m;
         }
     EXPECT_TRUE(oc.emitted_stiffness.stable);
@@ -85,7 +85,7 @@ TEST_F(StiffnessRange, EmittedFloat32CompensatorIsStableOverTheRange) {
             EXPECT_FALSE(c.admissible);
             Eigen::Matrix2d e = Eigen::Matrix2d::Zero();
             e(1, 1) = 1e6;
-            EXPECT_GT(sd::max_abs_pole(sd::closed_loop_contact(ds.loop, e, c.h).A), 1.0);
+            EXPECT_GT(sd::max_abs_pole(sd::closed_loop_contact(in.loop, e, c.h).A), 1.0);
         }
     EXPECT_TRUE(seen);
     // the nominal figures of the emitted design stay those the issue needs
@@ -112,7 +112,7 @@ static std::vector<int> blocks_of(const Eigen::MatrixXd& a) {
 
 TEST_F(StiffnessRange, EmitsTheBlockDiagonalModalFormWhenItPassesTheChecks) {
     const impl::Outcome& oc = *oc_;
-    const emit::Coeffs back = emit::read_compensator(*dir_ + "/compensator.c", ds_->impl.name);
+    const emit::Coeffs back = emit::read_compensator(*dir_ + "/compensator.c", in_->spec.name);
     // the emitted A is what the executor's O(nx) update needs
     EXPECT_EQ(oc.realization, "modal");
     EXPECT_FALSE(blocks_of(back.h.A).empty()) << "emitted A is not block-diagonal:\n" << back.h.A;
@@ -181,9 +181,7 @@ TEST(Float32Bound, RefusesARealizationWhoseFloat32RecursionIsFarOff) {
     std::filesystem::remove_all(dir);
     std::filesystem::create_directories(dir);
     const std::string spec = "tests/codegen/emit_specs/high_dc_second_order.toml";
-    const sd::DesignSpec ds = sd::read_design_spec(spec);
-    impl::Inputs in;
-    in.spec = sd::read_design_spec(spec);
+    impl::Inputs in(hc::parse_spec(spec));
     in.out_dir = dir;
     in.version = "test";
     in.solver = impl::make_wplane_solver(1e-6, 1e-3);

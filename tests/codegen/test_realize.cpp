@@ -11,6 +11,7 @@
 #include "codegen/emit/pipeline/realize.hpp"
 #include "codegen/sampled/dsys.hpp"
 #include "codegen/sampled/sampled_loop.hpp"
+#include "spec.hpp"
 
 using namespace hc;
 
@@ -35,12 +36,12 @@ impl::Candidate one_state(const std::string& path, double d, double ts) {
 }  // namespace
 
 TEST(Realize, TheFirstRankedWithAPassingRealizationIsTakenAndTheOthersSayWhy) {
-    const sd::DesignSpec ds = sd::read_design_spec("tests/codegen/emit_specs/paper_1ms.toml");
-    const std::vector<impl::Candidate> cs = {one_state("stiff", 1.0, ds.loop.ts_s), one_state("soft", 4.1633e-3, ds.loop.ts_s)};
+    const impl::Inputs in(hc::parse_spec("tests/codegen/emit_specs/paper_1ms.toml"));
+    const std::vector<impl::Candidate> cs = {one_state("stiff", 1.0, in.loop.ts_s), one_state("soft", 4.1633e-3, in.loop.ts_s)};
     // independent truth first: the double-precision loops of the two designs
-    ASSERT_GT(sd::max_abs_pole(sd::closed_loop_analysis(ds.loop, cs[0].h).A), 1.0);
-    ASSERT_LT(sd::max_abs_pole(sd::closed_loop_analysis(ds.loop, cs[1].h).A), 1.0);
-    const impl::Realization r = impl::realize(cs, {{0, impl::kAdmissible}, {1, impl::kAdmissible}}, ds);
+    ASSERT_GT(sd::max_abs_pole(sd::closed_loop_analysis(in.loop, cs[0].h).A), 1.0);
+    ASSERT_LT(sd::max_abs_pole(sd::closed_loop_analysis(in.loop, cs[1].h).A), 1.0);
+    const impl::Realization r = impl::realize(cs, {{0, impl::kAdmissible}, {1, impl::kAdmissible}}, in);
     EXPECT_TRUE(r.passed);
     EXPECT_EQ(r.pick, 1);
     EXPECT_EQ(r.kind, "modal");  // one real mode: modal and balanced have the same error
@@ -56,9 +57,9 @@ TEST(Realize, TheFirstRankedWithAPassingRealizationIsTakenAndTheOthersSayWhy) {
 }
 
 TEST(Realize, WhenNoneIsRealizableTheFirstRankedKeepsItsOwnNumbers) {
-    const sd::DesignSpec ds = sd::read_design_spec("tests/codegen/emit_specs/paper_1ms.toml");
-    const std::vector<impl::Candidate> cs = {one_state("stiff", 1.0, ds.loop.ts_s), one_state("stiffer", 2.0, ds.loop.ts_s)};
-    const impl::Realization r = impl::realize(cs, {{0, impl::kAdmissible}, {1, 0}}, ds);
+    const impl::Inputs in(hc::parse_spec("tests/codegen/emit_specs/paper_1ms.toml"));
+    const std::vector<impl::Candidate> cs = {one_state("stiff", 1.0, in.loop.ts_s), one_state("stiffer", 2.0, in.loop.ts_s)};
+    const impl::Realization r = impl::realize(cs, {{0, impl::kAdmissible}, {1, 0}}, in);
     EXPECT_FALSE(r.passed);
     EXPECT_EQ(r.pick, 0);
     EXPECT_EQ(r.ranked.index, 0);

@@ -11,6 +11,7 @@
 #include "codegen/emit/pipeline/reduce.hpp"
 #include "codegen/sampled/dsys.hpp"
 #include "codegen/sampled/sampled_loop.hpp"
+#include "spec.hpp"
 
 using namespace hc;
 
@@ -30,10 +31,10 @@ StateSpace stiff_gain_with_a_weak_state(double ts) {
 }  // namespace
 
 TEST(ReduceStage, AFailedClosedLoopReductionIsACandidateWithItsReason) {
-    const sd::DesignSpec ds = sd::read_design_spec("tests/codegen/emit_specs/paper_1ms.toml");
-    const StateSpace h = stiff_gain_with_a_weak_state(ds.loop.ts_s);
-    ASSERT_GT(sd::max_abs_pole(sd::closed_loop_analysis(ds.loop, h).A), 1.0);
-    const impl::Reduced r = impl::reduce({"p", h, impl::Reductions::all, ""}, ds);
+    const impl::Inputs in(hc::parse_spec("tests/codegen/emit_specs/paper_1ms.toml"));
+    const StateSpace h = stiff_gain_with_a_weak_state(in.loop.ts_s);
+    ASSERT_GT(sd::max_abs_pole(sd::closed_loop_analysis(in.loop, h).A), 1.0);
+    const impl::Reduced r = impl::reduce({"p", h, impl::Reductions::all, ""}, in);
     // full (order 1), the failed clbt (order -1), then order 0 by bt and bsp of the stable part
     ASSERT_EQ(r.candidates.size(), 4u);
     EXPECT_EQ(r.candidates[0].method, "full");
@@ -54,15 +55,15 @@ TEST(ReduceStage, AFailedClosedLoopReductionIsACandidateWithItsReason) {
 }
 
 TEST(ReduceStage, AFailedDesignIsOneCandidateAndAGainIsNotReduced) {
-    const sd::DesignSpec ds = sd::read_design_spec("tests/codegen/emit_specs/paper_1ms.toml");
-    const impl::Reduced f = impl::reduce({"q", StateSpace{}, impl::Reductions::all, "failed: design: test"}, ds);
+    const impl::Inputs in(hc::parse_spec("tests/codegen/emit_specs/paper_1ms.toml"));
+    const impl::Reduced f = impl::reduce({"q", StateSpace{}, impl::Reductions::all, "failed: design: test"}, in);
     ASSERT_EQ(f.candidates.size(), 1u);
     EXPECT_EQ(f.candidates[0].path, "q");
     EXPECT_EQ(f.candidates[0].method, "full");
     EXPECT_EQ(f.candidates[0].failure, "failed: design: test");
     EXPECT_FALSE(f.candidates[0].fig.stable);
-    const impl::Reduced g = impl::reduce({"constant", sd::gain(Eigen::Matrix2d::Identity() * 4.1633e-3, ds.loop.ts_s),
-                                          impl::Reductions::none, ""}, ds);
+    const impl::Reduced g = impl::reduce({"constant", sd::gain(Eigen::Matrix2d::Identity() * 4.1633e-3, in.loop.ts_s),
+                                          impl::Reductions::none, ""}, in);
     ASSERT_EQ(g.candidates.size(), 1u);
     EXPECT_EQ(g.candidates[0].method, "gain");
     EXPECT_TRUE(g.candidates[0].full);

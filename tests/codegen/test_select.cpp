@@ -237,19 +237,19 @@ TEST(Select, ChoiceReasonNamesTheTier) {
 }
 
 TEST(Select, CriteriaComeFromTheSpec) {
-    sd::ImplSpec im;
+    hc::Spec::Implementation im;
     im.reduction_tol = 0.05;
-    im.tau_max_nm = {120.0, 150.0};
+    im.tau_max_n_m = {120.0, 150.0};
     im.chatter_limit = 0.2;
     im.order = 5;
-    im.stiffness_range = {1e4, 1e6};
+    im.stiffness_range_n_per_m = {1e4, 1e6};
     const SelectionCriteria cr = impl::criteria_of(im);
     EXPECT_EQ(cr.reduction_tol, 0.05);
     EXPECT_EQ(cr.tau_max_nm, 150.0);  // the larger joint limit, as the force-step torque is the max over joints
     EXPECT_EQ(cr.chatter_limit, 0.2);
     EXPECT_EQ(cr.fixed_order, 5);
     EXPECT_TRUE(cr.range_required);
-    im.stiffness_range = {0.0, 0.0};
+    im.stiffness_range_n_per_m.clear();  // not set in the spec
     im.order = -1;
     EXPECT_FALSE(impl::criteria_of(im).range_required);
     EXPECT_EQ(impl::criteria_of(im).fixed_order, -1);

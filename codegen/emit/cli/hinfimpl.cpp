@@ -40,25 +40,24 @@ int main(int argc, char** argv) {
     }
     try {
         const auto t0 = std::chrono::steady_clock::now();
-        hc::impl::Inputs in;
-        in.spec = hc::sd::read_design_spec(spec);
+        hc::impl::Inputs in(hc::parse_spec(spec));  // read once, validated; every stage reads in.spec
+        const hc::Spec& sp = in.spec;
         in.out_dir = out;
         std::filesystem::create_directories(out);
         in.version = HC_CODEGEN_VERSION;
         in.force = force;
-        const hc::sd::DesignSpec& ds = in.spec;
         double backoff_used = 0;
-        if (ds.impl.kind == "hinf") {
-            const hc::impl::WplaneSolution c = hc::impl::continuous_design(ds.loop);
+        if (sp.compensator_kind == "hinf") {
+            const hc::impl::WplaneSolution c = hc::impl::continuous_design(in.loop, sp.gamma_rel_tol, sp.backoff);
             in.have_continuous = true;
             in.h_continuous = c.k;
             in.gamma_opt_continuous = c.gamma_opt;
-            in.solver = hc::impl::make_wplane_solver(1e-6, 1e-3, &backoff_used);
+            in.solver = hc::impl::make_wplane_solver(sp.gamma_rel_tol, sp.backoff, &backoff_used);
         }
         hc::impl::Outcome oc = hc::impl::run_implementation(in);
         const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::ostringstream j;
-        j << "{\n  \"name\": \"" << ds.impl.name << "\",\n  \"spec_sha256\": \"" << oc.spec_sha256 << "\"";
+        j << "{\n  \"name\": \"" << sp.name << "\",\n  \"spec_sha256\": \"" << sp.text_sha256 << "\"";
         if (in.have_continuous) {
             char b[40];
             std::snprintf(b, sizeof b, "%.17g", in.gamma_opt_continuous);
@@ -71,10 +70,10 @@ int main(int argc, char** argv) {
         std::snprintf(b, sizeof b, "%.17g", total);
         j << ",\n  \"hinfimpl_total_s\": " << b << "\n}\n";
         hc::emit::write_file(out + "/implementation.json", j.str());
-        hc::emit::write_file(out + "/implementation.md", "# " + ds.impl.name + ": implementation report\n\n" + oc.markdown +
+        hc::emit::write_file(out + "/implementation.md", "# " + sp.name + ": implementation report\n\n" + oc.markdown +
                                                             "\nTotal hinfimpl time " + std::string(b) + " s.\n");
         std::printf("hinfimpl: %s: emitted %s/%s order %d (full %d), gamma_emitted %.6g, gamma_opt_discrete %.6g, max|z| %.6g, %.3f s\n",
-                    ds.impl.name.c_str(), oc.candidates[oc.chosen].path.c_str(), oc.candidates[oc.chosen].method.c_str(),
+                    sp.name.c_str(), oc.candidates[oc.chosen].path.c_str(), oc.candidates[oc.chosen].method.c_str(),
                     oc.emitted_order, oc.full_order, oc.emitted.gamma, oc.gamma_opt_discrete, oc.emitted.max_abs_pole, total);
     } catch (const std::exception& e) {
         std::fprintf(stderr, "hinfimpl: %s\n", e.what());

@@ -23,7 +23,7 @@ StateSpace sampled_design(const sd::LoopSpec& s, const WplaneSolver& solve, doub
 
 // The rho x100 designs with the force low-pass, one per force_lowpass_hz entry.
 std::vector<Design> lowpass_designs(const Inputs& in, const sd::LoopSpec& s2) {
-    const sd::ImplSpec& im = in.spec.impl;
+    const hc::Spec::Implementation& im = in.spec.implementation;
     std::vector<Design> out;
     double used = im.force_lowpass_backoff;
     try {
@@ -44,7 +44,7 @@ std::vector<Design> lowpass_designs(const Inputs& in, const sd::LoopSpec& s2) {
 }
 
 void add_sampled(const Inputs& in, Designs& d) {
-    const sd::LoopSpec& s = in.spec.loop;
+    const sd::LoopSpec& s = in.loop;
     d.list.push_back({kPathSampled, sampled_design(s, in.solver, &d.gamma_opt_discrete), Reductions::all, ""});
     sd::LoopSpec s2 = s;
     s2.rho *= 100.0;
@@ -53,18 +53,18 @@ void add_sampled(const Inputs& in, Designs& d) {
     } catch (const std::exception& e) {  // a failed design is a candidate with its reason
         d.list.push_back({"sampled_rho100", StateSpace{}, Reductions::all, std::string("failed: design (rho x100): ") + e.what()});
     }
-    if (!in.spec.impl.force_lowpass_hz.empty())
+    if (!in.spec.implementation.force_lowpass_hz.empty())
         for (Design& x : lowpass_designs(in, s2)) d.list.push_back(std::move(x));
 }
 
 }  // namespace
 
 Designs design_candidates(const Inputs& in) {
-    const sd::LoopSpec& s = in.spec.loop;
-    const sd::ImplSpec& im = in.spec.impl;
+    const sd::LoopSpec& s = in.loop;
     Designs d;
-    if (im.kind == "constant") {
-        d.list.push_back({kPathConstant, sd::gain(Eigen::Vector2d(im.gain[0], im.gain[1]).asDiagonal(), s.ts_s), Reductions::none, ""});
+    if (in.spec.compensator_kind == "constant") {
+        const std::vector<double>& g = in.spec.compensator_gain;
+        d.list.push_back({kPathConstant, sd::gain(Eigen::Vector2d(g.at(0), g.at(1)).asDiagonal(), s.ts_s), Reductions::none, ""});
         return d;
     }
     const auto t0 = Clock::now();

@@ -11,22 +11,28 @@ namespace {
 constexpr const char* kFile = "codegen/emit/pipeline/emit.cpp";
 }
 
-emit::DesignData design_data(const sd::DesignSpec& ds, const std::string& spec_sha256, const emit::Coeffs& co,
-                             const sd::LoopFigures& pre, const EmitFacts& f) {
-    const sd::LoopSpec& s = ds.loop;
-    const sd::ImplSpec& im = ds.impl;
+double stiffness_max_n_per_m(const hc::Spec& spec) {
+    double m = 0.0;
+    for (double e : spec.stiffness_n_per_m) m = std::max(m, e);
+    if (spec.implementation.has_stiffness_range()) m = std::max(m, spec.implementation.stiffness_range_n_per_m.at(1));
+    return m;
+}
+
+emit::DesignData design_data(const Inputs& in, const emit::Coeffs& co, const sd::LoopFigures& pre, const EmitFacts& f) {
+    const sd::LoopSpec& s = in.loop;
+    const hc::Spec& sp = in.spec;
     emit::DesignData dd;
-    dd.name = im.name;
+    dd.name = sp.name;
     dd.version = f.version;
-    dd.spec_path = ds.path;
-    dd.spec_sha256 = spec_sha256;
+    dd.spec_path = sp.path;
+    dd.spec_sha256 = sp.text_sha256;
     dd.coeffs = co;
     dd.kp = s.kp;
     dd.kv = s.kv;
-    dd.tau_max_nm = im.tau_max_nm;
-    dd.stiffness_max_n_per_m = std::max({im.stiffness_range[1], s.stiffness(0, 0), s.stiffness(1, 1)});
+    dd.tau_max_nm = {sp.implementation.tau_max_n_m.at(0), sp.implementation.tau_max_n_m.at(1)};
+    dd.stiffness_max_n_per_m = stiffness_max_n_per_m(sp);
     dd.delay_steps = s.delay_steps;
-    dd.banner = {"design: " + im.name + ", kind " + im.kind + ", path " + f.path + ", method " + f.method + ", order " +
+    dd.banner = {"design: " + sp.name + ", kind " + sp.compensator_kind + ", path " + f.path + ", method " + f.method + ", order " +
                      std::to_string(f.emitted_order) + " (full " + std::to_string(f.full_order) + "), realization " + f.realization,
                  "ts " + g6(s.ts_s) + " s, delay " + std::to_string(s.delay_steps) + " step(s)",
                  "gamma: continuous opt " + (f.have_continuous ? g6(f.gamma_opt_continuous) : std::string("n/a")) +

@@ -19,8 +19,11 @@ struct EmitFacts {
 };
 
 // The emit layer's description of the design: numbers, loop constants, banner lines.
-emit::DesignData design_data(const sd::DesignSpec& ds, const std::string& spec_sha256, const emit::Coeffs& co,
-                             const sd::LoopFigures& pre, const EmitFacts& f);
+emit::DesignData design_data(const Inputs& in, const emit::Coeffs& co, const sd::LoopFigures& pre, const EmitFacts& f);
+
+// The stiffest surface the design is checked on: the largest of the spec's stiffness_n_per_m and
+// the upper end of its stiffness_range_n_per_m (if set).
+double stiffness_max_n_per_m(const hc::Spec& spec);
 
 struct Emission {
     emit::Coeffs back;         // the numbers re-read from compensator.c (bit-identical to written)

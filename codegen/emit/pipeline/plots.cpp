@@ -45,7 +45,7 @@ void run_gnuplots(const std::string& dir, const std::vector<std::string>& names)
 // What every figure reads: the design, the emitted numbers and the reference rows.
 struct PlotInput {
     const std::string& dir;
-    const sd::DesignSpec& ds;
+    const Inputs& in;
     const Candidate& chosen;
     const StateSpace& emitted_h;
     const Candidate *full, *naive;
@@ -56,7 +56,7 @@ struct PlotInput {
 
 // Bode of compensators, diagonal entries
 void compensator_bode(const PlotInput& p, std::vector<std::string>& gp) {
-    const sd::LoopSpec& s = p.ds.loop;
+    const sd::LoopSpec& s = p.in.loop;
     const double T = s.ts_s, wn = M_PI / T;
     const std::vector<double>& ws = p.ws;
     std::vector<plot::BodeCurve> cs;
@@ -75,7 +75,7 @@ void compensator_bode(const PlotInput& p, std::vector<std::string>& gp) {
     if (p.naive && p.naive->h.B.cols() == 2) add(p.naive->h, "continuous path (Tustin)", "dt 3 lw 1");
     plot::BodeFigure f;
     f.name = "impl_bode_compensator";
-    f.title = "Compensator " + printable(p.ds.impl.name) + ": emitted (" + p.chosen.path + " " + p.chosen.method + ", order " +
+    f.title = "Compensator " + printable(p.in.spec.name) + ": emitted (" + p.chosen.path + " " + p.chosen.method + ", order " +
               std::to_string(p.chosen.order) + "), e -> y";
     f.magnitude = "|H| (dB re 1 m/s^2 per N)";
     f.nyquist_rad_s = wn;
@@ -84,7 +84,7 @@ void compensator_bode(const PlotInput& p, std::vector<std::string>& gp) {
 
 // the loop of each axis, broken at the compensator output (codegen/sampled/loop_margins.hpp)
 void loop_bode(const PlotInput& p, std::vector<std::string>& gp) {
-    const sd::LoopSpec& s = p.ds.loop;
+    const sd::LoopSpec& s = p.in.loop;
     const double T = s.ts_s, wn = M_PI / T;
     const std::vector<double>& ws = p.ws;
     const sd::SampledLoop loop(s, p.emitted_h);
@@ -95,7 +95,7 @@ void loop_bode(const PlotInput& p, std::vector<std::string>& gp) {
     }
     plot::BodeFigure f;
     f.name = "impl_bode_loop";
-    f.title = "Sampled loop of " + printable(p.ds.impl.name) + " (ts " + g6(T) + " s, delay " + std::to_string(s.delay_steps) +
+    f.title = "Sampled loop of " + printable(p.in.spec.name) + " (ts " + g6(T) + " s, delay " + std::to_string(s.delay_steps) +
               "), one axis at a time, broken at y";
     f.magnitude = "|L| (dB)";
     f.nyquist_rad_s = wn;
@@ -104,7 +104,7 @@ void loop_bode(const PlotInput& p, std::vector<std::string>& gp) {
 
 // sensitivities against weights (magnitude)
 void sensitivity_figure(const PlotInput& p, std::vector<std::string>& gp) {
-    const sd::LoopSpec& s = p.ds.loop;
+    const sd::LoopSpec& s = p.in.loop;
     const double T = s.ts_s, wn = M_PI / T;
     const std::vector<double>& ws = p.ws;
     const StateSpace cl = sd::closed_loop_analysis(s, p.emitted_h);
@@ -132,7 +132,7 @@ void sensitivity_figure(const PlotInput& p, std::vector<std::string>& gp) {
 
 // force step: f_s,z and torques, emitted vs naive
 void force_step_figure(const PlotInput& p, std::vector<std::string>& gp) {
-    const sd::LoopSpec& s = p.ds.loop;
+    const sd::LoopSpec& s = p.in.loop;
     const double T = s.ts_s;
     std::ostringstream o;
     o << "# t f_sz tau1 tau2 (emitted) f_sz tau1 tau2 (continuous path)\n";
@@ -158,9 +158,9 @@ void force_step_figure(const PlotInput& p, std::vector<std::string>& gp) {
 
 }  // namespace
 
-void write_plots(const std::string& dir, const sd::DesignSpec& ds, const Candidate& chosen, const StateSpace& emitted_h,
+void write_plots(const std::string& dir, const Inputs& in, const Candidate& chosen, const StateSpace& emitted_h,
                  const Candidate* full, const Candidate* naive, double gamma_ref, const std::array<Margins, 2>& margins) {
-    const PlotInput p{dir, ds, chosen, emitted_h, full, naive, gamma_ref, margins, plot::log_grid(1e-2, M_PI / ds.loop.ts_s, 801)};
+    const PlotInput p{dir, in, chosen, emitted_h, full, naive, gamma_ref, margins, plot::log_grid(1e-2, M_PI / in.loop.ts_s, 801)};
     std::vector<std::string> gp;
     compensator_bode(p, gp);
     loop_bode(p, gp);

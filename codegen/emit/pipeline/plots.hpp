@@ -15,7 +15,7 @@ namespace hc::impl {
 
 // chosen: the emitted candidate with the emitted numbers' figures; full, naive: the reference
 // rows (may be null); gamma_ref: the gamma the weights are scaled by in the sensitivity figure.
-void write_plots(const std::string& dir, const sd::DesignSpec& ds, const Candidate& chosen, const StateSpace& emitted_h,
+void write_plots(const std::string& dir, const Inputs& in, const Candidate& chosen, const StateSpace& emitted_h,
                  const Candidate* full, const Candidate* naive, double gamma_ref, const std::array<Margins, 2>& margins);
 
 }  // namespace hc::impl

@@ -8,6 +8,7 @@
 
 #include "codegen/emit/antiwindup.hpp"
 #include "codegen/emit/pipeline/text.hpp"
+#include "codegen/emit/pipeline/verify.hpp"
 #include "codegen/reduce/reduce.hpp"
 #include "codegen/sampled/dsys.hpp"
 #include "codegen/sampled/loop_margins.hpp"
@@ -33,16 +34,14 @@ double float_error(const StateSpace& h, emit::Coeffs* out) {
 }
 
 // The loop checks of the float32 numbers r.k of a realization of c (realize.hpp).
-void loop_checks(RealizationCheck& r, const Candidate& c, const sd::DesignSpec& ds) {
-    const sd::LoopSpec& s = ds.loop;
-    const sd::ImplSpec& im = ds.impl;
-    r.cl_max_abs_pole = sd::max_abs_pole(sd::closed_loop_analysis(s, r.k.h).A);
+void loop_checks(RealizationCheck& r, const Candidate& c, const Inputs& in) {
+    r.cl_max_abs_pole = sd::max_abs_pole(sd::closed_loop_analysis(in.loop, r.k.h).A);
     if (!(r.cl_max_abs_pole < 1.0)) {
         r.note = "sampled loop unstable with the float32 numbers (max |z| " + g6(r.cl_max_abs_pole) + ")";
         return;
     }
-    if (im.has_stiffness_range() && c.stiffness_stable) {
-        const sd::StiffnessCheck sk = sd::stiffness_check(s, r.k.h, im.stiffness_range[0], im.stiffness_range[1], im.stiffness_grid_points);
+    if (in.spec.implementation.has_stiffness_range() && c.stiffness_stable) {
+        const sd::StiffnessCheck sk = range_check(r.k.h, in);
         r.stiffness_worst = sk.worst_max_abs_pole;
         r.stiffness_stable = sk.stable;
         if (!sk.stable) {
@@ -54,7 +53,7 @@ void loop_checks(RealizationCheck& r, const Candidate& c, const sd::DesignSpec& 
     r.ok = true;
 }
 
-RealizationCheck check(const Candidate& c, const sd::DesignSpec& ds, const std::function<StateSpace()>& make) {
+RealizationCheck check(const Candidate& c, const Inputs& in, const std::function<StateSpace()>& make) {
     RealizationCheck r;
     try {
         const StateSpace h = make();
@@ -75,7 +74,7 @@ RealizationCheck check(const Candidate& c, const sd::DesignSpec& ds, const std::
         r.note = "float32 recursion error " + g6(r.err) + " above " + g6(kMaxFloat32RelErr);
         return r;
     }
-    loop_checks(r, c, ds);
+    loop_checks(r, c, in);
     return r;
 }
 
@@ -101,7 +100,7 @@ StateSpace scaled_modal(const StateSpace& h) {
     return m;
 }
 
-Realization realize(const std::vector<Candidate>& cs, const std::vector<Ranked>& ranked, const sd::DesignSpec& ds) {
+Realization realize(const std::vector<Candidate>& cs, const std::vector<Ranked>& ranked, const Inputs& in) {
     Realization out;
     for (const Ranked& rk : ranked) {
         const Candidate& c = cs[rk.index];
@@ -113,8 +112,8 @@ Realization realize(const std::vector<Candidate>& cs, const std::vector<Ranked>&
             out.passed = true;
             return out;
         }
-        out.modal = check(c, ds, [&] { return scaled_modal(c.h); });
-        out.balanced = check(c, ds, [&] { return balanced_of(c.h, ds.loop); });
+        out.modal = check(c, in, [&] { return scaled_modal(c.h); });
+        out.balanced = check(c, in, [&] { return balanced_of(c.h, in.loop); });
         if (out.modal.ok || out.balanced.ok) {
             const bool use_modal = out.modal.ok && (!out.balanced.ok || out.modal.err <= kModalErrFactor * out.balanced.err);
             out.kind = use_modal ? "modal" : "balanced";
@@ -129,8 +128,8 @@ Realization realize(const std::vector<Candidate>& cs, const std::vector<Ranked>&
     const Candidate& f = cs[ranked.front().index];
     out.pick = ranked.front().index;
     out.ranked = ranked.front();
-    out.modal = check(f, ds, [&] { return scaled_modal(f.h); });
-    out.balanced = check(f, ds, [&] { return balanced_of(f.h, ds.loop); });
+    out.modal = check(f, in, [&] { return scaled_modal(f.h); });
+    out.balanced = check(f, in, [&] { return balanced_of(f.h, in.loop); });
     const bool modal = std::isfinite(out.modal.err);
     out.coeffs = modal ? out.modal.k : emit::round_to_float(f.h, MatrixXd::Zero(f.h.nx(), 2));
     out.kind = modal ? "modal" : "as designed";

@@ -30,7 +30,7 @@ struct Realization {
     std::vector<std::pair<int, std::string>> rejected;  // candidates tried before, and why
 };
 
-Realization realize(const std::vector<Candidate>& cs, const std::vector<Ranked>& ranked, const sd::DesignSpec& ds);
+Realization realize(const std::vector<Candidate>& cs, const std::vector<Ranked>& ranked, const Inputs& in);
 
 // The real modal realization (codegen/reduce modal_form: 1x1 and 2x2 diagonal blocks, exact
 // zeros outside them) with every block's states scaled by one power of 2,

@@ -60,17 +60,17 @@ sd::LoopFigures failed_figures() {
     return f;
 }
 
-Reduced reduce(const Design& d, const sd::DesignSpec& ds) {
+Reduced reduce(const Design& d, const Inputs& in) {
     Reduced out;
     const char* full_method = d.reductions == Reductions::none ? "gain" : "full";
     if (!d.failure.empty()) {
         out.candidates.push_back(failed(d.path, full_method, -1, d.failure));
         return out;
     }
-    const sd::LoopSpec& s = ds.loop;
+    const sd::LoopSpec& s = in.loop;
     const bool cont = !d.h.is_discrete();
     const StateSpace& hfull = d.h;
-    auto to_d = [&](const StateSpace& h) { return cont ? sd::tustin(h, s.ts_s, ds.impl.prewarp_rad_s) : h; };
+    auto to_d = [&](const StateSpace& h) { return cont ? sd::tustin(h, s.ts_s, in.spec.implementation.prewarp_rad_s) : h; };
     const int n = static_cast<int>(hfull.nx());
     out.candidates.push_back(made(d.path, full_method, n, [&] { return hfull; }, to_d));
     if (d.reductions == Reductions::none) return out;

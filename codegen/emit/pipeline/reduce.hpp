@@ -20,7 +20,7 @@ struct Reduced {
     PathHsv hsv;                        // empty where the computation failed
 };
 
-Reduced reduce(const Design& d, const sd::DesignSpec& ds);
+Reduced reduce(const Design& d, const Inputs& in);
 
 // The figures of a candidate that could not be evaluated: unstable, gamma inf, sensitivities zero.
 sd::LoopFigures failed_figures();

@@ -40,13 +40,12 @@ std::string realization_json(const RealizationCheck& r) {
 }
 
 // ts, kind, gammas, orders, path, realization, the emitted numbers' nominal figures
-void emitted_json(Fields& j, const Outcome& oc) {
-    const sd::LoopSpec& s = oc.spec.loop;
+void emitted_json(Fields& j, const Outcome& oc, const hc::Spec& spec) {
     const Candidate& ch = oc.candidates[oc.chosen];
     const sd::LoopFigures& e = oc.emitted;
-    j.emplace_back("ts_s", num(s.ts_s));
-    j.emplace_back("delay_steps", std::to_string(s.delay_steps));
-    j.emplace_back("compensator_kind", q(oc.spec.impl.kind));
+    j.emplace_back("ts_s", num(spec.implementation.ts_s));
+    j.emplace_back("delay_steps", std::to_string(spec.implementation.delay_steps));
+    j.emplace_back("compensator_kind", q(spec.compensator_kind));
     j.emplace_back("gamma_opt_discrete", oc.gamma_opt_discrete > 0 ? num(oc.gamma_opt_discrete) : "null");
     j.emplace_back("gamma_emitted", num(e.gamma));
     j.emplace_back("emitted_max_abs_pole", num(e.max_abs_pole));
@@ -74,8 +73,7 @@ void emitted_json(Fields& j, const Outcome& oc) {
 }
 
 // the emitted numbers on the stiffness range (if set) and their margins (if stable)
-void range_and_margins_json(Fields& j, const Outcome& oc) {
-    const sd::ImplSpec& im = oc.spec.impl;
+void range_and_margins_json(Fields& j, const Outcome& oc, const hc::Spec::Implementation& im) {
     if (im.has_stiffness_range()) {
         const sd::StiffnessCheck& k = oc.emitted_stiffness;
         std::string ks = "[", a0 = "[", a1 = "[";
@@ -84,7 +82,7 @@ void range_and_margins_json(Fields& j, const Outcome& oc) {
             a0 += std::string(i ? ", " : "") + num(k.x_free[i].max_abs_pole);
             a1 += std::string(i ? ", " : "") + num(k.x_spec[i].max_abs_pole);
         }
-        j.emplace_back("stiffness_range_n_per_m", "[" + num(im.stiffness_range[0]) + ", " + num(im.stiffness_range[1]) + "]");
+        j.emplace_back("stiffness_range_n_per_m", "[" + num(im.stiffness_range_n_per_m[0]) + ", " + num(im.stiffness_range_n_per_m[1]) + "]");
         j.emplace_back("stiffness_grid_n_per_m", ks + "]");
         j.emplace_back("emitted_stiffness_max_abs_pole_x_free", a0 + "]");
         j.emplace_back("emitted_stiffness_max_abs_pole_x_spec", a1 + "]");
@@ -171,8 +169,8 @@ std::string margins_text(const Margins& m) {
 
 std::vector<std::pair<std::string, std::string>> report_json(const Outcome& oc, const ReportContext& cx) {
     Fields j;
-    emitted_json(j, oc);
-    range_and_margins_json(j, oc);
+    emitted_json(j, oc, cx.spec);
+    range_and_margins_json(j, oc, cx.spec.implementation);
     j.emplace_back("golden_rel_err", num(oc.golden_rel_err));
     j.emplace_back("golden_snr_db", num(oc.golden_snr_db));
     j.emplace_back("hsv_sampled", vec_json(oc.hsv_sampled));

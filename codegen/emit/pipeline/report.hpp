@@ -30,6 +30,7 @@ References references_of(const std::vector<Candidate>& cs, double reduction_tol)
 
 // What the report states that the outcome does not hold.
 struct ReportContext {
+    const hc::Spec& spec;  // the design's spec (Ts, delay, kind, stiffness range)
     SelectionCriteria criteria;
     bool have_continuous = false;
     double gamma_opt_continuous = 0.0;

@@ -13,10 +13,10 @@ std::string if_stable(const sd::LoopFigures& f, double v) { return f.stable ? g6
 
 // the summary table: optima, the emitted numbers, the reference rows; the emitted line
 void summary_md(std::ostringstream& md, const Outcome& oc, const ReportContext& cx) {
-    const sd::LoopSpec& s = oc.spec.loop;
+    const hc::Spec::Implementation& im = cx.spec.implementation;
     const Candidate& ch = oc.candidates[oc.chosen];
     const References r = references_of(oc.candidates, cx.criteria.reduction_tol);
-    md << "## Implementation: the sampled loop (ts = " << g6(s.ts_s) << " s, delay " << s.delay_steps << " step(s))\n\n";
+    md << "## Implementation: the sampled loop (ts = " << g6(im.ts_s) << " s, delay " << im.delay_steps << " step(s))\n\n";
     md << "| | gamma (weighted norm) | max abs pole | order | S_ff,22(DC) | S_xx,11(DC) | step peak torque (N m) | settling (s) | Nyquist chatter (m/s^2) | Nyquist torque (N m) |\n";
     md << "|---|---|---|---|---|---|---|---|---|---|\n";
     if (cx.have_continuous) md << "| continuous optimum (s-plane, synthesis) | " << g6(cx.gamma_opt_continuous) << " | | | | | | | | |\n";
@@ -53,20 +53,20 @@ void realization_md(std::ostringstream& md, const Outcome& oc) {
        << g6(kModalErrFactor) << "x the balanced one's (the factor the golden-vector tolerance allows), else the balanced one if it passes.\n\n";
 }
 
-void stiffness_md(std::ostringstream& md, const Outcome& oc) {
-    const sd::ImplSpec& im = oc.spec.impl;
-    const sd::LoopSpec& s = oc.spec.loop;
+void stiffness_md(std::ostringstream& md, const Outcome& oc, const hc::Spec& spec) {
+    const hc::Spec::Implementation& im = spec.implementation;
+    const double ex_n_per_m = spec.stiffness_n_per_m[0];  // the spec's E_x (eq 24)
     if (!im.has_stiffness_range()) return;
     const sd::StiffnessCheck& k = oc.emitted_stiffness;
-    md << "**Stiffness range** " << g6(im.stiffness_range[0]) << " ... " << g6(im.stiffness_range[1])
+    md << "**Stiffness range** " << g6(im.stiffness_range_n_per_m[0]) << " ... " << g6(im.stiffness_range_n_per_m[1])
        << " N/m: the emitted float32 compensator in the contact plant (the contact force acting on the arm between "
           "samples, its J^T f_s cancellation delayed with the torque; codegen/sampled/contact_plant.hpp), max |z| of "
           "the closed loop per surface stiffness E_z, with the x axis free (E_x = 0, the HIL's frictionless surface) "
           "and with E_x = "
-       << g6(s.stiffness(0, 0)) << " N/m (eq 24). Stable on the whole range: " << (k.stable ? "yes" : "**no**")
+       << g6(ex_n_per_m) << " N/m (eq 24). Stable on the whole range: " << (k.stable ? "yes" : "**no**")
        << "; worst max |z| " << g6(k.worst_max_abs_pole) << " (margin " << g6(1.0 - k.worst_max_abs_pole)
        << ") at E_z = " << g6(k.worst_stiffness) << " N/m.\n\n| E_z (N/m) | max abs z, E_x = 0 | max abs z, E_x = "
-       << g6(s.stiffness(0, 0)) << " | S_ff,22(1), E_x = 0 |\n|---|---|---|---|\n";
+       << g6(ex_n_per_m) << " | S_ff,22(1), E_x = 0 |\n|---|---|---|---|\n";
     for (size_t i = 0; i < k.x_free.size(); ++i)
         md << "| " << g6(k.x_free[i].stiffness_n_per_m) << " | " << g6(k.x_free[i].max_abs_pole) << " | "
            << g6(k.x_spec[i].max_abs_pole) << " | " << (k.x_free[i].stable ? g6(k.x_free[i].sff22_dc) : "-") << " |\n";
@@ -129,7 +129,7 @@ std::string report_markdown(const Outcome& oc, const ReportContext& cx) {
     std::ostringstream md;
     summary_md(md, oc, cx);
     realization_md(md, oc);
-    stiffness_md(md, oc);
+    stiffness_md(md, oc, cx.spec);
     hsv_md(md, oc);
     candidates_md(md, oc, cx.criteria);
     tail_md(md, oc);

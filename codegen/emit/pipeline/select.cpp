@@ -80,10 +80,10 @@ std::vector<Ranked> fallbacks(const std::vector<Candidate>& cs, const std::vecto
 
 }  // namespace
 
-SelectionCriteria criteria_of(const sd::ImplSpec& im) {
+SelectionCriteria criteria_of(const hc::Spec::Implementation& im) {
     SelectionCriteria cr;
     cr.reduction_tol = im.reduction_tol;
-    cr.tau_max_nm = std::max(im.tau_max_nm[0], im.tau_max_nm[1]);
+    cr.tau_max_nm = im.tau_max_over_joints_n_m();
     cr.chatter_limit = im.chatter_limit;
     cr.fixed_order = im.order;
     cr.range_required = im.has_stiffness_range();

@@ -27,14 +27,14 @@ namespace hc::impl {
 
 struct SelectionCriteria {
     double reduction_tol = 0.0;  // relative gamma increase allowed by reduction
-    double tau_max_nm = 0.0;     // force-step peak torque limit (the larger of the joints')
+    double tau_max_nm = 0.0;     // force-step peak torque limit (tau_max_over_joints_n_m)
     double chatter_limit = 0.0;  // Nyquist torque / step peak torque
     int fixed_order = -1;        // >= 0: only this order; -1: the lowest admissible
     bool range_required = false; // stable on the stiffness range required
 };
 
-// The criteria of [implementation] in the spec.
-SelectionCriteria criteria_of(const sd::ImplSpec& im);
+// The criteria of the spec's [implementation] table.
+SelectionCriteria criteria_of(const hc::Spec::Implementation& im);
 
 // Tier of a ranked candidate (Ranked::tier).
 constexpr int kAdmissible = -1, kLastResort = 4;

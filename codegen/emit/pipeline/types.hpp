@@ -14,7 +14,7 @@
 #include "codegen/lib/margins.hpp"
 #include "codegen/lib/state_space.hpp"
 #include "codegen/sampled/contact_plant.hpp"
-#include "codegen/sampled/impl_spec.hpp"
+#include "codegen/sampled/loop_from_spec.hpp"
 #include "codegen/sampled/sampled_loop.hpp"
 
 namespace hc::impl {
@@ -28,7 +28,11 @@ struct WplaneSolution {
 using WplaneSolver = std::function<WplaneSolution(const StateSpace& pw, int nmeas, int ncon)>;
 
 struct Inputs {
-    sd::DesignSpec spec;  // the parsed spec (sd::design_spec_of / read_design_spec)
+    // spec: the one parsed spec (hc::parse_spec), read by every stage; loop: its sampled loop,
+    // made from it once here (sd::loop_of; throws SpecError [unsupported] as that does)
+    explicit Inputs(hc::Spec s) : spec(std::move(s)), loop(sd::loop_of(spec)) {}
+    const hc::Spec spec;
+    const sd::LoopSpec loop;
     std::string out_dir, version = "0";
     bool force = false;
     bool have_continuous = false;  // the continuous design from synthesis
@@ -104,8 +108,6 @@ struct PathHsv {
 };
 
 struct Outcome {
-    sd::DesignSpec spec;
-    std::string spec_sha256;
     double gamma_opt_discrete = 0.0;  // 0 if no sampled design
     std::vector<Candidate> candidates;
     int chosen = -1;

@@ -10,6 +10,11 @@
 
 namespace hc::impl {
 
+sd::StiffnessCheck range_check(const StateSpace& h, const Inputs& in) {
+    const hc::Spec::Implementation& im = in.spec.implementation;
+    return sd::stiffness_check(in.loop, h, im.stiffness_range_n_per_m.at(0), im.stiffness_range_n_per_m.at(1), im.stiffness_grid_points);
+}
+
 namespace {
 
 // f(i) for i in [0, n) on up to two threads (the machine's cores, at most 2); each i is
@@ -27,9 +32,8 @@ void parallel_for(size_t n, const F& f) {
     other.join();
 }
 
-void check_range(Candidate& c, const sd::DesignSpec& ds) {
-    const sd::ImplSpec& im = ds.impl;
-    const sd::StiffnessCheck k = sd::stiffness_check(ds.loop, c.h, im.stiffness_range[0], im.stiffness_range[1], im.stiffness_grid_points);
+void check_range(Candidate& c, const Inputs& in) {
+    const sd::StiffnessCheck k = range_check(c.h, in);
     c.stiffness_checked = true;
     c.stiffness_stable = k.stable;
     c.stiffness_worst_max_abs_pole = k.worst_max_abs_pole;
@@ -39,30 +43,28 @@ void check_range(Candidate& c, const sd::DesignSpec& ds) {
 
 }  // namespace
 
-std::vector<Candidate> measure(std::vector<Candidate> cs, const sd::DesignSpec& ds) {
+std::vector<Candidate> measure(std::vector<Candidate> cs, const Inputs& in) {
     parallel_for(cs.size(), [&](size_t i) {
         Candidate& c = cs[i];
         if (!c.failure.empty()) return;
         try {
-            c.fig = sd::evaluate(ds.loop, c.h, 2.0);
+            c.fig = sd::evaluate(in.loop, c.h, 2.0);
         } catch (const std::exception& e) {  // a failed evaluation is a candidate with its reason
             c.failure = std::string("failed: ") + e.what();
             c.fig = failed_figures();
         }
     });
-    if (ds.impl.has_stiffness_range())
+    if (in.spec.implementation.has_stiffness_range())
         for (Candidate& c : cs)
-            if (c.fig.stable && c.failure.empty()) check_range(c, ds);
+            if (c.fig.stable && c.failure.empty()) check_range(c, in);
     return cs;
 }
 
-EmittedChecks verify_emitted(const StateSpace& emitted_h, const sd::LoopFigures& emitted, const sd::DesignSpec& ds) {
+EmittedChecks verify_emitted(const StateSpace& emitted_h, const sd::LoopFigures& emitted, const Inputs& in) {
     EmittedChecks r;
     if (!emitted.stable) return r;
-    const sd::ImplSpec& im = ds.impl;
-    if (im.has_stiffness_range())
-        r.stiffness = sd::stiffness_check(ds.loop, emitted_h, im.stiffness_range[0], im.stiffness_range[1], im.stiffness_grid_points);
-    r.margins = sd::sampled_loop_margins(ds.loop, emitted_h);
+    if (in.spec.implementation.has_stiffness_range()) r.stiffness = range_check(emitted_h, in);
+    r.margins = sd::sampled_loop_margins(in.loop, emitted_h);
     r.have_margins = true;
     return r;
 }

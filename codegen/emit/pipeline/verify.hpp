@@ -14,15 +14,19 @@
 
 namespace hc::impl {
 
+// The contact plant over the spec's stiffness_range_n_per_m (sd::stiffness_check on in.loop, at
+// stiffness_grid_points); the range must be set (Spec::Implementation::has_stiffness_range).
+sd::StiffnessCheck range_check(const StateSpace& h, const Inputs& in);
+
 // The candidates with their figures (in the same order); the sampled loops run on up to two
 // threads (independent evaluations, stored in order).
-std::vector<Candidate> measure(std::vector<Candidate> cs, const sd::DesignSpec& ds);
+std::vector<Candidate> measure(std::vector<Candidate> cs, const Inputs& in);
 
 struct EmittedChecks {
     std::array<Margins, 2> margins{};  // per axis (x, z); set when the loop is stable
     bool have_margins = false;
     sd::StiffnessCheck stiffness;      // set with a stiffness range and a stable loop
 };
-EmittedChecks verify_emitted(const StateSpace& emitted_h, const sd::LoopFigures& emitted, const sd::DesignSpec& ds);
+EmittedChecks verify_emitted(const StateSpace& emitted_h, const sd::LoopFigures& emitted, const Inputs& in);
 
 }  // namespace hc::impl
