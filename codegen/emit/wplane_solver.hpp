@@ -8,10 +8,11 @@
 
 namespace hc::impl {
 
-WplaneSolver make_wplane_solver(double gamma_rel_tol = 1e-6, double backoff = 1e-3, double* backoff_used = nullptr);
+// gamma_rel_tol, backoff: the spec's [synthesis] values (hc::Spec::gamma_rel_tol, backoff).
+WplaneSolver make_wplane_solver(double gamma_rel_tol, double backoff, double* backoff_used = nullptr);
 
 // The continuous design for the paper's path when synthesis hands none over: the same loop in
 // continuous time (sd::continuous_generalized_plant), solved by the same solver.
-WplaneSolution continuous_design(const sd::LoopSpec& s, double gamma_rel_tol = 1e-6, double backoff = 1e-3);
+WplaneSolution continuous_design(const sd::LoopSpec& s, double gamma_rel_tol, double backoff);
 
 }  // namespace hc::impl

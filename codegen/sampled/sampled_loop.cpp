@@ -84,6 +84,11 @@ LoopSpec paper_loop(double ts_s, int delay_steps) {
     LoopSpec s;
     s.ts_s = ts_s;
     s.delay_steps = delay_steps;
+    s.kp = {400.0, 400.0};  // eq 25
+    s.kv = {40.0, 40.0};
+    s.stiffness = Eigen::Matrix2d::Identity() * 1e5;  // eq 24
+    s.w2x = Eigen::Matrix2d::Identity() * 1e-5;       // eq 27: E^-1
+    s.rho = 1e-6;                                      // eq 28
     s.jacobian << 0.0, 1.7321, 2.0, 1.0;
     s.lambda << 0.6805, -0.5773, -0.5773, 1.0417;
     s.w1x[0] = Tf{{1.0, 1.0}, {10.0, 1.0}};

@@ -30,16 +30,18 @@ struct Tf {  // SISO continuous transfer function, descending powers of s; num =
     bool is_zero() const;
 };
 
+// Made by sd::loop_of from a spec (codegen/sampled/loop_from_spec.hpp) or by paper_loop; the
+// zeros below are no values of any spec (the spec's defaults are in codegen/synth/spec.hpp).
 struct LoopSpec {
-    double ts_s = 0.001;
-    int delay_steps = 1;
-    std::array<double, 2> kp{400.0, 400.0}, kv{40.0, 40.0};  // eq 25
-    Eigen::Matrix2d stiffness = Eigen::Matrix2d::Identity() * 1e5;  // eq 24 K_E (diagonal)
-    Eigen::Matrix2d jacobian, lambda;                              // eq 29
+    double ts_s = 0.0;
+    int delay_steps = 0;
+    std::array<double, 2> kp{}, kv{};                               // eq 25
+    Eigen::Matrix2d stiffness = Eigen::Matrix2d::Zero();           // eq 24 K_E (diagonal)
+    Eigen::Matrix2d jacobian = Eigen::Matrix2d::Zero(), lambda = Eigen::Matrix2d::Zero();  // eq 29
     std::array<Tf, 2> w1x, w1f;                                    // eq 26, diagonal entries
-    Eigen::Matrix2d w2x = Eigen::Matrix2d::Identity() * 1e-5;     // eq 27 (E^-1)
+    Eigen::Matrix2d w2x = Eigen::Matrix2d::Zero();                 // eq 27 (E^-1)
     Eigen::Matrix2d w2f = Eigen::Matrix2d::Zero();                 // eq 27
-    double rho = 1e-6;                                             // eq 28
+    double rho = 0.0;                                              // eq 28
     double prewarp_rad_s = 0.0;  // Tustin prewarp of the weights (0: none)
 };
 
