@@ -46,13 +46,16 @@ int main(int argc, char** argv) {
         std::filesystem::create_directories(out);
         in.version = HC_CODEGEN_VERSION;
         in.force = force;
-        double backoff_used = 0;
         if (sp.compensator_kind == "hinf") {
             const hc::impl::WplaneSolution c = hc::impl::continuous_design(in.loop, sp.gamma_rel_tol, sp.backoff);
             in.have_continuous = true;
             in.h_continuous = c.k;
             in.gamma_opt_continuous = c.gamma_opt;
-            in.solver = hc::impl::make_wplane_solver(sp.gamma_rel_tol, sp.backoff, &backoff_used);
+            in.solver = hc::impl::make_wplane_solver(sp.gamma_rel_tol, sp.backoff);
+            const double tol = sp.gamma_rel_tol;
+            in.solver_at = [tol](const hc::StateSpace& pw, double b, double* used) {
+                return hc::impl::make_wplane_solver(tol, b, used)(pw, 2, 2);
+            };
         }
         hc::impl::Outcome oc = hc::impl::run_implementation(in);
         const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -62,7 +65,7 @@ int main(int argc, char** argv) {
             char b[40];
             std::snprintf(b, sizeof b, "%.17g", in.gamma_opt_continuous);
             j << ",\n  \"gamma_opt_continuous_same_loop\": " << b;
-            std::snprintf(b, sizeof b, "%.17g", backoff_used);
+            std::snprintf(b, sizeof b, "%.17g", oc.sampled_backoff);
             j << ",\n  \"sampled_backoff\": " << b;
         }
         for (const auto& kv : oc.json) j << ",\n  \"" << kv.first << "\": " << kv.second;
