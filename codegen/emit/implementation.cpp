@@ -17,7 +17,9 @@
 #include "codegen/emit/emit.hpp"
 #include "codegen/lib/spawn.hpp"
 #include "codegen/reduce/reduce.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 #include "codegen/sampled/loop_margins.hpp"
 
 namespace hc::impl {
@@ -79,8 +81,8 @@ StateSpace g22_sampled(const sd::LoopSpec& s) { return sd::loop_plant(s); }
 
 // e <- y of the continuous loop of eq 2: e = E (r - x_e), G x_e = y  =>  e = -E G^-1 y.
 StateSpace g22_continuous(const sd::LoopSpec& s) {
-    StateSpace g = sd::append(sd::tf_to_ss({-s.stiffness(0, 0)}, {1.0, s.kv[0], s.kp[0]}),
-                              sd::tf_to_ss({-s.stiffness(1, 1)}, {1.0, s.kv[1], s.kp[1]}));
+    StateSpace g = hc::append(hc::tf2ss({-s.stiffness(0, 0)}, {1.0, s.kv[0], s.kp[0]}),
+                              hc::tf2ss({-s.stiffness(1, 1)}, {1.0, s.kv[1], s.kp[1]}));
     g.ts = 0.0;
     return g;
 }
@@ -108,7 +110,7 @@ PathResult add_path(const std::string& path, const StateSpace& hfull, const sd::
     const sd::LoopSpec& s = ds.loop;
     const bool cont = !hfull.is_discrete();
     const StateSpace g22 = cont ? g22_continuous(s) : g22_sampled(s);
-    auto to_d = [&](const StateSpace& h) { return cont ? sd::tustin(h, s.ts_s, ds.impl.prewarp_rad_s) : h; };
+    auto to_d = [&](const StateSpace& h) { return cont ? hc::bilinear_c2d(h, s.ts_s, ds.impl.prewarp_rad_s) : h; };
     PathResult pr;
     pr.full_order = static_cast<int>(hfull.nx());
     // reductions first (in order), then every candidate's sampled loop (independent: two threads)
@@ -230,7 +232,7 @@ void write_plots(const std::string& dir, const sd::DesignSpec& ds, const Candida
         auto add = [&](const StateSpace& h, const std::string& who, const char* style) {
             plot::BodeCurve c11{who + " H11 (x)", {}, style}, c22{who + " H22 (z)", {}, style};
             for (double w : ws) {
-                const auto v = sd::eval(h, std::polar(1.0, w * T));
+                const auto v = hc::transfer_at(h, std::polar(1.0, w * T));
                 c11.h.push_back(v(0, 0));
                 c22.h.push_back(v(1, 1));
             }
@@ -267,14 +269,14 @@ void write_plots(const std::string& dir, const sd::DesignSpec& ds, const Candida
     // sensitivities against weights (magnitude)
     {
         const StateSpace cl = sd::closed_loop_analysis(s, emitted_h);
-        const StateSpace w1x = sd::tustin(sd::tf_to_ss(s.w1x[0].num, s.w1x[0].den), T, s.prewarp_rad_s);
-        const StateSpace w1f = sd::tustin(sd::tf_to_ss(s.w1f[1].num, s.w1f[1].den), T, s.prewarp_rad_s);
+        const StateSpace w1x = hc::bilinear_c2d(hc::tf2ss(s.w1x[0].num, s.w1x[0].den), T, s.prewarp_rad_s);
+        const StateSpace w1f = hc::bilinear_c2d(hc::tf2ss(s.w1f[1].num, s.w1f[1].den), T, s.prewarp_rad_s);
         plot::BodeCurve sxx{"|S_xx,11|", {}, "lw 2"}, wx{"1/|W1x,11|", {}, "dt 2 lw 1"}, sff{"|S_ff,22|", {}, "lw 2"},
             wf{"gamma/|W1f,22|", {}, "dt 2 lw 1"};
         for (double w : ws) {
             const std::complex<double> z = std::polar(1.0, w * T);
-            const auto t = sd::eval(cl, z);
-            const double ax = std::abs(sd::eval(w1x, z)(0, 0)), af = std::abs(sd::eval(w1f, z)(0, 0));
+            const auto t = hc::transfer_at(cl, z);
+            const double ax = std::abs(hc::transfer_at(w1x, z)(0, 0)), af = std::abs(hc::transfer_at(w1f, z)(0, 0));
             sxx.h.push_back(std::abs(t(sd::kOutXe, sd::kInR)));
             wx.h.push_back(ax > 0 ? 1 / ax : NAN);
             sff.h.push_back(std::abs(t(sd::kOutFe + 1, sd::kInFdo + 1)));
@@ -367,7 +369,7 @@ Outcome run_implementation(const Inputs& in) {
         c.path = "constant";
         c.method = "gain";
         c.order = 0;
-        c.h = sd::gain(Eigen::Vector2d(im.gain[0], im.gain[1]).asDiagonal(), s.ts_s);
+        c.h = hc::gain(Eigen::Vector2d(im.gain[0], im.gain[1]).asDiagonal(), s.ts_s);
         const auto tv = Clock::now();
         c.fig = sd::evaluate(s, c.h, 2.0);
         st.verification_s += since(tv);
@@ -376,10 +378,10 @@ Outcome run_implementation(const Inputs& in) {
         if (in.solver) {
             auto ts0 = Clock::now();
             const StateSpace pd = sd::generalized_plant(s);
-            const StateSpace pw = sd::to_wplane(pd);
+            const StateSpace pw = hc::to_wplane(pd);
             const WplaneSolution sol = in.solver(pw, 2, 2);
             oc.gamma_opt_discrete = sol.gamma_opt;
-            StateSpace hd = sd::from_wplane(sol.k, s.ts_s);
+            StateSpace hd = hc::from_wplane(sol.k, s.ts_s);
             st.sampled_synthesis_s += since(ts0);
             ps = add_path("sampled", hd, ds, oc.candidates, st);
             // the same design with the torque weight rho raised 100x: it penalizes the Nyquist
@@ -389,8 +391,8 @@ Outcome run_implementation(const Inputs& in) {
                 sd::LoopSpec s2 = s;
                 s2.rho *= 100.0;
                 ts0 = Clock::now();
-                const WplaneSolution sol2 = in.solver(sd::to_wplane(sd::generalized_plant(s2)), 2, 2);
-                const StateSpace hd2 = sd::from_wplane(sol2.k, s.ts_s);
+                const WplaneSolution sol2 = in.solver(hc::to_wplane(sd::generalized_plant(s2)), 2, 2);
+                const StateSpace hd2 = hc::from_wplane(sol2.k, s.ts_s);
                 st.sampled_synthesis_s += since(ts0);
                 solved = true;
                 add_path("sampled_rho100", hd2, ds, oc.candidates, st);
@@ -405,9 +407,9 @@ Outcome run_implementation(const Inputs& in) {
                 sd::LoopSpec s2 = s;
                 s2.rho *= 100.0;
                 double used = im.force_lowpass_backoff;
-                const WplaneSolution sol3 = in.solver_at ? in.solver_at(sd::to_wplane(sd::generalized_plant(s2)), im.force_lowpass_backoff, &used)
-                                                         : in.solver(sd::to_wplane(sd::generalized_plant(s2)), 2, 2);
-                const StateSpace h3 = sd::from_wplane(sol3.k, s.ts_s);
+                const WplaneSolution sol3 = in.solver_at ? in.solver_at(hc::to_wplane(sd::generalized_plant(s2)), im.force_lowpass_backoff, &used)
+                                                         : in.solver(hc::to_wplane(sd::generalized_plant(s2)), 2, 2);
+                const StateSpace h3 = hc::from_wplane(sol3.k, s.ts_s);
                 for (double fc : im.force_lowpass_hz)
                     add_path("sampled_rho100_b" + g6(used) + "_lp" + g6(fc) + "hz", sd::with_force_lowpass(h3, fc), ds,
                              oc.candidates, st, true);
@@ -537,7 +539,7 @@ Outcome run_implementation(const Inputs& in) {
                 r.note = "float32 recursion error " + g6(r.err) + " above " + g6(kMaxFloat32RelErr);
                 return r;
             }
-            r.cl_max_abs_pole = sd::max_abs_pole(sd::closed_loop_analysis(s, r.k.h).A);
+            r.cl_max_abs_pole = hc::spectral_radius(sd::closed_loop_analysis(s, r.k.h).A);
             if (!(r.cl_max_abs_pole < 1.0)) {
                 r.note = "sampled loop unstable with the float32 numbers (max |z| " + g6(r.cl_max_abs_pole) + ")";
                 return r;
@@ -557,7 +559,7 @@ Outcome run_implementation(const Inputs& in) {
         };
         const RealizationCheck rm = check([&] { return scaled_modal(c.h); });
         const RealizationCheck rb = check([&] {
-            return sd::max_abs_pole(c.h.A) < 1.0 ? red::balance(c.h) : red::closed_loop_reduction(c.h, g22, static_cast<int>(c.h.nx()));
+            return hc::spectral_radius(c.h.A) < 1.0 ? red::balanced_realization(c.h) : red::closed_loop_reduction(c.h, g22, static_cast<int>(c.h.nx()));
         });
         em = rm.err;
         eb = rb.err;

@@ -131,8 +131,8 @@ Outcome run_implementation(const Inputs& in);
 // t_i = 2^round(log2 sqrt(|B_i| / |C_i|)), so that |B_i| / |C_i| lies in [1/2, 2].
 // Why: modal_form normalizes the eigenvectors, which leaves B and C as unbalanced as the modes'
 // residues (paper's design: |B| up to 128 against |C| down to 2e-4). The closed loops the loop
-// checks build from such a realization are so badly scaled that their eigenvalues (sd::max_abs_pole,
-// an unbalanced double EigenSolver) come out wrong by up to 0.23 in |z|: the modal form of
+// checks build from such a realization are so badly scaled that their eigenvalues (an unscaled
+// double EigenSolver) come out wrong by up to 0.23 in |z|: the modal form of
 // sampled_rho100_b0.01_lp120hz failed the stiffness-range check with max |z| 1.2258 at
 // E = diag(1e5, 1e6) N/m (1.0028 even in double, before any float32 rounding), where the designed
 // realization, the balanced one and the same modal one balanced and solved in long double all

@@ -26,7 +26,7 @@ WplaneSolution solve(const StateSpace& p, int nmeas, int ncon, double tol, doubl
             HinfOptions o;
             o.gamma_rel_tol = tol;
             o.backoff = b;
-            o.balance_controller = false;  // see HinfOptions: the balanced K destabilizes the sampled loop
+            o.scale_controller = false;  // see HinfOptions: the scaled K destabilizes the sampled loop
             const HinfResult r = hinf_synthesize(p, nmeas, ncon, o);
             if (used) *used = b;
             return WplaneSolution{r.gamma_opt, r.K};

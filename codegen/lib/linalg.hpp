@@ -2,8 +2,11 @@
 //
 //   ordered_schur  A = U T U^H (complex Schur) reordered so that the selected eigenvalues come
 //                  first, by Givens swaps of adjacent diagonal entries (as LAPACK ZTREXC).
-//   lyap           A X + X A^T + Q = 0          (Bartels-Stewart on the complex Schur form)
+//   lyap           A X + X A^T + Q = 0          (Bartels-Stewart on the complex Schur form of
+//                                               the diagonally scaled A, see below)
 //   dlyap          A X A^T - X + Q = 0          (the same, Stein / discrete form)
+//   scale_matrix   D^-1 A D with D diagonal, powers of 2 (LAPACK DGEBAL's scaling step)
+//   eigenvalues, spectral_radius (max |l|), spectral_abscissa (max Re l): of the scaled matrix
 //   ham_ric        stabilizing solution of the Riccati equation whose Hamiltonian is H
 //   care           A^T X + X A - (X B + S) R^-1 (B^T X + S^T) + Q = 0
 //   lu_solve       X = M^-1 B from M's FullPivLU, with zero sizes allowed (see below)
@@ -59,8 +62,25 @@ OrderedSchur ordered_schur(const Mat& A, const std::function<bool(cplx)>& select
 // Reorders an existing complex Schur form in place (used by ordered_schur, tested on its own).
 void schur_swap(CMat& T, CMat& U, Eigen::Index k);  // swaps T(k,k) and T(k+1,k+1)
 
+// Lyapunov and Stein equations, O(n^3): A = D A~ D^-1 (scale_matrix), A~ = U T U^H (complex
+// Schur), then one triangular solve per column of U^H D^-1 Q D^-1 U; X = D U Y U^H D, symmetrized.
+// Unique solutions need lambda_i + conj(lambda_j) != 0 (lyap) or lambda_i conj(lambda_j) != 1
+// (dlyap): a stable A (Hurwitz, resp. inside the unit circle) always has one. Throws
+// NumericsError naming the routine on non-square or non-finite input and on a singular equation.
 Mat lyap(const Mat& A, const Mat& Q);
 Mat dlyap(const Mat& A, const Mat& Q);
+// Diagonal similarity scaling D^-1 A D (D diagonal, powers of 2, so exact; Parlett-Reinsch as
+// LAPACK DGEBAL's scaling step without the permutation): the off-diagonal row and column norms of
+// every index are made equal within a factor of 2. Eigenvalues are unchanged and computed
+// accurately from the result; d (if given) receives diag(D). Not to be confused with balanced
+// realizations (codegen/reduce: gramians equal and diagonal).
+Mat scale_matrix(const Mat& A, Vec* d = nullptr);
+// Eigenvalues of A computed from scale_matrix(A), so that a verdict on them does not depend on
+// the scaling of the realization (Eigen's EigenSolver does not scale). Every stability check of
+// the codegen stages goes through these.
+CVec eigenvalues(const Mat& A);
+double spectral_radius(const Mat& A);    // max |lambda|; 0 for a 0x0 A
+double spectral_abscissa(const Mat& A);  // max Re lambda; -inf for a 0x0 A
 
 struct RiccatiSolution {
     Mat X;                // symmetric

@@ -13,7 +13,7 @@ namespace hc {
 
 FreqResp::FreqResp(const StateSpace& Gin) : ts_(Gin.ts) {
     check_ss(Gin, "FreqResp");
-    const StateSpace G = balance(Gin);  // diagonal similarity first: see norms.hpp
+    const StateSpace G = scale_states(Gin);  // diagonal similarity first: see norms.hpp
     D_ = G.D;
     if (G.nx() == 0) {
         H_ = Mat(0, 0);
@@ -63,11 +63,38 @@ double sigma_max(const CMat& M) {
     return svd.singularValues()(0);
 }
 
+CMat transfer_at(const StateSpace& Gin, cplx p) {
+    check_ss(Gin, "transfer_at");
+    const StateSpace G = scale_states(Gin);
+    CMat h = G.D.cast<cplx>();
+    const auto n = G.nx();
+    if (n == 0 || G.nu() == 0 || G.ny() == 0) return h;
+    CMat m = -G.A.cast<cplx>();
+    m.diagonal().array() += p;
+    Eigen::PartialPivLU<CMat> lu(m);
+    const CMat x = lu.solve(G.B.cast<cplx>());
+    if (!x.allFinite()) throw NumericsError("transfer_at: evaluation point is a pole of the system");
+    return h + G.C.cast<cplx>() * x;
+}
+
+Mat dc_gain(const StateSpace& Gin) {
+    check_ss(Gin, "dc_gain");
+    const StateSpace G = scale_states(Gin);
+    const auto n = G.nx();
+    if (n == 0 || G.nu() == 0) return G.D;
+    const Mat I = Mat::Identity(n, n);
+    const Mat m = G.is_discrete() ? Mat(I - G.A) : Mat(-G.A);
+    // slow poles (z ~ 1 - 1e-5) make I - A badly scaled but regular: solve, then check the residual
+    Eigen::PartialPivLU<Mat> lu(m);
+    const Mat x = lu.solve(G.B);
+    if (!x.allFinite() || (m * x - G.B).norm() > 1e-9 * (m.norm() * x.norm() + G.B.norm()))
+        throw NumericsError("dc_gain: the system has a pole at DC (z = 1, s = 0)");
+    return G.D + G.C * x;
+}
+
 CVec poles(const StateSpace& G) {
-    if (G.nx() == 0) return CVec(0);
-    Eigen::EigenSolver<Mat> es(balance_matrix(G.A), false);  // balanced: see ss_ops.hpp
-    if (es.info() != Eigen::Success) throw NumericsError("poles: eigenvalue iteration did not converge");
-    return es.eigenvalues();
+    check_ss(G, "poles");
+    return eigenvalues(G.A);  // of the scaled A: see linalg.hpp
 }
 
 bool is_stable(const StateSpace& G, double margin) {
@@ -82,7 +109,7 @@ NormResult hinf_norm(const StateSpace& Gin, double rel_tol) {
     check_ss(Gin, "hinf_norm");
     if (!is_stable(Gin)) throw NumericsError("hinf_norm: system is not stable (the H-infinity norm is infinite)");
     const bool disc = Gin.is_discrete();
-    const StateSpace G = balance(disc ? bilinear_d2c(Gin) : Gin);
+    const StateSpace G = disc ? scale_states(bilinear_d2c(scale_states(Gin))) : scale_states(Gin);
     const double alpha = disc ? 2.0 / Gin.ts : 0.0;
     auto to_w = [&](double wc) {
         if (!disc) return wc;
@@ -135,13 +162,15 @@ NormResult hinf_norm(const StateSpace& Gin, double rel_tol) {
         Mat H(2 * n, 2 * n);
         H << F, B * llt.solve(B.transpose()),
             -C.transpose() * (Mat::Identity(q, q) + D * llt.solve(D.transpose())) * C, -F.transpose();
-        Eigen::EigenSolver<Mat> es(H, false);
-        if (es.info() != Eigen::Success) throw NumericsError("hinf_norm: Hamiltonian eigenvalues did not converge");
-        const CVec ev = es.eigenvalues();
+        // eigenvalues of the scaled H (a similarity: the same eigenvalues, computed accurately)
+        const CVec ev = eigenvalues(H);
         std::vector<double> ws;
         const double hscale = H.norm();
         for (Eigen::Index i = 0; i < ev.size(); ++i) {
-            const double tol = 1e-8 * std::abs(ev(i)) + 1e-13 * hscale + 1e-300;
+            // lenient on purpose (see norms.hpp): a candidate costs one evaluation, a missed one
+            // the peak (the w-plane Hamiltonians of the sampled loops put their imaginary-axis
+            // eigenvalues up to 1e-3 |l| off the axis)
+            const double tol = 1e-2 * std::abs(ev(i)) + 1e-13 * hscale + 1e-300;
             if (std::abs(ev(i).real()) <= tol && ev(i).imag() >= 0.0) ws.push_back(ev(i).imag());
         }
         if (ws.empty()) break;
@@ -150,12 +179,28 @@ NormResult hinf_norm(const StateSpace& Gin, double rel_tol) {
         if (ws.size() == 1) {
             try_w(ws[0]);
         } else {
+            for (double w : ws) try_w(w);  // the candidates themselves, then the midpoints
             for (size_t i = 0; i + 1 < ws.size(); ++i) {
                 const double lo = ws[i], hi = ws[i + 1];
                 try_w(lo > 0.0 ? std::sqrt(lo * hi) : 0.5 * hi);
             }
         }
         if (!(r.value > before)) break;
+    }
+    // a local refinement around the peak (golden section in log w over one sweep step each side):
+    // where the eigenvalue test saw no crossing of a flat peak, the bound sits on a sweep point
+    if (std::isfinite(r.peak_w) && r.peak_w > 0.0) {
+        const double gr = (std::sqrt(5.0) - 1.0) / 2.0;
+        double a = std::log(r.peak_w) - 0.1 * std::log(10.0), b = std::log(r.peak_w) + 0.1 * std::log(10.0);
+        double x1 = b - gr * (b - a), x2 = a + gr * (b - a);
+        double f1 = try_w(std::exp(x1)), f2 = try_w(std::exp(x2));
+        for (int it = 0; it < 60 && b - a > 1e-12; ++it) {
+            if (f1 > f2) {
+                b = x2; x2 = x1; f2 = f1; x1 = b - gr * (b - a); f1 = try_w(std::exp(x1));
+            } else {
+                a = x1; x1 = x2; f1 = f2; x2 = a + gr * (b - a); f2 = try_w(std::exp(x2));
+            }
+        }
     }
     r.peak_w = to_w(r.peak_w);
     return r;

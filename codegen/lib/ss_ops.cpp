@@ -22,8 +22,15 @@ void check_ss(const StateSpace& G, const char* who) {
     if (!(G.ts >= 0.0) || !std::isfinite(G.ts)) throw NumericsError(std::string(who) + ": ts must be >= 0");
 }
 
-static void check_ts(const StateSpace& a, const StateSpace& b, const char* who) {
-    if (a.ts != b.ts) throw NumericsError(std::string(who) + ": systems have different sample times");
+double common_ts(const StateSpace& a, const StateSpace& b, const char* who) {
+    if (a.ts == b.ts) return a.ts;
+    if (a.nx() == 0 && b.nx() == 0) return std::max(a.ts, b.ts);
+    if (a.nx() == 0) return b.ts;
+    if (b.nx() == 0) return a.ts;
+    if (a.ts > 0 && b.ts > 0 && std::abs(a.ts - b.ts) <= 1e-6 * std::max(a.ts, b.ts)) return a.ts;
+    std::ostringstream m;
+    m << who << ": systems have different sample times (" << a.ts << " s and " << b.ts << " s)";
+    throw NumericsError(m.str());
 }
 
 StateSpace gain(const Mat& D, double ts) {
@@ -39,11 +46,11 @@ StateSpace gain(const Mat& D, double ts) {
 StateSpace series(const StateSpace& G1, const StateSpace& G2) {
     check_ss(G1, "series");
     check_ss(G2, "series");
-    check_ts(G1, G2, "series");
+    const double ts = common_ts(G1, G2, "series");
     if (G1.ny() != G2.nu()) throw NumericsError("series: outputs of G1 do not match inputs of G2");
     const auto n1 = G1.nx(), n2 = G2.nx();
     StateSpace G;
-    G.ts = G1.ts;
+    G.ts = ts;
     G.A = Mat::Zero(n1 + n2, n1 + n2);
     G.A.topLeftCorner(n1, n1) = G1.A;
     G.A.bottomLeftCorner(n2, n1) = G2.B * G1.C;
@@ -59,11 +66,11 @@ StateSpace series(const StateSpace& G1, const StateSpace& G2) {
 StateSpace parallel(const StateSpace& G1, const StateSpace& G2) {
     check_ss(G1, "parallel");
     check_ss(G2, "parallel");
-    check_ts(G1, G2, "parallel");
+    const double ts = common_ts(G1, G2, "parallel");
     if (G1.nu() != G2.nu() || G1.ny() != G2.ny()) throw NumericsError("parallel: systems have different sizes");
     const auto n1 = G1.nx(), n2 = G2.nx();
     StateSpace G;
-    G.ts = G1.ts;
+    G.ts = ts;
     G.A = Mat::Zero(n1 + n2, n1 + n2);
     G.A.topLeftCorner(n1, n1) = G1.A;
     G.A.bottomRightCorner(n2, n2) = G2.A;
@@ -78,10 +85,10 @@ StateSpace parallel(const StateSpace& G1, const StateSpace& G2) {
 StateSpace append(const StateSpace& G1, const StateSpace& G2) {
     check_ss(G1, "append");
     check_ss(G2, "append");
-    check_ts(G1, G2, "append");
+    const double ts = common_ts(G1, G2, "append");
     const auto n1 = G1.nx(), n2 = G2.nx();
     StateSpace G;
-    G.ts = G1.ts;
+    G.ts = ts;
     G.A = Mat::Zero(n1 + n2, n1 + n2);
     G.A.topLeftCorner(n1, n1) = G1.A;
     G.A.bottomRightCorner(n2, n2) = G2.A;
@@ -100,7 +107,7 @@ StateSpace append(const StateSpace& G1, const StateSpace& G2) {
 StateSpace lft(const StateSpace& P, const StateSpace& K, Eigen::Index ny, Eigen::Index nu) {
     check_ss(P, "lft");
     check_ss(K, "lft");
-    check_ts(P, K, "lft");
+    const double ts = common_ts(P, K, "lft");
     if (ny < 0 || nu < 0 || ny > P.ny() || nu > P.nu() || K.nu() != ny || K.ny() != nu)
         throw NumericsError("lft: controller size does not match the measured outputs / control inputs");
     const auto n = P.nx(), nk = K.nx(), m1 = P.nu() - nu, p1 = P.ny() - ny;
@@ -117,7 +124,7 @@ StateSpace lft(const StateSpace& P, const StateSpace& K, Eigen::Index ny, Eigen:
     const Mat Mux = lu_solve(lu, nu, K.D * C2), Muk = lu_solve(lu, nu, K.C), Muw = lu_solve(lu, nu, K.D * D21);
     const Mat Myx = C2 + D22 * Mux, Myk = D22 * Muk, Myw = D21 + D22 * Muw;
     StateSpace G;
-    G.ts = P.ts;
+    G.ts = ts;
     G.A.resize(n + nk, n + nk);
     G.A << P.A + B2 * Mux, B2 * Muk, K.B * Myx, K.A + K.B * Myk;
     G.B.resize(n + nk, m1);
@@ -254,51 +261,117 @@ StateSpace tf2ss(const std::vector<double>& num_in, const std::vector<double>& d
     return G;
 }
 
-StateSpace bilinear_c2d(const StateSpace& G, double ts) {
-    check_ss(G, "bilinear_c2d");
-    if (G.is_discrete()) throw NumericsError("bilinear_c2d: system is already discrete");
-    if (!(ts > 0.0)) throw NumericsError("bilinear_c2d: ts must be > 0");
-    const double al = 2.0 / ts;
+namespace {
+
+// (c I + s A)^-1 X for the bilinear maps, factored on the scaled matrix D^-1 (c I + s A) D =
+// c I + s A~ (scale_matrix, D diagonal of powers of 2, exact): a realization with entries from
+// 1e-4 to 1e11 (a central H-infinity controller in the loop) is regular but its unscaled LU
+// looks rank-deficient to a relative pivot test. n = 0 is legal (see lu_solve).
+class ShiftedSolve {
+  public:
+    ShiftedSolve(const Mat& A, double c, double sgn, const char* who, const char* where) : n_(A.rows()) {
+        if (n_ == 0) return;
+        const Mat As = scale_matrix(A, &d_);
+        lu_.compute(c * Mat::Identity(n_, n_) + sgn * As);
+        if (!lu_.isInvertible()) throw NumericsError(std::string(who) + ": A has an eigenvalue at " + where);
+    }
+    Mat solve(const Mat& X) const {
+        if (n_ == 0 || X.cols() == 0) return Mat::Zero(n_, X.cols());
+        return d_.asDiagonal() * lu_solve(lu_, n_, d_.cwiseInverse().asDiagonal() * X);
+    }
+    Mat inverse() const { return solve(Mat::Identity(n_, n_)); }
+
+  private:
+    Eigen::Index n_;
+    Vec d_;
+    Eigen::FullPivLU<Mat> lu_;
+};
+
+// s = k (z - 1)/(z + 1) from a continuous G to a discrete system with step ts:
+// A_d = (kI - A)^-1 (kI + A), B_d = sqrt(2k) (kI - A)^-1 B, C_d = sqrt(2k) C (kI - A)^-1,
+// D_d = D + C (kI - A)^-1 B (the sqrt(2k) split keeps gramians equal across the map).
+StateSpace bilinear_forward(const StateSpace& G, double k, double ts, const char* who) {
     const auto n = G.nx();
     const Mat I = Mat::Identity(n, n);
-    Eigen::FullPivLU<Mat> lu;  // not factored for n = 0 (see lu_solve)
-    if (n > 0) lu.compute(al * I - G.A);
-    if (n > 0 && !lu.isInvertible()) throw NumericsError("bilinear_c2d: A has an eigenvalue at 2/ts");
+    const ShiftedSolve m(G.A, k, -1.0, who, "the map's pole s = k");
     StateSpace D;
     D.ts = ts;
-    D.A = lu_solve(lu, n, al * I + G.A);
-    const Mat MB = lu_solve(lu, n, G.B);
-    D.B = std::sqrt(2.0 * al) * MB;
-    D.C = std::sqrt(2.0 * al) * G.C * lu_solve(lu, n, I);
+    D.A = m.solve(k * I + G.A);
+    const Mat MB = m.solve(G.B);
+    D.B = std::sqrt(2.0 * k) * MB;
+    D.C = std::sqrt(2.0 * k) * G.C * m.inverse();
     D.D = G.D + G.C * MB;
     return D;
+}
+
+// The inverse, z = (k + s)/(k - s): A_c = k (I + A)^-1 (A - I), B_c = sqrt(2k) (I + A)^-1 B,
+// C_c = sqrt(2k) C (I + A)^-1, D_c = D - C (I + A)^-1 B.
+StateSpace bilinear_inverse(const StateSpace& G, double k, const char* who) {
+    const auto n = G.nx();
+    const Mat I = Mat::Identity(n, n);
+    const ShiftedSolve m(G.A, 1.0, 1.0, who, "z = -1");
+    StateSpace C;
+    C.ts = 0.0;
+    C.A = k * m.solve(G.A - I);
+    const Mat MB = m.solve(G.B);
+    C.B = std::sqrt(2.0 * k) * MB;
+    C.C = std::sqrt(2.0 * k) * G.C * m.inverse();
+    C.D = G.D - G.C * MB;
+    return C;
+}
+
+}  // namespace
+
+StateSpace bilinear_c2d(const StateSpace& G, double ts, double prewarp_rad_s) {
+    check_ss(G, "bilinear_c2d");
+    if (G.is_discrete()) throw NumericsError("bilinear_c2d: system is already discrete");
+    if (!(ts > 0.0) || !std::isfinite(ts)) throw NumericsError("bilinear_c2d: ts must be > 0");
+    if (!(prewarp_rad_s >= 0.0) || !std::isfinite(prewarp_rad_s))
+        throw NumericsError("bilinear_c2d: prewarp frequency must be >= 0");
+    if (prewarp_rad_s * ts / 2.0 >= M_PI / 2.0) throw NumericsError("bilinear_c2d: prewarp frequency at or above Nyquist");
+    const double k = prewarp_rad_s > 0.0 ? prewarp_rad_s / std::tan(prewarp_rad_s * ts / 2.0) : 2.0 / ts;
+    return bilinear_forward(G, k, ts, "bilinear_c2d");
 }
 
 StateSpace bilinear_d2c(const StateSpace& G) {
     check_ss(G, "bilinear_d2c");
     if (!G.is_discrete()) throw NumericsError("bilinear_d2c: system is not discrete");
-    const double al = 2.0 / G.ts;
-    const auto n = G.nx();
-    const Mat I = Mat::Identity(n, n);
-    Eigen::FullPivLU<Mat> lu;  // not factored for n = 0 (see lu_solve)
-    if (n > 0) lu.compute(I + G.A);
-    if (n > 0 && !lu.isInvertible()) throw NumericsError("bilinear_d2c: A has an eigenvalue at -1");
-    StateSpace C;
-    C.ts = 0.0;
-    C.A = al * lu_solve(lu, n, G.A - I);
-    const Mat MB = lu_solve(lu, n, G.B);
-    C.B = std::sqrt(2.0 * al) * MB;
-    C.C = std::sqrt(2.0 * al) * G.C * lu_solve(lu, n, I);
-    C.D = G.D - G.C * MB;
-    return C;
+    return bilinear_inverse(G, 2.0 / G.ts, "bilinear_d2c");
+}
+
+StateSpace to_wplane(const StateSpace& G) {
+    check_ss(G, "to_wplane");
+    if (!G.is_discrete()) throw NumericsError("to_wplane: system is not discrete");
+    return bilinear_inverse(G, 1.0, "to_wplane");
+}
+
+StateSpace from_wplane(const StateSpace& G, double ts) {
+    check_ss(G, "from_wplane");
+    if (G.is_discrete()) throw NumericsError("from_wplane: system is not continuous");
+    if (!(ts > 0.0) || !std::isfinite(ts)) throw NumericsError("from_wplane: ts must be > 0");
+    return bilinear_forward(G, 1.0, ts, "from_wplane");
+}
+
+Mat simulate(const StateSpace& G, const Mat& u) {
+    check_ss(G, "simulate");
+    if (!G.is_discrete()) throw NumericsError("simulate: system is not discrete");
+    if (u.rows() != G.nu()) throw NumericsError("simulate: u must have one row per input");
+    const auto steps = u.cols();
+    Mat y(G.ny(), steps);
+    Vec x = Vec::Zero(G.nx());
+    for (Eigen::Index k = 0; k < steps; ++k) {
+        y.col(k) = G.C * x + G.D * u.col(k);
+        x = G.A * x + G.B * u.col(k);
+    }
+    return y;
 }
 
 }  // namespace hc
 
 namespace hc {
 
-StateSpace balance(const StateSpace& G, Vec* tout) {
-    check_ss(G, "balance");
+StateSpace scale_states(const StateSpace& G, Vec* tout) {
+    check_ss(G, "scale_states");
     StateSpace B = G;
     const auto n = G.nx();
     Vec t = Vec::Ones(n);
@@ -322,27 +395,6 @@ StateSpace balance(const StateSpace& G, Vec* tout) {
     }
     if (tout) *tout = t;
     return B;
-}
-
-Mat balance_matrix(const Mat& A) {
-    if (A.rows() != A.cols()) throw NumericsError("balance_matrix: A is not square");
-    Mat M = A;
-    const auto n = M.rows();
-    for (int it = 0; it < 200; ++it) {
-        bool changed = false;
-        for (Eigen::Index i = 0; i < n; ++i) {
-            const double c = std::sqrt(M.col(i).squaredNorm() - M(i, i) * M(i, i));
-            const double r = std::sqrt(M.row(i).squaredNorm() - M(i, i) * M(i, i));
-            if (!(c > 0.0) || !(r > 0.0) || !std::isfinite(c) || !std::isfinite(r)) continue;
-            const double f = std::exp2(std::round(0.5 * std::log2(r / c)));
-            if (f == 1.0) continue;
-            M.col(i) *= f;
-            M.row(i) /= f;
-            changed = true;
-        }
-        if (!changed) break;
-    }
-    return M;
 }
 
 }  // namespace hc

@@ -1,6 +1,10 @@
-// ss_ops.hpp: operations on hc::StateSpace (continuous and discrete alike; both operands must
-// have the same ts). Every function checks sizes and throws hc::NumericsError naming itself and
-// the mismatch.
+// ss_ops.hpp: operations on hc::StateSpace (continuous and discrete alike). Every function
+// checks sizes and throws hc::NumericsError naming itself and the mismatch.
+//
+// Sample times of two operands (common_ts): equal; or one of them static (no states: a gain
+// carries no sampling, it takes the other's ts); or both sampled and equal within 1e-6 relative
+// (a compensator re-read from float32 numbers has ts = 0.001f), the first operand's ts is kept.
+// Anything else is an error.
 //
 //   series(G1, G2)        y = G2 (G1 u)                     (G1 acts first)
 //   parallel(G1, G2)      y = G1 u + G2 u
@@ -14,7 +18,14 @@
 //   tf2ss(num, den)       SISO transfer function, coefficients in descending powers, in
 //                         observable companion form; num = [0] gives the zero system
 //   gain(D)               static system
-//   bilinear_c2d / d2c    Tustin maps s = (2/ts)(z-1)/(z+1); the H-infinity norm is invariant
+//   bilinear_c2d / d2c    Tustin maps s = k (z-1)/(z+1), k = 2/ts, or k = w0 / tan(w0 ts / 2)
+//                         prewarped at w0 > 0 rad/s (G_d(exp(j w0 ts)) = G_c(j w0))
+//   to_wplane / from_wplane  the same map with k = 1, w = (z-1)/(z+1): the unit circle onto the
+//                         imaginary axis, so H-infinity problems and norms carry over
+//                         Every bilinear map splits sqrt(2k) between B and C, so the gramians of
+//                         the image equal those of the original (balanced stays balanced) and
+//                         the H-infinity norm is invariant (derivation in codegen/sampled/README.md).
+//   simulate(G, u)        discrete response from zero state, one column of u per step
 #pragma once
 
 #include <vector>
@@ -33,8 +44,13 @@ StateSpace lft(const StateSpace& P, const StateSpace& K, Eigen::Index ny, Eigen:
 StateSpace minreal(const StateSpace& G, double tol = 0.0);
 StateSpace tf2ss(const std::vector<double>& num, const std::vector<double>& den, double ts = 0.0);
 StateSpace scale_io(const StateSpace& G, const Mat& left, const Mat& right);  // left * G * right
-StateSpace bilinear_c2d(const StateSpace& G, double ts);
+StateSpace bilinear_c2d(const StateSpace& G, double ts, double prewarp_rad_s = 0.0);
 StateSpace bilinear_d2c(const StateSpace& G);
+StateSpace to_wplane(const StateSpace& G);              // discrete G -> continuous in w
+StateSpace from_wplane(const StateSpace& G, double ts); // continuous in w -> discrete, step ts
+Mat simulate(const StateSpace& G, const Mat& u);
+// The sample time of a combination of a and b (rule above); throws naming who otherwise.
+double common_ts(const StateSpace& a, const StateSpace& b, const char* who);
 
 // Throws unless the system is well formed (consistent sizes, finite entries, ts >= 0).
 void check_ss(const StateSpace& G, const char* who);
@@ -42,15 +58,11 @@ void check_ss(const StateSpace& G, const char* who);
 }  // namespace hc
 
 namespace hc {
-// Diagonal similarity scaling x = T x~ (T diagonal, powers of 2) that balances the row norms of
-// [A B] against the column norms of [A; C] (Parlett-Reinsch on the system matrix, as SLICOT
-// TB01ID). The transfer function is unchanged; conditioning of eigenvalue and Riccati problems
-// built from (A, B, C) improves for badly scaled realizations. If t is given it receives diag(T).
-StateSpace balance(const StateSpace& G, Vec* t = nullptr);
-// The same diagonal similarity for a square matrix alone (D^-1 A D, powers of 2, as LAPACK
-// DGEBAL's scaling step): eigenvalues are unchanged and computed accurately from the result.
-// Eigen's EigenSolver does not balance; every eigenvalue check (poles, is_stable,
-// sd::max_abs_pole) goes through this first, so a stability verdict does not depend on the
-// realization's scaling.
-Mat balance_matrix(const Mat& A);
+// Diagonal state scaling x = T x~ (T diagonal, powers of 2) that equalizes the row norms of
+// [A B] with the column norms of [A; C] (Parlett-Reinsch on the system matrix, as SLICOT
+// TB01ID). The transfer function is unchanged; eigenvalue, Riccati and frequency-response
+// problems built from (A, B, C) are better conditioned for badly scaled realizations. If t is
+// given it receives diag(T). A diagonal scaling, not a balanced realization (equal diagonal
+// gramians: codegen/reduce balanced_realization).
+StateSpace scale_states(const StateSpace& G, Vec* t = nullptr);
 }  // namespace hc

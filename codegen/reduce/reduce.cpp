@@ -7,9 +7,11 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 
 #include "codegen/lib/linalg.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 
 namespace hc::red {
 
@@ -19,18 +21,33 @@ namespace {
     throw std::runtime_error(std::string("codegen/reduce/reduce.cpp: ") + where + ": " + what);
 }
 
-bool is_stable(const StateSpace& g) {
-    if (g.nx() == 0) return true;
-    Eigen::EigenSolver<MatrixXd> es(g.A, false);
-    if (g.is_discrete()) return es.eigenvalues().cwiseAbs().maxCoeff() < 1.0;
-    return es.eigenvalues().real().maxCoeff() < 0.0;
+// Controllability and observability gramians: A P A' - P + B B' = 0, A' Q A - Q + C' C = 0
+// (discrete), A P + P A' + B B' = 0, A' Q + Q A + C' C = 0 (continuous); codegen/lib's
+// Bartels-Stewart solvers.
+std::pair<MatrixXd, MatrixXd> gramians_of(const StateSpace& g) {
+    const MatrixXd bb = g.B * g.B.transpose(), cc = g.C.transpose() * g.C;
+    if (g.is_discrete()) return {hc::dlyap(g.A, bb), hc::dlyap(g.A.transpose(), cc)};
+    return {hc::lyap(g.A, bb), hc::lyap(g.A.transpose(), cc)};
 }
 
-std::pair<MatrixXd, MatrixXd> gramians(const StateSpace& g) {
-    if (!is_stable(g)) fail("gramians", "system is unstable; split it first");
-    const MatrixXd bb = g.B * g.B.transpose(), cc = g.C.transpose() * g.C;
-    if (g.is_discrete()) return {sd::dlyap(g.A, bb), sd::dlyap(g.A.transpose(), cc)};
-    return {sd::clyap(g.A, bb), sd::clyap(g.A.transpose(), cc)};
+// A realization of g whose gramians are well scaled, and them. Why: the gramians of a badly
+// scaled realization (a closed loop with poles at |z| = 0.9999 has P with eigenvalues from 1e-10
+// to 5e11 and negative ones of -1e-6) determine their small eigen-directions only to
+// eps * ||P|| absolute, so the weak Hankel directions, and every truncation built on them, move
+// with any change of rounding (a different Lyapunov solver moved the emitted gamma by 1 %). A
+// diagonal state scaling (scale_states, powers of 2, exact) first makes P and Q comparable in
+// every direction; the square-root balancing below then works on factors of the scaled gramians,
+// which is algebraically the same balanced realization and numerically a well-conditioned one.
+struct ScaledGramians {
+    StateSpace g;      // scale_states(input)
+    MatrixXd p, q;     // its gramians
+};
+ScaledGramians scaled_gramians(const StateSpace& in) {
+    ScaledGramians r;
+    r.g = hc::scale_states(in);
+    if (!hc::is_stable(r.g)) fail("gramians", "system is unstable; split it first");
+    std::tie(r.p, r.q) = gramians_of(r.g);
+    return r;
 }
 
 // Square-root factor L with X ~= L L' (negative eigenvalues from round-off clamped to 0).
@@ -104,30 +121,41 @@ StateSpace residualize(const StateSpace& b, int order) {
 
 VectorXd hankel_sv(const StateSpace& g) {
     if (g.nx() == 0) return VectorXd(0);
-    const auto [p, q] = gramians(g);
-    return balancing_projection(p, q, 0).sv;
+    const ScaledGramians sg = scaled_gramians(g);
+    return balancing_projection(sg.p, sg.q, 0).sv;
 }
 
 StateSpace balanced_truncation(const StateSpace& g, int order) {
-    if (order == 0 || g.nx() == 0) return sd::gain(g.D, g.ts);
-    const auto [p, q] = gramians(g);
-    return project(g, balancing_projection(p, q, order));
+    if (order == 0 || g.nx() == 0) return hc::gain(g.D, g.ts);
+    const ScaledGramians sg = scaled_gramians(g);
+    return project(sg.g, balancing_projection(sg.p, sg.q, order));
 }
 
-StateSpace balance(const StateSpace& g) {
+StateSpace balanced_realization(const StateSpace& g) {
     if (g.nx() == 0) return g;
-    const auto [p, q] = gramians(g);
-    const Projection full = balancing_projection(p, q, 0);
-    return project(g, balancing_projection(p, q, minimal_order(full.sv)));
+    const ScaledGramians sg = scaled_gramians(g);
+    const Projection full = balancing_projection(sg.p, sg.q, 0);
+    return project(sg.g, balancing_projection(sg.p, sg.q, minimal_order(full.sv)));
 }
 
 StateSpace balanced_spa(const StateSpace& g, int order) {
-    const StateSpace b = balance(g);
+    const StateSpace b = balanced_realization(g);
     if (order > b.nx()) fail("balanced_spa", "order exceeds the numerically minimal order");
     return residualize(b, order);
 }
 
-std::pair<MatrixXd, MatrixXd> closed_loop_gramians(const StateSpace& k, const StateSpace& g22) {
+namespace {
+
+// K with its states scaled as in the scaled closed loop, and the K blocks of that loop's
+// gramians (the reasons as for scaled_gramians: the loop's scaling, restricted to K's states, is
+// a diagonal similarity of K alone, and the K blocks of the scaled loop's gramians are K's
+// closed-loop gramians in that realization).
+struct ScaledClosedLoop {
+    StateSpace k;
+    MatrixXd p, q;
+    VectorXd t;  // K's state scaling: x_K = diag(t) x_K~
+};
+ScaledClosedLoop scaled_closed_loop(const StateSpace& k, const StateSpace& g22) {
     const int nm = static_cast<int>(k.nu()), nc = static_cast<int>(k.ny());
     if (g22.nu() != nc || g22.ny() != nm) fail("closed_loop_gramians", "g22 size does not match K");
     // The loop u = K m, m = g22 u with exogenous w_m added to m and w_u added to u; outputs the
@@ -151,30 +179,43 @@ std::pair<MatrixXd, MatrixXd> closed_loop_gramians(const StateSpace& k, const St
     }
     po.D.block(nm, nm, nc, nc) = MatrixXd::Identity(nc, nc);
     po.D.block(nm, nm + nc, nc, nc) = MatrixXd::Identity(nc, nc);
-    const StateSpace cl = sd::lft_lower(po, k, nm, nc);
-    if (!is_stable(cl)) fail("closed_loop_gramians", "the loop with K is unstable");
+    StateSpace kk = k;
+    kk.ts = po.ts;  // equal within the lib's tolerance (lft checks it); the loop's step
+    const StateSpace cl = hc::lft(po, kk, nm, nc);
+    VectorXd t;
+    const StateSpace cls = hc::scale_states(cl, &t);
+    if (!hc::is_stable(cls)) fail("closed_loop_gramians", "the loop with K is unstable");
     const auto nk = k.nx();
-    MatrixXd p, q;
-    if (cl.is_discrete()) {
-        p = sd::dlyap(cl.A, cl.B * cl.B.transpose());
-        q = sd::dlyap(cl.A.transpose(), cl.C.transpose() * cl.C);
-    } else {
-        p = sd::clyap(cl.A, cl.B * cl.B.transpose());
-        q = sd::clyap(cl.A.transpose(), cl.C.transpose() * cl.C);
-    }
-    return {p.bottomRightCorner(nk, nk), q.bottomRightCorner(nk, nk)};
+    const auto [p, q] = gramians_of(cls);
+    ScaledClosedLoop r;
+    r.t = t.tail(nk);
+    r.k = k;
+    r.k.A = r.t.cwiseInverse().asDiagonal() * k.A * r.t.asDiagonal();
+    r.k.B = r.t.cwiseInverse().asDiagonal() * k.B;
+    r.k.C = k.C * r.t.asDiagonal();
+    r.p = p.bottomRightCorner(nk, nk);
+    r.q = q.bottomRightCorner(nk, nk);
+    return r;
+}
+
+}  // namespace
+
+std::pair<MatrixXd, MatrixXd> closed_loop_gramians(const StateSpace& k, const StateSpace& g22) {
+    const ScaledClosedLoop s = scaled_closed_loop(k, g22);
+    const VectorXd ti = s.t.cwiseInverse();
+    return {s.t.asDiagonal() * s.p * s.t.asDiagonal(), ti.asDiagonal() * s.q * ti.asDiagonal()};
 }
 
 VectorXd closed_loop_hsv(const StateSpace& k, const StateSpace& g22) {
     if (k.nx() == 0) return VectorXd(0);
-    const auto [p, q] = closed_loop_gramians(k, g22);
-    return balancing_projection(p, q, 0).sv;
+    const ScaledClosedLoop s = scaled_closed_loop(k, g22);
+    return balancing_projection(s.p, s.q, 0).sv;
 }
 
 StateSpace closed_loop_reduction(const StateSpace& k, const StateSpace& g22, int order) {
-    if (order == 0 || k.nx() == 0) return sd::gain(k.D, k.ts);
-    const auto [p, q] = closed_loop_gramians(k, g22);
-    return project(k, balancing_projection(p, q, order));
+    if (order == 0 || k.nx() == 0) return hc::gain(k.D, k.ts);
+    const ScaledClosedLoop s = scaled_closed_loop(k, g22);
+    return project(s.k, balancing_projection(s.p, s.q, order));
 }
 
 StateSpace modal_form(const StateSpace& g) {
@@ -238,7 +279,6 @@ Split split_stable(const StateSpace& g) {
     const StateSpace m = modal_form(g);
     const int n = static_cast<int>(m.nx());
     std::vector<int> st, un;
-    Eigen::EigenSolver<MatrixXd> es(g.A, false);
     // modal_form keeps 1x1 / 2x2 blocks; walk them
     int i = 0;
     while (i < n) {
@@ -268,7 +308,7 @@ Split split_stable(const StateSpace& g) {
 }
 
 StateSpace add(const StateSpace& g1, const StateSpace& g2) {
-    StateSpace s = sd::append(g1, g2);
+    StateSpace s = hc::append(g1, g2);
     MatrixXd in(g1.nu() + g2.nu(), g1.nu());
     in << MatrixXd::Identity(g1.nu(), g1.nu()), MatrixXd::Identity(g1.nu(), g1.nu());
     MatrixXd out(g1.ny(), g1.ny() + g2.ny());

@@ -28,7 +28,8 @@ using Eigen::VectorXd;
 VectorXd hankel_sv(const StateSpace& g);
 StateSpace balanced_truncation(const StateSpace& g, int order);
 StateSpace balanced_spa(const StateSpace& g, int order);
-StateSpace balance(const StateSpace& g);  // full-order balanced realization of the minimal part
+// Balanced realization (gramians equal and diagonal) of the numerically minimal part, full order.
+StateSpace balanced_realization(const StateSpace& g);
 
 // Gramians of K's states in the closed loop with g22 (u -> m). Returned as (P_kk, Q_kk).
 std::pair<MatrixXd, MatrixXd> closed_loop_gramians(const StateSpace& k, const StateSpace& g22);

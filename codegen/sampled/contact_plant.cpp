@@ -7,9 +7,14 @@
 
 #include <unsupported/Eigen/MatrixFunctions>
 
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 
 namespace hc::sd {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
 
 namespace {
 [[noreturn]] void fail(const std::string& what) {
@@ -95,7 +100,7 @@ StateSpace closed_loop_contact(const LoopSpec& s, const Eigen::Matrix2d& e_true,
     if (h.nu() != 2 || h.ny() != 2) fail("compensator must have 2 inputs and 2 outputs");
     if (!h.is_discrete() || std::abs(h.ts - s.ts_s) > 1e-6 * s.ts_s)
         fail("compensator step does not match the loop step ts_s");
-    return lft_lower(contact_plant(s, e_true), h, 2, 2);
+    return hc::lft(contact_plant(s, e_true), h, 2, 2);
 }
 
 std::vector<StiffnessPoint> stiffness_sweep(const LoopSpec& s, const StateSpace& h, double ex,
@@ -108,9 +113,9 @@ std::vector<StiffnessPoint> stiffness_sweep(const LoopSpec& s, const StateSpace&
         e(0, 0) = ex;
         e(1, 1) = k;
         const StateSpace cl = closed_loop_contact(s, e, h);
-        p.max_abs_pole = max_abs_pole(cl.A);
+        p.max_abs_pole = hc::spectral_radius(cl.A);
         p.stable = p.max_abs_pole < 1.0;
-        if (p.stable) p.sff22_dc = dc_gain(cl)(kOutFe + 1, kInFdo + 1);
+        if (p.stable) p.sff22_dc = hc::dc_gain(cl)(kOutFe + 1, kInFdo + 1);
         out.push_back(p);
     }
     return out;
@@ -138,13 +143,13 @@ StiffnessCheck stiffness_check(const LoopSpec& s, const StateSpace& h, double lo
 StateSpace force_lowpass(double fc_hz, double ts) {
     if (!(ts > 0.0) || !(fc_hz > 0.0) || !(fc_hz < 0.5 / ts)) fail("force_lowpass: need ts > 0 and 0 < fc < 1/(2 ts)");
     const double w = 2.0 * M_PI * fc_hz;
-    const StateSpace lp = tustin(tf_to_ss({w * w}, {1.0, std::sqrt(2.0) * w, w * w}), ts, w);
-    return append(gain(MatrixXd::Identity(1, 1), ts), lp);
+    const StateSpace lp = hc::bilinear_c2d(hc::tf2ss({w * w}, {1.0, std::sqrt(2.0) * w, w * w}), ts, w);
+    return hc::append(hc::gain(MatrixXd::Identity(1, 1), ts), lp);
 }
 
 StateSpace with_force_lowpass(const StateSpace& h, double fc_hz) {
     if (h.nu() != 2 || !h.is_discrete()) fail("with_force_lowpass: compensator must be discrete with 2 inputs");
-    return series(force_lowpass(fc_hz, h.ts), h);
+    return hc::series(force_lowpass(fc_hz, h.ts), h);
 }
 
 std::vector<double> log_grid(double lo, double hi, int n) {

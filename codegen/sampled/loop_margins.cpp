@@ -4,7 +4,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "codegen/sampled/dsys.hpp"
 
 namespace hc::sd {
 
@@ -19,17 +18,22 @@ StateSpace loop_plant(const LoopSpec& s) {
     return g;
 }
 
-SampledLoop::SampledLoop(const LoopSpec& s, const StateSpace& h)
-    : g22_(loop_plant(s)), h_(h), ts_(s.ts_s), nyquist_(M_PI / s.ts_s) {
+namespace {
+const StateSpace& checked_h(const LoopSpec& s, const StateSpace& h) {
     if (!(h.ts > 0) || std::abs(h.ts - s.ts_s) > 1e-6 * s.ts_s || h.B.cols() != 2 || h.C.rows() != 2 || h.D.rows() != 2 ||
         h.D.cols() != 2)
         throw std::invalid_argument("codegen/sampled/loop_margins.cpp: H must be discrete at ts " + std::to_string(s.ts_s) +
                                     " s with 2 inputs and 2 outputs");
+    return h;
 }
+}  // namespace
+
+SampledLoop::SampledLoop(const LoopSpec& s, const StateSpace& h)
+    : h_(checked_h(s, h)), g22_(loop_plant(s)), ts_(s.ts_s), nyquist_(M_PI / s.ts_s) {}
 
 std::complex<double> SampledLoop::at(int axis, double w) const {
     const std::complex<double> z = std::polar(1.0, w * ts_);
-    return loop_at_a_time(eval(h_, z) * eval(g22_, z), axis);
+    return loop_at_a_time(h_.at_s(z) * g22_.at_s(z), axis);
 }
 
 std::array<Margins, 2> sampled_loop_margins(const LoopSpec& s, const StateSpace& h) {

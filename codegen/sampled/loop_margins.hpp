@@ -14,6 +14,7 @@
 #include <complex>
 
 #include "codegen/lib/margins.hpp"
+#include "codegen/lib/norms.hpp"
 #include "codegen/sampled/sampled_loop.hpp"
 
 namespace hc::sd {
@@ -29,7 +30,8 @@ class SampledLoop {
     double nyquist_rad_s() const { return nyquist_; }
 
   private:
-    StateSpace g22_, h_;
+    // H and the loop plant, each reduced once to Hessenberg form: O(n^2) per frequency
+    FreqResp h_, g22_;
     double ts_, nyquist_;
 };
 

@@ -5,9 +5,14 @@
 #include <limits>
 #include <stdexcept>
 
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 
 namespace hc::sd {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
 
 namespace {
 [[noreturn]] void fail(const std::string& what) {
@@ -55,9 +60,9 @@ StateSpace weighted_plant(const LoopSpec& s, const StateSpace& pa, double ts) {
     auto add = [&](int row, const Tf& w) {
         if (w.is_zero()) return;
         rows.push_back(row);
-        const StateSpace wc = tf_to_ss(w.num, w.den);
-        const StateSpace wk = ts > 0.0 ? tustin(wc, ts, s.prewarp_rad_s) : wc;
-        wblk = first ? wk : append(wblk, wk);
+        const StateSpace wc = hc::tf2ss(w.num, w.den);
+        const StateSpace wk = ts > 0.0 ? hc::bilinear_c2d(wc, ts, s.prewarp_rad_s) : wc;
+        wblk = first ? wk : hc::append(wblk, wk);
         first = false;
     };
     for (int i = 0; i < 2; ++i) add(kOutXe + i, s.w1x[i]);
@@ -65,10 +70,10 @@ StateSpace weighted_plant(const LoopSpec& s, const StateSpace& pa, double ts) {
     MatrixXd restd = MatrixXd::Identity(4, 4);
     restd.topLeftCorner(2, 2) *= s.rho;
     for (int r : {int(kOutTau), kOutTau + 1, int(kOutE), kOutE + 1}) rows.push_back(r);
-    wblk = first ? gain(restd, ts) : append(wblk, gain(restd, ts));
+    wblk = first ? hc::gain(restd, ts) : hc::append(wblk, hc::gain(restd, ts));
     MatrixXd sel = MatrixXd::Zero(static_cast<int>(rows.size()), kNumAnalysisOut);
     for (size_t i = 0; i < rows.size(); ++i) sel(static_cast<int>(i), rows[i]) = 1.0;
-    StateSpace g = series(series(gain(win, ts), pa), series(gain(sel, ts), wblk));
+    StateSpace g = hc::series(hc::series(hc::gain(win, ts), pa), hc::series(hc::gain(sel, ts), wblk));
     g.ts = ts;
     return g;
 }
@@ -153,18 +158,18 @@ static void check_h(const LoopSpec& s, const StateSpace& h) {
 
 StateSpace closed_loop_analysis(const LoopSpec& s, const StateSpace& h) {
     check_h(s, h);
-    return lft_lower(analysis_plant(s), h, 2, 2);
+    return hc::lft(analysis_plant(s), h, 2, 2);
 }
 
 StateSpace closed_loop_weighted(const LoopSpec& s, const StateSpace& h) {
     check_h(s, h);
-    return lft_lower(generalized_plant(s), h, 2, 2);
+    return hc::lft(generalized_plant(s), h, 2, 2);
 }
 
 LoopFigures evaluate(const LoopSpec& s, const StateSpace& h, double step_duration_s) {
     LoopFigures f;
     const StateSpace cl = closed_loop_analysis(s, h);
-    f.max_abs_pole = max_abs_pole(cl.A);
+    f.max_abs_pole = hc::spectral_radius(cl.A);
     f.stable = f.max_abs_pole < 1.0;
     f.sff.setZero();
     f.sfx.setZero();
@@ -174,8 +179,8 @@ LoopFigures evaluate(const LoopSpec& s, const StateSpace& h, double step_duratio
         f.gamma = std::numeric_limits<double>::infinity();
         return f;
     }
-    f.gamma = hinf_norm_unit_circle(closed_loop_weighted(s, h));
-    const MatrixXd dc = dc_gain(cl);
+    f.gamma = hc::hinf_norm(closed_loop_weighted(s, h)).value;
+    const MatrixXd dc = hc::dc_gain(cl);
     f.sxx = dc.block(kOutXe, kInR, 2, 2);
     f.sxf = dc.block(kOutXe, kInFdo, 2, 2);
     f.sfx = dc.block(kOutFe, kInR, 2, 2);
@@ -183,7 +188,7 @@ LoopFigures evaluate(const LoopSpec& s, const StateSpace& h, double step_duratio
     const int steps = static_cast<int>(std::lround(step_duration_s / s.ts_s));
     MatrixXd u = MatrixXd::Zero(4, steps);
     u.row(kInFdo + 1).setConstant(f.step_force_n);
-    const MatrixXd y = simulate(cl, u);
+    const MatrixXd y = hc::simulate(cl, u);
     f.step_log.resize(7, steps);
     for (int k = 0; k < steps; ++k) {
         const double fsx = u(kInFdo, k) - y(kOutFe, k), fsz = u(kInFdo + 1, k) - y(kOutFe + 1, k);

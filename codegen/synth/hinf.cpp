@@ -31,7 +31,7 @@ std::string fmt(double v) {
 }
 
 // The normalized plant's states scaled by a diagonal similarity (powers of 2, Parlett-Reinsch
-// on the system matrix [A B1 B2; C1 C2 0]: ss_ops balance()). The controller's input-output map
+// on the system matrix [A B1 B2; C1 C2 0]: ss_ops scale_states()). The controller's input-output map
 // does not depend on the plant's state coordinates, so nothing is mapped back. Why: the D12
 // scaling multiplies B2 by 1/sigma(D12) (~1e6 for the paper's rho) and a stiff surface puts
 // E ~ 1e6 into C2 and into the couplings of the force weight; the Hamiltonians built from that
@@ -46,7 +46,7 @@ void balance_states(Scaled& s) {
     g.C.resize(s.p1 + s.p2, s.n);
     g.C << s.C1, s.C2;
     g.D = Mat::Zero(s.p1 + s.p2, s.m1 + s.m2);
-    const StateSpace b = balance(g);
+    const StateSpace b = scale_states(g);
     s.A = b.A;
     s.B1 = b.B.leftCols(s.m1);
     s.B2 = b.B.rightCols(s.m2);
@@ -294,7 +294,7 @@ StateSpace hinf_central(const StateSpace& P, int nmeas, int ncon, double gamma) 
     std::string why;
     if (!solve_at(s, gamma, r, &why)) throw HinfInfeasible("hinf: gamma = " + fmt(gamma) + " is not feasible: " + why);
     const Mat D22 = P.D.bottomRightCorner(nmeas, ncon);
-    return balance(unscale(s, central_normalized(s, gamma, r), D22));
+    return scale_states(unscale(s, central_normalized(s, gamma, r), D22));
 }
 
 HinfResult hinf_synthesize(const StateSpace& P, int nmeas, int ncon, const HinfOptions& opts) {
@@ -336,7 +336,7 @@ HinfResult hinf_synthesize(const StateSpace& P, int nmeas, int ncon, const HinfO
         throw NumericsError("hinf: backed-off gamma " + fmt(res.gamma) + " is not feasible: " + why);
     const Mat D22 = P.D.bottomRightCorner(nmeas, ncon);
     res.K = unscale(s, central_normalized(s, res.gamma, r), D22);
-    if (opts.balance_controller) res.K = balance(res.K);
+    if (opts.scale_controller) res.K = scale_states(res.K);
     // Independent verification on the realized controller.
     res.closed_loop = lft(P, res.K, nmeas, ncon);
     res.closed_loop_stable = is_stable(res.closed_loop);

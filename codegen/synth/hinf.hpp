@@ -42,11 +42,11 @@ struct HinfOptions {
     double gamma_rel_tol = 1e-6;  // bisection stops when (hi - lo) <= tol * hi
     double backoff = 1e-3;        // report the central controller at (1 + backoff) gamma_opt
     double gamma_max = 1e8;       // give up above this gamma
-    // Diagonal-similarity balancing (powers of 2) of the returned K. The continuous model-matching
+    // Diagonal state scaling (ss_ops scale_states, powers of 2) of the returned K. The continuous model-matching
     // path needs it to keep H = Q (I - E G^-1 Q)^-1 accurate; the w-plane (sampled) design of
-    // codegen/emit turns it off: measured, the balanced w-plane controller maps back to a z-plane
+    // codegen/emit turns it off: measured, the scaled w-plane controller maps back to a z-plane
     // realization whose sampled loop is unstable (max |z| 1.11 instead of 0.99968).
-    bool balance_controller = true;
+    bool scale_controller = true;
 };
 
 struct HinfResult {

@@ -14,6 +14,8 @@
 #include "spec.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 namespace fs = std::filesystem;
 
 namespace {

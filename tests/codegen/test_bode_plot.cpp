@@ -15,6 +15,8 @@
 #include "codegen/emit/emit.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 
 namespace {
 

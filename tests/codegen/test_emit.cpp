@@ -12,10 +12,14 @@
 
 #include "codegen/emit/antiwindup.hpp"
 #include "codegen/emit/emit.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 #include "codegen/lib/spawn.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 using hc::emit::MatrixXd;
 
 static std::string tmpdir(const std::string& tag) {
@@ -125,7 +129,7 @@ TEST(Emit, ConvolutionAndRecursionAgreeAndFloat32IsClose) {
     const emit::Coeffs c = test_design().coeffs;
     const MatrixXd u = emit::golden_input(0.001, 200, 400);
     const MatrixXd yc = emit::convolution_response(c.h, u);
-    const MatrixXd yr = sd::simulate(c.h, u);  // double recursion, an independent route
+    const MatrixXd yr = hc::simulate(c.h, u);  // double recursion, an independent route
     EXPECT_LT((yc - yr).cwiseAbs().maxCoeff(), 1e-12 * yc.cwiseAbs().maxCoeff());
     const emit::GoldenStats g = emit::golden_stats(c, u, yc);
     EXPECT_LT(g.rel_err, 1e-4);
@@ -145,7 +149,7 @@ TEST(Emit, RefusesBadNamesAndOrders) {
 }
 
 TEST(Emit, ConstantGainBecomesOneInertState) {
-    const StateSpace g = sd::gain(MatrixXd::Identity(2, 2) * 4e-3, 0.001);
+    const StateSpace g = hc::gain(MatrixXd::Identity(2, 2) * 4e-3, 0.001);
     const emit::Coeffs c = emit::round_to_float(g, MatrixXd::Zero(0, 2));
     ASSERT_EQ(c.h.nx(), 1);
     EXPECT_EQ(c.h.A(0, 0), 0.0);
@@ -157,7 +161,7 @@ TEST(Emit, ConstantGainBecomesOneInertState) {
 TEST(AntiWindup, GainStabilizesObserverForm) {
     const StateSpace h = test_h();
     const MatrixXd l = emit::antiwindup_gain(h);
-    EXPECT_LT(sd::max_abs_pole(h.A - l * h.C), 1.0);
+    EXPECT_LT(hc::spectral_radius(h.A - l * h.C), 1.0);
 }
 
 TEST(AntiWindup, NoEffectUnsaturatedBoundedStateWhenSaturated) {

@@ -9,12 +9,16 @@
 
 #include "codegen/emit/emit.hpp"
 #include "codegen/emit/implementation.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 #include "codegen/sampled/sampled_loop.hpp"
 #include "codegen/emit/wplane_solver.hpp"
 #include "spec.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 
 static std::string outdir(const std::string& tag) {
     const char* b = std::getenv("BUILD");
@@ -83,7 +87,7 @@ TEST_F(Paper, EmittedLoopIsStableAndNoBetterThanTheOptimum) {
 TEST_F(Paper, SampledDcMatchesEq9FromTheEmittedDcGain) {
     // at z = 1 the ZOH loop equals the continuous one at s = 0: S_ff = (I + E Kp^-1 H(1))^-1
     const emit::Coeffs k = emit::read_compensator(*dir_ + "/compensator.c", "paper_1ms");
-    const Eigen::Matrix2d h1 = sd::dc_gain(k.h);
+    const Eigen::Matrix2d h1 = hc::dc_gain(k.h);
     const Eigen::Matrix2d E = Eigen::Matrix2d::Identity() * 1e5, Kp = Eigen::Matrix2d::Identity() * 400.0;
     const Eigen::Matrix2d sff = (Eigen::Matrix2d::Identity() + E * Kp.inverse() * h1).inverse();
     EXPECT_LT((sff - oc_->emitted.sff).norm(), 1e-6 * std::max(1.0, sff.norm())) << sff << "\nvs\n" << oc_->emitted.sff;

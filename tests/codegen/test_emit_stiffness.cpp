@@ -21,10 +21,14 @@
 #include "codegen/emit/wplane_solver.hpp"
 #include "codegen/sampled/contact_plant.hpp"
 #include "codegen/reduce/reduce.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 #include "spec.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 
 class StiffnessRange : public ::testing::Test {
   protected:
@@ -71,7 +75,7 @@ TEST_F(StiffnessRange, EmittedFloat32CompensatorIsStableOverTheRange) {
         for (int i = 0; i < 25; ++i) {
             const double k = lo * std::pow(hi / lo, i / 24.0);
             const Eigen::Matrix2d e = Eigen::Vector2d(ex, k).asDiagonal();
-            const double m = sd::max_abs_pole(sd::closed_loop_contact(ds.loop, e, back.h).A);
+            const double m = hc::spectral_radius(sd::closed_loop_contact(ds.loop, e, back.h).A);
             EXPECT_LT(m, 1.0) << "E_z " << k << " N/m, E_x " << ex << " N/m: max |z| " << m;
         }
     EXPECT_TRUE(oc.emitted_stiffness.stable);
@@ -85,7 +89,7 @@ TEST_F(StiffnessRange, EmittedFloat32CompensatorIsStableOverTheRange) {
             EXPECT_FALSE(c.admissible);
             Eigen::Matrix2d e = Eigen::Matrix2d::Zero();
             e(1, 1) = 1e6;
-            EXPECT_GT(sd::max_abs_pole(sd::closed_loop_contact(ds.loop, e, c.h).A), 1.0);
+            EXPECT_GT(hc::spectral_radius(sd::closed_loop_contact(ds.loop, e, c.h).A), 1.0);
         }
     EXPECT_TRUE(seen);
     // the nominal figures of the emitted design stay those the issue needs
@@ -157,7 +161,7 @@ TEST_F(StiffnessRange, ScaledModalIsAPowerOfTwoRescalingOfTheModalForm) {
     // the same transfer function as the designed realization
     for (int k = 0; k <= 50; ++k) {
         const std::complex<double> z = std::polar(1.0, M_PI * k / 50.0);
-        const Eigen::MatrixXcd gh = sd::eval(h, z), gs = sd::eval(s, z);
+        const Eigen::MatrixXcd gh = hc::transfer_at(h, z), gs = hc::transfer_at(s, z);
         EXPECT_LT((gs - gh).norm(), 1e-9 * gh.norm()) << "theta " << M_PI * k / 50.0;
     }
     // float32: the recursion of the scaled numbers gives the unscaled modal form's outputs bit

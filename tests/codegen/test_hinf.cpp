@@ -16,6 +16,8 @@
 #include "ss_ops.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 
 namespace {
 // P = [T1 -T2; 1 0] (SISO blocks), optional extra disturbance with gain c into z.

@@ -8,6 +8,8 @@
 #include "linalg.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 
 namespace {
 Mat rand_mat(int r, int c, unsigned seed) {
@@ -192,4 +194,58 @@ TEST(LuSolve, ZeroSizesAndTheNormalCase) {
     } catch (const NumericsError& ex) {
         EXPECT_STREQ(ex.what(), "lu_solve: right-hand side has the wrong number of rows");
     }
+}
+
+// A similarity by a badly graded diagonal (1e-6 .. 1e6) keeps the eigenvalues; the verdict of
+// spectral_radius / spectral_abscissa must not move with it. Truth: the eigenvalues of the
+// block-diagonal original, known in closed form (0.999 +- 0.03 j, 0.5, -0.2, 0.9999).
+TEST(Eigenvalues, VerdictIndependentOfStateScaling) {
+    Mat A = Mat::Zero(5, 5);
+    A(0, 0) = A(1, 1) = 0.999;
+    A(0, 1) = 0.03;
+    A(1, 0) = -0.03;
+    A(2, 2) = 0.5;
+    A(3, 3) = -0.2;
+    A(4, 4) = 0.9999;
+    std::srand(3);
+    const Mat V = Mat::Identity(5, 5) + 0.4 * Mat::Random(5, 5);
+    const Mat A0 = V * A * V.inverse();
+    Vec d(5);
+    d << 1e-6, 1e3, 1.0, 1e6, 1e-4;
+    const Mat A1 = d.cwiseInverse().asDiagonal() * A0 * d.asDiagonal();
+    const double rho = 0.9999;  // |0.999 +- 0.03 j| = 0.99945 is the next
+    for (const Mat* m : {&A0, &A1}) {
+        EXPECT_NEAR(spectral_radius(*m), rho, 1e-9);
+        EXPECT_NEAR(spectral_abscissa(*m - Mat::Identity(5, 5)), 0.9999 - 1.0, 1e-9);
+    }
+    Vec ds;
+    const Mat S = scale_matrix(A1, &ds);
+    EXPECT_EQ((ds.asDiagonal().inverse() * A1 * ds.asDiagonal() - S).norm(), 0.0);  // exact: powers of 2
+    for (Eigen::Index i = 0; i < 5; ++i) EXPECT_EQ(std::exp2(std::round(std::log2(ds(i)))), ds(i));
+    EXPECT_EQ(spectral_radius(Mat(0, 0)), 0.0);
+}
+
+// The Stein and Lyapunov equations of a badly graded stable matrix: the residual, relative to the
+// data, stays at rounding level, and the solution is the similarity transform of the graded one's.
+TEST(Lyapunov, ResidualsOfBadlyScaledSystem) {
+    Mat A(4, 4);
+    A << 0.9999, 0.01, 0, 0, -0.01, 0.9999, 0, 0, 0, 0, 0.5, 0.1, 0, 0, -0.1, 0.3;
+    std::srand(11);
+    const Mat V = Mat::Identity(4, 4) + 0.3 * Mat::Random(4, 4);
+    Vec d(4);
+    d << 1e5, 1e-3, 1.0, 1e-5;
+    const Mat T = d.asDiagonal() * V;
+    const Mat Ad = T * A * T.inverse();
+    const Mat B = T * Mat::Random(4, 2);
+    const Mat Q = B * B.transpose();
+    const Mat X = dlyap(Ad, Q);
+    const Mat Ti = T.inverse();
+    // in the well-scaled coordinates (an independent solve there): X = T X0 T'
+    const Mat X0 = dlyap(A, Ti * Q * Ti.transpose());
+    const Mat Xt = Ti * X * Ti.transpose();
+    EXPECT_LT((Xt - X0).norm(), 1e-8 * X0.norm());
+    const Mat Ac = Ad - Mat::Identity(4, 4);
+    const Mat Xc = lyap(Ac, Q);
+    const Mat Rc = Ti * (Ac * Xc + Xc * Ac.transpose() + Q) * Ti.transpose();
+    EXPECT_LT(Rc.norm(), 1e-10 * (Ti * Q * Ti.transpose()).norm());
 }

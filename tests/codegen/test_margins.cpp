@@ -11,10 +11,14 @@
 #include <Eigen/Eigenvalues>
 
 #include "codegen/lib/margins.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 #include "codegen/sampled/loop_margins.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 using cd = std::complex<double>;
 
 namespace {

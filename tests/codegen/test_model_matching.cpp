@@ -11,6 +11,8 @@
 #include "ss_ops.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 
 namespace {
 const Spec& paper() {

@@ -7,6 +7,8 @@
 #include "ss_ops.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 
 TEST(FreqResp, BadlyScaledMatchesClosedForm) {
     // 1/((s + 1e-3)(s + 1e6)) evaluated at w = 1 and w = 1e6.

@@ -5,9 +5,13 @@
 #include <complex>
 
 #include "codegen/reduce/reduce.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 using hc::red::MatrixXd;
 using hc::red::VectorXd;
 using cd = std::complex<double>;
@@ -50,9 +54,9 @@ TEST(Reduce, HankelSingularValueOfFirstOrder) {
 }
 
 TEST(Reduce, BalancedRealizationHasEqualDiagonalGramians) {
-    const StateSpace b = red::balance(test_system());
-    const MatrixXd p = sd::dlyap(b.A, b.B * b.B.transpose());
-    const MatrixXd q = sd::dlyap(b.A.transpose(), b.C.transpose() * b.C);
+    const StateSpace b = red::balanced_realization(test_system());
+    const MatrixXd p = hc::dlyap(b.A, b.B * b.B.transpose());
+    const MatrixXd q = hc::dlyap(b.A.transpose(), b.C.transpose() * b.C);
     const VectorXd s = red::hankel_sv(test_system());
     EXPECT_LT((p - MatrixXd(s.asDiagonal())).norm(), 1e-9 * s(0));
     EXPECT_LT((q - MatrixXd(s.asDiagonal())).norm(), 1e-9 * s(0));
@@ -63,8 +67,8 @@ TEST(Reduce, TruncationAndSpaObeyTheTwiceTailBound) {
     const VectorXd s = red::hankel_sv(g);
     for (int r = 1; r < 6; ++r) {
         const double tail = 2.0 * s.tail(6 - r).sum();
-        const double ebt = sd::hinf_norm_unit_circle(diff(g, red::balanced_truncation(g, r)));
-        const double espa = sd::hinf_norm_unit_circle(diff(g, red::balanced_spa(g, r)));
+        const double ebt = hc::hinf_norm(diff(g, red::balanced_truncation(g, r))).value;
+        const double espa = hc::hinf_norm(diff(g, red::balanced_spa(g, r))).value;
         EXPECT_LE(ebt, tail * (1 + 1e-9)) << "order " << r;
         EXPECT_LE(espa, tail * (1 + 1e-9)) << "order " << r;
         EXPECT_GE(ebt, s(r) * (1 - 1e-9)) << "order " << r;  // Hankel lower bound
@@ -74,7 +78,7 @@ TEST(Reduce, TruncationAndSpaObeyTheTwiceTailBound) {
 TEST(Reduce, SpaMatchesDcGainExactly) {
     const StateSpace g = test_system();
     for (int r = 1; r < 6; ++r)
-        EXPECT_LT((sd::dc_gain(red::balanced_spa(g, r)) - sd::dc_gain(g)).norm(), 1e-10) << r;
+        EXPECT_LT((hc::dc_gain(red::balanced_spa(g, r)) - hc::dc_gain(g)).norm(), 1e-10) << r;
 }
 
 TEST(Reduce, SplitStableSumsBackAndSeparates) {
@@ -84,10 +88,10 @@ TEST(Reduce, SplitStableSumsBackAndSeparates) {
     const red::Split sp = red::split_stable(g);
     EXPECT_EQ(sp.stable.nx(), 4);
     EXPECT_EQ(sp.unstable.nx(), 2);
-    EXPECT_LT(sd::max_abs_pole(sp.stable.A), 1.0);
+    EXPECT_LT(hc::spectral_radius(sp.stable.A), 1.0);
     for (double th : {0.1, 1.0, 2.5}) {
         const cd z = std::polar(1.0, th);
-        EXPECT_LT((sd::eval(g, z) - sd::eval(red::add(sp.stable, sp.unstable), z)).norm(), 1e-10);
+        EXPECT_LT((hc::transfer_at(g, z) - hc::transfer_at(red::add(sp.stable, sp.unstable), z)).norm(), 1e-10);
     }
 }
 
@@ -100,12 +104,12 @@ TEST(Reduce, ModalFormIsBlockDiagonalAndEquivalent) {
         for (int c = 0; c < 6; ++c)
             if (std::abs(r - c) > 1) { EXPECT_EQ(m.A(r, c), 0.0); }
     const cd z = std::polar(1.0, 0.7);
-    EXPECT_LT((sd::eval(g, z) - sd::eval(m, z)).norm(), 1e-10);
+    EXPECT_LT((hc::transfer_at(g, z) - hc::transfer_at(m, z)).norm(), 1e-10);
 }
 
 TEST(Reduce, ClosedLoopGramiansWithoutLoopAreOpenLoopOnes) {
     const StateSpace k = test_system();
-    StateSpace g22 = sd::gain(MatrixXd::Zero(2, 2), k.ts);
+    StateSpace g22 = hc::gain(MatrixXd::Zero(2, 2), k.ts);
     const VectorXd a = red::closed_loop_hsv(k, g22), b = red::hankel_sv(k);
     EXPECT_LT((a - b).norm(), 1e-9 * b(0));
 }
@@ -120,7 +124,7 @@ TEST(Reduce, ClosedLoopReductionAtFullOrderIsExact) {
     g22.D = MatrixXd::Zero(2, 2);
     const StateSpace kr = red::closed_loop_reduction(k, g22, 6);
     const cd z = std::polar(1.0, 0.4);
-    EXPECT_LT((sd::eval(k, z) - sd::eval(kr, z)).norm(), 1e-9);
+    EXPECT_LT((hc::transfer_at(k, z) - hc::transfer_at(kr, z)).norm(), 1e-9);
 }
 
 TEST(Reduce, OpenLoopMethodsRefuseUnstable) {

@@ -8,6 +8,8 @@
 #include "codegen/reduce/reduce.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 using hc::red::MatrixXd;
 
 TEST(ReduceZeroSize, SpaToOrderZeroIsTheDcGainDiscrete) {

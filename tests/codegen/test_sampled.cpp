@@ -1,37 +1,42 @@
-// test_sampled.cpp: discrete helpers and the sampled loop, checked against closed forms.
+// test_sampled.cpp: codegen/lib on discrete systems (bilinear maps, unit-circle norm, Stein
+// equation) and the sampled loop, checked against closed forms and dense grids.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <complex>
 
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 #include "codegen/sampled/sampled_loop.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 using namespace hc::sd;
 using cd = std::complex<double>;
 
-TEST(Dsys, TustinMapsFrequencyByTangent) {
-    const StateSpace c = tf_to_ss({3.0}, {1.0, 2.0});  // 3/(s+2)
+TEST(DiscreteLib, TustinMapsFrequencyByTangent) {
+    const StateSpace c = tf2ss({3.0}, {1.0, 2.0});  // 3/(s+2)
     const double T = 0.01;
-    const StateSpace d = tustin(c, T);
+    const StateSpace d = bilinear_c2d(c, T);
     for (double w : {0.0, 1.0, 50.0, 300.0}) {
         const cd z = std::polar(1.0, w * T);
         const cd s(0.0, 2.0 / T * std::tan(w * T / 2));
         const cd expect = 3.0 / (s + 2.0);
-        EXPECT_NEAR(std::abs(eval(d, z)(0, 0) - expect), 0.0, 1e-12) << "w=" << w;
+        EXPECT_NEAR(std::abs(transfer_at(d, z)(0, 0) - expect), 0.0, 1e-12) << "w=" << w;
     }
 }
 
-TEST(Dsys, PrewarpMatchesAtPrewarpFrequency) {
-    const StateSpace c = tf_to_ss({1.0, 0.0}, {1.0, 0.5, 100.0});
+TEST(DiscreteLib, PrewarpMatchesAtPrewarpFrequency) {
+    const StateSpace c = tf2ss({1.0, 0.0}, {1.0, 0.5, 100.0});
     const double T = 0.01, w0 = 10.0;
-    const StateSpace d = tustin(c, T, w0);
-    const cd expect = eval(c, cd(0, w0))(0, 0);
-    EXPECT_NEAR(std::abs(eval(d, std::polar(1.0, w0 * T))(0, 0) - expect), 0.0, 1e-12);
+    const StateSpace d = bilinear_c2d(c, T, w0);
+    const cd expect = transfer_at(c, cd(0, w0))(0, 0);
+    EXPECT_NEAR(std::abs(transfer_at(d, std::polar(1.0, w0 * T))(0, 0) - expect), 0.0, 1e-12);
 }
 
-TEST(Dsys, WplaneRoundTripAndNormPreserved) {
+TEST(DiscreteLib, WplaneRoundTripAndNormPreserved) {
     StateSpace d;
     d.ts = 0.001;
     d.A = (MatrixXd(2, 2) << 0.9, 0.2, -0.1, 0.5).finished();
@@ -41,7 +46,7 @@ TEST(Dsys, WplaneRoundTripAndNormPreserved) {
     const StateSpace w = to_wplane(d);
     for (double nu : {0.0, 0.3, 2.0, 40.0}) {
         const cd z = (1.0 + cd(0, nu)) / (1.0 - cd(0, nu));
-        EXPECT_NEAR(std::abs(eval(w, cd(0, nu))(0, 0) - eval(d, z)(0, 0)), 0.0, 1e-12);
+        EXPECT_NEAR(std::abs(transfer_at(w, cd(0, nu))(0, 0) - transfer_at(d, z)(0, 0)), 0.0, 1e-12);
     }
     const StateSpace back = from_wplane(w, d.ts);
     EXPECT_NEAR((back.A - d.A).norm(), 0.0, 1e-12);
@@ -49,7 +54,7 @@ TEST(Dsys, WplaneRoundTripAndNormPreserved) {
     EXPECT_NEAR((back.D - d.D).norm(), 0.0, 1e-12);
 }
 
-TEST(Dsys, HinfNormOfFirstOrderClosedForm) {
+TEST(DiscreteLib, HinfNormOfFirstOrderClosedForm) {
     // b/(z - a): peak at z = 1 if a > 0 (b/(1-a)), at z = -1 if a < 0 (b/(1+|a|))
     for (double a : {0.5, 0.99, -0.7}) {
         StateSpace g;
@@ -59,11 +64,11 @@ TEST(Dsys, HinfNormOfFirstOrderClosedForm) {
         g.C = MatrixXd::Constant(1, 1, 2.0);
         g.D = MatrixXd::Zero(1, 1);
         const double expect = 2.0 / (1.0 - std::abs(a));
-        EXPECT_NEAR(hinf_norm_unit_circle(g), expect, 1e-9 * expect) << "a=" << a;
+        EXPECT_NEAR(hinf_norm(g).value, expect, 1e-9 * expect) << "a=" << a;
     }
 }
 
-TEST(Dsys, HinfNormOfResonance) {
+TEST(DiscreteLib, HinfNormOfResonance) {
     // r^2 pole pair at angle th0: |G| peaks near th0; compare with a brute-force dense grid
     const double r = 0.995, th0 = 0.3;
     StateSpace g;
@@ -73,11 +78,11 @@ TEST(Dsys, HinfNormOfResonance) {
     g.C = (MatrixXd(1, 2) << 0.0, 1.0).finished();
     g.D = MatrixXd::Zero(1, 1);
     double best = 0;
-    for (int i = 0; i <= 200000; ++i) best = std::max(best, std::abs(eval(g, std::polar(1.0, M_PI * i / 200000))(0, 0)));
-    EXPECT_NEAR(hinf_norm_unit_circle(g), best, 1e-6 * best);
+    for (int i = 0; i <= 200000; ++i) best = std::max(best, std::abs(transfer_at(g, std::polar(1.0, M_PI * i / 200000))(0, 0)));
+    EXPECT_NEAR(hinf_norm(g).value, best, 1e-6 * best);
 }
 
-TEST(Dsys, HinfNormOfDenseMimoAgreesWithDenseGrid) {
+TEST(DiscreteLib, HinfNormOfDenseMimoAgreesWithDenseGrid) {
     // a dense 12-state, 3-input, 2-output system (six damped pole pairs behind a random
     // similarity, so the Hessenberg path reduces and pivots): its norm against the largest
     // singular value over a fine grid of dense-LU evaluations (eval), an independent route
@@ -99,28 +104,28 @@ TEST(Dsys, HinfNormOfDenseMimoAgreesWithDenseGrid) {
     g.D = 0.1 * MatrixXd::Random(2, 3);
     double best = 0;
     for (int i = 0; i <= 100000; ++i) {
-        Eigen::JacobiSVD<Eigen::MatrixXcd> svd(eval(g, std::polar(1.0, M_PI * i / 100000)));
+        Eigen::JacobiSVD<Eigen::MatrixXcd> svd(transfer_at(g, std::polar(1.0, M_PI * i / 100000)));
         best = std::max(best, svd.singularValues()(0));
     }
-    const double got = hinf_norm_unit_circle(g);
+    const double got = hinf_norm(g).value;
     EXPECT_NEAR(got, best, 1e-6 * best) << "dense-grid maximum " << best << ", norm " << got;
 }
 
-TEST(Dsys, HinfNormRefusesUnstable) {
+TEST(DiscreteLib, HinfNormRefusesUnstable) {
     StateSpace g;
     g.ts = 1.0;
     g.A = MatrixXd::Constant(1, 1, 1.2);
     g.B = g.C = MatrixXd::Constant(1, 1, 1.0);
     g.D = MatrixXd::Zero(1, 1);
     try {
-        hinf_norm_unit_circle(g);
+        hinf_norm(g).value;
         FAIL() << "expected a throw";
     } catch (const std::runtime_error& e) {
-        EXPECT_NE(std::string(e.what()).find("unstable"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("not stable"), std::string::npos) << e.what();
     }
 }
 
-TEST(Dsys, LyapunovResiduals) {
+TEST(DiscreteLib, LyapunovResiduals) {
     const MatrixXd a = (MatrixXd(3, 3) << 0.5, 0.1, 0, -0.2, 0.8, 0.3, 0, 0.1, -0.6).finished();
     const MatrixXd q = (MatrixXd(3, 3) << 2, 0.5, 0, 0.5, 1, 0.1, 0, 0.1, 3).finished();
     const MatrixXd x = dlyap(a, q);
@@ -128,7 +133,7 @@ TEST(Dsys, LyapunovResiduals) {
     Eigen::SelfAdjointEigenSolver<MatrixXd> es(x);
     EXPECT_GT(es.eigenvalues().minCoeff(), 0.0);
     const MatrixXd ac = a - 2 * MatrixXd::Identity(3, 3);
-    const MatrixXd xc = clyap(ac, q);
+    const MatrixXd xc = lyap(ac, q);
     EXPECT_LT((ac * xc + xc * ac.transpose() + q).norm(), 1e-12 * xc.norm());
 }
 
@@ -189,7 +194,7 @@ TEST(SampledLoop, ForceRowAtNyquistIsFixedByWeight) {
     const LoopSpec s = paper_loop();
     for (double h : {0.0, 1e-3, 4e-3}) {
         const StateSpace cl = closed_loop_weighted(s, const_h(h, s.ts_s));
-        const MatrixXcd t = eval(cl, cd(-1.0, 0.0));
+        const MatrixXcd t = transfer_at(cl, cd(-1.0, 0.0));
         EXPECT_NEAR(std::abs(t(1, 1)), 0.1, 1e-9) << "h=" << h;
         EXPECT_GE(evaluate(s, const_h(h, s.ts_s), 0.2).gamma, 0.1 - 1e-12);
     }

@@ -10,7 +10,9 @@
 #include <cstdlib>
 
 #include "codegen/sampled/contact_plant.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 #include "codegen/sampled/sampled_loop.hpp"
 
 namespace {
@@ -25,21 +27,21 @@ TEST(ContactPlant, NoSurfaceEqualsTheDoubleIntegratorPlant) {
     const StateSpace a = sd::analysis_plant(s), c = sd::contact_plant(s, Eigen::Matrix2d::Zero());
     for (double th : {0.01, 0.3, 1.0, 2.5, 3.1}) {
         const std::complex<double> z = std::polar(1.0, th);
-        const double d = max_diff(sd::eval(a, z), sd::eval(c, z));
-        EXPECT_LT(d, 1e-9 * (1.0 + sd::eval(a, z).cwiseAbs().maxCoeff())) << "theta " << th << ": max |diff| " << d;
+        const double d = max_diff(hc::transfer_at(a, z), hc::transfer_at(c, z));
+        EXPECT_LT(d, 1e-9 * (1.0 + hc::transfer_at(a, z).cwiseAbs().maxCoeff())) << "theta " << th << ": max |diff| " << d;
     }
 }
 
 TEST(ContactPlant, DcGainsEqualAnalysisPlantOnTheSameSurface) {
     // closed with a constant H so that the loop is stable and has a DC gain
     sd::LoopSpec s = sd::paper_loop();
-    const StateSpace h = sd::gain(Eigen::Matrix2d::Identity() * 4e-3, s.ts_s);
+    const StateSpace h = hc::gain(Eigen::Matrix2d::Identity() * 4e-3, s.ts_s);
     for (double k : {1e4, 1e5, 3e5}) {
         s.stiffness = Eigen::Matrix2d::Identity() * k;
-        const StateSpace ca = sd::lft_lower(sd::analysis_plant(s), h, 2, 2);
+        const StateSpace ca = hc::lft(sd::analysis_plant(s), h, 2, 2);
         const StateSpace cc = sd::closed_loop_contact(s, s.stiffness, h);
-        ASSERT_LT(sd::max_abs_pole(cc.A), 1.0) << "k " << k;
-        const Eigen::MatrixXd ga = sd::dc_gain(ca), gc = sd::dc_gain(cc);
+        ASSERT_LT(hc::spectral_radius(cc.A), 1.0) << "k " << k;
+        const Eigen::MatrixXd ga = hc::dc_gain(ca), gc = hc::dc_gain(cc);
         EXPECT_LT((ga - gc).cwiseAbs().maxCoeff(), 1e-6 * (1.0 + ga.cwiseAbs().maxCoeff())) << "k " << k;
         // eq 9 with a constant H: S_ff(1) = (I + E Kp^-1 H)^-1 per axis
         EXPECT_NEAR(gc(sd::kOutFe + 1, sd::kInFdo + 1), 1.0 / (1.0 + k * 4e-3 / 400.0), 1e-6) << "k " << k;
@@ -48,7 +50,7 @@ TEST(ContactPlant, DcGainsEqualAnalysisPlantOnTheSameSurface) {
 
 TEST(ContactPlant, ForceLowpassPassesDcBlocksNyquist) {
     const StateSpace f = sd::force_lowpass(120.0, 1e-3);
-    const Eigen::MatrixXcd dc = sd::eval(f, {1.0, 0.0}), ny = sd::eval(f, {-1.0, 0.0});
+    const Eigen::MatrixXcd dc = hc::transfer_at(f, {1.0, 0.0}), ny = hc::transfer_at(f, {-1.0, 0.0});
     EXPECT_NEAR(std::abs(dc(0, 0)), 1.0, 1e-12);
     EXPECT_NEAR(std::abs(dc(1, 1)), 1.0, 1e-9);
     EXPECT_NEAR(std::abs(ny(0, 0)), 1.0, 1e-12);
@@ -56,7 +58,7 @@ TEST(ContactPlant, ForceLowpassPassesDcBlocksNyquist) {
     EXPECT_LT(std::abs(dc(0, 1)) + std::abs(dc(1, 0)), 1e-12);
     // prewarped Butterworth: |LP| = 1/sqrt(2) at the corner
     const double th = 2 * M_PI * 120.0 * 1e-3;
-    EXPECT_NEAR(std::abs(sd::eval(f, std::polar(1.0, th))(1, 1)), 1.0 / std::sqrt(2.0), 1e-9);
+    EXPECT_NEAR(std::abs(hc::transfer_at(f, std::polar(1.0, th))(1, 1)), 1.0 / std::sqrt(2.0), 1e-9);
 }
 
 TEST(ContactPlant, MatchesAFineStepSimulationOfTheHybridLoop) {
@@ -73,7 +75,7 @@ TEST(ContactPlant, MatchesAFineStepSimulationOfTheHybridLoop) {
     u.topRows(2) *= 1e-4;  // r (m)
     u.middleRows(2, 2) *= 5.0;  // fdo (N)
     u.bottomRows(2) *= 2.0;  // y (m/s^2)
-    const Eigen::MatrixXd yp = sd::simulate(p, u);
+    const Eigen::MatrixXd yp = hc::simulate(p, u);
     Eigen::Vector2d xe = Eigen::Vector2d::Zero(), ve = Eigen::Vector2d::Zero();
     Eigen::Vector2d a_held = Eigen::Vector2d::Zero(), f_held = Eigen::Vector2d::Zero();
     const double T = s.ts_s, h = T / sub;

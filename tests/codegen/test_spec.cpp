@@ -10,6 +10,8 @@
 #include "spec.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 
 namespace {
 std::string paper_text() {

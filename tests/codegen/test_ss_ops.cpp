@@ -8,6 +8,8 @@
 #include "ss_ops.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 
 namespace {
 StateSpace first_order(double k, double a) { return tf2ss({k}, {1.0, a}); }
@@ -174,4 +176,24 @@ TEST(Bilinear, RoundTripAndFrequencyWarping) {
     EXPECT_NEAR(std::abs(gd - gc), 0.0, 1e-12);
     StateSpace Gc = bilinear_d2c(Gd);
     EXPECT_NEAR(std::abs(FreqResp(Gc).at_s(s1)(0, 0) - FreqResp(G).at_s(s1)(0, 0)), 0.0, 1e-11);
+}
+
+// The sample-time rule of combinations: a static gain takes the other's ts, float32-rounded
+// steps combine, different steps are an error naming the operation.
+TEST(CommonTs, GainsTakeTheOtherStepAndDifferentStepsThrow) {
+    StateSpace d = tf2ss({1.0}, {1.0, -0.5}, 0.001);
+    const StateSpace k = gain(Mat::Identity(1, 1), 0.0);
+    EXPECT_EQ(series(k, d).ts, 0.001);
+    EXPECT_EQ(append(d, k).ts, 0.001);
+    StateSpace d32 = d;
+    d32.ts = static_cast<double>(0.001f);
+    EXPECT_EQ(series(d, d32).ts, 0.001);
+    StateSpace d2 = d;
+    d2.ts = 0.002;
+    try {
+        series(d, d2);
+        FAIL() << "expected a throw";
+    } catch (const NumericsError& e) {
+        EXPECT_NE(std::string(e.what()).find("series: systems have different sample times"), std::string::npos) << e.what();
+    }
 }
