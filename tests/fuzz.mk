@@ -49,7 +49,7 @@ fuzz_objs = $(patsubst %,$(FUZZ_OBJ)/%.o,$(basename $(1)))
 # libraries: sanitized by the ASan tree's unit tests instead, and compiling Eigen a third time is
 # what this suite's build cost would be made of.
 FUZZ_SPEC_SRCS := tests/codegen/fuzz_spec.cpp codegen/synth/spec.cpp codegen/sampled/impl_spec.cpp
-FUZZ_SPEC_LIBS := $(BUILD)/obj/codegen/sampled/sampled_loop.o $(BUILD)/obj/codegen/sampled/dsys.o \
+FUZZ_SPEC_LIBS := $(BUILD)/obj/codegen/sampled/sampled_loop.o \
   $(HC_SYNTH_LIB) $(HC_NUMERICS_LIB)
 $(BIN)/fuzz_spec: $(call fuzz_objs,$(FUZZ_SPEC_SRCS)) $(FUZZ_SPEC_LIBS)
 	$(call say,FUZZ-LD,$@)

@@ -115,7 +115,10 @@ CMat dlyap_schur(const CMat& T, const CMat& C) {
 // Both equations on the scaled matrix A~ = D^-1 A D (scale_matrix, D a diagonal of powers of 2,
 // so the scaling is exact): with X = D X~ D and Q~ = D^-1 Q D^-1 the equation keeps its form.
 // The Schur form of a badly scaled A (closed loops with entries from 1e-4 to 1e11) loses digits
-// that the scaled one keeps: the Stein residual of such a 16-state loop fell from 1e-7 to 1e-15.
+// that the scaled one keeps: unscaled, the Stein residual ||A X A' - X + Q|| / ||Q|| of the
+// 16-state reduction loop of lee_yae_example was 1e-7 (the Kronecker form's 4e-14); scaled, the
+// 10- and 14-state reduction loops of the paper's spec at delay 0 and 1 give 2e-9 and 2e-10
+// (Kronecker 2e-11 and 7e-11), at O(n^3) instead of O(n^6).
 Mat solve_scaled(const Mat& A, const Mat& Q, bool discrete) {
     Vec d;
     const Mat As = scale_matrix(A, &d);
