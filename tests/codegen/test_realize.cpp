@@ -9,7 +9,9 @@
 #include <vector>
 
 #include "codegen/emit/pipeline/realize.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 #include "codegen/sampled/sampled_loop.hpp"
 #include "spec.hpp"
 
@@ -39,8 +41,8 @@ TEST(Realize, TheFirstRankedWithAPassingRealizationIsTakenAndTheOthersSayWhy) {
     const impl::Inputs in(hc::parse_spec("tests/codegen/emit_specs/paper_1ms.toml"));
     const std::vector<impl::Candidate> cs = {one_state("stiff", 1.0, in.loop.ts_s), one_state("soft", 4.1633e-3, in.loop.ts_s)};
     // independent truth first: the double-precision loops of the two designs
-    ASSERT_GT(sd::max_abs_pole(sd::closed_loop_analysis(in.loop, cs[0].h).A), 1.0);
-    ASSERT_LT(sd::max_abs_pole(sd::closed_loop_analysis(in.loop, cs[1].h).A), 1.0);
+    ASSERT_GT(hc::spectral_radius(sd::closed_loop_analysis(in.loop, cs[0].h).A), 1.0);
+    ASSERT_LT(hc::spectral_radius(sd::closed_loop_analysis(in.loop, cs[1].h).A), 1.0);
     const impl::Realization r = impl::realize(cs, {{0, impl::kAdmissible}, {1, impl::kAdmissible}}, in);
     EXPECT_TRUE(r.passed);
     EXPECT_EQ(r.pick, 1);

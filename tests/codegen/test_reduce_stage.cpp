@@ -9,7 +9,9 @@
 #include <string>
 
 #include "codegen/emit/pipeline/reduce.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 #include "codegen/sampled/sampled_loop.hpp"
 #include "spec.hpp"
 
@@ -33,7 +35,7 @@ StateSpace stiff_gain_with_a_weak_state(double ts) {
 TEST(ReduceStage, AFailedClosedLoopReductionIsACandidateWithItsReason) {
     const impl::Inputs in(hc::parse_spec("tests/codegen/emit_specs/paper_1ms.toml"));
     const StateSpace h = stiff_gain_with_a_weak_state(in.loop.ts_s);
-    ASSERT_GT(sd::max_abs_pole(sd::closed_loop_analysis(in.loop, h).A), 1.0);
+    ASSERT_GT(hc::spectral_radius(sd::closed_loop_analysis(in.loop, h).A), 1.0);
     const impl::Reduced r = impl::reduce({"p", h, impl::Reductions::all, ""}, in);
     // full (order 1), the failed clbt (order -1), then order 0 by bt and bsp of the stable part
     ASSERT_EQ(r.candidates.size(), 4u);
@@ -62,7 +64,7 @@ TEST(ReduceStage, AFailedDesignIsOneCandidateAndAGainIsNotReduced) {
     EXPECT_EQ(f.candidates[0].method, "full");
     EXPECT_EQ(f.candidates[0].failure, "failed: design: test");
     EXPECT_FALSE(f.candidates[0].fig.stable);
-    const impl::Reduced g = impl::reduce({"constant", sd::gain(Eigen::Matrix2d::Identity() * 4.1633e-3, in.loop.ts_s),
+    const impl::Reduced g = impl::reduce({"constant", hc::gain(Eigen::Matrix2d::Identity() * 4.1633e-3, in.loop.ts_s),
                                           impl::Reductions::none, ""}, in);
     ASSERT_EQ(g.candidates.size(), 1u);
     EXPECT_EQ(g.candidates[0].method, "gain");

@@ -5,7 +5,9 @@
 #include <exception>
 
 #include "codegen/emit/pipeline/text.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 
 namespace hc::impl {
 
@@ -16,10 +18,10 @@ using Clock = std::chrono::steady_clock;
 
 // The w-plane design of loop s, mapped back to the z-plane at the loop's Ts.
 StateSpace sampled_design(const sd::LoopSpec& s, const WplaneSolver& solve, double* gamma_opt, double* backoff) {
-    const WplaneSolution sol = solve(sd::to_wplane(sd::generalized_plant(s)), 2, 2);
+    const WplaneSolution sol = solve(hc::to_wplane(sd::generalized_plant(s)), 2, 2);
     if (gamma_opt) *gamma_opt = sol.gamma_opt;
     if (backoff) *backoff = sol.backoff;
-    return sd::from_wplane(sol.k, s.ts_s);
+    return hc::from_wplane(sol.k, s.ts_s);
 }
 
 // The same design at the next two rungs of the solver's backoff ladder (x3 each, up to 5%)
@@ -31,7 +33,7 @@ StateSpace sampled_design(const sd::LoopSpec& s, const WplaneSolver& solve, doub
 // above as candidates, the selection sees the better damped designs either way.
 void add_backoff_rungs(const Inputs& in, const sd::LoopSpec& s, const std::string& path, double settled, Designs& d) {
     if (!in.solver_at || !(settled > 0.0)) return;
-    const StateSpace pw = sd::to_wplane(sd::generalized_plant(s));
+    const StateSpace pw = hc::to_wplane(sd::generalized_plant(s));
     double b = settled;
     for (int k = 0; k < 2; ++k) {
         b *= 3.0;
@@ -41,7 +43,7 @@ void add_backoff_rungs(const Inputs& in, const sd::LoopSpec& s, const std::strin
             double used = b;
             const WplaneSolution sol = in.solver_at(pw, b, &used);
             if (used != b) return;  // refused at b: the next rung is tried by the solver itself
-            d.list.push_back({name, sd::from_wplane(sol.k, s.ts_s), Reductions::closed_loop_only, ""});
+            d.list.push_back({name, hc::from_wplane(sol.k, s.ts_s), Reductions::closed_loop_only, ""});
         } catch (const std::exception& e) {  // a failed design is a candidate with its reason
             d.list.push_back({name, StateSpace{}, Reductions::closed_loop_only, std::string("failed: design (backoff ") + g6(b) + "): " + e.what()});
             return;
@@ -55,9 +57,9 @@ std::vector<Design> lowpass_designs(const Inputs& in, const sd::LoopSpec& s2) {
     std::vector<Design> out;
     double used = im.force_lowpass_backoff;
     try {
-        const StateSpace pw = sd::to_wplane(sd::generalized_plant(s2));
+        const StateSpace pw = hc::to_wplane(sd::generalized_plant(s2));
         const WplaneSolution sol = in.solver_at ? in.solver_at(pw, im.force_lowpass_backoff, &used) : in.solver(pw, 2, 2);
-        const StateSpace h = sd::from_wplane(sol.k, s2.ts_s);
+        const StateSpace h = hc::from_wplane(sol.k, s2.ts_s);
         for (double fc : im.force_lowpass_hz)
             out.push_back({"sampled_rho100_b" + g6(used) + "_lp" + g6(fc) + "hz", sd::with_force_lowpass(h, fc),
                            Reductions::closed_loop_only, ""});
@@ -95,7 +97,7 @@ Designs design_candidates(const Inputs& in) {
     Designs d;
     if (in.spec.compensator_kind == "constant") {
         const std::vector<double>& g = in.spec.compensator_gain;
-        d.list.push_back({kPathConstant, sd::gain(Eigen::Vector2d(g.at(0), g.at(1)).asDiagonal(), s.ts_s), Reductions::none, ""});
+        d.list.push_back({kPathConstant, hc::gain(Eigen::Vector2d(g.at(0), g.at(1)).asDiagonal(), s.ts_s), Reductions::none, ""});
         return d;
     }
     const auto t0 = Clock::now();

@@ -9,7 +9,9 @@
 #include "codegen/emit/bode_plot.hpp"
 #include "codegen/emit/pipeline/text.hpp"
 #include "codegen/lib/spawn.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 #include "codegen/sampled/loop_margins.hpp"
 
 namespace hc::impl {
@@ -63,7 +65,7 @@ void compensator_bode(const PlotInput& p, std::vector<std::string>& gp) {
     auto add = [&](const StateSpace& h, const std::string& who, const char* style) {
         plot::BodeCurve c11{who + " H11 (x)", {}, style}, c22{who + " H22 (z)", {}, style};
         for (double w : ws) {
-            const auto v = sd::eval(h, std::polar(1.0, w * T));
+            const auto v = hc::transfer_at(h, std::polar(1.0, w * T));
             c11.h.push_back(v(0, 0));
             c22.h.push_back(v(1, 1));
         }
@@ -108,14 +110,14 @@ void sensitivity_figure(const PlotInput& p, std::vector<std::string>& gp) {
     const double T = s.ts_s, wn = M_PI / T;
     const std::vector<double>& ws = p.ws;
     const StateSpace cl = sd::closed_loop_analysis(s, p.emitted_h);
-    const StateSpace w1x = sd::tustin(sd::tf_to_ss(s.w1x[0].num, s.w1x[0].den), T, s.prewarp_rad_s);
-    const StateSpace w1f = sd::tustin(sd::tf_to_ss(s.w1f[1].num, s.w1f[1].den), T, s.prewarp_rad_s);
+    const StateSpace w1x = hc::bilinear_c2d(hc::tf2ss(s.w1x[0].num, s.w1x[0].den), T, s.prewarp_rad_s);
+    const StateSpace w1f = hc::bilinear_c2d(hc::tf2ss(s.w1f[1].num, s.w1f[1].den), T, s.prewarp_rad_s);
     plot::BodeCurve sxx{"|S_xx,11|", {}, "lw 2"}, wx{"1/|W1x,11|", {}, "dt 2 lw 1"}, sff{"|S_ff,22|", {}, "lw 2"},
         wf{"gamma/|W1f,22|", {}, "dt 2 lw 1"};
     for (double w : ws) {
         const std::complex<double> z = std::polar(1.0, w * T);
-        const auto t = sd::eval(cl, z);
-        const double ax = std::abs(sd::eval(w1x, z)(0, 0)), af = std::abs(sd::eval(w1f, z)(0, 0));
+        const auto t = hc::transfer_at(cl, z);
+        const double ax = std::abs(hc::transfer_at(w1x, z)(0, 0)), af = std::abs(hc::transfer_at(w1f, z)(0, 0));
         sxx.h.push_back(std::abs(t(sd::kOutXe, sd::kInR)));
         wx.h.push_back(ax > 0 ? 1 / ax : NAN);
         sff.h.push_back(std::abs(t(sd::kOutFe + 1, sd::kInFdo + 1)));

@@ -10,7 +10,9 @@
 #include "codegen/emit/pipeline/text.hpp"
 #include "codegen/emit/pipeline/verify.hpp"
 #include "codegen/reduce/reduce.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 #include "codegen/sampled/loop_margins.hpp"
 
 namespace hc::impl {
@@ -35,7 +37,7 @@ double float_error(const StateSpace& h, emit::Coeffs* out) {
 
 // The loop checks of the float32 numbers r.k of a realization of c (realize.hpp).
 void loop_checks(RealizationCheck& r, const Candidate& c, const Inputs& in) {
-    r.cl_max_abs_pole = sd::max_abs_pole(sd::closed_loop_analysis(in.loop, r.k.h).A);
+    r.cl_max_abs_pole = hc::spectral_radius(sd::closed_loop_analysis(in.loop, r.k.h).A);
     if (!(r.cl_max_abs_pole < 1.0)) {
         r.note = "sampled loop unstable with the float32 numbers (max |z| " + g6(r.cl_max_abs_pole) + ")";
         return;
@@ -79,7 +81,7 @@ RealizationCheck check(const Candidate& c, const Inputs& in, const std::function
 }
 
 StateSpace balanced_of(const StateSpace& h, const sd::LoopSpec& s) {
-    return sd::max_abs_pole(h.A) < 1.0 ? red::balance(h) : red::closed_loop_reduction(h, sd::loop_plant(s), static_cast<int>(h.nx()));
+    return hc::spectral_radius(h.A) < 1.0 ? red::balanced_realization(h) : red::closed_loop_reduction(h, sd::loop_plant(s), static_cast<int>(h.nx()));
 }
 
 }  // namespace

@@ -37,7 +37,7 @@ Realization realize(const std::vector<Candidate>& cs, const std::vector<Ranked>&
 // t_i = 2^round(log2 sqrt(|B_i| / |C_i|)), so that |B_i| / |C_i| lies in [1/2, 2].
 // Why: modal_form normalizes the eigenvectors, which leaves B and C as unbalanced as the modes'
 // residues (paper's design: |B| up to 128 against |C| down to 2e-4). The closed loops the loop
-// checks build from such a realization are so badly scaled that their eigenvalues (sd::max_abs_pole,
+// checks build from such a realization are so badly scaled that their eigenvalues (from
 // an unbalanced double EigenSolver) come out wrong by up to 0.23 in |z|: the modal form of
 // sampled_rho100_b0.01_lp120hz failed the stiffness-range check with max |z| 1.2258 at
 // E = diag(1e5, 1e6) N/m (1.0028 even in double, before any float32 rounding), where the designed

@@ -5,7 +5,9 @@
 #include <functional>
 
 #include "codegen/reduce/reduce.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 #include "codegen/sampled/loop_margins.hpp"
 
 namespace hc::impl {
@@ -16,8 +18,8 @@ namespace {
 // a continuous H, eq 2's: e = E (r - x_e), G x_e = y  =>  e = -E G^-1 y.
 StateSpace g22_of(const sd::LoopSpec& s, bool continuous) {
     if (!continuous) return sd::loop_plant(s);
-    StateSpace g = sd::append(sd::tf_to_ss({-s.stiffness(0, 0)}, {1.0, s.kv[0], s.kp[0]}),
-                              sd::tf_to_ss({-s.stiffness(1, 1)}, {1.0, s.kv[1], s.kp[1]}));
+    StateSpace g = hc::append(hc::tf2ss({-s.stiffness(0, 0)}, {1.0, s.kv[0], s.kp[0]}),
+                              hc::tf2ss({-s.stiffness(1, 1)}, {1.0, s.kv[1], s.kp[1]}));
     g.ts = 0.0;
     return g;
 }
@@ -70,7 +72,7 @@ Reduced reduce(const Design& d, const Inputs& in) {
     const sd::LoopSpec& s = in.loop;
     const bool cont = !d.h.is_discrete();
     const StateSpace& hfull = d.h;
-    auto to_d = [&](const StateSpace& h) { return cont ? sd::tustin(h, s.ts_s, in.spec.implementation.prewarp_rad_s) : h; };
+    auto to_d = [&](const StateSpace& h) { return cont ? hc::bilinear_c2d(h, s.ts_s, in.spec.implementation.prewarp_rad_s) : h; };
     const int n = static_cast<int>(hfull.nx());
     out.candidates.push_back(made(d.path, full_method, n, [&] { return hfull; }, to_d));
     if (d.reductions == Reductions::none) return out;
