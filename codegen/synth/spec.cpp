@@ -23,6 +23,12 @@
 
 namespace hc {
 
+double Spec::Implementation::tau_max_over_joints_n_m() const {
+    double m = 0.0;  // every limit is >= 1e-3 N m (the schema's range); 0 only without joints
+    for (double t : tau_max_n_m) m = std::max(m, t);
+    return m;
+}
+
 bool TransferFunction::is_zero() const {
     for (double c : num)
         if (c != 0.0) return false;
@@ -759,7 +765,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
                 r.fail(n, "implementation.chatter_limit", "expected > 0, got " + fmt(s.implementation.chatter_limit),
                        "out_of_range");
         }
-        // Stiffness robustness (codegen/sampled/impl_spec.cpp reads them; the same limits here, so
+        // Stiffness robustness (the implementation stages read them from Spec::Implementation; the same limits here, so
         // that a spec this gate accepts is never refused after synthesis)
         if (const toml::node* n = r.get(im, "implementation", "stiffness_range_n_per_m", false, "")) {
             const std::vector<double> v = r.numbers(n, "implementation.stiffness_range_n_per_m", 2);
@@ -867,7 +873,7 @@ void check_implementation_scope(const Spec& s) {
     }
     if (std::abs(s.jacobian.determinant()) < 1e-9)
         fail("arm.jacobian", "|det J| = " + fmt(std::abs(s.jacobian.determinant())) +
-                                 " is below the 1e-9 the sampled loop accepts (codegen/sampled/impl_spec.cpp)");
+                                 " is below the 1e-9 the implementation stages accept");
 }
 
 }  // namespace hc

@@ -9,12 +9,16 @@
 
 #include "codegen/emit/emit.hpp"
 #include "codegen/emit/implementation.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 #include "codegen/sampled/sampled_loop.hpp"
 #include "codegen/emit/wplane_solver.hpp"
 #include "spec.hpp"
 
 using namespace hc;
+using Eigen::MatrixXd;
+using Eigen::MatrixXcd;
 
 static std::string outdir(const std::string& tag) {
     const char* b = std::getenv("BUILD");
@@ -27,14 +31,12 @@ static std::string outdir(const std::string& tag) {
 static impl::WplaneSolver solver() { return impl::make_wplane_solver(1e-6, 1e-3); }
 
 static impl::Inputs paper_inputs(const std::string& spec, const std::string& dir) {
-    impl::Inputs in;
-    in.spec = sd::read_design_spec(spec);
+    impl::Inputs in(hc::parse_spec(spec));
     in.out_dir = dir;
     in.version = "test";
     in.solver = solver();
     // the continuous path: H(s) for the same loop without hold and delay
-    const sd::DesignSpec ds = sd::read_design_spec(spec);
-    const impl::WplaneSolution rc = impl::continuous_design(ds.loop);
+    const impl::WplaneSolution rc = impl::continuous_design(in.loop, in.spec.gamma_rel_tol, in.spec.backoff);
     in.have_continuous = true;
     in.h_continuous = rc.k;
     in.gamma_opt_continuous = rc.gamma_opt;
@@ -83,7 +85,7 @@ TEST_F(Paper, EmittedLoopIsStableAndNoBetterThanTheOptimum) {
 TEST_F(Paper, SampledDcMatchesEq9FromTheEmittedDcGain) {
     // at z = 1 the ZOH loop equals the continuous one at s = 0: S_ff = (I + E Kp^-1 H(1))^-1
     const emit::Coeffs k = emit::read_compensator(*dir_ + "/compensator.c", "paper_1ms");
-    const Eigen::Matrix2d h1 = sd::dc_gain(k.h);
+    const Eigen::Matrix2d h1 = hc::dc_gain(k.h);
     const Eigen::Matrix2d E = Eigen::Matrix2d::Identity() * 1e5, Kp = Eigen::Matrix2d::Identity() * 400.0;
     const Eigen::Matrix2d sff = (Eigen::Matrix2d::Identity() + E * Kp.inverse() * h1).inverse();
     EXPECT_LT((sff - oc_->emitted.sff).norm(), 1e-6 * std::max(1.0, sff.norm())) << sff << "\nvs\n" << oc_->emitted.sff;
@@ -118,8 +120,7 @@ TEST_F(Paper, SameSpecGivesByteIdenticalC) {
 
 TEST(Pipeline, ConstantBaselineRunsTheSameVerification) {
     const std::string d = outdir("baseline");
-    impl::Inputs in;
-    in.spec = sd::read_design_spec("codegen/specs/impedance_baseline.toml");
+    impl::Inputs in(hc::parse_spec("codegen/specs/impedance_baseline.toml"));
     in.out_dir = d;
     const impl::Outcome oc = impl::run_implementation(in);
     ASSERT_TRUE(oc.emitted.stable);
@@ -141,8 +142,7 @@ TEST(Pipeline, RefusesUnstableUnlessForced) {
     // the copy lives elsewhere: its robot description by an absolute path
     sub("urdf = \"../robots/", "urdf = \"" + std::filesystem::absolute("codegen/robots").string() + "/");
     emit::write_file(spec, text);
-    impl::Inputs in;
-    in.spec = sd::read_design_spec(spec);
+    impl::Inputs in(hc::parse_spec(spec));
     in.out_dir = d;
     try {
         impl::run_implementation(in);

@@ -9,7 +9,9 @@
 #include "codegen/emit/bode_plot.hpp"
 #include "codegen/emit/pipeline/text.hpp"
 #include "codegen/lib/spawn.hpp"
-#include "codegen/sampled/dsys.hpp"
+#include "codegen/lib/linalg.hpp"
+#include "codegen/lib/norms.hpp"
+#include "codegen/lib/ss_ops.hpp"
 #include "codegen/sampled/loop_margins.hpp"
 
 namespace hc::impl {
@@ -45,7 +47,7 @@ void run_gnuplots(const std::string& dir, const std::vector<std::string>& names)
 // What every figure reads: the design, the emitted numbers and the reference rows.
 struct PlotInput {
     const std::string& dir;
-    const sd::DesignSpec& ds;
+    const Inputs& in;
     const Candidate& chosen;
     const StateSpace& emitted_h;
     const Candidate *full, *naive;
@@ -56,14 +58,14 @@ struct PlotInput {
 
 // Bode of compensators, diagonal entries
 void compensator_bode(const PlotInput& p, std::vector<std::string>& gp) {
-    const sd::LoopSpec& s = p.ds.loop;
+    const sd::LoopSpec& s = p.in.loop;
     const double T = s.ts_s, wn = M_PI / T;
     const std::vector<double>& ws = p.ws;
     std::vector<plot::BodeCurve> cs;
     auto add = [&](const StateSpace& h, const std::string& who, const char* style) {
         plot::BodeCurve c11{who + " H11 (x)", {}, style}, c22{who + " H22 (z)", {}, style};
         for (double w : ws) {
-            const auto v = sd::eval(h, std::polar(1.0, w * T));
+            const auto v = hc::transfer_at(h, std::polar(1.0, w * T));
             c11.h.push_back(v(0, 0));
             c22.h.push_back(v(1, 1));
         }
@@ -75,7 +77,7 @@ void compensator_bode(const PlotInput& p, std::vector<std::string>& gp) {
     if (p.naive && p.naive->h.B.cols() == 2) add(p.naive->h, "continuous path (Tustin)", "dt 3 lw 1");
     plot::BodeFigure f;
     f.name = "impl_bode_compensator";
-    f.title = "Compensator " + printable(p.ds.impl.name) + ": emitted (" + p.chosen.path + " " + p.chosen.method + ", order " +
+    f.title = "Compensator " + printable(p.in.spec.name) + ": emitted (" + p.chosen.path + " " + p.chosen.method + ", order " +
               std::to_string(p.chosen.order) + "), e -> y";
     f.magnitude = "|H| (dB re 1 m/s^2 per N)";
     f.nyquist_rad_s = wn;
@@ -84,7 +86,7 @@ void compensator_bode(const PlotInput& p, std::vector<std::string>& gp) {
 
 // the loop of each axis, broken at the compensator output (codegen/sampled/loop_margins.hpp)
 void loop_bode(const PlotInput& p, std::vector<std::string>& gp) {
-    const sd::LoopSpec& s = p.ds.loop;
+    const sd::LoopSpec& s = p.in.loop;
     const double T = s.ts_s, wn = M_PI / T;
     const std::vector<double>& ws = p.ws;
     const sd::SampledLoop loop(s, p.emitted_h);
@@ -95,7 +97,7 @@ void loop_bode(const PlotInput& p, std::vector<std::string>& gp) {
     }
     plot::BodeFigure f;
     f.name = "impl_bode_loop";
-    f.title = "Sampled loop of " + printable(p.ds.impl.name) + " (ts " + g6(T) + " s, delay " + std::to_string(s.delay_steps) +
+    f.title = "Sampled loop of " + printable(p.in.spec.name) + " (ts " + g6(T) + " s, delay " + std::to_string(s.delay_steps) +
               "), one axis at a time, broken at y";
     f.magnitude = "|L| (dB)";
     f.nyquist_rad_s = wn;
@@ -104,18 +106,18 @@ void loop_bode(const PlotInput& p, std::vector<std::string>& gp) {
 
 // sensitivities against weights (magnitude)
 void sensitivity_figure(const PlotInput& p, std::vector<std::string>& gp) {
-    const sd::LoopSpec& s = p.ds.loop;
+    const sd::LoopSpec& s = p.in.loop;
     const double T = s.ts_s, wn = M_PI / T;
     const std::vector<double>& ws = p.ws;
     const StateSpace cl = sd::closed_loop_analysis(s, p.emitted_h);
-    const StateSpace w1x = sd::tustin(sd::tf_to_ss(s.w1x[0].num, s.w1x[0].den), T, s.prewarp_rad_s);
-    const StateSpace w1f = sd::tustin(sd::tf_to_ss(s.w1f[1].num, s.w1f[1].den), T, s.prewarp_rad_s);
+    const StateSpace w1x = hc::bilinear_c2d(hc::tf2ss(s.w1x[0].num, s.w1x[0].den), T, s.prewarp_rad_s);
+    const StateSpace w1f = hc::bilinear_c2d(hc::tf2ss(s.w1f[1].num, s.w1f[1].den), T, s.prewarp_rad_s);
     plot::BodeCurve sxx{"|S_xx,11|", {}, "lw 2"}, wx{"1/|W1x,11|", {}, "dt 2 lw 1"}, sff{"|S_ff,22|", {}, "lw 2"},
         wf{"gamma/|W1f,22|", {}, "dt 2 lw 1"};
     for (double w : ws) {
         const std::complex<double> z = std::polar(1.0, w * T);
-        const auto t = sd::eval(cl, z);
-        const double ax = std::abs(sd::eval(w1x, z)(0, 0)), af = std::abs(sd::eval(w1f, z)(0, 0));
+        const auto t = hc::transfer_at(cl, z);
+        const double ax = std::abs(hc::transfer_at(w1x, z)(0, 0)), af = std::abs(hc::transfer_at(w1f, z)(0, 0));
         sxx.h.push_back(std::abs(t(sd::kOutXe, sd::kInR)));
         wx.h.push_back(ax > 0 ? 1 / ax : NAN);
         sff.h.push_back(std::abs(t(sd::kOutFe + 1, sd::kInFdo + 1)));
@@ -132,7 +134,7 @@ void sensitivity_figure(const PlotInput& p, std::vector<std::string>& gp) {
 
 // force step: f_s,z and torques, emitted vs naive
 void force_step_figure(const PlotInput& p, std::vector<std::string>& gp) {
-    const sd::LoopSpec& s = p.ds.loop;
+    const sd::LoopSpec& s = p.in.loop;
     const double T = s.ts_s;
     std::ostringstream o;
     o << "# t f_sz tau1 tau2 (emitted) f_sz tau1 tau2 (continuous path)\n";
@@ -158,9 +160,9 @@ void force_step_figure(const PlotInput& p, std::vector<std::string>& gp) {
 
 }  // namespace
 
-void write_plots(const std::string& dir, const sd::DesignSpec& ds, const Candidate& chosen, const StateSpace& emitted_h,
+void write_plots(const std::string& dir, const Inputs& in, const Candidate& chosen, const StateSpace& emitted_h,
                  const Candidate* full, const Candidate* naive, double gamma_ref, const std::array<Margins, 2>& margins) {
-    const PlotInput p{dir, ds, chosen, emitted_h, full, naive, gamma_ref, margins, plot::log_grid(1e-2, M_PI / ds.loop.ts_s, 801)};
+    const PlotInput p{dir, in, chosen, emitted_h, full, naive, gamma_ref, margins, plot::log_grid(1e-2, M_PI / in.loop.ts_s, 801)};
     std::vector<std::string> gp;
     compensator_bode(p, gp);
     loop_bode(p, gp);
