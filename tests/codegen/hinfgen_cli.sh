@@ -70,7 +70,7 @@ evil="$out/ev'\$(touch PWNED1)'*/
 !touch PWNED2"
 # a copy of a spec elsewhere names its robot description by an absolute path
 robots=$(realpath codegen/robots)
-copy_spec() { sed "s|^urdf = \"../robots/|urdf = \"$robots/|" "$1"; }
+copy_spec() { sed -E "s#^urdf = \"(\.\./)+(codegen/)?robots/#urdf = \"$robots/#" "$1"; }
 mkdir -p "$evil" && copy_spec codegen/specs/lee_yae_example.toml >"$evil/spec.toml"
 abs_bin=$(realpath "$bin")
 ( cd "$out" && "$abs_bin" --spec "$evil/spec.toml" --out "$evil/o';touch PWNED3;'" >"$out/evil.log" 2>&1 )
@@ -126,23 +126,21 @@ for f in tests/codegen/bad_specs/*.toml; do
     bash -c '[[ "$1" == "$2"* && "$1" == *" [$3]" ]]' _ "$got" "$head" "$kind"
   check "$b: nothing synthesized or written" bash -c "! grep -q gamma_opt '$out/$b.log' && test ! -e '$out/bad_$b/report.json'"
 done
-# The choice does not hang on a rounding of the data: the paper's J and Lambda as printed (eq 29,
-# four digits) and a quarter of the way to their exact values (sqrt3; 49/72, -1/sqrt3, 25/24) make the solver
-# settle on different backoffs (0.009 and 0.001); the emitted design must be the same.
-robots_dir=$(realpath codegen/robots)
-for v in printed quarter; do
+# The choice does not hang on a rounding of the data: the design configuration as shipped and
+# rounded to four decimals (J 4e-5 apart) make the solver settle on different backoffs (0.009
+# and 0.003); the emitted design must be the same.
+for v in exact rounded; do
   case $v in
-    printed) jac='[[0.0, 1.7321], [2.0, 1.0]]'; lam='[[0.6805, -0.5773], [-0.5773, 1.0417]]' ;;
-    quarter) jac='[[0.0, 1.7320877018922194], [2.0, 1.0]]'
-             lam='[[0.68051388888888886, -0.57731256729740643], [-0.57731256729740643, 1.0416916666666667]]' ;;
+    exact) q='[1.0471975511965976, -2.0943951023931953]' ;;
+    rounded) q='[1.0472, -2.0944]' ;;
   esac
-  sed -e "s|^jacobian = .*|jacobian = $jac|" -e "s|^lambda = .*|lambda = $lam|" tests/codegen/emit_specs/paper_1ms.toml >"$out/round_$v.toml"
+  copy_spec tests/codegen/emit_specs/paper_1ms.toml | sed "s|^design_q_rad = .*|design_q_rad = $q|" >"$out/round_$v.toml"
   "$bin" --spec "$out/round_$v.toml" --out "$out/round_$v" --no-plots >"$out/round_$v.log" 2>&1
-  expect_eq "rounded Lambda ($v): exit 0" 0 $?
+  expect_eq "design configuration ($v): exit 0" 0 $?
 done
 pick() { sed -n 's/.*: emitted \([^ ]*\) order \([0-9]*\).*/\1 \2/p' "$out/round_$1.log"; }
-expect_eq "the same design for the printed and the less rounded Lambda" "$(pick printed)" "$(pick quarter)"
+expect_eq "the same design for the exact and the rounded configuration" "$(pick exact)" "$(pick rounded)"
 check "the two settled on different backoffs (the case this guards)" \
-  bash -c '! cmp -s <(grep "\"sampled_backoff\"" "$1") <(grep "\"sampled_backoff\"" "$2")' _ "$out/round_printed/report.json" "$out/round_quarter/report.json"
+  bash -c '! cmp -s <(grep "\"sampled_backoff\"" "$1") <(grep "\"sampled_backoff\"" "$2")' _ "$out/round_exact/report.json" "$out/round_rounded/report.json"
 
 finish
