@@ -46,7 +46,7 @@
 // renamed_key (an old key name: the message names the new one), removed_key (a key whose value
 // is now computed: the message says what to write), improper_weight,
 // unstable_weight, nonminimum_phase_weight, zero_weight, unstable_G, singular_jacobian,
-// lambda_not_pd, d12_rank_deficient, ts_too_coarse, unsupported (implementation scope); from the
+// d12_rank_deficient, ts_too_coarse, unsupported (implementation scope); from the
 // robot description (codegen/robot/robot.hpp, "FILE: element: ..."): robot_syntax, tool_link,
 // joint_type, joint_limits, no_inertia, bad_mass, inertia_not_pd.
 #pragma once

@@ -35,8 +35,9 @@ bool finite_all(const std::vector<double>& v) {
 const std::set<std::string> kKinds = {"io", "syntax", "missing_key", "unknown_key", "wrong_type", "wrong_dimension",
                                       "non_finite", "out_of_range", "bad_option", "bad_name", "improper_weight",
                                       "unstable_weight", "nonminimum_phase_weight", "unstable_G", "singular_jacobian",
-                                      "lambda_not_pd", "d12_rank_deficient", "ts_too_coarse", "unsupported",
-                                      "zero_weight", "renamed_key"};
+                                      "d12_rank_deficient", "ts_too_coarse", "unsupported",
+                                      "zero_weight", "renamed_key", "removed_key", "robot_syntax", "tool_link",
+                                      "joint_type", "joint_limits", "no_inertia", "bad_mass", "inertia_not_pd"};
 
 void check_error(const hc::SpecError& e) {
     const std::string m = e.what();
