@@ -30,6 +30,9 @@ CODEGEN_TEST_SRCS := $(sort $(wildcard tests/codegen/test_*.cpp))
 $(foreach t,$(CODEGEN_TEST_SRCS),$(eval EXTRA_CXXFLAGS_$(t) := $(CODEGEN_TEST_CPPFLAGS)))
 CODEGEN_TESTS := $(CODEGEN_TEST_SRCS:%.cpp=$(BUILD)/%)
 $(CODEGEN_TESTS): $(CODEGEN_LIBS)
+# the firmware's and the host simulation's copies of the arm against the robot description
+EXTRA_CXXFLAGS_tests/codegen/test_robot_copies.cpp += -Ifirmware/core
+$(BUILD)/tests/codegen/test_robot_copies: $(BUILD)/lib/libhc_fwcore.a  # firmware.mk: FWCORE_LIB, included later
 TEST_SUITES += $(CODEGEN_TESTS)
 
 # hinfgen: synthesis (codegen/hinfgen/synthesis_stage.cpp) then the implementation stages.

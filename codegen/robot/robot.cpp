@@ -146,8 +146,9 @@ Pose at_pose(const Robot& robot, const std::vector<double>& q, const std::vector
     for (unsigned i = 0; i < n; ++i) jq(i) = q[i];
     KDL::Jacobian jk(n);
     KDL::JntSpaceInertiaMatrix mk(n);
-    if (KDL::ChainJntToJacSolver(*robot.chain).JntToJac(jq, jk) < 0 ||
-        KDL::ChainDynParam(*robot.chain, KDL::Vector(0.0, 0.0, -9.81)).JntToMass(jq, mk) < 0)
+    KDL::JntArray gk(n);
+    KDL::ChainDynParam dyn(*robot.chain, KDL::Vector(0.0, 0.0, -9.81));
+    if (KDL::ChainJntToJacSolver(*robot.chain).JntToJac(jq, jk) < 0 || dyn.JntToMass(jq, mk) < 0 || dyn.JntToGravity(jq, gk) < 0)
         fail(robot.path, el, "KDL could not evaluate the Jacobian or the inertia matrix", "robot_syntax");
     Pose p;
     p.jacobian.resize(n, n);
@@ -156,6 +157,7 @@ Pose at_pose(const Robot& robot, const std::vector<double>& q, const std::vector
         for (unsigned j = 0; j < n; ++j) p.jacobian(a, j) = jk(static_cast<unsigned>(row), j);
     }
     p.mass = mk.data;
+    p.gravity_n_m = gk.data;
     const Eigen::JacobiSVD<Mat> sv(p.jacobian);
     const double smin = sv.singularValues().minCoeff(), smax = sv.singularValues().maxCoeff();
     p.jacobian_condition = smin > 0.0 ? smax / smin : std::numeric_limits<double>::infinity();

@@ -49,6 +49,7 @@ struct Pose {
     Mat jacobian;  // m x n: the task rows of J(q)
     Mat mass;      // n x n: M(q)
     Mat lambda;    // m x m: (J M^-1 J^T)^-1
+    Vec gravity_n_m;  // n: the joint torques that hold the arm against gravity, 9.81 m/s^2 along the root's -z
     double jacobian_condition = 0;  // sigma_max(J) / sigma_min(J)
 };
 
