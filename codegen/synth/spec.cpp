@@ -576,12 +576,7 @@ void read_arm(const Reader& r, const toml::table* arm, Spec& s, const std::strin
         r.range(a.max_jacobian_condition, kJacobianCondition, nc, "arm.max_jacobian_condition");
     }
     // the description's own errors at arm.urdf, the configuration's at arm.design_q_rad
-    auto rethrow_at = [&](const toml::node* at, const std::string& key, const SpecError& e) {
-        std::string m = e.what();  // ends in " [kind]": r.fail adds it again
-        const std::string tail = " [" + e.kind + "]";
-        if (m.size() >= tail.size() && m.compare(m.size() - tail.size(), tail.size(), tail) == 0) m.resize(m.size() - tail.size());
-        r.fail(at, key, m, e.kind);
-    };
+    auto rethrow_at = [&](const toml::node* at, const std::string& key, const SpecError& e) { r.fail(at, key, e.message, e.kind); };
     try {
         a.robot = robot::load_robot(a.urdf, a.tool_link);
     } catch (const SpecError& e) {

@@ -62,8 +62,9 @@
 namespace hc {
 
 struct SpecError : std::runtime_error {
-    SpecError(const std::string& m, std::string k) : std::runtime_error(m + " [" + k + "]"), kind(std::move(k)) {}
-    std::string kind;  // the class of error (list above)
+    SpecError(const std::string& m, std::string k) : std::runtime_error(m + " [" + k + "]"), kind(std::move(k)), message(m) {}
+    std::string kind;     // the class of error (list above)
+    std::string message;  // what() without the " [kind]" suffix
 };
 
 struct TransferFunction {
