@@ -16,24 +16,26 @@ namespace {
 constexpr const char* kFile = "codegen/emit/pipeline/candidates.cpp";
 using Clock = std::chrono::steady_clock;
 
-// The w-plane design of loop s, mapped back to the z-plane at the loop's Ts.
-StateSpace sampled_design(const sd::LoopSpec& s, const WplaneSolver& solve, double* gamma_opt, double* backoff) {
-    const WplaneSolution sol = solve(hc::to_wplane(sd::generalized_plant(s)), 2, 2);
+// A loop's generalized plant in the w-plane: what every design of that loop solves.
+StateSpace wplane_plant(const sd::LoopSpec& s) { return hc::to_wplane(sd::generalized_plant(s)); }
+
+// The w-plane design of plant pw, mapped back to the z-plane at step ts.
+StateSpace sampled_design(const StateSpace& pw, double ts, const WplaneSolver& solve, double* gamma_opt, double* backoff) {
+    const WplaneSolution sol = solve(pw, 2, 2);
     if (gamma_opt) *gamma_opt = sol.gamma_opt;
     if (backoff) *backoff = sol.backoff;
-    return hc::from_wplane(sol.k, s.ts_s);
+    return hc::from_wplane(sol.k, ts);
 }
 
 // The same design at the next two rungs of the solver's backoff ladder (x3 each, up to 5%)
 // above the one it settled on, as candidates "<path>_b<backoff>" (closed-loop reductions). Near
 // gamma_opt the central controller is ill-determined: whether the solver accepts it at the
 // spec's backoff can change with a rounding of the data (the paper's Lambda printed to four
-// digits or computed: 1e-16 apart in J), and the accepted controller then has a lightly damped
+// digits or a quarter of the way to the exact values: J 1e-5 apart), and the accepted controller then has a lightly damped
 // pole pair near Nyquist (force-step torque 110 N m against 36 at the next rung). With the rungs
 // above as candidates, the selection sees the better damped designs either way.
-void add_backoff_rungs(const Inputs& in, const sd::LoopSpec& s, const std::string& path, double settled, Designs& d) {
+void add_backoff_rungs(const Inputs& in, const StateSpace& pw, double ts, const std::string& path, double settled, Designs& d) {
     if (!in.solver_at || !(settled > 0.0)) return;
-    const StateSpace pw = hc::to_wplane(sd::generalized_plant(s));
     double b = settled;
     for (int k = 0; k < 2; ++k) {
         b *= 3.0;
@@ -43,7 +45,7 @@ void add_backoff_rungs(const Inputs& in, const sd::LoopSpec& s, const std::strin
             double used = b;
             const WplaneSolution sol = in.solver_at(pw, b, &used);
             if (used != b) return;  // refused at b: the next rung is tried by the solver itself
-            d.list.push_back({name, hc::from_wplane(sol.k, s.ts_s), Reductions::closed_loop_only, ""});
+            d.list.push_back({name, hc::from_wplane(sol.k, ts), Reductions::closed_loop_only, ""});
         } catch (const std::exception& e) {  // a failed design is a candidate with its reason
             d.list.push_back({name, StateSpace{}, Reductions::closed_loop_only, std::string("failed: design (backoff ") + g6(b) + "): " + e.what()});
             return;
@@ -57,7 +59,7 @@ std::vector<Design> lowpass_designs(const Inputs& in, const sd::LoopSpec& s2) {
     std::vector<Design> out;
     double used = im.force_lowpass_backoff;
     try {
-        const StateSpace pw = hc::to_wplane(sd::generalized_plant(s2));
+        const StateSpace pw = wplane_plant(s2);
         const WplaneSolution sol = in.solver_at ? in.solver_at(pw, im.force_lowpass_backoff, &used) : in.solver(pw, 2, 2);
         const StateSpace h = hc::from_wplane(sol.k, s2.ts_s);
         for (double fc : im.force_lowpass_hz)
@@ -75,14 +77,17 @@ std::vector<Design> lowpass_designs(const Inputs& in, const sd::LoopSpec& s2) {
 
 void add_sampled(const Inputs& in, Designs& d) {
     const sd::LoopSpec& s = in.loop;
-    d.list.push_back({kPathSampled, sampled_design(s, in.solver, &d.gamma_opt_discrete, &d.sampled_backoff), Reductions::all, ""});
-    add_backoff_rungs(in, s, kPathSampled, d.sampled_backoff, d);
+    const double ts = s.ts_s;
+    const StateSpace pw = wplane_plant(s);
+    d.list.push_back({kPathSampled, sampled_design(pw, ts, in.solver, &d.gamma_opt_discrete, &d.sampled_backoff), Reductions::all, ""});
+    add_backoff_rungs(in, pw, ts, kPathSampled, d.sampled_backoff, d);
     sd::LoopSpec s2 = s;
     s2.rho *= 100.0;
     try {
+        const StateSpace pw2 = wplane_plant(s2);
         double b = 0.0;
-        d.list.push_back({"sampled_rho100", sampled_design(s2, in.solver, nullptr, &b), Reductions::all, ""});
-        add_backoff_rungs(in, s2, "sampled_rho100", b, d);
+        d.list.push_back({"sampled_rho100", sampled_design(pw2, ts, in.solver, nullptr, &b), Reductions::all, ""});
+        add_backoff_rungs(in, pw2, ts, "sampled_rho100", b, d);
     } catch (const std::exception& e) {  // a failed design is a candidate with its reason
         d.list.push_back({"sampled_rho100", StateSpace{}, Reductions::all, std::string("failed: design (rho x100): ") + e.what()});
     }
