@@ -154,6 +154,7 @@ Pose at_pose(const Robot& robot, const std::vector<double>& q, const std::vector
     p.jacobian.resize(n, n);
     for (unsigned a = 0; a < n; ++a) {
         const int row = task_row(task_axes[a]);
+        if (row < 0) fail(robot.path, el, "unknown task axis \"" + task_axes[a] + "\" (expected x, y or z)", "bad_option");
         for (unsigned j = 0; j < n; ++j) p.jacobian(a, j) = jk(static_cast<unsigned>(row), j);
     }
     p.mass = mk.data;
