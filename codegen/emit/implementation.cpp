@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 
 #include "codegen/emit/pipeline/candidates.hpp"
 #include "codegen/emit/pipeline/emit.hpp"
+#include "codegen/emit/pipeline/parallel.hpp"
 #include "codegen/emit/pipeline/plots.hpp"
 #include "codegen/emit/pipeline/reduce.hpp"
 #include "codegen/emit/pipeline/report.hpp"
@@ -23,10 +25,24 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // Stage 2 over every design, in order; the Hankel values of the two reference paths into oc.
+// The designs are reduced on two threads (parallel.hpp); an exception is rethrown here, the
+// first in the designs' order.
 std::vector<Candidate> reduce_all(const Designs& designs, const Inputs& in, Outcome& oc) {
+    std::vector<Reduced> rs(designs.list.size());
+    std::vector<std::exception_ptr> errors(designs.list.size());
+    parallel_for(rs.size(), [&](size_t i) {
+        try {
+            rs[i] = reduce(designs.list[i], in);
+        } catch (...) {
+            errors[i] = std::current_exception();
+        }
+    });
+    for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
     std::vector<Candidate> out;
-    for (const Design& d : designs.list) {
-        Reduced r = reduce(d, in);
+    for (size_t i = 0; i < rs.size(); ++i) {
+        const Design& d = designs.list[i];
+        Reduced& r = rs[i];
         if (d.path == kPathSampled) oc.hsv_sampled = r.hsv.hsv, oc.clhsv_sampled = r.hsv.clhsv;
         if (d.path == kPathContinuous) oc.hsv_naive = r.hsv.hsv, oc.clhsv_naive = r.hsv.clhsv;
         out.insert(out.end(), r.candidates.begin(), r.candidates.end());
@@ -148,7 +164,7 @@ Outcome run_implementation(const Inputs& in) {
     oc.have_margins = ec.have_margins;
     st.verification_s += since(t);
     t = Clock::now();
-    if (oc.emitted.stable) {
+    if (oc.emitted.stable && in.plots) {
         Candidate em_c = ch;
         em_c.fig = oc.emitted;
         em_c.order = oc.emitted_order;

@@ -19,14 +19,22 @@ std::string g3(double v) {
     return b;
 }
 
-WplaneSolution solve(const StateSpace& p, int nmeas, int ncon, double tol, double backoff, double* used) {
+WplaneSolution solve(const StateSpace& p, int nmeas, int ncon, double tol, double backoff, double* used, GammaOptMemo* memo) {
     std::string last;
-    for (double b = backoff; b <= 0.05 * 1.0001; b *= 3.0) {
+    HinfOptions o;
+    o.gamma_rel_tol = tol;
+    o.scale_controller = false;  // see HinfOptions: the scaled K destabilizes the sampled loop
+    try {  // one gamma iteration for every backoff tried (and, with a memo, every solve of p)
+        auto iterate = [&] { return hinf_gamma_opt(p, nmeas, ncon, o); };
+        o.gamma_opt = memo ? memo->find_or(p, nmeas, ncon, tol, iterate) : iterate();
+    } catch (const HinfAssumptionError&) {
+        throw;  // a fact about the problem: no backoff changes it
+    } catch (const std::exception& e) {
+        last = e.what();  // no backoff changes it either: refused below with this message
+    }
+    for (double b = backoff; o.gamma_opt > 0.0 && b <= 0.05 * 1.0001; b *= 3.0) {
         try {
-            HinfOptions o;
-            o.gamma_rel_tol = tol;
             o.backoff = b;
-            o.scale_controller = false;  // see HinfOptions: the scaled K destabilizes the sampled loop
             const HinfResult r = hinf_synthesize(p, nmeas, ncon, o);
             if (used) *used = b;
             return WplaneSolution{r.gamma_opt, r.K, b};
@@ -49,14 +57,36 @@ WplaneSolution solve(const StateSpace& p, int nmeas, int ncon, double tol, doubl
 }
 }  // namespace
 
-WplaneSolver make_wplane_solver(double gamma_rel_tol, double backoff, double* backoff_used) {
+double GammaOptMemo::find_or(const StateSpace& p, int nmeas, int ncon, double tol, const std::function<double()>& iterate) {
+    {
+        const std::lock_guard<std::mutex> lock(m_);
+        for (const Entry& e : entries_)
+            if (e.nmeas == nmeas && e.ncon == ncon && e.tol == tol && e.p.ts == p.ts && e.p.A == p.A && e.p.B == p.B &&
+                e.p.C == p.C && e.p.D == p.D)
+                return e.gamma_opt;
+    }
+    const double g = iterate();  // outside the lock: the other thread's plants are not waited for
+    const std::lock_guard<std::mutex> lock(m_);
+    entries_.push_back({p, nmeas, ncon, tol, g});
+    return g;
+}
+
+WplaneSolver make_wplane_solver(double gamma_rel_tol, double backoff, double* backoff_used, std::shared_ptr<GammaOptMemo> memo) {
     return [=](const StateSpace& pw, int nmeas, int ncon) {
-        return solve(pw, nmeas, ncon, gamma_rel_tol, backoff, backoff_used);
+        return solve(pw, nmeas, ncon, gamma_rel_tol, backoff, backoff_used, memo.get());
+    };
+}
+
+void set_wplane_solvers(Inputs& in, double gamma_rel_tol, double backoff) {
+    const auto memo = std::make_shared<GammaOptMemo>();
+    in.solver = make_wplane_solver(gamma_rel_tol, backoff, nullptr, memo);
+    in.solver_at = [gamma_rel_tol, memo](const StateSpace& pw, double b, double* used) {
+        return make_wplane_solver(gamma_rel_tol, b, used, memo)(pw, 2, 2);
     };
 }
 
 WplaneSolution continuous_design(const sd::LoopSpec& s, double gamma_rel_tol, double backoff) {
-    return solve(sd::continuous_generalized_plant(s), 2, 2, gamma_rel_tol, backoff, nullptr);
+    return solve(sd::continuous_generalized_plant(s), 2, 2, gamma_rel_tol, backoff, nullptr, nullptr);
 }
 
 }  // namespace hc::impl

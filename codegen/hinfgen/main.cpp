@@ -33,38 +33,56 @@
 
 namespace {
 
-// gnuplot on figures.gp in the output folder, on its own thread (argv, no shell), started at
-// construction; finish() waits for it and throws if it failed. The destructor waits too, so no
-// exit path leaves it running.
-class AsyncPlot {
+// The synthesis stage's checks, report and figures 3-5 (hc::check_and_report_synthesis, then
+// gnuplot on figures.gp in the output folder: argv, no shell) on their own thread, started at
+// construction, beside the implementation stage; finish() waits and rethrows what failed there.
+// The destructor waits too, so no exit path leaves it running.
+class SynthesisChecks;
+hc::impl::Outcome run_beside(SynthesisChecks& checks, const hc::impl::Inputs& in);
+
+class SynthesisChecks {
   public:
-    explicit AsyncPlot(const std::string& dir) : dir_(dir) {
-        if (!dir_.empty()) th_ = std::thread([this] {
-            try {
-                rc_ = hc::run_process({"gnuplot", "figures.gp"}, dir_, "", "figures.gp.err");
-            } catch (const std::exception& e) {
-                rc_ = -1;
-                what_ = e.what();
-            }
-        });
-    }
-    ~AsyncPlot() {
+    SynthesisChecks(const hc::Spec& spec, const hc::ContinuousDesign& d, const std::string& dir, hc::Report& report, bool figures)
+        : th_([this, &spec, &d, dir, &report, figures] {
+              const auto t0 = std::chrono::steady_clock::now();
+              try {
+                  hc::check_and_report_synthesis(spec, d, dir, report, figures);
+                  checks_s_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                  if (figures && hc::run_process({"gnuplot", "figures.gp"}, dir, "", "figures.gp.err") != 0)
+                      throw std::runtime_error("gnuplot failed on " + hc::printable(dir) + "/figures.gp (see figures.gp.err)");
+              } catch (...) {
+                  error_ = std::current_exception();
+              }
+          }) {}
+    ~SynthesisChecks() {
         if (th_.joinable()) th_.join();
     }
-    AsyncPlot(const AsyncPlot&) = delete;
-    AsyncPlot& operator=(const AsyncPlot&) = delete;
+    SynthesisChecks(const SynthesisChecks&) = delete;
+    SynthesisChecks& operator=(const SynthesisChecks&) = delete;
     void finish() {
         if (th_.joinable()) th_.join();
-        if (rc_ != 0)
-            throw std::runtime_error("gnuplot failed on " + hc::printable(dir_) + "/figures.gp" +
-                                     (what_.empty() ? std::string(" (see figures.gp.err)") : ": " + what_));
+        if (error_) std::rethrow_exception(error_);
     }
+    double checks_s() const { return checks_s_; }  // after finish()
 
   private:
-    std::string dir_, what_;
-    int rc_ = 0;
-    std::thread th_;
+    std::exception_ptr error_;
+    double checks_s_ = 0.0;
+    std::thread th_;  // last: started after the members it writes
 };
+
+// The implementation stage, then the synthesis checks joined: their results go into the report
+// and report.md after them. A failure of the checks is reported before one of the implementation.
+hc::impl::Outcome run_beside(SynthesisChecks& checks, const hc::impl::Inputs& in) {
+    try {
+        hc::impl::Outcome oc = hc::impl::run_implementation(in);
+        checks.finish();
+        return oc;
+    } catch (...) {
+        checks.finish();
+        throw;
+    }
+}
 
 }  // namespace
 
@@ -79,7 +97,7 @@ int main(int argc, char** argv) {
     auto* o2 = app.add_option("--out-root", out_root, "write into ROOT/<spec name>/ instead of --out");
     o1->excludes(o2);
     o2->excludes(o1);
-    app.add_flag("--no-plots", no_plots, "skip the gnuplot figures");
+    app.add_flag("--no-plots", no_plots, "no figures: neither their data, their gnuplot scripts nor the PNGs");
     app.add_flag("--no-implementation", no_impl, "synthesis only: no sampled design, reduction or C emission");
     app.add_flag("--force", force, "emit even if the sampled loop (from the emitted numbers) is unstable");
     app.set_version_flag("--version", "hinfgen " HC_CODEGEN_VERSION, "print the tool's version (a hash of its sources) and exit");
@@ -111,37 +129,28 @@ int main(int argc, char** argv) {
         if (out_dir.empty() && out_root.empty()) throw std::runtime_error("one of --out DIR or --out-root ROOT is required");
         if (out_dir.empty()) out_dir = out_root + "/" + spec.name;
         std::filesystem::create_directories(out_dir);
-        const auto ts = std::chrono::steady_clock::now();
-        // figures 3-4: the stage writes figures.gp; gnuplot renders it on the side while the
-        // implementation stages compute (joined, and its failure reported, before the end)
-        const hc::ContinuousDesign design = hc::run_synthesis_stage(spec, out_dir, report, false);
-        AsyncPlot figures(no_plots ? std::string() : out_dir);
-        // stage wall times (report.json "timings", and one printed line): the gamma iteration,
-        // then the rest of the synthesis stage (checks, report, figures 3-4), then the
-        // implementation stages' own split (codegen/emit/implementation.hpp, Outcome::stage_s)
-        std::vector<std::pair<std::string, double>> stages = {
-            {"synthesis_gamma_iteration_s", design.synthesis_s},
-            {"synthesis_checks_report_plots_s",
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - ts).count() - design.synthesis_s}};
+        const hc::ContinuousDesign design = hc::design_continuous(spec);
         std::printf("hinfgen: %s: gamma_opt %.6g, gamma_achieved %.6g, synthesis %.3f s\n", spec.name.c_str(),
                     design.hinf.gamma_opt, design.hinf.gamma_achieved, design.synthesis_s);
+        SynthesisChecks checks(spec, design, out_dir, report, !no_plots);
+        // stage wall times (report.json "timings", and one printed line): the gamma iteration,
+        // the rest of the synthesis stage (checks, report, figure data; beside the implementation),
+        // the implementation stages' own split (codegen/emit/implementation.hpp, Outcome::stage_s)
+        std::vector<std::pair<std::string, double>> stages = {{"synthesis_gamma_iteration_s", design.synthesis_s}};
         if (!no_impl) {
             const auto t1 = std::chrono::steady_clock::now();
             hc::impl::Inputs in(spec);
             in.out_dir = out_dir;
             in.version = HC_CODEGEN_VERSION;
             in.force = force;
+            in.plots = !no_plots;
             if (spec.compensator_kind == "hinf") {
                 in.have_continuous = true;
                 in.h_continuous = design.H;  // eq 10, the paper's compensator
                 in.gamma_opt_continuous = design.hinf.gamma_opt;
-                in.solver = hc::impl::make_wplane_solver(spec.gamma_rel_tol, spec.backoff);
-                const double tol = spec.gamma_rel_tol;
-                in.solver_at = [tol](const hc::StateSpace& pw, double b, double* used) {
-                    return hc::impl::make_wplane_solver(tol, b, used)(pw, 2, 2);
-                };
+                hc::impl::set_wplane_solvers(in, spec.gamma_rel_tol, spec.backoff);
             }
-            const hc::impl::Outcome oc = hc::impl::run_implementation(in);
+            const hc::impl::Outcome oc = run_beside(checks, in);
             stages.insert(stages.end(), oc.stage_s.begin(), oc.stage_s.end());
             report.string("spec_sha256", spec.text_sha256);
             for (const auto& kv : oc.json) report.raw(kv.first, kv.second);
@@ -158,7 +167,8 @@ int main(int argc, char** argv) {
                         oc.emitted.gamma, oc.gamma_opt_discrete, oc.emitted.max_abs_pole, impl_s);
         }
         const auto tf = std::chrono::steady_clock::now();
-        figures.finish();
+        checks.finish();
+        stages.emplace_back("synthesis_checks_report_plots_s", checks.checks_s());
         stages.emplace_back("synthesis_figures_wait_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - tf).count());
         const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         report.number("total_s", total_s);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
 
@@ -82,11 +83,42 @@ std::string margins_md(const Margins& m) {
                                                        : std::string("inf (no gain crossover)"));
 }
 
+// Figures 3 and 4 (magnitudes in dB) and the continuous loop (fig 5): their data and one gnuplot
+// script, figures.gp, in out (codegen/emit/bode_plot.hpp); the caller renders it.
+void write_figures(const Spec& spec, const ContinuousDesign& d, const std::string& out, const Margins& mx, const Margins& mz,
+                   const std::function<cplx(int, double)>& loop_at) {
+    const int ix = 0, iz = spec.n - 1;
+    const TransferFunction& wf = spec.w1f[static_cast<size_t>(iz)];
+    const std::vector<double> ws = plot::log_grid(1e-3, 1e6, 901);
+    const TransferFunction& w1x = spec.w1x[static_cast<size_t>(ix)];
+    plot::BodeCurve sxx{"|S_xx,11|", {}, "lw 2"}, wx{"1/|W1x,11|", {}, "dt 2 lw 2"}, sff{"|S_ff,22|", {}, "lw 2"},
+        wg{"gamma/|W1f,22|", {}, "dt 2 lw 2"};
+    plot::BodeCurve lx{"L_x (x axis)", {}, "lw 2", &mx}, lz{"L_z (z axis, force)", {}, "lw 2", &mz};
+    const SensitivityResponse from_q(spec, d.mm, d.Q, false);
+    for (double w : ws) {
+        const Sensitivities sq = from_q.at(w);
+        const double a = std::abs(eval_tf(w1x, w)), b = std::abs(eval_tf(wf, w));
+        sxx.h.push_back(std::abs(sq.Sxx(ix, ix)));
+        wx.h.push_back(a > 0 ? 1.0 / a : NAN);
+        sff.h.push_back(std::abs(sq.Sff(iz, iz)));
+        wg.h.push_back(b > 0 ? d.hinf.gamma_achieved / b : NAN);
+        lx.h.push_back(loop_at(ix, w));
+        lz.h.push_back(loop_at(iz, w));
+    }
+    const std::string head = banner(spec, "#"), name = printable(spec.name);
+    plot::BodeFigure f3{"fig3_sxx", head, "Fig 3: position sensitivity S_xx,11 (" + name + ")", "magnitude (dB)", false};
+    plot::BodeFigure f4{"fig4_sff", head, "Fig 4: force sensitivity S_ff,22 (" + name + ")", "magnitude (dB)", false};
+    plot::BodeFigure f5{"fig5_loop", head, "Continuous loop of " + name + " (eq 2 with H of eq 10), one axis at a time, broken at y",
+                        "|L| (dB)", true};
+    const std::string gp = plot::write_bode(out, f3, ws, {sxx, wx}) + "reset\n" + plot::write_bode(out, f4, ws, {sff, wg}) +
+                           "reset\n" + plot::write_bode(out, f5, ws, {lx, lz});
+    write_file(out + "/figures.gp", gp);
+}
+
 }  // namespace
 
 
-ContinuousDesign run_synthesis_stage(const Spec& spec, const std::string& out, Report& rep, bool plots) {
-    ContinuousDesign d = design_continuous(spec);
+void check_and_report_synthesis(const Spec& spec, const ContinuousDesign& d, const std::string& out, Report& rep, bool figures) {
     const int n = spec.n, ix = 0, iz = n - 1;  // x: first axis (position), z: last axis (force)
     // Independent checks on the realized Q and H (never the synthesis formulas).
     if (!is_stable(d.Q)) throw std::runtime_error("synthesis check failed: Q is not stable");
@@ -97,9 +129,10 @@ ContinuousDesign run_synthesis_stage(const Spec& spec, const std::string& out, R
     // Dense grid: |W1f,zz S_ff,zz| and |W1x,xx S_xx,xx W2x| (from Q by eq 12) and from H by eq 9.
     double wf_peak = 0.0, wx_peak = 0.0, route_diff = 0.0, wf_excess = 0.0;
     const FreqResp eg_resp(d.mm.EGinv), q_resp(d.Q), qt_resp(transposed(d.Q));
+    const SensitivityResponse from_q(spec, d.mm, d.Q, false), from_h(spec, d.mm, d.H, true);
     for (double w : logspace(-4.0, 7.0, 2201)) {
-        const Sensitivities sq = sensitivities_from_q(spec, d.mm, d.Q, w);
-        const Sensitivities sh = sensitivities_from_h(spec, d.mm, d.H, w);
+        const Sensitivities sq = from_q.at(w);
+        const Sensitivities sh = from_h.at(w);
         const cplx wfz = eval_tf(spec.w1f[static_cast<size_t>(iz)], w);
         const double v = std::abs(wfz * sq.Sff(iz, iz));
         wf_peak = std::max(wf_peak, v);
@@ -178,36 +211,7 @@ ContinuousDesign run_synthesis_stage(const Spec& spec, const std::string& out, R
         finite_or_null(p + "gain_crossover_rad_s", m->gain_crossover_rad_s);
     }
 
-    // Figures 3 and 4 (magnitudes in dB) and the continuous loop (fig 5): data, one gnuplot
-    // script, PNGs (codegen/emit/bode_plot.hpp).
-    const std::vector<double> ws = plot::log_grid(1e-3, 1e6, 901);
-    const TransferFunction& w1x = spec.w1x[static_cast<size_t>(ix)];
-    plot::BodeCurve sxx{"|S_xx,11|", {}, "lw 2"}, wx{"1/|W1x,11|", {}, "dt 2 lw 2"}, sff{"|S_ff,22|", {}, "lw 2"},
-        wg{"gamma/|W1f,22|", {}, "dt 2 lw 2"};
-    plot::BodeCurve lx{"L_x (x axis)", {}, "lw 2", &mx}, lz{"L_z (z axis, force)", {}, "lw 2", &mz};
-    for (double w : ws) {
-        const Sensitivities sq = sensitivities_from_q(spec, d.mm, d.Q, w);
-        const double a = std::abs(eval_tf(w1x, w)), b = std::abs(eval_tf(wf, w));
-        sxx.h.push_back(std::abs(sq.Sxx(ix, ix)));
-        wx.h.push_back(a > 0 ? 1.0 / a : NAN);
-        sff.h.push_back(std::abs(sq.Sff(iz, iz)));
-        wg.h.push_back(b > 0 ? d.hinf.gamma_achieved / b : NAN);
-        lx.h.push_back(loop_at(ix, w));
-        lz.h.push_back(loop_at(iz, w));
-    }
-    const std::string head = banner(spec, "#"), name = printable(spec.name);
-    plot::BodeFigure f3{"fig3_sxx", head, "Fig 3: position sensitivity S_xx,11 (" + name + ")", "magnitude (dB)", false};
-    plot::BodeFigure f4{"fig4_sff", head, "Fig 4: force sensitivity S_ff,22 (" + name + ")", "magnitude (dB)", false};
-    plot::BodeFigure f5{"fig5_loop", head, "Continuous loop of " + name + " (eq 2 with H of eq 10), one axis at a time, broken at y",
-                        "|L| (dB)", true};
-    const std::string gp = plot::write_bode(out, f3, ws, {sxx, wx}) + "reset\n" + plot::write_bode(out, f4, ws, {sff, wg}) +
-                           "reset\n" + plot::write_bode(out, f5, ws, {lx, lz});
-    write_file(out + "/figures.gp", gp);
-    if (plots) {
-        // argv, in the output folder: the script names its files relative to it
-        if (run_process({"gnuplot", "figures.gp"}, out, "", "figures.gp.err") != 0)
-            throw std::runtime_error("gnuplot failed on " + printable(out) + "/figures.gp (see figures.gp.err)");
-    }
+    if (figures) write_figures(spec, d, out, mx, mz, loop_at);
 
     // report.md
     std::ostringstream md;
@@ -245,7 +249,6 @@ ContinuousDesign run_synthesis_stage(const Spec& spec, const std::string& out, R
        << "Margins of the continuous loop (no hold, no delay), one axis at a time, broken at y: x: " << margins_md(mx)
        << "; z: " << margins_md(mz) << ".\n";
     write_file(out + "/report.md", md.str());
-    return d;
 }
 
 }  // namespace hc

@@ -358,10 +358,14 @@ Mat simulate(const StateSpace& G, const Mat& u) {
     if (u.rows() != G.nu()) throw NumericsError("simulate: u must have one row per input");
     const auto steps = u.cols();
     Mat y(G.ny(), steps);
-    Vec x = Vec::Zero(G.nx());
-    for (Eigen::Index k = 0; k < steps; ++k) {
-        y.col(k) = G.C * x + G.D * u.col(k);
-        x = G.A * x + G.B * u.col(k);
+    Vec x = Vec::Zero(G.nx()), xn(G.nx()), yk(G.ny());
+    for (Eigen::Index k = 0; k < steps; ++k) {  // no temporaries per step; the same sums in the same order
+        yk.noalias() = G.C * x;
+        yk.noalias() += G.D * u.col(k);
+        y.col(k) = yk;
+        xn.noalias() = G.A * x;
+        xn.noalias() += G.B * u.col(k);
+        x.swap(xn);
     }
     return y;
 }

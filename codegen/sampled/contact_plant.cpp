@@ -96,36 +96,70 @@ StateSpace contact_plant(const LoopSpec& s, const Eigen::Matrix2d& e_true) {
     return p;
 }
 
-StateSpace closed_loop_contact(const LoopSpec& s, const Eigen::Matrix2d& e_true, const StateSpace& h) {
+namespace {
+StiffnessPoint point_of(const StateSpace& plant, const StateSpace& h, double k) {
+    StiffnessPoint p;
+    p.stiffness_n_per_m = k;
+    const StateSpace cl = hc::lft(plant, h, 2, 2);
+    p.max_abs_pole = hc::spectral_radius(cl.A);
+    p.stable = p.max_abs_pole < 1.0;
+    if (p.stable) p.sff22_dc = hc::dc_gain(cl)(kOutFe + 1, kInFdo + 1);
+    return p;
+}
+
+void check_compensator(const LoopSpec& s, const StateSpace& h) {
     if (h.nu() != 2 || h.ny() != 2) fail("compensator must have 2 inputs and 2 outputs");
     if (!h.is_discrete() || std::abs(h.ts - s.ts_s) > 1e-6 * s.ts_s)
         fail("compensator step does not match the loop step ts_s");
+}
+
+std::vector<StateSpace> plants_of(const LoopSpec& s, double ex, const std::vector<double>& ks) {
+    std::vector<StateSpace> out;
+    for (double k : ks) {
+        Eigen::Matrix2d e = Eigen::Matrix2d::Zero();
+        e(0, 0) = ex;
+        e(1, 1) = k;
+        out.push_back(contact_plant(s, e));
+    }
+    return out;
+}
+
+std::vector<StiffnessPoint> sweep_of(const StiffnessGrid& g, const std::vector<StateSpace>& plants, const StateSpace& h) {
+    check_compensator(g.loop, h);
+    std::vector<StiffnessPoint> out;
+    for (size_t i = 0; i < plants.size(); ++i) out.push_back(point_of(plants[i], h, g.ks[i]));
+    return out;
+}
+}  // namespace
+
+StateSpace closed_loop_contact(const LoopSpec& s, const Eigen::Matrix2d& e_true, const StateSpace& h) {
+    check_compensator(s, h);
     return hc::lft(contact_plant(s, e_true), h, 2, 2);
 }
 
 std::vector<StiffnessPoint> stiffness_sweep(const LoopSpec& s, const StateSpace& h, double ex,
                                             const std::vector<double>& ks) {
+    check_compensator(s, h);
+    const std::vector<StateSpace> plants = plants_of(s, ex, ks);
     std::vector<StiffnessPoint> out;
-    for (double k : ks) {
-        StiffnessPoint p;
-        p.stiffness_n_per_m = k;
-        Eigen::Matrix2d e = Eigen::Matrix2d::Zero();
-        e(0, 0) = ex;
-        e(1, 1) = k;
-        const StateSpace cl = closed_loop_contact(s, e, h);
-        p.max_abs_pole = hc::spectral_radius(cl.A);
-        p.stable = p.max_abs_pole < 1.0;
-        if (p.stable) p.sff22_dc = hc::dc_gain(cl)(kOutFe + 1, kInFdo + 1);
-        out.push_back(p);
-    }
+    for (size_t i = 0; i < plants.size(); ++i) out.push_back(point_of(plants[i], h, ks[i]));
     return out;
 }
 
-StiffnessCheck stiffness_check(const LoopSpec& s, const StateSpace& h, double lo, double hi, int n) {
+StiffnessGrid stiffness_grid(const LoopSpec& s, double lo, double hi, int n) {
+    StiffnessGrid g;
+    g.loop = s;
+    g.ks = log_grid(lo, hi, n);
+    g.ex_spec = s.stiffness(0, 0);
+    g.x_free = plants_of(s, 0.0, g.ks);
+    g.x_spec = plants_of(s, g.ex_spec, g.ks);
+    return g;
+}
+
+StiffnessCheck stiffness_check(const StiffnessGrid& g, const StateSpace& h) {
     StiffnessCheck c;
-    const std::vector<double> ks = log_grid(lo, hi, n);
-    c.x_free = stiffness_sweep(s, h, 0.0, ks);
-    c.x_spec = stiffness_sweep(s, h, s.stiffness(0, 0), ks);
+    c.x_free = sweep_of(g, g.x_free, h);
+    c.x_spec = sweep_of(g, g.x_spec, h);
     c.stable = true;
     c.worst_max_abs_pole = -1.0;
     for (const auto* set : {&c.x_free, &c.x_spec})
@@ -134,10 +168,14 @@ StiffnessCheck stiffness_check(const LoopSpec& s, const StateSpace& h, double lo
             if (p.max_abs_pole > c.worst_max_abs_pole) {
                 c.worst_max_abs_pole = p.max_abs_pole;
                 c.worst_stiffness = p.stiffness_n_per_m;
-                c.worst_ex = set == &c.x_free ? 0.0 : s.stiffness(0, 0);
+                c.worst_ex = set == &c.x_free ? 0.0 : g.ex_spec;
             }
         }
     return c;
+}
+
+StiffnessCheck stiffness_check(const LoopSpec& s, const StateSpace& h, double lo, double hi, int n) {
+    return stiffness_check(stiffness_grid(s, lo, hi, n), h);
 }
 
 StateSpace force_lowpass(double fc_hz, double ts) {

@@ -60,6 +60,18 @@ struct StiffnessCheck {
 };
 StiffnessCheck stiffness_check(const LoopSpec& s, const StateSpace& h, double lo, double hi, int n);
 
+// The contact plants of that check (a matrix exponential each), built once for every
+// compensator checked on the same loop and range; stiffness_check(grid, h) is
+// stiffness_check(s, h, lo, hi, n) bit for bit.
+struct StiffnessGrid {
+    LoopSpec loop;
+    std::vector<double> ks;                 // log_grid(lo, hi, n): the z stiffness
+    double ex_spec = 0.0;                   // the spec's x stiffness, loop.stiffness(0, 0)
+    std::vector<StateSpace> x_free, x_spec; // contact_plant at diag(0, k) and diag(ex_spec, k)
+};
+StiffnessGrid stiffness_grid(const LoopSpec& s, double lo, double hi, int n);
+StiffnessCheck stiffness_check(const StiffnessGrid& g, const StateSpace& h);
+
 // A 2nd-order Butterworth low-pass at fc_hz on the z force error (x passes unchanged), Tustin
 // prewarped at fc: F(z) = diag(1, LP(z)), a 2 x 2 system with 2 states at step ts.
 StateSpace force_lowpass(double fc_hz, double ts);

@@ -221,10 +221,14 @@ double nyquist_amplitude(const Eigen::VectorXd& sig, int m) {
     std::vector<double> w(m);
     double wsum = 0;
     for (int j = 0; j < m; ++j) wsum += (w[j] = 0.5 - 0.5 * std::cos(2 * M_PI * (j + 0.5) / m));
+    // the window's sign (-1)^(k-j) is (-1)^j times (-1)^k, and negating every term of a sum negates
+    // it exactly: |acc| with the signed weights sw[j] = (-1)^j w[j] is bit for bit the same
+    std::vector<double> sw(m);
+    for (int j = 0; j < m; ++j) sw[j] = j % 2 == 0 ? w[j] : -w[j];
     double best = 0;
     for (Eigen::Index k = m - 1; k < sig.size(); ++k) {
         double acc = 0;
-        for (int j = 0; j < m; ++j) acc += (((k - j) % 2 == 0) ? w[j] : -w[j]) * sig(k - j);
+        for (int j = 0; j < m; ++j) acc += sw[j] * sig(k - j);
         best = std::max(best, std::abs(acc) / wsum);
     }
     return best;

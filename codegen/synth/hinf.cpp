@@ -297,14 +297,12 @@ StateSpace hinf_central(const StateSpace& P, int nmeas, int ncon, double gamma) 
     return scale_states(unscale(s, central_normalized(s, gamma, r), D22));
 }
 
-HinfResult hinf_synthesize(const StateSpace& P, int nmeas, int ncon, const HinfOptions& opts) {
-    Scaled s = normalize(P, nmeas, ncon);
-    check_assumptions(s);
-    HinfResult res;
-    res.gamma_lower_bound = d11_bound(s);
+namespace {
+// The bisection of hinf_gamma_opt on the normalized problem.
+double gamma_iteration(const Scaled& s, const HinfOptions& opts, int* iterations) {
     Riccatis r;
     // Upper bound: start above the D11 bound, double until feasible.
-    double lo = res.gamma_lower_bound;
+    double lo = d11_bound(s);
     // First guess: just above the D11 bound, or 1e-3 of the feedthrough scale; small gammas far
     // below the optimum are never tried (there X, Y tend to 0 and their signs are rounding).
     const double dscale = s.D11.size() ? Eigen::JacobiSVD<Mat>(s.D11).singularValues()(0) : 0.0;
@@ -329,8 +327,26 @@ HinfResult hinf_synthesize(const StateSpace& P, int nmeas, int ncon, const HinfO
             lo = mid;
         ++it;
     }
-    res.iterations = it;
-    res.gamma_opt = hi;
+    if (iterations) *iterations = it;
+    return hi;
+}
+}  // namespace
+
+double hinf_gamma_opt(const StateSpace& P, int nmeas, int ncon, const HinfOptions& opts, int* iterations) {
+    const Scaled s = normalize(P, nmeas, ncon);
+    check_assumptions(s);
+    return gamma_iteration(s, opts, iterations);
+}
+
+HinfResult hinf_synthesize(const StateSpace& P, int nmeas, int ncon, const HinfOptions& opts) {
+    Scaled s = normalize(P, nmeas, ncon);
+    check_assumptions(s);
+    HinfResult res;
+    res.gamma_lower_bound = d11_bound(s);
+    Riccatis r;
+    std::string why;
+    res.gamma_opt = opts.gamma_opt > 0.0 ? opts.gamma_opt : gamma_iteration(s, opts, &res.iterations);
+    const double hi = res.gamma_opt;
     res.gamma = (1.0 + opts.backoff) * hi;
     if (!solve_at(s, res.gamma, r, &why))
         throw NumericsError("hinf: backed-off gamma " + fmt(res.gamma) + " is not feasible: " + why);

@@ -47,6 +47,11 @@ struct HinfOptions {
     // codegen/emit turns it off: measured, the scaled w-plane controller maps back to a z-plane
     // realization whose sampled loop is unstable (max |z| 1.11 instead of 0.99968).
     bool scale_controller = true;
+    // > 0: gamma_opt of this P at this gamma_rel_tol, found before by hinf_gamma_opt (or
+    // hinf_synthesize): the bisection is skipped. The bisection is deterministic, so the result
+    // is bit for bit that of hinf_synthesize without it (a controller at another backoff of the
+    // same problem costs one Riccati pair instead of the whole gamma iteration).
+    double gamma_opt = 0.0;
 };
 
 struct HinfResult {
@@ -63,6 +68,10 @@ struct HinfResult {
 // Throws HinfAssumptionError when P violates an assumption, NumericsError for numerical failure,
 // and never returns an unverified controller: if the verification fails it throws.
 HinfResult hinf_synthesize(const StateSpace& P, int nmeas, int ncon, const HinfOptions& opts = HinfOptions());
+
+// The gamma iteration of hinf_synthesize alone: gamma_opt (opts.gamma_rel_tol, gamma_max), and
+// the number of Riccati solves in *iterations. Throws as hinf_synthesize does before forming K.
+double hinf_gamma_opt(const StateSpace& P, int nmeas, int ncon, const HinfOptions& opts = HinfOptions(), int* iterations = nullptr);
 
 // The central controller at a given gamma, or throws (HinfInfeasible) if gamma is not feasible.
 struct HinfInfeasible : std::runtime_error {

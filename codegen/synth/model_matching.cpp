@@ -117,8 +117,8 @@ CMat e_at(const Spec& s, double w) {
 }
 }  // namespace
 
-Sensitivities sensitivities_from_q(const Spec& s, const ModelMatching& mm, const StateSpace& Q, double w) {
-    const CMat Gi = FreqResp(mm.Ginv).at_w(w), EGi = FreqResp(mm.EGinv).at_w(w), q = FreqResp(Q).at_w(w);
+namespace {
+Sensitivities from_q(const Spec& s, const CMat& Gi, const CMat& EGi, const CMat& q, double w) {
     const CMat E = e_at(s, w), I = CMat::Identity(s.n, s.n);
     // eq 12: S = [0 0; I I] - [-G^-1 G^-1; EG^-1 EG^-1] diag(Q, Q) diag(E, I)
     Sensitivities r;
@@ -129,8 +129,7 @@ Sensitivities sensitivities_from_q(const Spec& s, const ModelMatching& mm, const
     return r;
 }
 
-Sensitivities sensitivities_from_h(const Spec& s, const ModelMatching& mm, const StateSpace& H, double w) {
-    const CMat Gi = FreqResp(mm.Ginv).at_w(w), EGi = FreqResp(mm.EGinv).at_w(w), h = FreqResp(H).at_w(w);
+Sensitivities from_h(const Spec& s, const CMat& Gi, const CMat& EGi, const CMat& h, double w) {
     const CMat E = e_at(s, w), I = CMat::Identity(s.n, s.n);
     const CMat Sinv = (I + EGi * h).inverse();
     Sensitivities r;  // eq 9
@@ -139,6 +138,23 @@ Sensitivities sensitivities_from_h(const Spec& s, const ModelMatching& mm, const
     r.Sfx = Sinv * E;
     r.Sff = Sinv;
     return r;
+}
+}  // namespace
+
+Sensitivities sensitivities_from_q(const Spec& s, const ModelMatching& mm, const StateSpace& Q, double w) {
+    return SensitivityResponse(s, mm, Q, false).at(w);
+}
+
+Sensitivities sensitivities_from_h(const Spec& s, const ModelMatching& mm, const StateSpace& H, double w) {
+    return SensitivityResponse(s, mm, H, true).at(w);
+}
+
+SensitivityResponse::SensitivityResponse(const Spec& spec, const ModelMatching& mm, const StateSpace& k, bool from_h)
+    : spec_(spec), gi_(mm.Ginv), egi_(mm.EGinv), k_(k), from_h_(from_h) {}
+
+Sensitivities SensitivityResponse::at(double w) const {
+    const CMat Gi = gi_.at_w(w), EGi = egi_.at_w(w), k = k_.at_w(w);
+    return from_h_ ? from_h(spec_, Gi, EGi, k, w) : from_q(spec_, Gi, EGi, k, w);
 }
 
 namespace {

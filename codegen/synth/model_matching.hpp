@@ -19,6 +19,7 @@
 #pragma once
 
 #include "hinf.hpp"
+#include "norms.hpp"
 #include "spec.hpp"
 #include "state_space.hpp"
 
@@ -45,6 +46,19 @@ struct Sensitivities {
 Sensitivities sensitivities_from_q(const Spec& spec, const ModelMatching& mm, const StateSpace& Q, double w);
 // The same from H by eq 9 (independent route, for checking).
 Sensitivities sensitivities_from_h(const Spec& spec, const ModelMatching& mm, const StateSpace& H, double w);
+
+// Both at many frequencies: the frequency responses of G^-1, E G^-1 and K (Q, or H with
+// from_h) built once; at(w) equals sensitivities_from_q/_h(spec, mm, K, w).
+class SensitivityResponse {
+  public:
+    SensitivityResponse(const Spec& spec, const ModelMatching& mm, const StateSpace& k, bool from_h);
+    Sensitivities at(double w) const;
+
+  private:
+    const Spec& spec_;
+    FreqResp gi_, egi_, k_;
+    bool from_h_;
+};
 // Value of a spec weight entry at s = j w.
 cplx eval_tf(const TransferFunction& tf, double w);
 

@@ -178,6 +178,14 @@ if [[ -x $bin/hinfgen && -f $SPEC ]]; then
   cpu=$(awk '{ print $2 + $3 }' "$out/codegen-wall.txt" | med)
   row codegen_wall_s "${wall:-null}" s "< 1" "$([[ -n $wall ]] && met "$wall" '<' 1 || echo 'codegen failed')" "$cg_cmd (median of $cg_runs; load average $(cut -d' ' -f1 /proc/loadavg))"
   row codegen_cpu_s "${cpu:-null}" s "-" "$([[ -n $cpu ]] && echo - || echo 'codegen failed')" "$cg_cmd (user + sys incl. gnuplot, median of $cg_runs)"
+  # the design alone (what python-control's hinfsyn + reduction + c2d does): no figures
+  : >"$out/codegen-wall-np.txt"
+  for ((i = 0; i < cg_runs; i++)); do
+    if { TIMEFORMAT='%R'; time "$bin/hinfgen" --spec "$SPEC" --out "$out/codegen-no-plots" --no-plots >/dev/null 2>&1; } 2>>"$out/codegen-wall-np.txt"; then :
+    else failures=$((failures + 1)); break; fi
+  done
+  wnp=$(med <"$out/codegen-wall-np.txt")
+  row codegen_wall_no_plots_s "${wnp:-null}" s "<= 0.3" "$([[ -n $wnp ]] && met "$wnp" '<=' 0.3 || echo 'codegen failed')" "$bin/hinfgen --spec $SPEC --out $out/codegen-no-plots --no-plots (median of $cg_runs; load average $(cut -d' ' -f1 /proc/loadavg))"
   stage() { sed -n "s/^hinfgen: $name: stages .*\b$1 \([0-9.]*\).*/\1/p" "$out/codegen-log.txt" | med; }
   for st in synthesis_gamma_iteration_s synthesis_checks_report_plots_s sampled_synthesis_s reduction_s verification_s emission_s plots_s; do
     v=$(stage "$st")

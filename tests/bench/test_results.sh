@@ -18,7 +18,7 @@ keys=(mcu_insns_per_step mcu_insns_ctrl_step mcu_insns_arm_model mcu_insns_compe
       mcu_cpu_load_10khz_pct mcu_flash_bytes mcu_ram_bytes mcu_stack_bytes
       host_ns_per_step_p50 host_ns_per_step_p99 host_ns_ctrl_step_p50 host_ns_arm_model_p50
       host_ns_compensator_p50 host_ns_guard_p50 host_ns_unpack_p50 host_ns_pack_p50
-      codegen_wall_s bus_bits_sensor_frame bus_load_1khz bus_max_loop_hz ode_steps_per_s
+      codegen_wall_s codegen_wall_no_plots_s codegen_synthesis_checks_report_plots_s bus_bits_sensor_frame bus_load_1khz bus_max_loop_hz ode_steps_per_s
       hil_lockstep_speed_vm hil_period_err_us_p99 hil_roundtrip_us_p99
       codegen_cpu_s codegen_synthesis_gamma_iteration_s codegen_sampled_synthesis_s
       codegen_reduction_s codegen_verification_s codegen_emission_s codegen_plots_s
@@ -34,14 +34,19 @@ done
 # the measured figures are plausible against independent bounds: the bus cycle is 2 x 135 + 125
 # bits (8n + 47 + floor((34 + 8n - 1) / 4) for n = 8, 8, 7), i.e. 39.5 % of 1 Mbit/s at 1 kHz
 expect_eq "bus_load_1khz from the frame formula" "39.50" "$(sed -n 's/^  "bus_load_1khz": \(.*\),$/\1/p' "$out/results.json")"
-# one codegen run: its stages are parts of its wall time, so they sum to at most the wall time
+# one codegen run: its sequential stages are parts of its wall time, so they sum to at most the
+# wall time; the synthesis checks run beside them (hinfgen/main.cpp), so they fit in it alone
 jv() { sed -n "s/^  \"$1\": \(.*\),$/\1/p" "$out/results.json"; }
 sum=0
-for k in synthesis_gamma_iteration_s synthesis_checks_report_plots_s sampled_synthesis_s reduction_s verification_s emission_s plots_s; do
+for k in synthesis_gamma_iteration_s sampled_synthesis_s reduction_s verification_s emission_s plots_s; do
   sum=$(awk -v a="$sum" -v b="$(jv codegen_$k)" 'BEGIN { print a + b }')
 done
-check "codegen stages ($sum s) fit in the run's wall time ($(jv codegen_wall_s) s)" \
+check "codegen sequential stages ($sum s) fit in the run's wall time ($(jv codegen_wall_s) s)" \
   awk -v s="$sum" -v w="$(jv codegen_wall_s)" 'BEGIN { exit !(s > 0 && s <= w + 0.002) }'
+check "codegen synthesis checks ($(jv codegen_synthesis_checks_report_plots_s) s) fit in the run's wall time" \
+  awk -v s="$(jv codegen_synthesis_checks_report_plots_s)" -v w="$(jv codegen_wall_s)" 'BEGIN { exit !(s > 0 && s <= w + 0.002) }'
+check "codegen without figures is a measured number (got '$(jv codegen_wall_no_plots_s)')" \
+  awk -v v="$(jv codegen_wall_no_plots_s)" 'BEGIN { exit !(v ~ /^[0-9]+(\.[0-9]+)?$/ && v > 0) }'
 nocmd=$(awk -F'\t' '$6 == "" { n++ } END { print n + 0 }' "$out/rows.tsv")
 expect_eq "every row names its command" 0 "$nocmd"
 nullwhy=$(awk -F'\t' '$2 == "null" && ($5 == "" || $5 == "-") { n++ } END { print n + 0 }' "$out/rows.tsv")

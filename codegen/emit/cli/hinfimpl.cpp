@@ -51,11 +51,7 @@ int main(int argc, char** argv) {
             in.have_continuous = true;
             in.h_continuous = c.k;
             in.gamma_opt_continuous = c.gamma_opt;
-            in.solver = hc::impl::make_wplane_solver(sp.gamma_rel_tol, sp.backoff);
-            const double tol = sp.gamma_rel_tol;
-            in.solver_at = [tol](const hc::StateSpace& pw, double b, double* used) {
-                return hc::impl::make_wplane_solver(tol, b, used)(pw, 2, 2);
-            };
+            hc::impl::set_wplane_solvers(in, sp.gamma_rel_tol, sp.backoff);
         }
         hc::impl::Outcome oc = hc::impl::run_implementation(in);
         const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <exception>
+#include <future>
 
 #include "codegen/emit/pipeline/text.hpp"
 #include "codegen/lib/linalg.hpp"
@@ -75,24 +76,34 @@ std::vector<Design> lowpass_designs(const Inputs& in, const sd::LoopSpec& s2) {
     return out;
 }
 
-void add_sampled(const Inputs& in, Designs& d) {
-    const sd::LoopSpec& s = in.loop;
-    const double ts = s.ts_s;
-    const StateSpace pw = wplane_plant(s);
-    d.list.push_back({kPathSampled, sampled_design(pw, ts, in.solver, &d.gamma_opt_discrete, &d.sampled_backoff), Reductions::all, ""});
-    add_backoff_rungs(in, pw, ts, kPathSampled, d.sampled_backoff, d);
-    sd::LoopSpec s2 = s;
+// The rho x100 design and its rungs, then the low-pass designs (lowpass_designs).
+std::vector<Design> rho100_designs(const Inputs& in) {
+    sd::LoopSpec s2 = in.loop;
     s2.rho *= 100.0;
+    Designs d;
     try {
         const StateSpace pw2 = wplane_plant(s2);
         double b = 0.0;
-        d.list.push_back({"sampled_rho100", sampled_design(pw2, ts, in.solver, nullptr, &b), Reductions::all, ""});
-        add_backoff_rungs(in, pw2, ts, "sampled_rho100", b, d);
+        d.list.push_back({"sampled_rho100", sampled_design(pw2, s2.ts_s, in.solver, nullptr, &b), Reductions::all, ""});
+        add_backoff_rungs(in, pw2, s2.ts_s, "sampled_rho100", b, d);
     } catch (const std::exception& e) {  // a failed design is a candidate with its reason
         d.list.push_back({"sampled_rho100", StateSpace{}, Reductions::all, std::string("failed: design (rho x100): ") + e.what()});
     }
     if (!in.spec.implementation.force_lowpass_hz.empty())
         for (Design& x : lowpass_designs(in, s2)) d.list.push_back(std::move(x));
+    return d.list;
+}
+
+// The spec's design and its rungs here, the rho x100 ones on a second thread meanwhile (the
+// solver is a pure function of its arguments); the list in that order either way.
+void add_sampled(const Inputs& in, Designs& d) {
+    const sd::LoopSpec& s = in.loop;
+    const double ts = s.ts_s;
+    std::future<std::vector<Design>> rho100 = std::async(std::launch::async, [&in] { return rho100_designs(in); });
+    const StateSpace pw = wplane_plant(s);
+    d.list.push_back({kPathSampled, sampled_design(pw, ts, in.solver, &d.gamma_opt_discrete, &d.sampled_backoff), Reductions::all, ""});
+    add_backoff_rungs(in, pw, ts, kPathSampled, d.sampled_backoff, d);
+    for (Design& x : rho100.get()) d.list.push_back(std::move(x));
 }
 
 }  // namespace

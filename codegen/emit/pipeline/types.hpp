@@ -28,14 +28,26 @@ struct WplaneSolution {
 };
 using WplaneSolver = std::function<WplaneSolution(const StateSpace& pw, int nmeas, int ncon)>;
 
+// The stiffness-range grid of a spec on its loop (sd::stiffness_grid over
+// stiffness_range_n_per_m at stiffness_grid_points), or an empty one without a range.
+inline sd::StiffnessGrid range_grid(const hc::Spec& spec, const sd::LoopSpec& loop) {
+    const hc::Spec::Implementation& im = spec.implementation;
+    if (!im.has_stiffness_range()) return {};
+    return sd::stiffness_grid(loop, im.stiffness_range_n_per_m.at(0), im.stiffness_range_n_per_m.at(1), im.stiffness_grid_points);
+}
+
 struct Inputs {
     // spec: the one parsed spec (hc::parse_spec), read by every stage; loop: its sampled loop,
     // made from it once here (sd::loop_of; throws SpecError [unsupported] as that does)
-    explicit Inputs(hc::Spec s) : spec(std::move(s)), loop(sd::loop_of(spec)) {}
+    explicit Inputs(hc::Spec s) : spec(std::move(s)), loop(sd::loop_of(spec)), range(range_grid(spec, loop)) {}
     const hc::Spec spec;
     const sd::LoopSpec loop;
+    // the contact plants of the spec's stiffness_range_n_per_m (empty without one), built once
+    // for every compensator checked on it (verify.hpp range_check)
+    const sd::StiffnessGrid range;
     std::string out_dir, version = "0";
     bool force = false;
+    bool plots = true;  // the implementation figures (data, gnuplot scripts, PNGs; plots.hpp)
     bool have_continuous = false;  // the continuous design from synthesis
     StateSpace h_continuous;       // H(s) of eq 10 (e -> y), may be unstable
     double gamma_opt_continuous = 0.0;

@@ -2,7 +2,7 @@
 //   measure (stage 3): every built candidate in the sampled loop (sd::evaluate: stability,
 //     weighted gamma, DC sensitivities, force step torque, Nyquist chatter), and with
 //     [implementation] stiffness_range_n_per_m every stable one on the contact plant over that
-//     range (sd::stiffness_check). An evaluation that throws makes the candidate failed, with
+//     range (sd::stiffness_check on Inputs::range). An evaluation that throws makes the candidate failed, with
 //     the message.
 //   verify_emitted (after emission): the figures of the re-read float32 numbers: the stiffness
 //     range and the margins per axis.
