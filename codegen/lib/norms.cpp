@@ -28,28 +28,43 @@ FreqResp::FreqResp(const StateSpace& Gin) : ts_(Gin.ts) {
     Ct_ = G.C * Q;
 }
 
+namespace {
+inline double mag2(cplx a) { return a.real() * a.real() + a.imag() * a.imag(); }
+}  // namespace
+
 CMat FreqResp::at_s(cplx s) const {
-    const auto n = H_.rows();
-    CMat M = -H_.cast<cplx>();
+    const Eigen::Index n = H_.rows(), m = Bt_.cols();
+    // (s I - H) X = Bt, row-major copies so that the row operations are contiguous
+    Eigen::Matrix<cplx, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> M = -H_.cast<cplx>(), X = Bt_.cast<cplx>();
     M.diagonal().array() += s;
-    CMat X = Bt_.cast<cplx>();
     // Upper Hessenberg LU with partial pivoting between rows k and k+1.
     for (Eigen::Index k = 0; k + 1 < n; ++k) {
-        if (std::abs(M(k + 1, k)) > std::abs(M(k, k))) {
+        if (mag2(M(k + 1, k)) > mag2(M(k, k))) {
             M.row(k).swap(M.row(k + 1));
             X.row(k).swap(X.row(k + 1));
         }
         if (M(k + 1, k) == 0.0) continue;
         const cplx l = M(k + 1, k) / M(k, k);
-        M.row(k + 1).tail(n - k) -= l * M.row(k).tail(n - k);
-        X.row(k + 1) -= l * X.row(k);
+        cplx* r1 = &M(k + 1, 0);
+        const cplx* r0 = &M(k, 0);
+        for (Eigen::Index j = k; j < n; ++j) r1[j] -= l * r0[j];
+        cplx* x1 = &X(k + 1, 0);
+        const cplx* x0 = &X(k, 0);
+        for (Eigen::Index j = 0; j < m; ++j) x1[j] -= l * x0[j];
     }
     for (Eigen::Index i = n - 1; i >= 0; --i) {
         if (M(i, i) == 0.0) throw NumericsError("FreqResp: evaluation point is a pole of the system");
-        for (Eigen::Index j = i + 1; j < n; ++j) X.row(i) -= M(i, j) * X.row(j);
-        X.row(i) /= M(i, i);
+        cplx* xi = &X(i, 0);
+        for (Eigen::Index j = i + 1; j < n; ++j) {
+            const cplx mij = M(i, j);
+            const cplx* xj = &X(j, 0);
+            for (Eigen::Index c = 0; c < m; ++c) xi[c] -= mij * xj[c];
+        }
+        for (Eigen::Index c = 0; c < m; ++c) xi[c] /= M(i, i);
     }
-    return D_.cast<cplx>() + Ct_.cast<cplx>() * X;
+    CMat out = D_.cast<cplx>();
+    out.noalias() += Ct_.cast<cplx>() * X;
+    return out;
 }
 
 CMat FreqResp::at_w(double w) const {
@@ -59,8 +74,12 @@ CMat FreqResp::at_w(double w) const {
 
 double sigma_max(const CMat& M) {
     if (M.size() == 0) return 0.0;
-    Eigen::JacobiSVD<CMat> svd(M);
-    return svd.singularValues()(0);
+    // the largest eigenvalue of the smaller Gram matrix: sigma_max to a relative error of a few
+    // eps (the squaring costs accuracy only in the small singular values), at a sixth of a
+    // JacobiSVD's time on the 6 x 4 weighted channels (measured)
+    const CMat g = M.cols() <= M.rows() ? CMat(M.adjoint() * M) : CMat(M * M.adjoint());
+    const Eigen::SelfAdjointEigenSolver<CMat> es(g, Eigen::EigenvaluesOnly);
+    return std::sqrt(std::max(0.0, es.eigenvalues()(g.rows() - 1)));
 }
 
 CMat transfer_at(const StateSpace& Gin, cplx p) {

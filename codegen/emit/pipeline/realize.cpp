@@ -7,6 +7,7 @@
 #include <functional>
 
 #include "codegen/emit/antiwindup.hpp"
+#include "codegen/emit/pipeline/parallel.hpp"
 #include "codegen/emit/pipeline/text.hpp"
 #include "codegen/emit/pipeline/verify.hpp"
 #include "codegen/reduce/reduce.hpp"
@@ -84,6 +85,22 @@ StateSpace balanced_of(const StateSpace& h, const sd::LoopSpec& s) {
     return hc::spectral_radius(h.A) < 1.0 ? red::balanced_realization(h) : red::closed_loop_reduction(h, sd::loop_plant(s), static_cast<int>(h.nx()));
 }
 
+// The modal and the balanced realization of c checked on two threads (parallel.hpp); an
+// exception is rethrown here, the modal one's first.
+void check_both(const Candidate& c, const Inputs& in, Realization& out) {
+    std::exception_ptr errors[2];
+    parallel_for(2, [&](size_t i) {
+        try {
+            if (i == 0) out.modal = check(c, in, [&] { return scaled_modal(c.h); });
+            else out.balanced = check(c, in, [&] { return balanced_of(c.h, in.loop); });
+        } catch (...) {
+            errors[i] = std::current_exception();
+        }
+    });
+    for (const std::exception_ptr& e : errors)
+        if (e) std::rethrow_exception(e);
+}
+
 }  // namespace
 
 StateSpace scaled_modal(const StateSpace& h) {
@@ -114,8 +131,7 @@ Realization realize(const std::vector<Candidate>& cs, const std::vector<Ranked>&
             out.passed = true;
             return out;
         }
-        out.modal = check(c, in, [&] { return scaled_modal(c.h); });
-        out.balanced = check(c, in, [&] { return balanced_of(c.h, in.loop); });
+        check_both(c, in, out);
         if (out.modal.ok || out.balanced.ok) {
             const bool use_modal = out.modal.ok && (!out.balanced.ok || out.modal.err <= kModalErrFactor * out.balanced.err);
             out.kind = use_modal ? "modal" : "balanced";
@@ -130,8 +146,7 @@ Realization realize(const std::vector<Candidate>& cs, const std::vector<Ranked>&
     const Candidate& f = cs[ranked.front().index];
     out.pick = ranked.front().index;
     out.ranked = ranked.front();
-    out.modal = check(f, in, [&] { return scaled_modal(f.h); });
-    out.balanced = check(f, in, [&] { return balanced_of(f.h, in.loop); });
+    check_both(f, in, out);
     const bool modal = std::isfinite(out.modal.err);
     out.coeffs = modal ? out.modal.k : emit::round_to_float(f.h, MatrixXd::Zero(f.h.nx(), 2));
     out.kind = modal ? "modal" : "as designed";
