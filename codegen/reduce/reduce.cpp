@@ -218,6 +218,53 @@ StateSpace closed_loop_reduction(const StateSpace& k, const StateSpace& g22, int
     return project(s.k, balancing_projection(s.p, s.q, order));
 }
 
+BalancedOrders::BalancedOrders(const StateSpace& g) : in_(g) {
+    if (g.nx() == 0) return;
+    ScaledGramians sg = scaled_gramians(g);
+    g_ = std::move(sg.g);
+    p_ = std::move(sg.p);
+    q_ = std::move(sg.q);
+}
+
+VectorXd BalancedOrders::hsv() const {
+    if (in_.nx() == 0) return VectorXd(0);
+    return balancing_projection(p_, q_, 0).sv;
+}
+
+StateSpace BalancedOrders::truncation(int order) const {
+    if (order == 0 || in_.nx() == 0) return hc::gain(in_.D, in_.ts);
+    return project(g_, balancing_projection(p_, q_, order));
+}
+
+StateSpace BalancedOrders::spa(int order) const {
+    // balanced_spa: balanced_realization, then residualize
+    StateSpace b = in_;
+    if (in_.nx() > 0) {
+        const Projection full = balancing_projection(p_, q_, 0);
+        b = project(g_, balancing_projection(p_, q_, minimal_order(full.sv)));
+    }
+    if (order > b.nx()) fail("balanced_spa", "order exceeds the numerically minimal order");
+    return residualize(b, order);
+}
+
+ClosedLoopOrders::ClosedLoopOrders(const StateSpace& k, const StateSpace& g22) : in_(k) {
+    if (k.nx() == 0) return;
+    ScaledClosedLoop s = scaled_closed_loop(k, g22);
+    k_ = std::move(s.k);
+    p_ = std::move(s.p);
+    q_ = std::move(s.q);
+}
+
+VectorXd ClosedLoopOrders::hsv() const {
+    if (in_.nx() == 0) return VectorXd(0);
+    return balancing_projection(p_, q_, 0).sv;
+}
+
+StateSpace ClosedLoopOrders::reduction(int order) const {
+    if (order == 0 || in_.nx() == 0) return hc::gain(in_.D, in_.ts);
+    return project(k_, balancing_projection(p_, q_, order));
+}
+
 StateSpace modal_form(const StateSpace& g) {
     const int n = static_cast<int>(g.nx());
     if (n == 0) return g;

@@ -37,6 +37,33 @@ std::pair<MatrixXd, MatrixXd> closed_loop_gramians(const StateSpace& k, const St
 VectorXd closed_loop_hsv(const StateSpace& k, const StateSpace& g22);
 StateSpace closed_loop_reduction(const StateSpace& k, const StateSpace& g22, int order);
 
+// The reductions of one system at every order from its gramians computed once: truncation(r),
+// spa(r) and hsv() of BalancedOrders(g) are balanced_truncation(g, r), balanced_spa(g, r) and
+// hankel_sv(g) bit for bit; reduction(r) and hsv() of ClosedLoopOrders(k, g22) are
+// closed_loop_reduction(k, g22, r) and closed_loop_hsv(k, g22). The constructors throw where
+// those would (an unstable g, an unstable loop).
+class BalancedOrders {
+  public:
+    explicit BalancedOrders(const StateSpace& g);
+    VectorXd hsv() const;
+    StateSpace truncation(int order) const;
+    StateSpace spa(int order) const;
+
+  private:
+    StateSpace in_, g_;  // g_: scale_states(in_)
+    MatrixXd p_, q_;     // g_'s gramians
+};
+class ClosedLoopOrders {
+  public:
+    ClosedLoopOrders(const StateSpace& k, const StateSpace& g22);
+    VectorXd hsv() const;
+    StateSpace reduction(int order) const;
+
+  private:
+    StateSpace in_, k_;  // k_: K with its states scaled as in the scaled loop
+    MatrixXd p_, q_;     // K's blocks of that loop's gramians
+};
+
 struct Split {
     StateSpace stable, unstable;  // g = stable + unstable; the D term sits in `stable`
 };

@@ -225,12 +225,17 @@ double nyquist_amplitude(const Eigen::VectorXd& sig, int m) {
     // it exactly: |acc| with the signed weights sw[j] = (-1)^j w[j] is bit for bit the same
     std::vector<double> sw(m);
     for (int j = 0; j < m; ++j) sw[j] = j % 2 == 0 ? w[j] : -w[j];
-    double best = 0;
-    for (Eigen::Index k = m - 1; k < sig.size(); ++k) {
-        double acc = 0;
-        for (int j = 0; j < m; ++j) acc += sw[j] * sig(k - j);
-        best = std::max(best, std::abs(acc) / wsum);
+    // every window's sum in the order j = 0 .. m-1, accumulated over all windows at once (the
+    // inner loop over windows has no dependence: it vectorizes; each sum is the same)
+    const Eigen::Index nw = sig.size() - (m - 1);
+    if (nw <= 0) return 0.0;
+    std::vector<double> acc(static_cast<size_t>(nw), 0.0);
+    for (int j = 0; j < m; ++j) {
+        const double* x = sig.data() + (m - 1 - j);
+        for (Eigen::Index k = 0; k < nw; ++k) acc[static_cast<size_t>(k)] += sw[j] * x[k];
     }
+    double best = 0;
+    for (double a : acc) best = std::max(best, std::abs(a) / wsum);
     return best;
 }
 

@@ -145,3 +145,19 @@ TEST(HinfBisection, ToleranceBelowOneUlpEnds) {
     EXPECT_NEAR(a.gamma_opt, b.gamma_opt, 2e-9 * b.gamma_opt);
     EXPECT_LT(a.iterations, 300);
 }
+
+// A known gamma_opt skips the bisection; the bisection is deterministic, so the controller at
+// another backoff is bit for bit the one a full run forms (what the w-plane solver's memo uses).
+TEST(HinfBisection, KnownOptimumGivesTheSameController) {
+    const StateSpace P = model_matching(W(), T2());
+    HinfOptions o;
+    o.backoff = 1e-2;
+    const HinfResult full = hinf_synthesize(P, 1, 1, o);
+    EXPECT_EQ(hinf_gamma_opt(P, 1, 1, o), full.gamma_opt);
+    o.gamma_opt = full.gamma_opt;
+    const HinfResult known = hinf_synthesize(P, 1, 1, o);
+    EXPECT_EQ(known.gamma_opt, full.gamma_opt);
+    EXPECT_EQ(known.iterations, 0);
+    EXPECT_TRUE(known.K.A == full.K.A && known.K.B == full.K.B && known.K.C == full.K.C && known.K.D == full.K.D);
+    EXPECT_EQ(known.gamma_achieved, full.gamma_achieved);
+}

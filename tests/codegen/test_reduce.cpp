@@ -137,3 +137,32 @@ TEST(Reduce, OpenLoopMethodsRefuseUnstable) {
         EXPECT_NE(std::string(e.what()).find("unstable"), std::string::npos) << e.what();
     }
 }
+
+// The every-order classes compute the gramians once; each order must be what the per-order
+// functions (which compute them again) give, bit for bit, and so must the failures.
+static bool same(const StateSpace& a, const StateSpace& b) {
+    return a.ts == b.ts && a.A == b.A && a.B == b.B && a.C == b.C && a.D == b.D;
+}
+
+TEST(Reduce, EveryOrderClassesEqualThePerOrderFunctions) {
+    const StateSpace g = test_system();
+    const red::BalancedOrders bo(g);
+    EXPECT_EQ(bo.hsv(), red::hankel_sv(g));
+    for (int r = 0; r <= 6; ++r) {
+        EXPECT_TRUE(same(bo.truncation(r), red::balanced_truncation(g, r))) << "bt order " << r;
+        EXPECT_TRUE(same(bo.spa(r), red::balanced_spa(g, r))) << "spa order " << r;
+    }
+    StateSpace g22;
+    g22.ts = g.ts;
+    g22.A = MatrixXd::Constant(1, 1, 0.5);
+    g22.B = (MatrixXd(1, 2) << 0.1, -0.05).finished();
+    g22.C = (MatrixXd(2, 1) << 0.03, 0.02).finished();
+    g22.D = MatrixXd::Zero(2, 2);
+    const red::ClosedLoopOrders co(g, g22);
+    EXPECT_EQ(co.hsv(), red::closed_loop_hsv(g, g22));
+    for (int r = 0; r <= 6; ++r) EXPECT_TRUE(same(co.reduction(r), red::closed_loop_reduction(g, g22, r))) << "clbt order " << r;
+    StateSpace u = g;
+    u.A(0, 0) = 1.5;
+    EXPECT_THROW(red::BalancedOrders{u}, std::runtime_error);
+    EXPECT_THROW(bo.spa(7), std::runtime_error);
+}

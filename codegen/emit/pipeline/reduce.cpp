@@ -3,6 +3,7 @@
 
 #include <exception>
 #include <functional>
+#include <memory>
 
 #include "codegen/reduce/reduce.hpp"
 #include "codegen/lib/linalg.hpp"
@@ -79,18 +80,22 @@ Reduced reduce(const Design& d, const Inputs& in) {
     const bool open_loop = d.reductions == Reductions::all;
     const StateSpace g22 = g22_of(s, cont);
     red::Split sp;
+    std::unique_ptr<red::BalancedOrders> bal;  // the gramians once for every order (reduce.hpp)
     bool split_ok = open_loop;
     if (open_loop) try {
         sp = red::split_stable(hfull);
-        out.hsv.hsv = red::hankel_sv(sp.stable);
+        bal = std::make_unique<red::BalancedOrders>(sp.stable);
+        out.hsv.hsv = bal->hsv();
     } catch (const std::exception& e) {  // no bt/bsp: one candidate per method says why
         split_ok = false;
         for (const char* m : {"bt", "bsp"})
             out.candidates.push_back(failed(d.path, m, -1, std::string("failed: stable/unstable split or Hankel values: ") + e.what()));
     }
     bool cl_ok = true;
+    std::unique_ptr<red::ClosedLoopOrders> clb;
     try {
-        out.hsv.clhsv = red::closed_loop_hsv(hfull, g22);
+        clb = std::make_unique<red::ClosedLoopOrders>(hfull, g22);
+        out.hsv.clhsv = clb->hsv();
     } catch (const std::exception& e) {  // no clbt: one candidate says why
         cl_ok = false;
         out.hsv.clhsv.resize(0);
@@ -100,10 +105,10 @@ Reduced reduce(const Design& d, const Inputs& in) {
     const int nu = split_ok ? static_cast<int>(sp.unstable.nx()) : 0;
     for (int r = 0; r < n; ++r) {
         if (split_ok && r >= nu && r - nu < sp.stable.nx()) {
-            out.candidates.push_back(made(d.path, "bt", r, [&] { return red::add(red::balanced_truncation(sp.stable, r - nu), sp.unstable); }, to_d));
-            out.candidates.push_back(made(d.path, "bsp", r, [&] { return red::add(red::balanced_spa(sp.stable, r - nu), sp.unstable); }, to_d));
+            out.candidates.push_back(made(d.path, "bt", r, [&] { return red::add(bal->truncation(r - nu), sp.unstable); }, to_d));
+            out.candidates.push_back(made(d.path, "bsp", r, [&] { return red::add(bal->spa(r - nu), sp.unstable); }, to_d));
         }
-        if (cl_ok) out.candidates.push_back(made(d.path, "clbt", r, [&] { return red::closed_loop_reduction(hfull, g22, r); }, to_d));
+        if (cl_ok) out.candidates.push_back(made(d.path, "clbt", r, [&] { return clb->reduction(r); }, to_d));
     }
     return out;
 }
