@@ -34,7 +34,7 @@ DEB_PACKAGES := build-essential pkg-config libeigen3-dev libtomlplusplus-dev lib
   libglib2.0-dev libjchart2d-java default-jre-headless can-utils gcc-arm-none-eabi \
   libnewlib-arm-none-eabi qemu-system-arm qemu-system-x86 gnuplot-nox xvfb imagemagick \
   busybox-static cpio kmod iproute2 clang libfuzzer-14-dev libclang-rt-14-dev \
-  xdotool default-jdk-headless default-jre openocd liburdfdom-dev liborocos-kdl-dev libkdl-parser-dev
+  xdotool default-jdk-headless default-jre openocd liburdfdom-dev liborocos-kdl-dev
 
 ifeq ($(V),1)
   Q :=

@@ -14,9 +14,9 @@ HC_NUMERICS_SRCS := codegen/lib/linalg.cpp codegen/lib/ss_ops.cpp codegen/lib/no
                     codegen/lib/sha256.cpp codegen/lib/margins.cpp
 HC_NUMERICS_LIB  := $(BUILD)/lib/libhc_numerics.a
 HC_SYNTH_SRCS    := $(wildcard codegen/synth/*.cpp) codegen/robot/robot.cpp
-# codegen/robot: urdfdom reads the robot description, KDL computes J and M (no pkg-config file:
-# Debian's kdl_parser.pc names ROS's pluginlib)
-HC_ROBOT_LDLIBS  := -lkdl_parser -lorocos-kdl -lurdfdom_model
+# codegen/robot: urdfdom reads the robot description, KDL computes J and M (the chain is built
+# from urdfdom's model in robot.cpp: Debian's libkdl_parser links ROS's runtime)
+HC_ROBOT_LDLIBS  := -lorocos-kdl -lurdfdom_model
 TEST_LDLIBS_codegen := $(HC_ROBOT_LDLIBS)
 HC_SYNTH_LIB     := $(BUILD)/lib/libhc_synth.a
 

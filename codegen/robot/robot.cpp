@@ -7,8 +7,6 @@
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
-#include <kdl/tree.hpp>
-#include <kdl_parser/kdl_parser.hpp>
 #include <limits>
 #include <sstream>
 #include <urdf_parser/urdf_parser.h>
@@ -22,6 +20,47 @@ namespace {
 
 [[noreturn]] void fail(const std::string& path, const std::string& element, const std::string& what, const std::string& kind) {
     throw SpecError(path + ": " + element + ": " + what, kind);
+}
+
+// The URDF's elements as KDL's (the conversions ROS's kdl_parser makes; its library is not
+// linked: Debian's pulls in ROS's runtime, 40 shared libraries loaded at every start).
+KDL::Frame frame_of(const urdf::Pose& p) {
+    return KDL::Frame(KDL::Rotation::Quaternion(p.rotation.x, p.rotation.y, p.rotation.z, p.rotation.w),
+                      KDL::Vector(p.position.x, p.position.y, p.position.z));
+}
+
+KDL::Joint kdl_joint_of(const std::string& path, const urdf::Joint& j) {
+    const KDL::Frame f = frame_of(j.parent_to_joint_origin_transform);
+    const KDL::Vector axis(j.axis.x, j.axis.y, j.axis.z);
+    switch (j.type) {
+        case urdf::Joint::FIXED: return KDL::Joint(j.name, KDL::Joint::None);
+        case urdf::Joint::REVOLUTE:
+        case urdf::Joint::CONTINUOUS: return KDL::Joint(j.name, f.p, f.M * axis, KDL::Joint::RotAxis);
+        case urdf::Joint::PRISMATIC: return KDL::Joint(j.name, f.p, f.M * axis, KDL::Joint::TransAxis);
+        default: fail(path, "joint '" + j.name + "'", "a joint type KDL's serial chain cannot take", "joint_type");
+    }
+}
+
+// The inertia about the centre of mass in the link frame: URDF gives it in the <inertial>
+// origin's rotated frame
+KDL::RigidBodyInertia inertia_of(const urdf::Inertial& i) {
+    const KDL::Frame origin = frame_of(i.origin);
+    const KDL::RotationalInertia about_com(i.ixx, i.iyy, i.izz, i.ixy, i.ixz, i.iyz);
+    const KDL::RigidBodyInertia rotated = origin.M * KDL::RigidBodyInertia(0, KDL::Vector::Zero(), about_com);
+    return KDL::RigidBodyInertia(i.mass, origin.p, rotated.getRotationalInertia());
+}
+
+// The serial chain from the root link to the tool: one segment per link below the root, in
+// order, with its parent joint and its inertia (none: zero).
+KDL::Chain chain_of(const std::string& path, const std::vector<urdf::LinkConstSharedPtr>& tool_to_root) {
+    KDL::Chain c;
+    for (auto it = tool_to_root.rbegin(); it != tool_to_root.rend(); ++it) {
+        const urdf::Link& l = **it;
+        const urdf::Joint& j = *l.parent_joint;
+        c.addSegment(KDL::Segment(l.name, kdl_joint_of(path, j), frame_of(j.parent_to_joint_origin_transform),
+                                  l.inertial ? inertia_of(*l.inertial) : KDL::RigidBodyInertia(0)));
+    }
+    return c;
 }
 
 std::string num(double v) {
@@ -122,10 +161,7 @@ Robot load_robot(const std::string& urdf_path, const std::string& tool_link) {
         }
     }
     if (r.joints.empty()) fail(urdf_path, "link '" + tool_link + "'", "no moving joint between the root link and it", "tool_link");
-    KDL::Tree tree;
-    if (!kdl_parser::treeFromUrdfModel(*model, tree)) fail(urdf_path, "<robot>", "KDL could not build the kinematic tree", "robot_syntax");
-    auto chain = std::make_shared<KDL::Chain>();
-    if (!tree.getChain(r.base_link, tool_link, *chain)) fail(urdf_path, "link '" + tool_link + "'", "no chain from the root link", "tool_link");
+    auto chain = std::make_shared<KDL::Chain>(chain_of(urdf_path, chain_links));
     if (static_cast<size_t>(chain->getNrOfJoints()) != r.joints.size())
         fail(urdf_path, "<robot>", "KDL counts " + std::to_string(chain->getNrOfJoints()) + " joints on the chain, the description " +
                                        std::to_string(r.joints.size()), "robot_syntax");

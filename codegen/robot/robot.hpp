@@ -3,7 +3,8 @@
 // the task Jacobian J(q), the joint-space inertia M(q) and the task-space inertia
 // Lambda(q) = (J M^-1 J^T)^-1 (the paper's eqs 1-4 and 20 for n joints and m = n task axes).
 //
-// urdfdom parses the file; KDL (orocos_kdl, kdl_parser) computes J (ChainJntToJacSolver) and M
+// urdfdom parses the file; KDL (orocos_kdl, on the chain robot.cpp builds from urdfdom's model)
+// computes J (ChainJntToJacSolver) and M
 // (ChainDynParam). Task axes are translations of the tool link's origin along the root frame's
 // x, y or z. Every refusal is an hc::SpecError naming the URDF element and what to change.
 #pragma once
