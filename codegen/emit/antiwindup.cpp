@@ -11,7 +11,7 @@ using Eigen::MatrixXd;
 
 MatrixXd antiwindup_gain(const StateSpace& h) {
     const auto n = h.nx();
-    if (n == 0) return MatrixXd::Zero(0, 2);
+    if (n == 0) return MatrixXd::Zero(0, h.ny());
     const MatrixXd& A = h.A;
     const MatrixXd& C = h.C;
     const double cn = C.squaredNorm();
@@ -42,11 +42,12 @@ MatrixXd antiwindup_gain(const StateSpace& h) {
 
 MatrixXd simulate_clipped(const StateSpace& h, const MatrixXd& l, const MatrixXd& e, double y_max) {
     Eigen::VectorXd x = Eigen::VectorXd::Zero(h.nx());
-    MatrixXd out(3, e.cols());
+    MatrixXd out(h.ny() + 1, e.cols());
     for (Eigen::Index k = 0; k < e.cols(); ++k) {
         const Eigen::VectorXd y = h.C * x + h.D * e.col(k);
         const Eigen::VectorXd ya = y.cwiseMax(-y_max).cwiseMin(y_max);
-        out.col(k) << ya(0), ya(1), x.norm();
+        out.col(k).head(h.ny()) = ya;
+        out(h.ny(), k) = x.norm();
         x = h.A * x + h.B * e.col(k) + l * (ya - y);
     }
     return out;

@@ -80,13 +80,14 @@ WplaneSolver make_wplane_solver(double gamma_rel_tol, double backoff, double* ba
 void set_wplane_solvers(Inputs& in, double gamma_rel_tol, double backoff) {
     const auto memo = std::make_shared<GammaOptMemo>();
     in.solver = make_wplane_solver(gamma_rel_tol, backoff, nullptr, memo);
-    in.solver_at = [gamma_rel_tol, memo](const StateSpace& pw, double b, double* used) {
-        return make_wplane_solver(gamma_rel_tol, b, used, memo)(pw, 2, 2);
+    const int axes = in.loop.axes();  // nmeas = ncon = the task axes
+    in.solver_at = [gamma_rel_tol, memo, axes](const StateSpace& pw, double b, double* used) {
+        return make_wplane_solver(gamma_rel_tol, b, used, memo)(pw, axes, axes);
     };
 }
 
 WplaneSolution continuous_design(const sd::LoopSpec& s, double gamma_rel_tol, double backoff) {
-    return solve(sd::continuous_generalized_plant(s), 2, 2, gamma_rel_tol, backoff, nullptr, nullptr);
+    return solve(sd::continuous_generalized_plant(s), s.axes(), s.axes(), gamma_rel_tol, backoff, nullptr, nullptr);
 }
 
 }  // namespace hc::impl

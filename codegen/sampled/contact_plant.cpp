@@ -1,6 +1,7 @@
 // contact_plant.cpp: see contact_plant.hpp (derivation there and in README.md).
 #include "codegen/sampled/contact_plant.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -22,127 +23,147 @@ namespace {
 }
 }  // namespace
 
-StateSpace contact_plant(const LoopSpec& s, const Eigen::Matrix2d& e_true) {
+StateSpace contact_plant(const LoopSpec& s, const MatrixXd& e_true) {
     if (!(s.ts_s > 0.0)) fail("ts_s must be > 0");
     if (s.delay_steps < 0 || s.delay_steps > 20) fail("delay_steps must be in [0, 20]");
-    if (!e_true.allFinite() || e_true(0, 1) != 0.0 || e_true(1, 0) != 0.0 || e_true(0, 0) < 0.0 || e_true(1, 1) < 0.0)
+    const int m = s.axes();
+    if (e_true.rows() != m || e_true.cols() != m) fail("surface stiffness must be " + std::to_string(m) + " x " + std::to_string(m));
+    const bool diagonal = MatrixXd(e_true.diagonal().asDiagonal()) == e_true;
+    if (!e_true.allFinite() || !diagonal || (e_true.diagonal().array() < 0.0).any())
         fail("surface stiffness must be diagonal, finite and >= 0");
-    const Eigen::FullPivLU<Eigen::Matrix2d> lu(s.lambda);
+    const Eigen::FullPivLU<MatrixXd> lu(s.lambda);
     if (!lu.isInvertible()) fail("Cartesian inertia lambda is singular");
-    using Eigen::Matrix2d;
-    const Matrix2d I2 = Matrix2d::Identity(), Li = lu.inverse(), E = e_true;
-    const int d = s.delay_steps, n = 4 + 4 * d;  // [x_e, xd_e] then d pairs (a, f_s) of delay line
+    const MatrixXd I = MatrixXd::Identity(m, m), Li = lu.inverse(), E = e_true;
+    const int d = s.delay_steps, n = 2 * m + 2 * m * d;  // [x_e, xd_e] then d pairs (a, f_s) of delay line
     const double T = s.ts_s;
     // continuous part: states [x_e; xd_e], held inputs [a; f_ff; r]
-    MatrixXd aug = MatrixXd::Zero(10, 10);
-    aug.block(0, 2, 2, 2) = I2;
-    aug.block(2, 0, 2, 2) = -Li * E;
-    aug.block(2, 4, 2, 2) = -I2;
-    aug.block(2, 6, 2, 2) = -Li;
-    aug.block(2, 8, 2, 2) = Li * E;
+    MatrixXd aug = MatrixXd::Zero(5 * m, 5 * m);
+    aug.block(0, m, m, m) = I;
+    aug.block(m, 0, m, m) = -Li * E;
+    aug.block(m, 2 * m, m, m) = -I;
+    aug.block(m, 3 * m, m, m) = -Li;
+    aug.block(m, 4 * m, m, m) = Li * E;
     const MatrixXd ex = (aug * T).exp();
-    const MatrixXd Ad = ex.topLeftCorner(4, 4), Bd = ex.block(0, 4, 4, 6);  // columns a, f_ff, r
-    MatrixXd Ka = MatrixXd::Zero(2, n);  // a_k = Ka x - y (eq 4 feedback part)
-    Ka(0, 0) = s.kp[0];
-    Ka(1, 1) = s.kp[1];
-    Ka(0, 2) = s.kv[0];
-    Ka(1, 3) = s.kv[1];
-    MatrixXd Cx = MatrixXd::Zero(2, n);
-    Cx.leftCols(2) = I2;
+    const MatrixXd Ad = ex.topLeftCorner(2 * m, 2 * m), Bd = ex.block(0, 2 * m, 2 * m, 3 * m);  // columns a, f_ff, r
+    MatrixXd Ka = MatrixXd::Zero(m, n);  // a_k = Ka x - y (eq 4 feedback part)
+    for (int i = 0; i < m; ++i) {
+        Ka(i, i) = s.kp.at(static_cast<size_t>(i));
+        Ka(i, m + i) = s.kv.at(static_cast<size_t>(i));
+    }
+    MatrixXd Cx = MatrixXd::Zero(m, n);
+    Cx.leftCols(m) = I;
     // f_s,k = E (r_k - x_e,k): map of [x; r]
     const MatrixXd Fx = -E * Cx;
     StateSpace p;
     p.ts = T;
     p.A = MatrixXd::Zero(n, n);
-    p.B = MatrixXd::Zero(n, kNumAnalysisIn);
-    p.C = MatrixXd::Zero(kNumAnalysisOut, n);
-    p.D = MatrixXd::Zero(kNumAnalysisOut, kNumAnalysisIn);
+    p.B = MatrixXd::Zero(n, num_analysis_in(m));
+    p.C = MatrixXd::Zero(num_analysis_out(m), n);
+    p.D = MatrixXd::Zero(num_analysis_out(m), num_analysis_in(m));
     // held a and f_ff as maps of [x; r; y]
-    MatrixXd ha_x = MatrixXd::Zero(2, n), hf_x = MatrixXd::Zero(2, n), ha_y = MatrixXd::Zero(2, 2), hf_r = MatrixXd::Zero(2, 2);
+    MatrixXd ha_x = MatrixXd::Zero(m, n), hf_x = MatrixXd::Zero(m, n), ha_y = MatrixXd::Zero(m, m), hf_r = MatrixXd::Zero(m, m);
+    const int line = 2 * m;  // first state of the delay line; one (a, f_s) pair of 2m per step
     if (d == 0) {
         ha_x = Ka;
-        ha_y = -I2;
+        ha_y = -I;
         hf_x = Fx;
         hf_r = E;
     } else {
-        ha_x.block(0, 4 + 4 * (d - 1), 2, 2) = I2;
-        hf_x.block(0, 4 + 4 * (d - 1) + 2, 2, 2) = I2;
+        ha_x.block(0, line + 2 * m * (d - 1), m, m) = I;
+        hf_x.block(0, line + 2 * m * (d - 1) + m, m, m) = I;
     }
-    p.A.topLeftCorner(4, 4) = Ad;
-    p.A.topRows(4) += Bd.leftCols(2) * ha_x + Bd.middleCols(2, 2) * hf_x;
-    p.B.block(0, kInR, 4, 2) = Bd.rightCols(2) + Bd.middleCols(2, 2) * hf_r;
-    p.B.block(0, kInY, 4, 2) = Bd.leftCols(2) * ha_y;
+    p.A.topLeftCorner(2 * m, 2 * m) = Ad;
+    p.A.topRows(2 * m) += Bd.leftCols(m) * ha_x + Bd.middleCols(m, m) * hf_x;
+    p.B.block(0, in_r(m), 2 * m, m) = Bd.rightCols(m) + Bd.middleCols(m, m) * hf_r;
+    p.B.block(0, in_y(m), 2 * m, m) = Bd.leftCols(m) * ha_y;
     if (d >= 1) {
-        p.A.middleRows(4, 2) = Ka;  // newest a
-        p.B.block(4, kInY, 2, 2) = -I2;
-        p.A.middleRows(6, 2) = Fx;  // newest f_s
-        p.B.block(6, kInR, 2, 2) = E;
-        for (int i = 1; i < d; ++i) p.A.block(4 + 4 * i, 4 + 4 * (i - 1), 4, 4) = Eigen::Matrix4d::Identity();
+        p.A.middleRows(line, m) = Ka;  // newest a
+        p.B.block(line, in_y(m), m, m) = -I;
+        p.A.middleRows(line + m, m) = Fx;  // newest f_s
+        p.B.block(line + m, in_r(m), m, m) = E;
+        for (int i = 1; i < d; ++i) p.A.block(line + 2 * m * i, line + 2 * m * (i - 1), 2 * m, 2 * m) = MatrixXd::Identity(2 * m, 2 * m);
     }
     // outputs, as analysis_plant with the surface's stiffness
-    p.C.middleRows(kOutXe, 2) = Cx;
-    p.C.middleRows(kOutE, 2) = Fx;
-    p.D.block(kOutE, kInR, 2, 2) = E;
-    p.D.block(kOutE, kInFdo, 2, 2) = -I2;
-    p.C.middleRows(kOutFe, 2) = -Fx;
-    p.D.block(kOutFe, kInR, 2, 2) = -E;
-    p.D.block(kOutFe, kInFdo, 2, 2) = I2;
-    p.C.middleRows(kOutA, 2) = Ka;
-    p.D.block(kOutA, kInY, 2, 2) = -I2;
-    const Matrix2d JT = s.jacobian.transpose();
-    p.C.middleRows(kOutTau, 2) = JT * (s.lambda * Ka + Fx);
-    p.D.block(kOutTau, kInR, 2, 2) = JT * E;
-    p.D.block(kOutTau, kInY, 2, 2) = -JT * s.lambda;
+    p.C.middleRows(out_xe(m), m) = Cx;
+    p.C.middleRows(out_e(m), m) = Fx;
+    p.D.block(out_e(m), in_r(m), m, m) = E;
+    p.D.block(out_e(m), in_fdo(m), m, m) = -I;
+    p.C.middleRows(out_fe(m), m) = -Fx;
+    p.D.block(out_fe(m), in_r(m), m, m) = -E;
+    p.D.block(out_fe(m), in_fdo(m), m, m) = I;
+    p.C.middleRows(out_a(m), m) = Ka;
+    p.D.block(out_a(m), in_y(m), m, m) = -I;
+    const MatrixXd JT = s.jacobian.transpose();
+    p.C.middleRows(out_tau(m), m) = JT * (s.lambda * Ka + Fx);
+    p.D.block(out_tau(m), in_r(m), m, m) = JT * E;
+    p.D.block(out_tau(m), in_y(m), m, m) = -JT * s.lambda;
     return p;
 }
 
 namespace {
-StiffnessPoint point_of(const StateSpace& plant, const StateSpace& h, double k) {
+StiffnessPoint point_of(const StateSpace& plant, const StateSpace& h, double k, int m, int sa) {
     StiffnessPoint p;
     p.stiffness_n_per_m = k;
-    const StateSpace cl = hc::lft(plant, h, 2, 2);
+    const StateSpace cl = hc::lft(plant, h, m, m);
     p.max_abs_pole = hc::spectral_radius(cl.A);
     p.stable = p.max_abs_pole < 1.0;
-    if (p.stable) p.sff22_dc = hc::dc_gain(cl)(kOutFe + 1, kInFdo + 1);
+    if (p.stable) p.sff22_dc = hc::dc_gain(cl)(out_fe(m) + sa, in_fdo(m) + sa);
     return p;
 }
 
 void check_compensator(const LoopSpec& s, const StateSpace& h) {
-    if (h.nu() != 2 || h.ny() != 2) fail("compensator must have 2 inputs and 2 outputs");
+    const int m = s.axes();
+    if (h.nu() != m || h.ny() != m)
+        fail("compensator must have " + std::to_string(m) + " inputs and " + std::to_string(m) + " outputs (the loop's axes)");
     if (!h.is_discrete() || std::abs(h.ts - s.ts_s) > 1e-6 * s.ts_s)
         fail("compensator step does not match the loop step ts_s");
 }
 
-std::vector<StateSpace> plants_of(const LoopSpec& s, double ex, const std::vector<double>& ks) {
+std::vector<StateSpace> plants_of(const LoopSpec& s, bool others_at_spec, const std::vector<double>& ks) {
     std::vector<StateSpace> out;
-    for (double k : ks) {
-        Eigen::Matrix2d e = Eigen::Matrix2d::Zero();
-        e(0, 0) = ex;
-        e(1, 1) = k;
-        out.push_back(contact_plant(s, e));
-    }
+    for (double k : ks) out.push_back(contact_plant(s, surface_stiffness(s, k, others_at_spec)));
     return out;
 }
 
 std::vector<StiffnessPoint> sweep_of(const StiffnessGrid& g, const std::vector<StateSpace>& plants, const StateSpace& h) {
     check_compensator(g.loop, h);
     std::vector<StiffnessPoint> out;
-    for (size_t i = 0; i < plants.size(); ++i) out.push_back(point_of(plants[i], h, g.ks[i]));
+    for (size_t i = 0; i < plants.size(); ++i) out.push_back(point_of(plants[i], h, g.ks[i], g.loop.axes(), step_axis(g.loop)));
     return out;
 }
 }  // namespace
 
-StateSpace closed_loop_contact(const LoopSpec& s, const Eigen::Matrix2d& e_true, const StateSpace& h) {
+StateSpace closed_loop_contact(const LoopSpec& s, const MatrixXd& e_true, const StateSpace& h) {
     check_compensator(s, h);
-    return hc::lft(contact_plant(s, e_true), h, 2, 2);
+    return hc::lft(contact_plant(s, e_true), h, s.axes(), s.axes());
 }
 
-std::vector<StiffnessPoint> stiffness_sweep(const LoopSpec& s, const StateSpace& h, double ex,
+int first_unswept_axis(const LoopSpec& s) {
+    const std::vector<int> fa = force_axes(s);
+    for (int i = 0; i < s.axes(); ++i) {
+        const bool swept = fa.empty() ? i == s.axes() - 1 : std::find(fa.begin(), fa.end(), i) != fa.end();
+        if (!swept) return i;
+    }
+    return -1;
+}
+
+MatrixXd surface_stiffness(const LoopSpec& s, double k, bool others_at_spec) {
+    const int m = s.axes();
+    MatrixXd e = MatrixXd::Zero(m, m);
+    if (others_at_spec)
+        for (int i = 0; i < m; ++i) e(i, i) = s.stiffness(i, i);
+    const std::vector<int> fa = force_axes(s);
+    if (fa.empty()) e(m - 1, m - 1) = k;
+    for (int i : fa) e(i, i) = k;
+    return e;
+}
+
+std::vector<StiffnessPoint> stiffness_sweep(const LoopSpec& s, const StateSpace& h, bool others_at_spec,
                                             const std::vector<double>& ks) {
     check_compensator(s, h);
-    const std::vector<StateSpace> plants = plants_of(s, ex, ks);
+    const std::vector<StateSpace> plants = plants_of(s, others_at_spec, ks);
     std::vector<StiffnessPoint> out;
-    for (size_t i = 0; i < plants.size(); ++i) out.push_back(point_of(plants[i], h, ks[i]));
+    for (size_t i = 0; i < plants.size(); ++i) out.push_back(point_of(plants[i], h, ks[i], s.axes(), step_axis(s)));
     return out;
 }
 
@@ -150,9 +171,10 @@ StiffnessGrid stiffness_grid(const LoopSpec& s, double lo, double hi, int n) {
     StiffnessGrid g;
     g.loop = s;
     g.ks = log_grid(lo, hi, n);
-    g.ex_spec = s.stiffness(0, 0);
-    g.x_free = plants_of(s, 0.0, g.ks);
-    g.x_spec = plants_of(s, g.ex_spec, g.ks);
+    const int xa = first_unswept_axis(s);  // the E_x of the report (0 when every axis is swept)
+    g.ex_spec = xa >= 0 ? s.stiffness(xa, xa) : 0.0;
+    g.x_free = plants_of(s, false, g.ks);
+    g.x_spec = plants_of(s, true, g.ks);
     return g;
 }
 
@@ -178,16 +200,24 @@ StiffnessCheck stiffness_check(const LoopSpec& s, const StateSpace& h, double lo
     return stiffness_check(stiffness_grid(s, lo, hi, n), h);
 }
 
-StateSpace force_lowpass(double fc_hz, double ts) {
+StateSpace force_lowpass(const LoopSpec& s, double fc_hz, double ts) {
     if (!(ts > 0.0) || !(fc_hz > 0.0) || !(fc_hz < 0.5 / ts)) fail("force_lowpass: need ts > 0 and 0 < fc < 1/(2 ts)");
     const double w = 2.0 * M_PI * fc_hz;
     const StateSpace lp = hc::bilinear_c2d(hc::tf2ss({w * w}, {1.0, std::sqrt(2.0) * w, w * w}), ts, w);
-    return hc::append(hc::gain(MatrixXd::Identity(1, 1), ts), lp);
+    const std::vector<int> fa = force_axes(s);
+    StateSpace f;
+    for (int i = 0; i < s.axes(); ++i) {
+        const bool filtered = std::find(fa.begin(), fa.end(), i) != fa.end();
+        const StateSpace blk = filtered ? lp : hc::gain(MatrixXd::Identity(1, 1), ts);
+        f = i == 0 ? blk : hc::append(f, blk);
+    }
+    return f;
 }
 
-StateSpace with_force_lowpass(const StateSpace& h, double fc_hz) {
-    if (h.nu() != 2 || !h.is_discrete()) fail("with_force_lowpass: compensator must be discrete with 2 inputs");
-    return hc::series(force_lowpass(fc_hz, h.ts), h);
+StateSpace with_force_lowpass(const LoopSpec& s, const StateSpace& h, double fc_hz) {
+    if (h.nu() != s.axes() || !h.is_discrete())
+        fail("with_force_lowpass: compensator must be discrete with " + std::to_string(s.axes()) + " inputs");
+    return hc::series(force_lowpass(s, fc_hz, h.ts), h);
 }
 
 std::vector<double> log_grid(double lo, double hi, int n) {

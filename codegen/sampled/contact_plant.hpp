@@ -16,7 +16,7 @@
 //   f_s,k = E_t (r_k - x_e,k)      (f_o = 0: the input fdo is f_d itself)
 // discretized exactly (matrix exponential of the augmented system, inputs held over the step),
 // with the delay line holding a_k and f_s,k for d steps (d = 0: both act at once).
-// Inputs and outputs are those of analysis_plant() (kIn*, kOut*), with the stiffness E_t in the
+// Inputs and outputs are those of analysis_plant() (in_r(m) ... out_e(m)), with the stiffness E_t in the
 // force, error and torque rows, so closed_loop_analysis-style LFTs and evaluate() apply.
 // At DC f_held = f and the plant equals analysis_plant() with stiffness E_t (tested); with
 // E_t = 0 it equals analysis_plant() with E = 0 (tested).
@@ -28,15 +28,15 @@
 
 namespace hc::sd {
 
-// The contact plant of the loop s on a surface of stiffness e_true (diagonal, N/m, per axis x, z).
-StateSpace contact_plant(const LoopSpec& s, const Eigen::Matrix2d& e_true);
+// The contact plant of the loop s on a surface of stiffness e_true (m x m diagonal, N/m, per axis).
+StateSpace contact_plant(const LoopSpec& s, const Eigen::MatrixXd& e_true);
 
 // Closed loop of contact_plant(s, e_true) with H (inputs [r; fdo], outputs as analysis_plant).
-StateSpace closed_loop_contact(const LoopSpec& s, const Eigen::Matrix2d& e_true, const StateSpace& h);
+StateSpace closed_loop_contact(const LoopSpec& s, const Eigen::MatrixXd& e_true, const StateSpace& h);
 
-// One point of a stiffness sweep: the surface stiffness of the force axis z, the closed loop's
-// largest |eigenvalue| (stable iff < 1), and S_ff,22(1) when stable (the DC force sensitivity
-// on that surface, eq 9 with E_t).
+// One point of a stiffness sweep: the surface stiffness k of the force-controlled axes, the closed
+// loop's largest |eigenvalue| (stable iff < 1), and S_ff(1) of step_axis() when stable (the DC
+// force sensitivity on that surface, eq 9 with E_t; the paper's S_ff,22).
 struct StiffnessPoint {
     double stiffness_n_per_m = 0.0;
     double max_abs_pole = 0.0;
@@ -44,15 +44,21 @@ struct StiffnessPoint {
     double sff22_dc = 0.0;
 };
 
-// E_t = diag(ex, k) for each k in ks: the force axis z takes the swept stiffness, the x axis
-// keeps ex (the HIL surface is frictionless in x: ex = 0 is the physical value).
-std::vector<StiffnessPoint> stiffness_sweep(const LoopSpec& s, const StateSpace& h, double ex,
+// The surface of a sweep point: every force-controlled axis (force_axes(); none: the last axis)
+// takes k; every other axis 0 (free) or, with others_at_spec, its spec stiffness. For the
+// paper's axes x, z: diag(0 or E_x, k) (the HIL surface is frictionless in x: 0 is the physical
+// value).
+// The first axis a sweep does not set (the paper's x), or -1 when every axis is swept.
+int first_unswept_axis(const LoopSpec& s);
+Eigen::MatrixXd surface_stiffness(const LoopSpec& s, double k, bool others_at_spec);
+std::vector<StiffnessPoint> stiffness_sweep(const LoopSpec& s, const StateSpace& h, bool others_at_spec,
                                             const std::vector<double>& ks);
 
 // The stiffness-range check of a compensator: the contact loop on a log grid of n values of the
-// z stiffness over [lo, hi], once with the x axis free (E_x = 0: the frictionless HIL surface)
-// and once with E_x = the spec's (the paper's isotropic environment, eq 24). Stable iff every
-// point is; worst_* name the point with the largest |eigenvalue|.
+// force axes' stiffness over [lo, hi], once with the other axes free (x_free: E_x = 0, the
+// frictionless HIL surface) and once with them at the spec's stiffness (x_spec: the paper's
+// isotropic environment, eq 24). Stable iff every point is; worst_* name the point with the
+// largest |eigenvalue| (worst_ex: the first other axis' stiffness at that point).
 struct StiffnessCheck {
     bool stable = false;
     double worst_max_abs_pole = 0.0, worst_stiffness = 0.0, worst_ex = 0.0;
@@ -65,18 +71,19 @@ StiffnessCheck stiffness_check(const LoopSpec& s, const StateSpace& h, double lo
 // stiffness_check(s, h, lo, hi, n) bit for bit.
 struct StiffnessGrid {
     LoopSpec loop;
-    std::vector<double> ks;                 // log_grid(lo, hi, n): the z stiffness
-    double ex_spec = 0.0;                   // the spec's x stiffness, loop.stiffness(0, 0)
-    std::vector<StateSpace> x_free, x_spec; // contact_plant at diag(0, k) and diag(ex_spec, k)
+    std::vector<double> ks;                 // log_grid(lo, hi, n): the force axes' stiffness
+    double ex_spec = 0.0;                   // the first unswept axis' spec stiffness (the paper's x), 0 if none
+    std::vector<StateSpace> x_free, x_spec; // contact_plant at surface_stiffness(loop, k, false / true)
 };
 StiffnessGrid stiffness_grid(const LoopSpec& s, double lo, double hi, int n);
 StiffnessCheck stiffness_check(const StiffnessGrid& g, const StateSpace& h);
 
-// A 2nd-order Butterworth low-pass at fc_hz on the z force error (x passes unchanged), Tustin
-// prewarped at fc: F(z) = diag(1, LP(z)), a 2 x 2 system with 2 states at step ts.
-StateSpace force_lowpass(double fc_hz, double ts);
-// The compensator fed through that filter: H_f = H(z) diag(1, LP(z)) (e filtered, then H).
-StateSpace with_force_lowpass(const StateSpace& h, double fc_hz);
+// A 2nd-order Butterworth low-pass at fc_hz on the force error of each force-controlled axis
+// (the other axes pass unchanged), Tustin prewarped at fc: for the paper F(z) = diag(1, LP(z)),
+// an m x m system with 2 states per filtered axis at step ts.
+StateSpace force_lowpass(const LoopSpec& s, double fc_hz, double ts);
+// The compensator fed through that filter: H_f = H(z) F(z) (e filtered, then H).
+StateSpace with_force_lowpass(const LoopSpec& s, const StateSpace& h, double fc_hz);
 
 // n log-spaced stiffness values over [lo, hi] (n >= 2, 0 < lo <= hi), ends included.
 std::vector<double> log_grid(double lo, double hi, int n);

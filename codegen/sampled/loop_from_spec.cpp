@@ -5,12 +5,13 @@ namespace hc::sd {
 
 namespace {
 
-std::array<double, 2> pair_of(const std::vector<double>& v) { return {v.at(0), v.at(1)}; }
+Eigen::MatrixXd mat_of(const Mat& m) { return Eigen::MatrixXd(m); }
 
-Eigen::Matrix2d mat2_of(const Mat& m) {
-    Eigen::Matrix2d r;
-    r << m(0, 0), m(0, 1), m(1, 0), m(1, 1);
-    return r;
+// E^-1 of the diagonal stiffness. m = 2: Eigen's closed-form 2 x 2 inverse (1/det times the
+// adjugate), the numbers the paper's designs have always been computed with; otherwise LU.
+Eigen::MatrixXd stiffness_inverse(const Eigen::MatrixXd& e) {
+    if (e.rows() == 2) return Eigen::MatrixXd(Eigen::Matrix2d(e).inverse());
+    return e.inverse();
 }
 
 Tf tf_of(const TransferFunction& f) {
@@ -24,21 +25,23 @@ Tf tf_of(const TransferFunction& f) {
 
 LoopSpec loop_of(const hc::Spec& sp) {
     check_implementation_scope(sp);
+    const int m = sp.n;
     LoopSpec s;
     s.ts_s = sp.implementation.ts_s;
     s.delay_steps = sp.implementation.delay_steps;
     s.prewarp_rad_s = sp.implementation.prewarp_rad_s;
-    s.stiffness = Eigen::Vector2d(sp.stiffness_n_per_m[0], sp.stiffness_n_per_m[1]).asDiagonal();
-    s.kv = pair_of(sp.kv);
-    s.kp = pair_of(sp.kp);
-    s.jacobian = mat2_of(sp.jacobian);
-    s.lambda = mat2_of(sp.lambda);
-    for (int i = 0; i < 2; ++i) {
-        s.w1x[i] = tf_of(sp.w1x[static_cast<size_t>(i)]);
-        s.w1f[i] = tf_of(sp.w1f[static_cast<size_t>(i)]);
+    s.axis_names = sp.arm.task_axes;
+    s.stiffness = Eigen::Map<const Eigen::VectorXd>(sp.stiffness_n_per_m.data(), m).asDiagonal();
+    s.kv = sp.kv;
+    s.kp = sp.kp;
+    s.jacobian = mat_of(sp.jacobian);
+    s.lambda = mat_of(sp.lambda);
+    for (int i = 0; i < m; ++i) {
+        s.w1x.push_back(tf_of(sp.w1x.at(static_cast<size_t>(i))));
+        s.w1f.push_back(tf_of(sp.w1f.at(static_cast<size_t>(i))));
     }
-    s.w2x = s.stiffness.inverse();  // eq 27: W2x = E^-1, the only w2x the spec accepts
-    s.w2f.setZero();                // eq 27: w2f = "zero", likewise
+    s.w2x = stiffness_inverse(s.stiffness);  // eq 27: W2x = E^-1, the only w2x the spec accepts
+    s.w2f = Eigen::MatrixXd::Zero(m, m);     // eq 27: w2f = "zero", likewise
     s.rho = sp.rho;
     return s;
 }

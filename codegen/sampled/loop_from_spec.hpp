@@ -13,7 +13,7 @@ namespace hc::sd {
 // The loop of a validated spec: Ts, delay and prewarp of [implementation], E = diag(stiffness),
 // kv, kp, J, Lambda, W1x, W1f, W2x = E^-1 and W2f = 0 (eq 27, the only ones the spec accepts),
 // rho. Throws hc::SpecError [unsupported] for what the implementation stages do not model
-// (check_implementation_scope: 2 axes, stiffness only).
+// (check_implementation_scope: 1 to 6 axes, one joint per axis, stiffness only).
 LoopSpec loop_of(const hc::Spec& spec);
 
 }  // namespace hc::sd

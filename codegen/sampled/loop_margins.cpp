@@ -12,18 +12,20 @@ StateSpace loop_plant(const LoopSpec& s) {
     StateSpace g;
     g.ts = p.ts;
     g.A = p.A;
-    g.B = p.B.middleCols(kInY, 2);
-    g.C = p.C.middleRows(kOutE, 2);
-    g.D = p.D.block(kOutE, kInY, 2, 2);
+    const int m = s.axes();
+    g.B = p.B.middleCols(in_y(m), m);
+    g.C = p.C.middleRows(out_e(m), m);
+    g.D = p.D.block(out_e(m), in_y(m), m, m);
     return g;
 }
 
 namespace {
 const StateSpace& checked_h(const LoopSpec& s, const StateSpace& h) {
-    if (!(h.ts > 0) || std::abs(h.ts - s.ts_s) > 1e-6 * s.ts_s || h.B.cols() != 2 || h.C.rows() != 2 || h.D.rows() != 2 ||
-        h.D.cols() != 2)
+    const int m = s.axes();
+    if (!(h.ts > 0) || std::abs(h.ts - s.ts_s) > 1e-6 * s.ts_s || h.B.cols() != m || h.C.rows() != m || h.D.rows() != m ||
+        h.D.cols() != m)
         throw std::invalid_argument("codegen/sampled/loop_margins.cpp: H must be discrete at ts " + std::to_string(s.ts_s) +
-                                    " s with 2 inputs and 2 outputs");
+                                    " s with " + std::to_string(m) + " inputs and " + std::to_string(m) + " outputs");
     return h;
 }
 }  // namespace
@@ -36,10 +38,10 @@ std::complex<double> SampledLoop::at(int axis, double w) const {
     return loop_at_a_time(h_.at_s(z) * g22_.at_s(z), axis);
 }
 
-std::array<Margins, 2> sampled_loop_margins(const LoopSpec& s, const StateSpace& h) {
+std::vector<Margins> sampled_loop_margins(const LoopSpec& s, const StateSpace& h) {
     const SampledLoop l(s, h);
-    std::array<Margins, 2> m;
-    for (int axis = 0; axis < 2; ++axis)
+    std::vector<Margins> m(static_cast<size_t>(s.axes()));
+    for (int axis = 0; axis < s.axes(); ++axis)
         m[static_cast<size_t>(axis)] =
             loop_margins([&](double w) { return l.at(axis, w); }, 1e-2, (1.0 - 1e-9) * l.nyquist_rad_s());
     return m;

@@ -1,6 +1,6 @@
 // sampled_loop.hpp: the loop that really runs on the firmware, as a discrete system.
 //
-// Per Cartesian axis i (x, z) the computed torque of eq 3 makes the arm a unit-mass double
+// Per Cartesian task axis i (m = 1..6 axes, LoopSpec::axes(); the paper's x, z) the computed torque of eq 3 makes the arm a unit-mass double
 // integrator in x_e (perfect feedforward of xdd_d assumed), driven through a zero-order hold by
 // the feedback part of the outer law eq 4, computed from the samples of step k and applied from
 // step k + delay_steps:
@@ -10,14 +10,14 @@
 //   e_k        = f_s,k - f_d,k = E (r_k - x_e,k) - (f_d - f_o)_k       (compensator input)
 //   f_e        = f_d - f_s = -e                                        (eqs 7-8)
 //   tau_k      = J^T (Lambda a_k + f_s,k)     torque computed at k (linearized eq 3, contract sign)
-// The analysis plant has inputs [r(2); fdo(2); y(2)] (fdo = f_d - f_o) and outputs
-// [x_e(2); f_e(2); tau(2); a(2); e(2)]. The generalized plant of the sampled design weights it as
+// The analysis plant has inputs [r(m); fdo(m); y(m)] (fdo = f_d - f_o) and outputs
+// [x_e(m); f_e(m); tau(m); a(m); e(m)] (the arm is non-redundant: m joints). The generalized plant of the sampled design weights it as
 // eq 21 does: d -> r = W2x d (and fdo = W2f d_f when W2f != 0), z = [W1x x_e; W1f f_e; W3 tau]
 // with the Tustin-discretized W1x, W1f (zero diagonal entries dropped), measurement e, control y.
 // Derivation and the choices made here: codegen/sampled/README.md.
 #pragma once
 
-#include <array>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -32,30 +32,47 @@ struct Tf {  // SISO continuous transfer function, descending powers of s; num =
 
 // Made by sd::loop_of from a spec (codegen/sampled/loop_from_spec.hpp) or by paper_loop; the
 // zeros below are no values of any spec (the spec's defaults are in codegen/synth/spec.hpp).
+// Every vector has m = axes() entries, every matrix is m x m.
 struct LoopSpec {
     double ts_s = 0.0;
     int delay_steps = 0;
-    std::array<double, 2> kp{}, kv{};                               // eq 25
-    Eigen::Matrix2d stiffness = Eigen::Matrix2d::Zero();           // eq 24 K_E (diagonal)
-    Eigen::Matrix2d jacobian = Eigen::Matrix2d::Zero(), lambda = Eigen::Matrix2d::Zero();  // eq 29
-    std::array<Tf, 2> w1x, w1f;                                    // eq 26, diagonal entries
-    Eigen::Matrix2d w2x = Eigen::Matrix2d::Zero();                 // eq 27 (E^-1)
-    Eigen::Matrix2d w2f = Eigen::Matrix2d::Zero();                 // eq 27
+    std::vector<std::string> axis_names;                          // the spec's task_axes ("x", "z")
+    std::vector<double> kp, kv;                                    // eq 25
+    Eigen::MatrixXd stiffness;                                     // eq 24 K_E (diagonal)
+    Eigen::MatrixXd jacobian, lambda;                              // eq 29
+    std::vector<Tf> w1x, w1f;                                      // eq 26, diagonal entries
+    Eigen::MatrixXd w2x;                                           // eq 27 (E^-1)
+    Eigen::MatrixXd w2f;                                           // eq 27
     double rho = 0.0;                                              // eq 28
     double prewarp_rad_s = 0.0;  // Tustin prewarp of the weights (0: none)
+    int axes() const { return static_cast<int>(stiffness.rows()); }
 };
+
+// The force-controlled axes: those with a nonzero force weight W1f,ii (eq 26; the paper's z).
+std::vector<int> force_axes(const LoopSpec& s);
+// The axis the force step of evaluate() and the stiffness sweep's S_ff report act on: the last
+// force-controlled axis (the paper's z), or the last axis when no axis is force-controlled.
+int step_axis(const LoopSpec& s);
 
 // The paper's example (eqs 24-29) at the given step and delay.
 LoopSpec paper_loop(double ts_s = 0.001, int delay_steps = 1);
 
-// Output rows and input columns of the analysis plant.
-enum : int { kOutXe = 0, kOutFe = 2, kOutTau = 4, kOutA = 6, kOutE = 8, kNumAnalysisOut = 10 };
-enum : int { kInR = 0, kInFdo = 2, kInY = 4, kNumAnalysisIn = 6 };
+// Output rows and input columns of the analysis plant for m axes (the first of each block of m).
+constexpr int out_xe(int) { return 0; }
+constexpr int out_fe(int m) { return m; }
+constexpr int out_tau(int m) { return 2 * m; }
+constexpr int out_a(int m) { return 3 * m; }
+constexpr int out_e(int m) { return 4 * m; }
+constexpr int num_analysis_out(int m) { return 5 * m; }
+constexpr int in_r(int) { return 0; }
+constexpr int in_fdo(int m) { return m; }
+constexpr int in_y(int m) { return 2 * m; }
+constexpr int num_analysis_in(int m) { return 3 * m; }
 
 StateSpace analysis_plant(const LoopSpec& s);
 
 // Generalized plant for synthesis and for the weighted norm: inputs [d; y], outputs [z; e],
-// nmeas = ncon = 2.
+// nmeas = ncon = m.
 StateSpace generalized_plant(const LoopSpec& s);
 // The same weighting around any plant with the analysis plant's inputs and outputs (e.g.
 // contact_plant() of codegen/sampled/contact_plant.hpp), discrete at s.ts_s.
@@ -66,14 +83,24 @@ struct LoopFigures {
     bool stable = false;
     double max_abs_pole = 0.0;
     double gamma = 0.0;          // weighted H-infinity norm on the unit circle (inf if unstable)
-    Eigen::Matrix2d sff, sfx, sxx, sxf;  // sensitivities at z = 1 (eq 8/9), zeros if unstable
-    // force step: f_d,z steps by step_force_n at k = 0 (f_o = 0, r = 0)
+    Eigen::MatrixXd sff, sfx, sxx, sxf;  // m x m sensitivities at z = 1 (eq 8/9), zeros if unstable
+    // force step: f_d on step_axis() steps by step_force_n at k = 0 (f_o = 0, r = 0)
     double step_force_n = -10.0;
     double step_peak_torque_nm = 0.0;  // max over joints and time of |tau|
-    double step_settling_s = 0.0;      // last time f_s,z is outside 2% of the step from its end value
+    double step_settling_s = 0.0;      // last time f_s on the step axis is outside 2% of the step from its end value
     double nyquist_chatter = 0.0;      // amplitude of the (-1)^k component of a (Hann window 20 ms), m/s^2
     double nyquist_chatter_torque_nm = 0.0;  // same on the torque
-    Eigen::MatrixXd step_log;          // rows: t, f_s,x, f_s,z, tau1, tau2, a_x, a_z
+    // rows: t, f_s per axis (m), tau per joint (m), a per axis (m); for the paper's 2 axes
+    // t, f_s,x, f_s,z, tau1, tau2, a_x, a_z
+    Eigen::MatrixXd step_log;
+    int step_axis = 0;                 // the axis of the force step (step_axis(LoopSpec))
+    // S_ff(1) of the step axis (the paper's S_ff,22) and S_xx(1) of the first axis (S_xx,11);
+    // NaN unless stable
+    double sff_step_dc() const { return stable ? sff(step_axis, step_axis) : std::numeric_limits<double>::quiet_NaN(); }
+    double sxx_first_dc() const { return stable ? sxx(0, 0) : std::numeric_limits<double>::quiet_NaN(); }
+    static int log_fs(int axis) { return 1 + axis; }
+    static int log_tau(int m, int joint) { return 1 + m + joint; }
+    static int log_a(int m, int axis) { return 1 + 2 * m + axis; }
 };
 
 // Closed loop of the analysis plant with H. Throws if H's sizes or ts do not match.

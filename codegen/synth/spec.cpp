@@ -857,9 +857,12 @@ void check_implementation_scope(const Spec& s) {
                             "': " + what + " (or run hinfgen --no-implementation for the continuous synthesis only)",
                         "unsupported");
     };
-    if (s.n != 2)
+    if (s.n < 1 || s.n > 6)
         fail("environment.stiffness_n_per_m",
-             "the implementation stages model 2 Cartesian axes (x, z), got " + std::to_string(s.n));
+             "the implementation stages model 1 to 6 Cartesian axes, got " + std::to_string(s.n));
+    if (s.jacobian.rows() != s.n || s.jacobian.cols() != s.n)
+        fail("arm.task_axes", "the implementation stages need one joint per task axis (a non-redundant arm): J is " +
+                                  std::to_string(s.jacobian.rows()) + " x " + std::to_string(s.jacobian.cols()));
     for (const char* k : {"environment.mass_kg", "environment.damping_n_s_per_m"}) {
         const std::vector<double>& v = std::string(k) == "environment.mass_kg" ? s.mass_kg : s.damping_n_s_per_m;
         for (double x : v)

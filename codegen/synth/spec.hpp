@@ -139,7 +139,7 @@ Spec parse_spec(const std::string& path);
 Spec parse_spec_text(const std::string& text, const std::string& path);
 
 // What the implementation stages (codegen/sampled, codegen/emit) support beyond the spec itself:
-// n = 2 axes (x, z), a stiffness-only environment (eq 24: mass_kg = damping_n_s_per_m = 0) and
+// 1 to 6 axes with one joint each (n x n J), a stiffness-only environment (eq 24: mass_kg = damping_n_s_per_m = 0) and
 // |det J| >= 1e-9. Throws SpecError [unsupported] naming the key; hinfgen calls it before
 // synthesis unless --no-implementation.
 void check_implementation_scope(const Spec& spec);

@@ -127,7 +127,7 @@ TEST(Emit, GeneratedCCompilesAgainstTheAbiAndChecksIt) {
 
 TEST(Emit, ConvolutionAndRecursionAgreeAndFloat32IsClose) {
     const emit::Coeffs c = test_design().coeffs;
-    const MatrixXd u = emit::golden_input(0.001, 200, 400);
+    const MatrixXd u = emit::golden_input(0.001, 2, 200, 400);
     const MatrixXd yc = emit::convolution_response(c.h, u);
     const MatrixXd yr = hc::simulate(c.h, u);  // double recursion, an independent route
     EXPECT_LT((yc - yr).cwiseAbs().maxCoeff(), 1e-12 * yc.cwiseAbs().maxCoeff());

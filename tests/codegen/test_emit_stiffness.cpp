@@ -166,7 +166,7 @@ TEST_F(StiffnessRange, ScaledModalIsAPowerOfTwoRescalingOfTheModalForm) {
     }
     // float32: the recursion of the scaled numbers gives the unscaled modal form's outputs bit
     // for bit (a power of 2 moves exponents only)
-    const Eigen::MatrixXd u = emit::golden_input(h.ts, 200, 400);
+    const Eigen::MatrixXd u = emit::golden_input(h.ts, 2, 200, 400);
     const Eigen::MatrixXd l = Eigen::MatrixXd::Zero(h.nx(), 2);
     const Eigen::MatrixXd ys = emit::float32_recursion(emit::round_to_float(s, l), u);
     const Eigen::MatrixXd ym = emit::float32_recursion(emit::round_to_float(m, l), u);

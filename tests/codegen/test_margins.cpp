@@ -151,7 +151,7 @@ TEST(SampledLoopMargins, ScaledClosedLoopHasAPoleOnTheUnitCircleAtTheCrossover) 
     h.D = (Eigen::Matrix2d() << 0.0, 0.002, 0.001, 0.0).finished();
     const StateSpace g = sd::loop_plant(s);
     ASSERT_LT(Eigen::ComplexEigenSolver<Eigen::MatrixXcd>(scaled_closed_loop(g, h, 0, 1.0)).eigenvalues().cwiseAbs().maxCoeff(), 1.0);
-    const std::array<Margins, 2> m = sd::sampled_loop_margins(s, h);
+    const std::vector<Margins> m = sd::sampled_loop_margins(s, h);
     for (int axis = 0; axis < 2; ++axis) {
         const Margins& a = m[static_cast<size_t>(axis)];
         SCOPED_TRACE("axis " + std::to_string(axis));

@@ -44,12 +44,12 @@ TEST(ContactPlant, DcGainsEqualAnalysisPlantOnTheSameSurface) {
         const Eigen::MatrixXd ga = hc::dc_gain(ca), gc = hc::dc_gain(cc);
         EXPECT_LT((ga - gc).cwiseAbs().maxCoeff(), 1e-6 * (1.0 + ga.cwiseAbs().maxCoeff())) << "k " << k;
         // eq 9 with a constant H: S_ff(1) = (I + E Kp^-1 H)^-1 per axis
-        EXPECT_NEAR(gc(sd::kOutFe + 1, sd::kInFdo + 1), 1.0 / (1.0 + k * 4e-3 / 400.0), 1e-6) << "k " << k;
+        EXPECT_NEAR(gc(sd::out_fe(2) + 1, sd::in_fdo(2) + 1), 1.0 / (1.0 + k * 4e-3 / 400.0), 1e-6) << "k " << k;
     }
 }
 
 TEST(ContactPlant, ForceLowpassPassesDcBlocksNyquist) {
-    const StateSpace f = sd::force_lowpass(120.0, 1e-3);
+    const StateSpace f = sd::force_lowpass(sd::paper_loop(), 120.0, 1e-3);
     const Eigen::MatrixXcd dc = hc::transfer_at(f, {1.0, 0.0}), ny = hc::transfer_at(f, {-1.0, 0.0});
     EXPECT_NEAR(std::abs(dc(0, 0)), 1.0, 1e-12);
     EXPECT_NEAR(std::abs(dc(1, 1)), 1.0, 1e-9);
@@ -85,7 +85,7 @@ TEST(ContactPlant, MatchesAFineStepSimulationOfTheHybridLoop) {
         const Eigen::Vector2d r = u.col(k).segment(0, 2), fdo = u.col(k).segment(2, 2), y = u.col(k).segment(4, 2);
         const Eigen::Vector2d fs = E * (r - xe);
         const Eigen::Vector2d e = fs - fdo;  // compensator input, the plant's kOutE rows
-        worst = std::max(worst, (e - yp.col(k).segment(sd::kOutE, 2)).cwiseAbs().maxCoeff());
+        worst = std::max(worst, (e - yp.col(k).segment(sd::out_e(2), 2)).cwiseAbs().maxCoeff());
         scale = std::max(scale, e.cwiseAbs().maxCoeff());
         const Eigen::Vector2d a_now = kp.cwiseProduct(xe) + kv.cwiseProduct(ve) - y;
         auto deriv = [&](const Eigen::Vector2d& x, const Eigen::Vector2d& v, Eigen::Vector2d& dx, Eigen::Vector2d& dv) {
@@ -112,7 +112,7 @@ TEST(ContactPlant, BadInputThrows) {
     Eigen::Matrix2d e = Eigen::Matrix2d::Identity();
     e(0, 1) = 1.0;
     EXPECT_THROW(sd::contact_plant(s, e), std::runtime_error);
-    EXPECT_THROW(sd::force_lowpass(600.0, 1e-3), std::runtime_error);
+    EXPECT_THROW(sd::force_lowpass(s, 600.0, 1e-3), std::runtime_error);
     EXPECT_THROW(sd::log_grid(0.0, 1.0, 3), std::runtime_error);
 }
 }  // namespace

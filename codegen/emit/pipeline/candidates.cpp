@@ -21,8 +21,8 @@ using Clock = std::chrono::steady_clock;
 StateSpace wplane_plant(const sd::LoopSpec& s) { return hc::to_wplane(sd::generalized_plant(s)); }
 
 // The w-plane design of plant pw, mapped back to the z-plane at step ts.
-StateSpace sampled_design(const StateSpace& pw, double ts, const WplaneSolver& solve, double* gamma_opt, double* backoff) {
-    const WplaneSolution sol = solve(pw, 2, 2);
+StateSpace sampled_design(const StateSpace& pw, int ncon, double ts, const WplaneSolver& solve, double* gamma_opt, double* backoff) {
+    const WplaneSolution sol = solve(pw, ncon, ncon);
     if (gamma_opt) *gamma_opt = sol.gamma_opt;
     if (backoff) *backoff = sol.backoff;
     return hc::from_wplane(sol.k, ts);
@@ -61,10 +61,10 @@ std::vector<Design> lowpass_designs(const Inputs& in, const sd::LoopSpec& s2) {
     double used = im.force_lowpass_backoff;
     try {
         const StateSpace pw = wplane_plant(s2);
-        const WplaneSolution sol = in.solver_at ? in.solver_at(pw, im.force_lowpass_backoff, &used) : in.solver(pw, 2, 2);
+        const WplaneSolution sol = in.solver_at ? in.solver_at(pw, im.force_lowpass_backoff, &used) : in.solver(pw, s2.axes(), s2.axes());
         const StateSpace h = hc::from_wplane(sol.k, s2.ts_s);
         for (double fc : im.force_lowpass_hz)
-            out.push_back({"sampled_rho100_b" + g6(used) + "_lp" + g6(fc) + "hz", sd::with_force_lowpass(h, fc),
+            out.push_back({"sampled_rho100_b" + g6(used) + "_lp" + g6(fc) + "hz", sd::with_force_lowpass(s2, h, fc),
                            Reductions::closed_loop_only, ""});
     } catch (const std::exception& e) {  // a failed design is a candidate with its reason
         out.clear();
@@ -84,7 +84,7 @@ std::vector<Design> rho100_designs(const Inputs& in) {
     try {
         const StateSpace pw2 = wplane_plant(s2);
         double b = 0.0;
-        d.list.push_back({"sampled_rho100", sampled_design(pw2, s2.ts_s, in.solver, nullptr, &b), Reductions::all, ""});
+        d.list.push_back({"sampled_rho100", sampled_design(pw2, s2.axes(), s2.ts_s, in.solver, nullptr, &b), Reductions::all, ""});
         add_backoff_rungs(in, pw2, s2.ts_s, "sampled_rho100", b, d);
     } catch (const std::exception& e) {  // a failed design is a candidate with its reason
         d.list.push_back({"sampled_rho100", StateSpace{}, Reductions::all, std::string("failed: design (rho x100): ") + e.what()});
@@ -101,7 +101,7 @@ void add_sampled(const Inputs& in, Designs& d) {
     const double ts = s.ts_s;
     std::future<std::vector<Design>> rho100 = std::async(std::launch::async, [&in] { return rho100_designs(in); });
     const StateSpace pw = wplane_plant(s);
-    d.list.push_back({kPathSampled, sampled_design(pw, ts, in.solver, &d.gamma_opt_discrete, &d.sampled_backoff), Reductions::all, ""});
+    d.list.push_back({kPathSampled, sampled_design(pw, s.axes(), ts, in.solver, &d.gamma_opt_discrete, &d.sampled_backoff), Reductions::all, ""});
     add_backoff_rungs(in, pw, ts, kPathSampled, d.sampled_backoff, d);
     for (Design& x : rho100.get()) d.list.push_back(std::move(x));
 }
@@ -113,7 +113,7 @@ Designs design_candidates(const Inputs& in) {
     Designs d;
     if (in.spec.compensator_kind == "constant") {
         const std::vector<double>& g = in.spec.compensator_gain;
-        d.list.push_back({kPathConstant, hc::gain(Eigen::Vector2d(g.at(0), g.at(1)).asDiagonal(), s.ts_s), Reductions::none, ""});
+        d.list.push_back({kPathConstant, hc::gain(Eigen::Map<const Eigen::VectorXd>(g.data(), s.axes()).asDiagonal(), s.ts_s), Reductions::none, ""});
         return d;
     }
     const auto t0 = Clock::now();

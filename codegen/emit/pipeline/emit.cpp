@@ -29,7 +29,7 @@ emit::DesignData design_data(const Inputs& in, const emit::Coeffs& co, const sd:
     dd.coeffs = co;
     dd.kp = s.kp;
     dd.kv = s.kv;
-    dd.tau_max_nm = {sp.implementation.tau_max_n_m.at(0), sp.implementation.tau_max_n_m.at(1)};
+    dd.tau_max_nm = sp.implementation.tau_max_n_m;
     dd.stiffness_max_n_per_m = stiffness_max_n_per_m(sp);
     dd.delay_steps = s.delay_steps;
     dd.banner = {"design: " + sp.name + ", kind " + sp.compensator_kind + ", path " + f.path + ", method " + f.method + ", order " +
@@ -38,7 +38,7 @@ emit::DesignData design_data(const Inputs& in, const emit::Coeffs& co, const sd:
                  "gamma: continuous opt " + (f.have_continuous ? g6(f.gamma_opt_continuous) : std::string("n/a")) +
                      ", sampled-data opt " + (f.gamma_opt_discrete > 0 ? g6(f.gamma_opt_discrete) : std::string("n/a")) +
                      ", emitted (float32 in the sampled loop) " + g6(pre.gamma),
-                 "sampled loop: max |z| " + g6(pre.max_abs_pole) + ", S_ff,22(1) " + g6(pre.sff(1, 1)) + ", S_xx,11(1) " + g6(pre.sxx(0, 0))};
+                 "sampled loop: max |z| " + g6(pre.max_abs_pole) + ", S_ff,22(1) " + g6(pre.sff(pre.step_axis, pre.step_axis)) + ", S_xx,11(1) " + g6(pre.sxx(0, 0))};
     return dd;
 }
 
@@ -51,7 +51,7 @@ Emission emit_design(const std::string& out_dir, const emit::DesignData& dd, con
         fail_in(kFile, "re-read coefficients of " + out_dir + "/compensator.c differ from those written");
     e.golden = emit::write_golden(out_dir, dd);
     if (emitted.stable) {
-        emit::DcSens dc{emitted.sff, emitted.sfx, emitted.sxx, emitted.sxf, s.ts_s, s.delay_steps};
+        emit::DcSens dc{emitted.sff, emitted.sfx, emitted.sxx, emitted.sxf, s.ts_s, s.delay_steps, s.axis_names, emitted.step_axis};
         emit::write_sampled_dc(out_dir, dd.name, dc);
     }
     return e;

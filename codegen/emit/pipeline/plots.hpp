@@ -16,6 +16,6 @@ namespace hc::impl {
 // chosen: the emitted candidate with the emitted numbers' figures; full, naive: the reference
 // rows (may be null); gamma_ref: the gamma the weights are scaled by in the sensitivity figure.
 void write_plots(const std::string& dir, const Inputs& in, const Candidate& chosen, const StateSpace& emitted_h,
-                 const Candidate* full, const Candidate* naive, double gamma_ref, const std::array<Margins, 2>& margins);
+                 const Candidate* full, const Candidate* naive, double gamma_ref, const std::vector<Margins>& margins);
 
 }  // namespace hc::impl

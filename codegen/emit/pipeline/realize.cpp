@@ -26,7 +26,7 @@ namespace {
 double float_error(const StateSpace& h, emit::Coeffs* out) {
     const MatrixXd l = emit::antiwindup_gain(h);
     const emit::Coeffs c = emit::round_to_float(h, l);
-    const MatrixXd u = emit::golden_input(h.ts, 500, 1000);
+    const MatrixXd u = emit::golden_input(h.ts, static_cast<int>(h.nu()), 500, 1000);
     // the reference is the double-precision realization before rounding: this measures both the
     // coefficient rounding and the float32 arithmetic of the realization
     const MatrixXd y = emit::convolution_response(h, u);
@@ -126,7 +126,7 @@ Realization realize(const std::vector<Candidate>& cs, const std::vector<Ranked>&
         out.pick = rk.index;
         out.ranked = rk;
         if (c.h.nx() == 0) {
-            out.coeffs = emit::round_to_float(c.h, MatrixXd::Zero(0, 2));
+            out.coeffs = emit::round_to_float(c.h, MatrixXd::Zero(0, c.h.nu()));
             out.kind = "gain";
             out.passed = true;
             return out;
@@ -148,7 +148,7 @@ Realization realize(const std::vector<Candidate>& cs, const std::vector<Ranked>&
     out.ranked = ranked.front();
     check_both(f, in, out);
     const bool modal = std::isfinite(out.modal.err);
-    out.coeffs = modal ? out.modal.k : emit::round_to_float(f.h, MatrixXd::Zero(f.h.nx(), 2));
+    out.coeffs = modal ? out.modal.k : emit::round_to_float(f.h, MatrixXd::Zero(f.h.nx(), f.h.nu()));
     out.kind = modal ? "modal" : "as designed";
     return out;
 }

@@ -19,8 +19,12 @@ namespace {
 // a continuous H, eq 2's: e = E (r - x_e), G x_e = y  =>  e = -E G^-1 y.
 StateSpace g22_of(const sd::LoopSpec& s, bool continuous) {
     if (!continuous) return sd::loop_plant(s);
-    StateSpace g = hc::append(hc::tf2ss({-s.stiffness(0, 0)}, {1.0, s.kv[0], s.kp[0]}),
-                              hc::tf2ss({-s.stiffness(1, 1)}, {1.0, s.kv[1], s.kp[1]}));
+    StateSpace g;
+    for (int i = 0; i < s.axes(); ++i) {
+        const size_t k = static_cast<size_t>(i);
+        const StateSpace gi = hc::tf2ss({-s.stiffness(i, i)}, {1.0, s.kv[k], s.kp[k]});
+        g = i == 0 ? gi : hc::append(g, gi);
+    }
     g.ts = 0.0;
     return g;
 }
@@ -55,11 +59,10 @@ Candidate made(const std::string& path, const std::string& method, int order, co
 }  // namespace
 
 sd::LoopFigures failed_figures() {
-    // every member set: LoopFigures{} leaves Eigen's fixed-size matrices uninitialized
+    // every member set (sensitivities empty: an unstable loop has none)
     sd::LoopFigures f;
     f.stable = false;
     f.gamma = std::numeric_limits<double>::infinity();
-    f.sff = f.sfx = f.sxx = f.sxf = Eigen::Matrix2d::Zero();
     return f;
 }
 

@@ -25,8 +25,8 @@ void figures_json(Fields& j, const std::string& prefix, const Candidate& c) {
     j.emplace_back(prefix + "max_abs_pole", num(f.max_abs_pole));
     j.emplace_back(prefix + "order", std::to_string(c.order));
     j.emplace_back(prefix + "reduction_method", q(c.method));
-    j.emplace_back(prefix + "sff22_dc", num(if_stable(f, f.sff(1, 1))));
-    j.emplace_back(prefix + "sxx11_dc", num(if_stable(f, f.sxx(0, 0))));
+    j.emplace_back(prefix + "sff22_dc", num(f.sff_step_dc()));
+    j.emplace_back(prefix + "sxx11_dc", num(f.sxx_first_dc()));
     j.emplace_back(prefix + "step_peak_torque_nm", num(if_stable(f, f.step_peak_torque_nm)));
     j.emplace_back(prefix + "step_settling_s", num(if_stable(f, f.step_settling_s)));
     j.emplace_back(prefix + "nyquist_chatter", num(if_stable(f, f.nyquist_chatter)));
@@ -61,8 +61,8 @@ void emitted_json(Fields& j, const Outcome& oc, const hc::Spec& spec) {
         j.emplace_back("realization_modal", realization_json(oc.modal_check));
         j.emplace_back("realization_balanced", realization_json(oc.balanced_check));
     }
-    j.emplace_back("sff22_dc_emitted", num(if_stable(e, e.sff(1, 1))));
-    j.emplace_back("sxx11_dc_emitted", num(if_stable(e, e.sxx(0, 0))));
+    j.emplace_back("sff22_dc_emitted", num(e.sff_step_dc()));
+    j.emplace_back("sxx11_dc_emitted", num(e.sxx_first_dc()));
     j.emplace_back("sff_dc_emitted", mat_json(e.sff));
     j.emplace_back("sfx_dc_emitted", mat_json(e.sfx));
     j.emplace_back("step_force_n", num(e.step_force_n));
@@ -73,7 +73,8 @@ void emitted_json(Fields& j, const Outcome& oc, const hc::Spec& spec) {
 }
 
 // the emitted numbers on the stiffness range (if set) and their margins (if stable)
-void range_and_margins_json(Fields& j, const Outcome& oc, const hc::Spec::Implementation& im) {
+void range_and_margins_json(Fields& j, const Outcome& oc, const hc::Spec& spec) {
+    const hc::Spec::Implementation& im = spec.implementation;
     if (im.has_stiffness_range()) {
         const sd::StiffnessCheck& k = oc.emitted_stiffness;
         std::string ks = "[", a0 = "[", a1 = "[";
@@ -90,9 +91,9 @@ void range_and_margins_json(Fields& j, const Outcome& oc, const hc::Spec::Implem
         j.emplace_back("emitted_stiffness_worst_max_abs_pole", num(k.worst_max_abs_pole));
     }
     if (oc.have_margins)
-        for (int a = 0; a < 2; ++a) {
-            const Margins& m = oc.emitted_margins[static_cast<size_t>(a)];
-            const std::string p = a ? "loop_z_" : "loop_x_";
+        for (size_t a = 0; a < oc.emitted_margins.size(); ++a) {
+            const Margins& m = oc.emitted_margins[a];
+            const std::string p = "loop_" + spec.arm.task_axes.at(a) + "_";
             j.emplace_back(p + "gain_margin_db", num(m.gain_margin_db));
             j.emplace_back(p + "phase_crossover_rad_s", num(m.phase_crossover_rad_s));
             j.emplace_back(p + "phase_margin_deg", num(m.phase_margin_deg));
@@ -105,7 +106,7 @@ std::string candidate_json(const Outcome& oc, int i) {
     const sd::LoopFigures& f = c.fig;
     return "{\"path\": " + json_quote(c.path) + ", \"method\": " + json_quote(c.method) + ", \"order\": " + std::to_string(c.order) +
            ", \"stable\": " + tf(f.stable) + ", \"max_abs_pole\": " + num(f.max_abs_pole) + ", \"gamma\": " + num(f.gamma) +
-           ", \"sff22_dc\": " + num(if_stable(f, f.sff(1, 1))) + ", \"sxx11_dc\": " + num(if_stable(f, f.sxx(0, 0))) +
+           ", \"sff22_dc\": " + num(f.sff_step_dc()) + ", \"sxx11_dc\": " + num(f.sxx_first_dc()) +
            ", \"step_peak_torque_nm\": " + num(if_stable(f, f.step_peak_torque_nm)) +
            ", \"step_settling_s\": " + num(if_stable(f, f.step_settling_s)) +
            ", \"nyquist_chatter\": " + num(if_stable(f, f.nyquist_chatter)) +
@@ -170,7 +171,7 @@ std::string margins_text(const Margins& m) {
 std::vector<std::pair<std::string, std::string>> report_json(const Outcome& oc, const ReportContext& cx) {
     Fields j;
     emitted_json(j, oc, cx.spec);
-    range_and_margins_json(j, oc, cx.spec.implementation);
+    range_and_margins_json(j, oc, cx.spec);
     j.emplace_back("golden_rel_err", num(oc.golden_rel_err));
     j.emplace_back("golden_snr_db", num(oc.golden_snr_db));
     j.emplace_back("hsv_sampled", vec_json(oc.hsv_sampled));

@@ -23,7 +23,7 @@ void summary_md(std::ostringstream& md, const Outcome& oc, const ReportContext& 
     if (oc.gamma_opt_discrete > 0) md << "| sampled-data optimum (gamma_opt_discrete) | " << g6(oc.gamma_opt_discrete) << " | | | | | | | | |\n";
     auto row = [&](const std::string& label, const sd::LoopFigures& f, int order) {
         md << "| " << label << " | " << g6(f.gamma) << " | " << g6(f.max_abs_pole) << " | " << order << " | "
-           << if_stable(f, f.sff(1, 1)) << " | " << if_stable(f, f.sxx(0, 0)) << " | " << if_stable(f, f.step_peak_torque_nm) << " | "
+           << if_stable(f, f.sff_step_dc()) << " | " << if_stable(f, f.sxx_first_dc()) << " | " << if_stable(f, f.step_peak_torque_nm) << " | "
            << if_stable(f, f.step_settling_s) << " | " << if_stable(f, f.nyquist_chatter) << " | "
            << if_stable(f, f.nyquist_chatter_torque_nm) << " |\n";
     };
@@ -55,18 +55,25 @@ void realization_md(std::ostringstream& md, const Outcome& oc) {
 
 void stiffness_md(std::ostringstream& md, const Outcome& oc, const hc::Spec& spec) {
     const hc::Spec::Implementation& im = spec.implementation;
-    const double ex_n_per_m = spec.stiffness_n_per_m[0];  // the spec's E_x (eq 24)
     if (!im.has_stiffness_range()) return;
+    const sd::LoopSpec s = sd::loop_of(spec);
+    // the swept (force) axis and the first other one: the paper's z and x
+    const int fa = sd::step_axis(s), xa = sd::first_unswept_axis(s);
+    const std::string Ez = "E_" + spec.arm.task_axes.at(static_cast<size_t>(fa)),
+                      Ex = xa >= 0 ? "E_" + spec.arm.task_axes.at(static_cast<size_t>(xa)) : std::string("E_other");
+    const std::string xname = xa >= 0 ? spec.arm.task_axes.at(static_cast<size_t>(xa)) : std::string("other");
+    const double ex_n_per_m = xa >= 0 ? spec.stiffness_n_per_m.at(static_cast<size_t>(xa)) : 0.0;  // the spec's E_x (eq 24)
+    const std::string ff = std::to_string(fa + 1) + std::to_string(fa + 1);
     const sd::StiffnessCheck& k = oc.emitted_stiffness;
     md << "**Stiffness range** " << g6(im.stiffness_range_n_per_m[0]) << " ... " << g6(im.stiffness_range_n_per_m[1])
        << " N/m: the emitted float32 compensator in the contact plant (the contact force acting on the arm between "
           "samples, its J^T f_s cancellation delayed with the torque; codegen/sampled/contact_plant.hpp), max |z| of "
-          "the closed loop per surface stiffness E_z, with the x axis free (E_x = 0, the HIL's frictionless surface) "
-          "and with E_x = "
+          "the closed loop per surface stiffness " << Ez << ", with the " << xname << " axis free (" << Ex << " = 0, the HIL's frictionless surface) "
+          "and with " << Ex << " = "
        << g6(ex_n_per_m) << " N/m (eq 24). Stable on the whole range: " << (k.stable ? "yes" : "**no**")
        << "; worst max |z| " << g6(k.worst_max_abs_pole) << " (margin " << g6(1.0 - k.worst_max_abs_pole)
-       << ") at E_z = " << g6(k.worst_stiffness) << " N/m.\n\n| E_z (N/m) | max abs z, E_x = 0 | max abs z, E_x = "
-       << g6(ex_n_per_m) << " | S_ff,22(1), E_x = 0 |\n|---|---|---|---|\n";
+       << ") at " << Ez << " = " << g6(k.worst_stiffness) << " N/m.\n\n| " << Ez << " (N/m) | max abs z, " << Ex << " = 0 | max abs z, " << Ex << " = "
+       << g6(ex_n_per_m) << " | S_ff," << ff << "(1), " << Ex << " = 0 |\n|---|---|---|---|\n";
     for (size_t i = 0; i < k.x_free.size(); ++i)
         md << "| " << g6(k.x_free[i].stiffness_n_per_m) << " | " << g6(k.x_free[i].max_abs_pole) << " | "
            << g6(k.x_spec[i].max_abs_pole) << " | " << (k.x_free[i].stable ? g6(k.x_free[i].sff22_dc) : "-") << " |\n";
@@ -100,7 +107,7 @@ void candidates_md(std::ostringstream& md, const Outcome& oc, const SelectionCri
         const auto& f = c.fig;
         const bool chosen = static_cast<int>(i) == oc.chosen;
         md << "| " << c.path << " | " << c.method << " | " << c.order << " | " << (f.stable ? "yes" : "no") << " | "
-           << g6(f.max_abs_pole) << " | " << g6(f.gamma) << " | " << if_stable(f, f.sff(1, 1)) << " | " << if_stable(f, f.sxx(0, 0))
+           << g6(f.max_abs_pole) << " | " << g6(f.gamma) << " | " << if_stable(f, f.sff_step_dc()) << " | " << if_stable(f, f.sxx_first_dc())
            << " | " << if_stable(f, f.step_peak_torque_nm) << " | " << if_stable(f, f.step_settling_s) << " | "
            << if_stable(f, f.nyquist_chatter) << " | " << if_stable(f, f.nyquist_chatter_torque_nm) << " | "
            << (c.stiffness_checked ? g6(c.stiffness_worst_max_abs_pole) : std::string("-")) << " | "
@@ -109,13 +116,16 @@ void candidates_md(std::ostringstream& md, const Outcome& oc, const SelectionCri
     }
 }
 
-void tail_md(std::ostringstream& md, const Outcome& oc) {
+void tail_md(std::ostringstream& md, const Outcome& oc, const std::vector<std::string>& axes) {
     md << "\nGolden vectors: float32 recursion vs double convolution, max relative error " << g6(oc.golden_rel_err) << ", SNR "
        << g6(oc.golden_snr_db) << " dB (recommended tolerance " << g6(oc.golden_tol_rel) << ", " << g6(oc.golden_tol_snr_db) << " dB).\n\n";
-    if (oc.have_margins)
+    if (oc.have_margins) {
         md << "**Margins** of the sampled loop with the emitted numbers, one axis at a time (broken at the compensator "
-              "output y, the other axis closed; codegen/sampled/loop_margins.hpp): x: "
-           << margins_text(oc.emitted_margins[0]) << "; z: " << margins_text(oc.emitted_margins[1]) << ".\n\n";
+              "output y, the other " << (oc.emitted_margins.size() == 2 ? "axis" : "axes") << " closed; codegen/sampled/loop_margins.hpp): ";
+        for (size_t a = 0; a < oc.emitted_margins.size(); ++a)
+            md << (a ? "; " : "") << axes.at(a) << ": " << margins_text(oc.emitted_margins[a]);
+        md << ".\n\n";
+    }
     if (oc.emitted.stable)
         md << "![compensator Bode](impl_bode_compensator.png)\n\n![sampled loop Bode with margins](impl_bode_loop.png)\n\n"
               "![sampled-loop sensitivities](impl_sensitivity.png)\n\n"
@@ -132,7 +142,7 @@ std::string report_markdown(const Outcome& oc, const ReportContext& cx) {
     stiffness_md(md, oc, cx.spec);
     hsv_md(md, oc);
     candidates_md(md, oc, cx.criteria);
-    tail_md(md, oc);
+    tail_md(md, oc, cx.spec.arm.task_axes);
     return md.str();
 }
 

@@ -31,8 +31,15 @@ inline std::string vec_json(const Eigen::VectorXd& v) {
     return s + "]";
 }
 
-inline std::string mat_json(const Eigen::Matrix2d& m) {
-    return "[[" + num(m(0, 0)) + ", " + num(m(0, 1)) + "], [" + num(m(1, 0)) + ", " + num(m(1, 1)) + "]]";
+// a matrix as a row-major JSON array of its rows: [[m00, m01], [m10, m11]]
+inline std::string mat_json(const Eigen::MatrixXd& m) {
+    std::string s = "[";
+    for (Eigen::Index r = 0; r < m.rows(); ++r) {
+        s += r ? ", [" : "[";
+        for (Eigen::Index c = 0; c < m.cols(); ++c) s += (c ? ", " : "") + num(m(r, c));
+        s += "]";
+    }
+    return s + "]";
 }
 
 // Throws with the message a host tool gives: the file that refuses, then what (STYLE.md).

@@ -3,7 +3,6 @@
 // returns what it makes.
 #pragma once
 
-#include <array>
 #include <functional>
 #include <limits>
 #include <string>
@@ -20,7 +19,7 @@
 namespace hc::impl {
 
 // Solves the continuous standard problem for the w-plane plant (inputs [w; u], outputs [z; y],
-// nmeas = ncon = 2): returns gamma_opt and the controller u = K y.
+// nmeas = ncon = m, the axes): returns gamma_opt and the controller u = K y.
 struct WplaneSolution {
     double gamma_opt = 0.0;
     StateSpace k;
@@ -131,8 +130,8 @@ struct Outcome {
     double float_err_modal = 0, float_err_balanced = 0;
     RealizationCheck modal_check, balanced_check;  // of the emitted candidate
     sd::LoopFigures emitted;           // from the re-read float32 coefficients
-    // the emitted loop's margins per axis (x, z), from the re-read numbers; set when it is stable
-    std::array<Margins, 2> emitted_margins{};
+    // the emitted loop's margins per axis (the paper's x, z), from the re-read numbers; set when it is stable
+    std::vector<Margins> emitted_margins;
     bool have_margins = false;
     sd::StiffnessCheck emitted_stiffness;  // the same, on the stiffness range (if set)
     int emitted_order = 0, full_order = 0;

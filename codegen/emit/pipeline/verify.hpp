@@ -23,7 +23,7 @@ sd::StiffnessCheck range_check(const StateSpace& h, const Inputs& in);
 std::vector<Candidate> measure(std::vector<Candidate> cs, const Inputs& in);
 
 struct EmittedChecks {
-    std::array<Margins, 2> margins{};  // per axis (x, z); set when the loop is stable
+    std::vector<Margins> margins;  // per axis (the paper's x, z); set when the loop is stable
     bool have_margins = false;
     sd::StiffnessCheck stiffness;      // set with a stiffness range and a stable loop
 };
