@@ -198,20 +198,23 @@ void check_and_report_synthesis(const Spec& spec, const ContinuousDesign& d, con
     // closed: e = -E G^-1 y (eq 2), y = H e (eq 10), M = H (-E G^-1) (codegen/lib/margins.hpp).
     const FreqResp fh(d.H), fe(d.mm.EGinv);
     auto loop_at = [&](int axis, double w) { return loop_at_a_time(-(fh.at_w(w) * fe.at_w(w)), axis); };
-    const Margins mx = loop_margins([&](double w) { return loop_at(ix, w); }, 1e-3, 1e7, 6000);
-    const Margins mz = loop_margins([&](double w) { return loop_at(iz, w); }, 1e-3, 1e7, 6000);
+    std::vector<Margins> margins;  // per axis, keys continuous_loop_<task axis>_*
+    for (int a = 0; a < n; ++a) margins.push_back(loop_margins([&](double w) { return loop_at(a, w); }, 1e-3, 1e7, 6000));
     auto finite_or_null = [&](const std::string& key, double v) {
         if (std::isfinite(v)) rep.number(key, v);
         else rep.raw(key, "null");
     };
-    for (const auto& [p, m] : {std::pair{std::string("continuous_loop_x_"), &mx}, std::pair{std::string("continuous_loop_z_"), &mz}}) {
+    for (int a = 0; a < n; ++a) {
+        const std::string p = "continuous_loop_" + spec.arm.task_axes.at(static_cast<size_t>(a)) + "_";
+        const Margins* m = &margins[static_cast<size_t>(a)];
         finite_or_null(p + "gain_margin_db", m->gain_margin_db);
         finite_or_null(p + "phase_crossover_rad_s", m->phase_crossover_rad_s);
         finite_or_null(p + "phase_margin_deg", m->phase_margin_deg);
         finite_or_null(p + "gain_crossover_rad_s", m->gain_crossover_rad_s);
     }
 
-    if (figures) write_figures(spec, d, out, mx, mz, loop_at);
+    // figures 3-5: the first axis (position, the paper's x) and the last (force, z)
+    if (figures) write_figures(spec, d, out, margins.front(), margins.back(), loop_at);
 
     // report.md
     std::ostringstream md;
@@ -246,8 +249,10 @@ void check_and_report_synthesis(const Spec& spec, const ContinuousDesign& d, con
        << "Poles of Q: " << qp.size() << ", fastest |p| = " << fmt(qp.size() ? qp.cwiseAbs().maxCoeff() : 0.0)
        << " rad/s. Figures (magnitudes in dB, frequency in rad/s): fig3_sxx.png (|S_xx,11| with 1/|W1x,11|), "
           "fig4_sff.png (|S_ff,22| with gamma/|W1f,22|), fig5_loop.png (the continuous loop per axis, margins marked).\n\n"
-       << "Margins of the continuous loop (no hold, no delay), one axis at a time, broken at y: x: " << margins_md(mx)
-       << "; z: " << margins_md(mz) << ".\n";
+       << "Margins of the continuous loop (no hold, no delay), one axis at a time, broken at y: ";
+    for (int a = 0; a < n; ++a)
+        md << (a ? "; " : "") << spec.arm.task_axes.at(static_cast<size_t>(a)) << ": " << margins_md(margins[static_cast<size_t>(a)]);
+    md << ".\n";
     write_file(out + "/report.md", md.str());
 }
 
