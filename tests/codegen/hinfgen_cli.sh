@@ -143,4 +143,15 @@ expect_eq "the same design for the exact and the rounded configuration" "$(pick 
 check "the two settled on different backoffs (the case this guards)" \
   bash -c '! cmp -s <(grep "\"sampled_backoff\"" "$1") <(grep "\"sampled_backoff\"" "$2")' _ "$out/round_exact/report.json" "$out/round_rounded/report.json"
 
+# 1 and 3 task axes (tests/codegen/axes_specs, about 0.6 s and 2.8 s): a verified design whose
+# compensator.h carries its own axis count, margins named by the task axes.
+for a in one_axis_z:1:z three_axes_xyz:3:y; do
+  name=${a%%:*}; m=${a#*:}; m=${m%%:*}; ax=${a##*:}
+  "$bin" --spec tests/codegen/axes_specs/$name.toml --out "$out/$name" --no-plots >"$out/$name.log" 2>&1
+  expect_eq "$name ($m axes): exit 0" 0 $?
+  check "$name: emitted loop stable" grep -q '"emitted_closed_loop_stable": true' "$out/$name/report.json"
+  check "$name: compensator.h defines ${name^^}_AXES $m" grep -q "^#define ${name^^}_AXES $m " "$out/$name/compensator.h"
+  check "$name: margins of axis $ax in report.json" grep -q "\"loop_${ax}_gain_margin_db\": " "$out/$name/report.json"
+done
+
 finish
