@@ -228,6 +228,28 @@ TEST(Axes, OneAxisIsThePapersZAxis) {
     EXPECT_NEAR(fo.sff(0, 0), fp.sff(1, 1), 1e-4 * fp.sff(1, 1));
 }
 
+// The force-error low-pass filters the force-controlled axes only: the paper's x passes at every
+// frequency, z gets the Butterworth |LP(w_c)| = 1/sqrt(2); the gantry's three axes all filter.
+TEST(Axes, ForceLowpassOnTheForceAxes) {
+    const double fc = 120.0, ts = 1e-3, wc = 2 * M_PI * fc;
+    const std::complex<double> zc = std::polar(1.0, wc * ts);
+    const sd::LoopSpec p = sd::paper_loop(ts, 1);
+    const StateSpace fp = sd::force_lowpass(p, fc, ts);
+    ASSERT_EQ(fp.nu(), 2);
+    EXPECT_EQ(fp.nx(), 2);
+    const Eigen::MatrixXcd gp = hc::transfer_at(fp, zc);
+    EXPECT_NEAR(std::abs(gp(0, 0)), 1.0, 1e-12);
+    EXPECT_NEAR(std::abs(gp(1, 1)), 1.0 / std::sqrt(2.0), 1e-9);  // Tustin prewarped at fc
+    EXPECT_LT(std::abs(gp(0, 1)) + std::abs(gp(1, 0)), 1e-15);
+    const sd::LoopSpec s3 = sd::loop_of(parse_spec(kThreeAxes));
+    const StateSpace f3 = sd::force_lowpass(s3, fc, ts);
+    ASSERT_EQ(f3.nu(), 3);
+    EXPECT_EQ(f3.nx(), 6);
+    const Eigen::MatrixXcd g3 = hc::transfer_at(f3, zc);
+    for (int i = 0; i < 3; ++i) EXPECT_NEAR(std::abs(g3(i, i)), 1.0 / std::sqrt(2.0), 1e-9) << "axis " << i;
+    EXPECT_LT((hc::dc_gain(f3) - MatrixXd::Identity(3, 3)).norm(), 1e-12);
+}
+
 namespace {
 
 // The pipeline on a spec, as hinfgen runs it (sampled-data solver, continuous design).
