@@ -8,6 +8,7 @@
 #include <functional>
 #include <sstream>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "codegen_version.h"
 #include "codegen/emit/bode_plot.hpp"
@@ -128,11 +129,11 @@ void check_and_report_synthesis(const Spec& spec, const ContinuousDesign& d, con
     const double cl_norm = hinf_norm(CL).value;
     // Dense grid: |W1f,zz S_ff,zz| and |W1x,xx S_xx,xx W2x| (from Q by eq 12) and from H by eq 9.
     double wf_peak = 0.0, wx_peak = 0.0, route_diff = 0.0, wf_excess = 0.0;
-    const FreqResp eg_resp(d.mm.EGinv), q_resp(d.Q), qt_resp(transposed(d.Q));
-    const SensitivityResponse from_q(spec, d.mm, d.Q, false), from_h(spec, d.mm, d.H, true);
+    const FreqResp gi_resp(d.mm.Ginv), eg_resp(d.mm.EGinv), q_resp(d.Q), h_resp(d.H), qt_resp(transposed(d.Q));
     for (double w : logspace(-4.0, 7.0, 2201)) {
-        const Sensitivities sq = from_q.at(w);
-        const Sensitivities sh = from_h.at(w);
+        const CMat gi = gi_resp.at_w(w), eg = eg_resp.at_w(w), q = q_resp.at_w(w);
+        const Sensitivities sq = sensitivities_q_at(spec, gi, eg, q, w);
+        const Sensitivities sh = sensitivities_h_at(spec, gi, eg, h_resp.at_w(w), w);
         const cplx wfz = eval_tf(spec.w1f[static_cast<size_t>(iz)], w);
         const double v = std::abs(wfz * sq.Sff(iz, iz));
         wf_peak = std::max(wf_peak, v);
@@ -142,7 +143,6 @@ void check_and_report_synthesis(const Spec& spec, const ContinuousDesign& d, con
         // through two realizations (Q and its transpose, transposed back). A Q whose DC gain sits
         // 1e5 below its feedthrough (E = 1e7 N/m, rho = 1e-6) evaluates to ~5e-10 of |D|, which
         // E G^-1 = 2.5e4 turns into 4e-5 of |W1f S_ff|.
-        const CMat eg = eg_resp.at_w(w), q = q_resp.at_w(w);
         const CMat egq = eg * q, egdq = eg * (q - qt_resp.at_w(w).transpose());
         const double allow = d.hinf.gamma_achieved * (1.0 + 1e-6) + 4e-6 * std::abs(wfz) * std::abs(egq(iz, iz)) +
                              2.0 * std::abs(wfz) * std::abs(egdq(iz, iz));
@@ -197,7 +197,12 @@ void check_and_report_synthesis(const Spec& spec, const ContinuousDesign& d, con
     // The continuous loop of each axis, broken at the compensator output y with the other axes
     // closed: e = -E G^-1 y (eq 2), y = H e (eq 10), M = H (-E G^-1) (codegen/lib/margins.hpp).
     const FreqResp fh(d.H), fe(d.mm.EGinv);
-    auto loop_at = [&](int axis, double w) { return loop_at_a_time(-(fh.at_w(w) * fe.at_w(w)), axis); };
+    std::unordered_map<double, CMat> m_at;  // M(j w) once per w: every axis sweeps the same grid
+    auto loop_at = [&](int axis, double w) {
+        auto it = m_at.find(w);
+        if (it == m_at.end()) it = m_at.emplace(w, CMat(-(fh.at_w(w) * fe.at_w(w)))).first;
+        return loop_at_a_time(it->second, axis);
+    };
     std::vector<Margins> margins;  // per axis, keys continuous_loop_<task axis>_*
     for (int a = 0; a < n; ++a) margins.push_back(loop_margins([&](double w) { return loop_at(a, w); }, 1e-3, 1e7, 6000));
     auto finite_or_null = [&](const std::string& key, double v) {

@@ -117,8 +117,7 @@ CMat e_at(const Spec& s, double w) {
 }
 }  // namespace
 
-namespace {
-Sensitivities from_q(const Spec& s, const CMat& Gi, const CMat& EGi, const CMat& q, double w) {
+Sensitivities sensitivities_q_at(const Spec& s, const CMat& Gi, const CMat& EGi, const CMat& q, double w) {
     const CMat E = e_at(s, w), I = CMat::Identity(s.n, s.n);
     // eq 12: S = [0 0; I I] - [-G^-1 G^-1; EG^-1 EG^-1] diag(Q, Q) diag(E, I)
     Sensitivities r;
@@ -129,7 +128,7 @@ Sensitivities from_q(const Spec& s, const CMat& Gi, const CMat& EGi, const CMat&
     return r;
 }
 
-Sensitivities from_h(const Spec& s, const CMat& Gi, const CMat& EGi, const CMat& h, double w) {
+Sensitivities sensitivities_h_at(const Spec& s, const CMat& Gi, const CMat& EGi, const CMat& h, double w) {
     const CMat E = e_at(s, w), I = CMat::Identity(s.n, s.n);
     const CMat Sinv = (I + EGi * h).inverse();
     Sensitivities r;  // eq 9
@@ -139,7 +138,6 @@ Sensitivities from_h(const Spec& s, const CMat& Gi, const CMat& EGi, const CMat&
     r.Sff = Sinv;
     return r;
 }
-}  // namespace
 
 Sensitivities sensitivities_from_q(const Spec& s, const ModelMatching& mm, const StateSpace& Q, double w) {
     return SensitivityResponse(s, mm, Q, false).at(w);
@@ -154,7 +152,7 @@ SensitivityResponse::SensitivityResponse(const Spec& spec, const ModelMatching& 
 
 Sensitivities SensitivityResponse::at(double w) const {
     const CMat Gi = gi_.at_w(w), EGi = egi_.at_w(w), k = k_.at_w(w);
-    return from_h_ ? from_h(spec_, Gi, EGi, k, w) : from_q(spec_, Gi, EGi, k, w);
+    return from_h_ ? sensitivities_h_at(spec_, Gi, EGi, k, w) : sensitivities_q_at(spec_, Gi, EGi, k, w);
 }
 
 namespace {

@@ -47,6 +47,11 @@ Sensitivities sensitivities_from_q(const Spec& spec, const ModelMatching& mm, co
 // The same from H by eq 9 (independent route, for checking).
 Sensitivities sensitivities_from_h(const Spec& spec, const ModelMatching& mm, const StateSpace& H, double w);
 
+// The same from the responses at w of G^-1, E G^-1 and Q (or H): for callers that evaluate them
+// once for several uses.
+Sensitivities sensitivities_q_at(const Spec& spec, const CMat& Gi, const CMat& EGi, const CMat& q, double w);
+Sensitivities sensitivities_h_at(const Spec& spec, const CMat& Gi, const CMat& EGi, const CMat& h, double w);
+
 // Both at many frequencies: the frequency responses of G^-1, E G^-1 and K (Q, or H with
 // from_h) built once; at(w) equals sensitivities_from_q/_h(spec, mm, K, w).
 class SensitivityResponse {
