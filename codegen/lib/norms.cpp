@@ -143,9 +143,13 @@ NormResult hinf_norm(const StateSpace& Gin, double rel_tol) {
         r.peak_w = to_w(r.peak_w);
         return r;
     }
-    FreqResp fr(G);
+    // The values are those of the system itself: for a discrete one at z = (alpha + j w) / (alpha - j w)
+    // (the unit-circle point of w-plane frequency w), not of its w-plane image, whose evaluation
+    // near z = -1 (poles there make I + A nearly singular in the map) read up to 1.6e-3 high on
+    // the sampled loops. The w-plane system serves the Hamiltonian test alone.
+    const FreqResp fr(disc ? scale_states(Gin) : G);
     auto try_w = [&](double w) {
-        const double s = sigma_max(fr.at_w(w));
+        const double s = sigma_max(disc ? fr.at_s(std::isinf(w) ? cplx(-1.0, 0.0) : cplx(alpha, w) / cplx(alpha, -w)) : fr.at_w(w));
         if (s > r.value) {
             r.value = s;
             r.peak_w = w;

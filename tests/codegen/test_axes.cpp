@@ -176,11 +176,11 @@ TEST(Axes, BlockDiagonalLoopIsItsAxesLoops) {
         peak = std::max(peak, a);
     }
     EXPECT_LT(worst, 1e-9);
-    // evaluate()'s gamma (hc::hinf_norm) agrees only to 2e-3: its peak evaluation (FreqResp)
-    // reads 0.110086 on this loop and 0.109922 on each axis' loop where the dense-LU grid has
-    // 0.1099147 for both (measured; the paper's loop likewise: 0.109921 against 0.1099147).
-    EXPECT_NEAR(f3.gamma, gmax, 2e-3 * gmax);
-    EXPECT_NEAR(peak, gmax, 2e-3 * gmax);
+    // evaluate()'s gamma (hc::hinf_norm) is the axes' largest, and the grid's peak reaches it
+    // from below (400 points of a flat peak: 1e-5)
+    EXPECT_NEAR(f3.gamma, gmax, 1e-7 * gmax);
+    EXPECT_LE(peak, gmax * (1.0 + 1e-9));
+    EXPECT_NEAR(peak, gmax, 1e-5 * gmax);
     // the force step is on the last force axis (z): its f_s and the z joint's torque are the z loop's
     const sd::LoopFigures fz = sd::evaluate(slice(s3, 2), h1, 1.0);
     ASSERT_EQ(f3.step_axis, 2);

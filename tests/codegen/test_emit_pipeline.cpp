@@ -162,9 +162,10 @@ TEST(Pipeline, RefusesUnstableUnlessForced) {
 TEST(Pipeline, FailedDesignsStayCandidatesWithTheirReason) {
     impl::Inputs in = paper_inputs("codegen/specs/lee_yae_example.toml", outdir("failed_designs"));
     const impl::WplaneSolver real = solver();
-    int calls = 0;
+    // by the plant, not by the order of the calls: the rho x100 designs run on another thread
+    const StateSpace own = hc::to_wplane(sd::generalized_plant(in.loop));
     in.solver = [&](const StateSpace& pw, int nmeas, int ncon) {
-        if (calls++ == 0) return real(pw, nmeas, ncon);
+        if (pw.A == own.A && pw.B == own.B && pw.C == own.C && pw.D == own.D) return real(pw, nmeas, ncon);
         throw std::runtime_error("test: the solver refuses this design");
     };
     in.solver_at = [](const StateSpace&, double, double*) -> impl::WplaneSolution {
