@@ -1,6 +1,9 @@
 // plots.cpp: see plots.hpp.
 #include "codegen/emit/pipeline/plots.hpp"
 
+#include <exception>
+#include <thread>
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -29,19 +32,39 @@ void add_gnuplot(const std::string& dir, const std::string& name, const std::str
     names.push_back(name);
 }
 
-// One gnuplot process for all the scripts, in order, with `reset` between them (each script
-// sets everything it uses, so every PNG is the one a gnuplot of its own writes: compared byte
-// for byte); one process start instead of three. Messages go to DIR/impl_plots.gp.err.
+// Two gnuplot processes on two threads, each for half of the scripts in order with `reset`
+// between them (each script sets everything it uses, so every PNG is the one a gnuplot of its
+// own writes: compared byte for byte); messages go to DIR/impl_plots_<k>.gp.err.
 void run_gnuplots(const std::string& dir, const std::vector<std::string>& names) {
     if (names.empty()) return;
-    std::vector<std::string> argv{"gnuplot"};
-    for (size_t i = 0; i < names.size(); ++i) {
-        if (i) argv.insert(argv.end(), {"-e", "reset"});
-        argv.push_back(names[i] + ".gp");
+    const size_t half = (names.size() + 1) / 2;
+    const std::vector<std::vector<std::string>> parts{{names.begin(), names.begin() + static_cast<long>(half)},
+                                                      {names.begin() + static_cast<long>(half), names.end()}};
+    int rc[2] = {0, 0};
+    std::exception_ptr errors[2];
+    auto run = [&](size_t k) {
+        if (parts[k].empty()) return;
+        try {
+            std::vector<std::string> argv{"gnuplot"};
+            for (size_t i = 0; i < parts[k].size(); ++i) {
+                if (i) argv.insert(argv.end(), {"-e", "reset"});
+                argv.push_back(parts[k][i] + ".gp");
+            }
+            // argv in the output folder (the scripts name their files relative to it): no shell
+            rc[k] = run_process(argv, dir, "", "impl_plots_" + std::to_string(k + 1) + ".gp.err");
+        } catch (...) {
+            errors[k] = std::current_exception();
+        }
+    };
+    std::thread other(run, 1);
+    run(0);
+    other.join();
+    for (size_t k = 0; k < 2; ++k) {
+        if (errors[k]) std::rethrow_exception(errors[k]);
+        if (rc[k] != 0)
+            fail_in(kFile, "gnuplot failed on " + printable(dir) + "/{impl_*.gp}: " +
+                               emit::read_file(dir + "/impl_plots_" + std::to_string(k + 1) + ".gp.err"));
     }
-    // argv in the output folder (the scripts name their files relative to it): no shell
-    if (run_process(argv, dir, "", "impl_plots.gp.err") != 0)
-        fail_in(kFile, "gnuplot failed on " + printable(dir) + "/{impl_*.gp}: " + emit::read_file(dir + "/impl_plots.gp.err"));
 }
 
 // What every figure reads: the design, the emitted numbers and the reference rows.

@@ -1,9 +1,9 @@
-// plots.hpp: the implementation figures of an emitted design (PNG via one gnuplot, data files
+// plots.hpp: the implementation figures of an emitted design (PNG via gnuplot, data files
 // and scripts beside them in dir): impl_bode_compensator (emitted H against the sampled full
 // order and the continuous path), impl_bode_loop (each axis's loop broken at y, margins marked),
 // impl_sensitivity (S_xx,11 and S_ff,22 against the weights) and impl_force_step (f_s,z and
 // torques, emitted against the continuous path). Throws if gnuplot fails (its messages in
-// dir/impl_plots.gp.err).
+// dir/impl_plots_1.gp.err, impl_plots_2.gp.err: two gnuplots, half of the scripts each).
 #pragma once
 
 #include <array>
