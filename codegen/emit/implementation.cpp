@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <exception>
 
 #include "codegen/emit/pipeline/candidates.hpp"
 #include "codegen/emit/pipeline/emit.hpp"
@@ -25,20 +24,10 @@ using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 // Stage 2 over every design, in order; the Hankel values of the two reference paths into oc.
-// The designs are reduced on two threads (parallel.hpp); an exception is rethrown here, the
-// first in the designs' order.
+// The designs are reduced on two threads (parallel.hpp).
 std::vector<Candidate> reduce_all(const Designs& designs, const Inputs& in, Outcome& oc) {
     std::vector<Reduced> rs(designs.list.size());
-    std::vector<std::exception_ptr> errors(designs.list.size());
-    parallel_for(rs.size(), [&](size_t i) {
-        try {
-            rs[i] = reduce(designs.list[i], in);
-        } catch (...) {
-            errors[i] = std::current_exception();
-        }
-    });
-    for (const std::exception_ptr& e : errors)
-        if (e) std::rethrow_exception(e);
+    parallel_for(rs.size(), [&](size_t i) { rs[i] = reduce(designs.list[i], in); });
     std::vector<Candidate> out;
     for (size_t i = 0; i < rs.size(); ++i) {
         const Design& d = designs.list[i];

@@ -1,8 +1,6 @@
 // plots.cpp: see plots.hpp.
 #include "codegen/emit/pipeline/plots.hpp"
 
-#include <exception>
-#include <thread>
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +8,7 @@
 #include <sstream>
 
 #include "codegen/emit/bode_plot.hpp"
+#include "codegen/emit/pipeline/parallel.hpp"
 #include "codegen/emit/pipeline/text.hpp"
 #include "codegen/lib/spawn.hpp"
 #include "codegen/lib/linalg.hpp"
@@ -32,7 +31,7 @@ void add_gnuplot(const std::string& dir, const std::string& name, const std::str
     names.push_back(name);
 }
 
-// Two gnuplot processes on two threads, each for half of the scripts in order with `reset`
+// Two gnuplot processes on two threads (parallel.hpp), each for half of the scripts in order with `reset`
 // between them (each script sets everything it uses, so every PNG is the one a gnuplot of its
 // own writes: compared byte for byte); messages go to DIR/impl_plots_<k>.gp.err.
 void run_gnuplots(const std::string& dir, const std::vector<std::string>& names) {
@@ -41,26 +40,17 @@ void run_gnuplots(const std::string& dir, const std::vector<std::string>& names)
     const std::vector<std::vector<std::string>> parts{{names.begin(), names.begin() + static_cast<long>(half)},
                                                       {names.begin() + static_cast<long>(half), names.end()}};
     int rc[2] = {0, 0};
-    std::exception_ptr errors[2];
-    auto run = [&](size_t k) {
+    parallel_for(2, [&](size_t k) {  // parallel.hpp
         if (parts[k].empty()) return;
-        try {
-            std::vector<std::string> argv{"gnuplot"};
-            for (size_t i = 0; i < parts[k].size(); ++i) {
-                if (i) argv.insert(argv.end(), {"-e", "reset"});
-                argv.push_back(parts[k][i] + ".gp");
-            }
-            // argv in the output folder (the scripts name their files relative to it): no shell
-            rc[k] = run_process(argv, dir, "", "impl_plots_" + std::to_string(k + 1) + ".gp.err");
-        } catch (...) {
-            errors[k] = std::current_exception();
+        std::vector<std::string> argv{"gnuplot"};
+        for (size_t i = 0; i < parts[k].size(); ++i) {
+            if (i) argv.insert(argv.end(), {"-e", "reset"});
+            argv.push_back(parts[k][i] + ".gp");
         }
-    };
-    std::thread other(run, 1);
-    run(0);
-    other.join();
+        // argv in the output folder (the scripts name their files relative to it): no shell
+        rc[k] = run_process(argv, dir, "", "impl_plots_" + std::to_string(k + 1) + ".gp.err");
+    });
     for (size_t k = 0; k < 2; ++k) {
-        if (errors[k]) std::rethrow_exception(errors[k]);
         if (rc[k] != 0)
             fail_in(kFile, "gnuplot failed on " + printable(dir) + "/{impl_*.gp}: " +
                                emit::read_file(dir + "/impl_plots_" + std::to_string(k + 1) + ".gp.err"));

@@ -85,20 +85,12 @@ StateSpace balanced_of(const StateSpace& h, const sd::LoopSpec& s) {
     return hc::spectral_radius(h.A) < 1.0 ? red::balanced_realization(h) : red::closed_loop_reduction(h, sd::loop_plant(s), static_cast<int>(h.nx()));
 }
 
-// The modal and the balanced realization of c checked on two threads (parallel.hpp); an
-// exception is rethrown here, the modal one's first.
+// The modal and the balanced realization of c checked on two threads (parallel.hpp).
 void check_both(const Candidate& c, const Inputs& in, Realization& out) {
-    std::exception_ptr errors[2];
     parallel_for(2, [&](size_t i) {
-        try {
-            if (i == 0) out.modal = check(c, in, [&] { return scaled_modal(c.h); });
-            else out.balanced = check(c, in, [&] { return balanced_of(c.h, in.loop); });
-        } catch (...) {
-            errors[i] = std::current_exception();
-        }
+        if (i == 0) out.modal = check(c, in, [&] { return scaled_modal(c.h); });
+        else out.balanced = check(c, in, [&] { return balanced_of(c.h, in.loop); });
     });
-    for (const std::exception_ptr& e : errors)
-        if (e) std::rethrow_exception(e);
 }
 
 }  // namespace

@@ -52,18 +52,10 @@ std::vector<Candidate> measure(std::vector<Candidate> cs, const Inputs& in) {
 EmittedChecks verify_emitted(const StateSpace& emitted_h, const sd::LoopFigures& emitted, const Inputs& in) {
     EmittedChecks r;
     if (!emitted.stable) return r;
-    // the two checks on two threads (parallel.hpp); an exception is rethrown here, in this order
-    std::exception_ptr errors[2];
-    parallel_for(2, [&](size_t i) {
-        try {
-            if (i == 0 && in.spec.implementation.has_stiffness_range()) r.stiffness = range_check(emitted_h, in);
-            if (i == 1) r.margins = sd::sampled_loop_margins(in.loop, emitted_h);
-        } catch (...) {
-            errors[i] = std::current_exception();
-        }
+    parallel_for(2, [&](size_t i) {  // the two checks on two threads (parallel.hpp)
+        if (i == 0 && in.spec.implementation.has_stiffness_range()) r.stiffness = range_check(emitted_h, in);
+        if (i == 1) r.margins = sd::sampled_loop_margins(in.loop, emitted_h);
     });
-    for (const std::exception_ptr& e : errors)
-        if (e) std::rethrow_exception(e);
     r.have_margins = true;
     return r;
 }
