@@ -119,30 +119,16 @@ StateSpace residualize(const StateSpace& b, int order) {
 
 }  // namespace
 
-VectorXd hankel_sv(const StateSpace& g) {
-    if (g.nx() == 0) return VectorXd(0);
-    const ScaledGramians sg = scaled_gramians(g);
-    return balancing_projection(sg.p, sg.q, 0).sv;
-}
+VectorXd hankel_sv(const StateSpace& g) { return BalancedOrders(g).hsv(); }
 
 StateSpace balanced_truncation(const StateSpace& g, int order) {
-    if (order == 0 || g.nx() == 0) return hc::gain(g.D, g.ts);
-    const ScaledGramians sg = scaled_gramians(g);
-    return project(sg.g, balancing_projection(sg.p, sg.q, order));
+    if (order == 0 || g.nx() == 0) return hc::gain(g.D, g.ts);  // no gramians: any g
+    return BalancedOrders(g).truncation(order);
 }
 
-StateSpace balanced_realization(const StateSpace& g) {
-    if (g.nx() == 0) return g;
-    const ScaledGramians sg = scaled_gramians(g);
-    const Projection full = balancing_projection(sg.p, sg.q, 0);
-    return project(sg.g, balancing_projection(sg.p, sg.q, minimal_order(full.sv)));
-}
+StateSpace balanced_realization(const StateSpace& g) { return BalancedOrders(g).realization(); }
 
-StateSpace balanced_spa(const StateSpace& g, int order) {
-    const StateSpace b = balanced_realization(g);
-    if (order > b.nx()) fail("balanced_spa", "order exceeds the numerically minimal order");
-    return residualize(b, order);
-}
+StateSpace balanced_spa(const StateSpace& g, int order) { return BalancedOrders(g).spa(order); }
 
 namespace {
 
@@ -206,16 +192,11 @@ std::pair<MatrixXd, MatrixXd> closed_loop_gramians(const StateSpace& k, const St
     return {s.t.asDiagonal() * s.p * s.t.asDiagonal(), ti.asDiagonal() * s.q * ti.asDiagonal()};
 }
 
-VectorXd closed_loop_hsv(const StateSpace& k, const StateSpace& g22) {
-    if (k.nx() == 0) return VectorXd(0);
-    const ScaledClosedLoop s = scaled_closed_loop(k, g22);
-    return balancing_projection(s.p, s.q, 0).sv;
-}
+VectorXd closed_loop_hsv(const StateSpace& k, const StateSpace& g22) { return ClosedLoopOrders(k, g22).hsv(); }
 
 StateSpace closed_loop_reduction(const StateSpace& k, const StateSpace& g22, int order) {
-    if (order == 0 || k.nx() == 0) return hc::gain(k.D, k.ts);
-    const ScaledClosedLoop s = scaled_closed_loop(k, g22);
-    return project(s.k, balancing_projection(s.p, s.q, order));
+    if (order == 0 || k.nx() == 0) return hc::gain(k.D, k.ts);  // no loop gramians: any loop
+    return ClosedLoopOrders(k, g22).reduction(order);
 }
 
 BalancedOrders::BalancedOrders(const StateSpace& g) : in_(g) {
@@ -236,13 +217,14 @@ StateSpace BalancedOrders::truncation(int order) const {
     return project(g_, balancing_projection(p_, q_, order));
 }
 
+StateSpace BalancedOrders::realization() const {
+    if (in_.nx() == 0) return in_;
+    const Projection full = balancing_projection(p_, q_, 0);
+    return project(g_, balancing_projection(p_, q_, minimal_order(full.sv)));
+}
+
 StateSpace BalancedOrders::spa(int order) const {
-    // balanced_spa: balanced_realization, then residualize
-    StateSpace b = in_;
-    if (in_.nx() > 0) {
-        const Projection full = balancing_projection(p_, q_, 0);
-        b = project(g_, balancing_projection(p_, q_, minimal_order(full.sv)));
-    }
+    const StateSpace b = realization();
     if (order > b.nx()) fail("balanced_spa", "order exceeds the numerically minimal order");
     return residualize(b, order);
 }

@@ -37,16 +37,16 @@ std::pair<MatrixXd, MatrixXd> closed_loop_gramians(const StateSpace& k, const St
 VectorXd closed_loop_hsv(const StateSpace& k, const StateSpace& g22);
 StateSpace closed_loop_reduction(const StateSpace& k, const StateSpace& g22, int order);
 
-// The reductions of one system at every order from its gramians computed once: truncation(r),
-// spa(r) and hsv() of BalancedOrders(g) are balanced_truncation(g, r), balanced_spa(g, r) and
-// hankel_sv(g) bit for bit; reduction(r) and hsv() of ClosedLoopOrders(k, g22) are
-// closed_loop_reduction(k, g22, r) and closed_loop_hsv(k, g22). The constructors throw where
-// those would (an unstable g, an unstable loop).
+// The reductions of one system at every order from its gramians computed once (the functions
+// above make one of these per call): hsv(), truncation(r), realization() and spa(r) of
+// BalancedOrders(g), hsv() and reduction(r) of ClosedLoopOrders(k, g22). The constructors throw
+// on an unstable g or loop.
 class BalancedOrders {
   public:
     explicit BalancedOrders(const StateSpace& g);
     VectorXd hsv() const;
     StateSpace truncation(int order) const;
+    StateSpace realization() const;
     StateSpace spa(int order) const;
 
   private:

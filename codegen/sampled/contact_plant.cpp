@@ -125,10 +125,12 @@ std::vector<StateSpace> plants_of(const LoopSpec& s, bool others_at_spec, const 
     return out;
 }
 
-std::vector<StiffnessPoint> sweep_of(const StiffnessGrid& g, const std::vector<StateSpace>& plants, const StateSpace& h) {
-    check_compensator(g.loop, h);
+// H on the contact plants of stiffness ks (plants[i] at ks[i]) of loop s.
+std::vector<StiffnessPoint> sweep_of(const LoopSpec& s, const std::vector<double>& ks, const std::vector<StateSpace>& plants,
+                                     const StateSpace& h) {
+    check_compensator(s, h);
     std::vector<StiffnessPoint> out;
-    for (size_t i = 0; i < plants.size(); ++i) out.push_back(point_of(plants[i], h, g.ks[i], g.loop.axes(), step_axis(g.loop)));
+    for (size_t i = 0; i < plants.size(); ++i) out.push_back(point_of(plants[i], h, ks[i], s.axes(), step_axis(s)));
     return out;
 }
 }  // namespace
@@ -160,11 +162,8 @@ MatrixXd surface_stiffness(const LoopSpec& s, double k, bool others_at_spec) {
 
 std::vector<StiffnessPoint> stiffness_sweep(const LoopSpec& s, const StateSpace& h, bool others_at_spec,
                                             const std::vector<double>& ks) {
-    check_compensator(s, h);
-    const std::vector<StateSpace> plants = plants_of(s, others_at_spec, ks);
-    std::vector<StiffnessPoint> out;
-    for (size_t i = 0; i < plants.size(); ++i) out.push_back(point_of(plants[i], h, ks[i], s.axes(), step_axis(s)));
-    return out;
+    check_compensator(s, h);  // before the plants' matrix exponentials
+    return sweep_of(s, ks, plants_of(s, others_at_spec, ks), h);
 }
 
 StiffnessGrid stiffness_grid(const LoopSpec& s, double lo, double hi, int n) {
@@ -180,8 +179,8 @@ StiffnessGrid stiffness_grid(const LoopSpec& s, double lo, double hi, int n) {
 
 StiffnessCheck stiffness_check(const StiffnessGrid& g, const StateSpace& h) {
     StiffnessCheck c;
-    c.x_free = sweep_of(g, g.x_free, h);
-    c.x_spec = sweep_of(g, g.x_spec, h);
+    c.x_free = sweep_of(g.loop, g.ks, g.x_free, h);
+    c.x_spec = sweep_of(g.loop, g.ks, g.x_spec, h);
     c.stable = true;
     c.worst_max_abs_pole = -1.0;
     for (const auto* set : {&c.x_free, &c.x_spec})
