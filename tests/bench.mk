@@ -17,11 +17,13 @@
 ## BENCH_CODEGEN_RUNS  hinfgen runs timed [5]
 ## BENCH_HIL  1: one lockstep HIL run in the VM (1-3 min); 0: skipped [1]
 ## BENCH_RT_WALL_S  wall seconds of the real-time HIL run [60]
+## BENCH_PEER_PYTHON  a Python with python-control + slycot: hinfgen's speed reference [python3]
 BENCH_OUT := $(BUILD)/bench
 BENCH_STEPS ?= 1000000
 BENCH_ODE_SUBSTEPS ?= 200000
 BENCH_CODEGEN_RUNS ?= 5
 BENCH_RT_WALL_S ?= 60
+BENCH_PEER_PYTHON ?= python3
 
 # ---- host step benchmark: the core + the MCU self-test's plant, scenario and design (the same
 # design objects as the self-test: the generated MCU_DESIGN when codegen can make it) -----------
@@ -58,7 +60,7 @@ BENCH_DEPS := $(BIN)/fw-step-bench $(BIN)/hostsim-ode-bench $(BIN)/canbudget $(M
 BENCH_ENV = BUILD='$(BUILD)' CROSS='$(CROSS)' SPEC='$(SPEC)' BENCH_STEPS='$(BENCH_STEPS)' \
   BENCH_ODE_SUBSTEPS='$(BENCH_ODE_SUBSTEPS)' BENCH_CODEGEN_RUNS='$(BENCH_CODEGEN_RUNS)' \
   BENCH_SIZE_ELF='$(BENCH_SIZE_ELF)' BENCH_CI_DIR='$(MCU_OUT)/obj' BENCH_HIL='$(BENCH_HIL)' \
-  BENCH_RT_WALL_S='$(BENCH_RT_WALL_S)'
+  BENCH_RT_WALL_S='$(BENCH_RT_WALL_S)' BENCH_PEER_PYTHON='$(BENCH_PEER_PYTHON)'
 
 .PHONY: bench-build
 bench-build: $(BENCH_DEPS)

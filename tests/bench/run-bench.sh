@@ -12,13 +12,15 @@
 #   BENCH_CPI                     cycles per instruction assumed for the CPU-load rows [1.5; the
 #                                 instruction-mix estimate rows give the range it sits in]
 #   BENCH_RT_WALL_S               wall length of the realtime HIL run [60]
+#   BENCH_PEER_PYTHON             a Python with python-control and slycot, for the reference peer
+#                                 of hinfgen's speed [python3]
 # A figure that cannot be measured here is written as null with the reason, never made up.
 set -uo pipefail
 BUILD=${BUILD:-build} CROSS=${CROSS:-arm-none-eabi-} SPEC=${SPEC:-codegen/specs/lee_yae_example.toml}
 steps=${BENCH_STEPS:-1000000} ode_n=${BENCH_ODE_SUBSTEPS:-200000} cg_runs=${BENCH_CODEGEN_RUNS:-5}
 out=${BENCH_OUT:-$BUILD/bench} cpi=${BENCH_CPI:-1.5} fcpu=168000000
 size_elf=${BENCH_SIZE_ELF:-$BUILD/mcu/selftest/hinfcontact-selftest.elf}
-ci_dir=${BENCH_CI_DIR:-$BUILD/mcu/obj}
+ci_dir=${BENCH_CI_DIR:-$BUILD/mcu/obj} peer_py=${BENCH_PEER_PYTHON:-python3}
 bin=$BUILD/bin
 mkdir -p "$out"
 rows=$out/rows.tsv json=$out/results.json
@@ -178,14 +180,34 @@ if [[ -x $bin/hinfgen && -f $SPEC ]]; then
   cpu=$(awk '{ print $2 + $3 }' "$out/codegen-wall.txt" | med)
   row codegen_wall_s "${wall:-null}" s "< 1" "$([[ -n $wall ]] && met "$wall" '<' 1 || echo 'codegen failed')" "$cg_cmd (median of $cg_runs; load average $(cut -d' ' -f1 /proc/loadavg))"
   row codegen_cpu_s "${cpu:-null}" s "-" "$([[ -n $cpu ]] && echo - || echo 'codegen failed')" "$cg_cmd (user + sys incl. gnuplot, median of $cg_runs)"
-  # the design alone (what python-control's hinfsyn + reduction + c2d does): no figures
-  : >"$out/codegen-wall-np.txt"
+  # the design alone (what python-control's hinfsyn + reduction + c2d does): no figures; each run
+  # is followed by one of the reference peer (tests/bench/peer_python_control.py, the same problem
+  # solved by python-control + slycot as a whole process) when $peer_py can import them, so the
+  # two medians come from the same minutes of the machine
+  : >"$out/codegen-wall-np.txt"; : >"$out/peer-wall.txt"
+  peer_ok=0; "$peer_py" -c 'import control, slycot' 2>/dev/null && peer_ok=1
+  np_report=$out/codegen-no-plots/report.json
+  peer_cmd="$peer_py tests/bench/peer_python_control.py $SPEC $np_report ORDER"
   for ((i = 0; i < cg_runs; i++)); do
     if { TIMEFORMAT='%R'; time "$bin/hinfgen" --spec "$SPEC" --out "$out/codegen-no-plots" --no-plots >/dev/null 2>&1; } 2>>"$out/codegen-wall-np.txt"; then :
     else failures=$((failures + 1)); break; fi
+    ((peer_ok)) || continue
+    order=$(sed -n 's/.*"emitted_order": *\([0-9]*\).*/\1/p' "$np_report" | head -n 1)
+    if { TIMEFORMAT='%R'; time "$peer_py" tests/bench/peer_python_control.py "$SPEC" "$np_report" "${order:-0}" >"$out/peer-log.txt" 2>&1; } 2>>"$out/peer-wall.txt"; then :
+    else peer_ok=0; failures=$((failures + 1)); : >"$out/peer-wall.txt"; fi
   done
   wnp=$(med <"$out/codegen-wall-np.txt")
   row codegen_wall_no_plots_s "${wnp:-null}" s "<= 0.3" "$([[ -n $wnp ]] && met "$wnp" '<=' 0.3 || echo 'codegen failed')" "$bin/hinfgen --spec $SPEC --out $out/codegen-no-plots --no-plots (median of $cg_runs; load average $(cut -d' ' -f1 /proc/loadavg))"
+  wpeer=$(med <"$out/peer-wall.txt")
+  if [[ -n $wpeer && -n $wnp ]]; then
+    row peer_python_control_wall_s "$wpeer" s "-" "-" "$peer_cmd (median of $cg_runs, each after a hinfgen run; $(cat "$out/peer-log.txt"))"
+    ratio=$(calc '%.3f' "$wnp / $wpeer")
+    row codegen_to_peer_ratio "$ratio" "-" "<= 0.15" "$(met "$ratio" '<=' 0.15)" "codegen_wall_no_plots_s / peer_python_control_wall_s"
+  elif ((peer_ok)); then
+    row codegen_to_peer_ratio null "-" "<= 0.15" "not measured: hinfgen failed" "$peer_cmd"
+  else
+    row codegen_to_peer_ratio null "-" "<= 0.15" "not measurable: $peer_py cannot import control and slycot (pip install control slycot; BENCH_PEER_PYTHON names the interpreter)" "$peer_cmd"
+  fi
   stage() { sed -n "s/^hinfgen: $name: stages .*\b$1 \([0-9.]*\).*/\1/p" "$out/codegen-log.txt" | med; }
   for st in synthesis_gamma_iteration_s synthesis_checks_report_plots_s sampled_synthesis_s reduction_s verification_s emission_s plots_s; do
     v=$(stage "$st")

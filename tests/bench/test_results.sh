@@ -18,7 +18,7 @@ keys=(mcu_insns_per_step mcu_insns_ctrl_step mcu_insns_arm_model mcu_insns_compe
       mcu_cpu_load_10khz_pct mcu_flash_bytes mcu_ram_bytes mcu_stack_bytes
       host_ns_per_step_p50 host_ns_per_step_p99 host_ns_ctrl_step_p50 host_ns_arm_model_p50
       host_ns_compensator_p50 host_ns_guard_p50 host_ns_unpack_p50 host_ns_pack_p50
-      codegen_wall_s codegen_wall_no_plots_s codegen_synthesis_checks_report_plots_s bus_bits_sensor_frame bus_load_1khz bus_max_loop_hz ode_steps_per_s
+      codegen_wall_s codegen_wall_no_plots_s codegen_to_peer_ratio codegen_synthesis_checks_report_plots_s bus_bits_sensor_frame bus_load_1khz bus_max_loop_hz ode_steps_per_s
       hil_lockstep_speed_vm hil_period_err_us_p99 hil_roundtrip_us_p99
       codegen_cpu_s codegen_synthesis_gamma_iteration_s codegen_sampled_synthesis_s
       codegen_reduction_s codegen_verification_s codegen_emission_s codegen_plots_s
