@@ -177,10 +177,10 @@ StiffnessGrid stiffness_grid(const LoopSpec& s, double lo, double hi, int n) {
     return g;
 }
 
-StiffnessCheck stiffness_check(const StiffnessGrid& g, const StateSpace& h) {
-    StiffnessCheck c;
-    c.x_free = sweep_of(g.loop, g.ks, g.x_free, h);
-    c.x_spec = sweep_of(g.loop, g.ks, g.x_spec, h);
+namespace {
+// stable and worst_* of c's two complete point sets
+void summarize(StiffnessCheck& c, const StiffnessGrid& g) {
+    c.points_checked = static_cast<int>(c.x_free.size() + c.x_spec.size());
     c.stable = true;
     c.worst_max_abs_pole = -1.0;
     for (const auto* set : {&c.x_free, &c.x_spec})
@@ -192,6 +192,41 @@ StiffnessCheck stiffness_check(const StiffnessGrid& g, const StateSpace& h) {
                 c.worst_ex = set == &c.x_free ? 0.0 : g.ex_spec;
             }
         }
+}
+}  // namespace
+
+StiffnessCheck stiffness_check(const StiffnessGrid& g, const StateSpace& h) {
+    StiffnessCheck c;
+    c.x_free = sweep_of(g.loop, g.ks, g.x_free, h);
+    c.x_spec = sweep_of(g.loop, g.ks, g.x_spec, h);
+    summarize(c, g);
+    return c;
+}
+
+StiffnessCheck stiffness_screen(const StiffnessGrid& g, const StateSpace& h) {
+    check_compensator(g.loop, h);
+    const int m = g.loop.axes(), sa = step_axis(g.loop);
+    const size_t n = g.ks.size();
+    StiffnessCheck c;
+    c.x_free.resize(n);
+    c.x_spec.resize(n);
+    for (size_t j = 0; j < n; ++j) {
+        const size_t i = n - 1 - j;
+        for (const bool spec_set : {true, false}) {
+            StiffnessPoint& p = (spec_set ? c.x_spec : c.x_free)[i];
+            p = point_of((spec_set ? g.x_spec : g.x_free)[i], h, g.ks[i], m, sa);
+            ++c.points_checked;
+            if (p.stable) continue;
+            c.stable = false;
+            c.worst_max_abs_pole = p.max_abs_pole;
+            c.worst_stiffness = p.stiffness_n_per_m;
+            c.worst_ex = spec_set ? g.ex_spec : 0.0;
+            c.x_free.clear();
+            c.x_spec.clear();
+            return c;
+        }
+    }
+    summarize(c, g);
     return c;
 }
 

@@ -62,6 +62,7 @@ std::vector<StiffnessPoint> stiffness_sweep(const LoopSpec& s, const StateSpace&
 struct StiffnessCheck {
     bool stable = false;
     double worst_max_abs_pole = 0.0, worst_stiffness = 0.0, worst_ex = 0.0;
+    int points_checked = 0;  // every point (2 n), or fewer for stiffness_screen
     std::vector<StiffnessPoint> x_free, x_spec;
 };
 StiffnessCheck stiffness_check(const LoopSpec& s, const StateSpace& h, double lo, double hi, int n);
@@ -77,6 +78,12 @@ struct StiffnessGrid {
 };
 StiffnessGrid stiffness_grid(const LoopSpec& s, double lo, double hi, int n);
 StiffnessCheck stiffness_check(const StiffnessGrid& g, const StateSpace& h);
+// The same check, stopped at the first unstable point, for ranking candidates: it visits the
+// grid from the stiffest surface down (x_spec, then x_free, at each k), where the contact mode
+// that limits a range sits. When every point is stable it is stiffness_check(g, h) bit for bit;
+// otherwise worst_* name that first unstable point (not the worst one), points_checked counts
+// the points visited and x_free, x_spec are empty.
+StiffnessCheck stiffness_screen(const StiffnessGrid& g, const StateSpace& h);
 
 // A 2nd-order Butterworth low-pass at fc_hz on the force error of each force-controlled axis
 // (the other axes pass unchanged), Tustin prewarped at fc: for the paper F(z) = diag(1, LP(z)),

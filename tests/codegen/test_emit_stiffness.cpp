@@ -140,6 +140,39 @@ TEST_F(StiffnessRange, LoopChecksAgreeAcrossRealizationsOfOneCompensator) {
     EXPECT_NEAR(oc.balanced_check.cl_max_abs_pole, c.fig.max_abs_pole, 1e-4);
 }
 
+// The candidates' range check stops at the first unstable point (sd::stiffness_screen). Against
+// the full check of every grid point, on every candidate of the paper's spec: the same verdict;
+// a stable one is the full check bit for bit; an unstable one names a point the full check
+// also finds unstable, with the same max |z|; and the stop saves points (the check can fail).
+TEST_F(StiffnessRange, ScreenOfEveryCandidateAgreesWithTheFullCheck) {
+    int stopped_early = 0, compared = 0;
+    for (const impl::Candidate& c : oc_->candidates) {
+        if (!c.stiffness_checked) continue;
+        const sd::StiffnessCheck full = sd::stiffness_check(in_->range, c.h), scr = sd::stiffness_screen(in_->range, c.h);
+        ++compared;
+        ASSERT_EQ(full.stable, scr.stable) << c.path << "/" << c.method << "/" << c.order;
+        EXPECT_EQ(c.stiffness_stable, full.stable);
+        EXPECT_EQ(c.stiffness_points_checked, scr.points_checked);
+        if (full.stable) {
+            EXPECT_EQ(scr.points_checked, 2 * static_cast<int>(in_->range.ks.size()));
+            EXPECT_EQ(scr.worst_max_abs_pole, full.worst_max_abs_pole);
+            EXPECT_EQ(scr.worst_stiffness, full.worst_stiffness);
+            EXPECT_EQ(scr.worst_ex, full.worst_ex);
+            continue;
+        }
+        EXPECT_GE(scr.worst_max_abs_pole, 1.0);
+        EXPECT_LE(scr.worst_max_abs_pole, full.worst_max_abs_pole);
+        bool found = false;
+        for (size_t i = 0; i < in_->range.ks.size(); ++i)
+            for (const sd::StiffnessPoint& p : {full.x_free[i], full.x_spec[i]})
+                found = found || (p.stiffness_n_per_m == scr.worst_stiffness && p.max_abs_pole == scr.worst_max_abs_pole);
+        EXPECT_TRUE(found) << c.path << "/" << c.method << "/" << c.order << ": no such unstable point in the full check";
+        stopped_early += scr.points_checked < full.points_checked;
+    }
+    EXPECT_GT(compared, 20);
+    EXPECT_GT(stopped_early, 10);
+}
+
 TEST_F(StiffnessRange, ScaledModalIsAPowerOfTwoRescalingOfTheModalForm) {
     const StateSpace& h = oc_->candidates[oc_->chosen].h;
     const StateSpace m = red::modal_form(h), s = impl::scaled_modal(h);

@@ -118,6 +118,7 @@ std::string candidate_json(const Outcome& oc, int i) {
            ", \"stiffness_stable\": " + (c.stiffness_checked ? tf(c.stiffness_stable) : "null") +
            ", \"stiffness_worst_n_per_m\": " + num(c.stiffness_checked ? c.stiffness_worst_n_per_m : NAN) +
            ", \"stiffness_worst_ex_n_per_m\": " + num(c.stiffness_checked ? c.stiffness_worst_ex : NAN) +
+           ", \"stiffness_points_checked\": " + std::to_string(c.stiffness_checked ? c.stiffness_points_checked : 0) +
            ", \"rank\": " + (c.rank > 0 ? std::to_string(c.rank) : "null") + ", \"reason\": " + json_quote(reason_of(oc, i)) + "}";
 }
 

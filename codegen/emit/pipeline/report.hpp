@@ -5,7 +5,10 @@
 // stable, max_abs_pole, gamma, DC sensitivities, step peak torque and settling, Nyquist chatter
 // and its torque, (checked) stiffness_worst_max_abs_pole, admissible, chosen, then name
 // ("path/method/order"), full, failed, stiffness_checked, stiffness_stable,
-// stiffness_worst_n_per_m, stiffness_worst_ex_n_per_m, rank (1 = emitted; null = not ranked)
+// stiffness_worst_n_per_m, stiffness_worst_ex_n_per_m, stiffness_points_checked (the range check
+// of a candidate stops at its first unstable point, visiting the stiffest surfaces first: for a
+// candidate unstable on the range the stiffness_worst_* fields are that point, not the grid's
+// worst), rank (1 = emitted; null = not ranked)
 // and reason (why it is not the emitted one: its failure or the first criterion it misses, or
 // its rank; for the emitted one why it was chosen). "selection_criteria" holds the criteria,
 // "candidates_total" and "candidates_failed" the counts.

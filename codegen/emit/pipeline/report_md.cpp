@@ -110,7 +110,10 @@ void candidates_md(std::ostringstream& md, const Outcome& oc, const SelectionCri
            << g6(f.max_abs_pole) << " | " << g6(f.gamma) << " | " << if_stable(f, f.sff_step_dc()) << " | " << if_stable(f, f.sxx_first_dc())
            << " | " << if_stable(f, f.step_peak_torque_nm) << " | " << if_stable(f, f.step_settling_s) << " | "
            << if_stable(f, f.nyquist_chatter) << " | " << if_stable(f, f.nyquist_chatter_torque_nm) << " | "
-           << (c.stiffness_checked ? g6(c.stiffness_worst_max_abs_pole) : std::string("-")) << " | "
+           << (!c.stiffness_checked ? std::string("-")
+                                    : c.stiffness_stable ? g6(c.stiffness_worst_max_abs_pole)
+                                                         : "> 1 (" + g6(c.stiffness_worst_max_abs_pole) + " at the first unstable point)")
+           << " | "
            << (c.rank > 0 ? std::to_string(c.rank) : std::string("-")) << " | "
            << (chosen ? "**chosen**" : (c.admissible ? "admissible" : c.note)) << " |\n";
     }

@@ -76,9 +76,12 @@ struct Candidate {
     StateSpace h;        // discrete, double precision (empty if failure is set)
     std::string failure; // the design, reduction or evaluation threw: "failed: <message>"
     sd::LoopFigures fig;
-    // [implementation] stiffness_range_n_per_m set: the contact-plant check (sd::stiffness_check)
+    // [implementation] stiffness_range_n_per_m set: the contact-plant check, stopped at the first
+    // unstable point (sd::stiffness_screen): worst_* is the worst point of the whole grid when
+    // stiffness_stable, that first unstable point otherwise
     bool stiffness_checked = false, stiffness_stable = false;
     double stiffness_worst_max_abs_pole = 0.0, stiffness_worst_n_per_m = 0.0, stiffness_worst_ex = 0.0;
+    int stiffness_points_checked = 0;
     // the selection's verdict (select.hpp), then the realization's (realize.hpp)
     bool admissible = false;
     int rank = 0;        // 1 = emitted, 2, 3, ...: the preference order; 0 = not ranked

@@ -22,13 +22,17 @@ sd::StiffnessCheck range_check(const StateSpace& h, const Inputs& in) {
 
 namespace {
 
+// a candidate's range check stops at its first unstable point: that is enough to rank it, and
+// most candidates fail at the stiffest surface, the first point visited (on the paper's spec 57 of
+// the 73 with a stable loop: 1 point of 18 each)
 void check_range(Candidate& c, const Inputs& in) {
-    const sd::StiffnessCheck k = range_check(c.h, in);
+    const sd::StiffnessCheck k = sd::stiffness_screen(in.range, c.h);
     c.stiffness_checked = true;
     c.stiffness_stable = k.stable;
     c.stiffness_worst_max_abs_pole = k.worst_max_abs_pole;
     c.stiffness_worst_n_per_m = k.worst_stiffness;
     c.stiffness_worst_ex = k.worst_ex;
+    c.stiffness_points_checked = k.points_checked;
 }
 
 }  // namespace
