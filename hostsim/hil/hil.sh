@@ -23,6 +23,8 @@
 #   --mode M            lockstep (default) | realtime
 #   --controller C      fw (default) | double (hostsim's TEST DOUBLE, for checking the scripts)
 #   --out-root DIR      [build/hil]
+# HIL_VMS: lockstep runs on that many runners at once (each its own VM and interface) [the CPU
+# count, at most 2].
 # Live telemetry: while the runs go, hc-lcm-follow (on this host) publishes every run's run.lcm
 # as hostsim writes it (in the VM it lands here through 9p) on LCM's multicast, so `make spy`
 # in another terminal shows every channel decoded. HIL_LIVE=auto (default) relays when stderr is
@@ -114,12 +116,28 @@ if [[ $live == 1 ]]; then
 fi
 
 t0=$(date +%s)
-# One vCPU: lockstep is a ping-pong between two processes, and cross-vCPU wake-ups under TCG
-# cost more than they save (1 s of the contact scenario: 11 s wall with 1 vCPU, 30 s with 2).
-set +e
-WITH_VCAN_SMP=${WITH_VCAN_SMP:-1} tests/vm/with-vcan hostsim/hil/hil-inner.sh "$mode" "$kind" "${runs[@]}"
-rc=$?
-set -e
+# One vCPU per VM: lockstep is a ping-pong between two processes, and cross-vCPU wake-ups under
+# TCG cost more than they save (1 s of the contact scenario: 11 s wall with 1 vCPU, 30 s with 2).
+# Lockstep runs go to HIL_VMS runners at once instead [the CPU count, at most 2 and at most the
+# runs], each with its own interface (vcan0, vcan1: in the VM each runner is its own VM, natively
+# they share the kernel), taking the next run from a shared queue when it is free; a TCG VM keeps
+# one core busy, so two halve the wall time on 2 cores. Realtime runs go one after the other: a
+# second runner would disturb their timing.
+vms=${HIL_VMS:-$(nproc)}
+[[ $vms =~ ^[1-9][0-9]*$ ]] || { echo "hil.sh: HIL_VMS must be a positive integer, not '$vms'" >&2; exit 2; }
+((vms <= 2)) || vms=2
+((vms <= ${#runs[@]})) || vms=${#runs[@]}
+[[ $mode == lockstep ]] || vms=1
+queue= pids=()
+if ((vms > 1)); then mkdir -p "$root" && queue=$(mktemp -d "$root/.queue.XXXXXX"); fi
+for ((g = 0; g < vms; g++)); do
+  HIL_IF=vcan$g HIL_QUEUE=$queue WITH_VCAN_IFS=vcan$g WITH_VCAN_SMP=${WITH_VCAN_SMP:-1} \
+    tests/vm/with-vcan hostsim/hil/hil-inner.sh "$mode" "$kind" "${runs[@]}" &
+  pids+=($!)
+done
+rc=0
+for p in "${pids[@]}"; do wait "$p" || rc=$?; done
+[[ -z $queue ]] || rm -rf "$queue"
 echo "hil: runs took $(( $(date +%s) - t0 )) s" >&2
 if [[ -n $relay ]]; then
   kill -TERM "$relay" 2>/dev/null
