@@ -6,6 +6,9 @@
 #include <filesystem>
 #include <cstdlib>
 #include <string>
+#include <sstream>
+#include <vector>
+#include <algorithm>
 
 #include "codegen/emit/emit.hpp"
 #include "codegen/emit/implementation.hpp"
@@ -109,6 +112,43 @@ TEST_F(Paper, ReportHasTheIssueFields) {
                           "/sampled_dc.toml", "/impl_bode_compensator.png", "/impl_bode_loop.png", "/impl_sensitivity.png",
                           "/impl_force_step.png"})
         EXPECT_NO_THROW(emit::read_file(*dir_ + f)) << f;
+}
+
+// The Nyquist chatter figure recomputed from the data file a user has, impl_force_step.dat
+// (t, f_s, tau per joint of the chosen design, 6 digits, the first second of the step), by
+// codegen/sampled/README.md's definition written out here: the largest amplitude of the (-1)^k
+// component over Hann windows of M = max(16, 0.02 s / Ts) samples, |sum_j w_j (-1)^j x_(k+j)| /
+// sum_j w_j with w_j = 0.5 - 0.5 cos(2 pi (j + 0.5) / M). The second difference / 4 of the same
+// samples is an order of magnitude larger (the step itself): it is not the figure.
+TEST_F(Paper, NyquistTorqueFigureIsRecomputedFromTheStepDataFile) {
+    std::istringstream in(emit::read_file(*dir_ + "/impl_force_step.dat"));
+    std::vector<std::vector<double>> tau(2);
+    for (std::string line; std::getline(in, line);) {
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream l(line);
+        double t, fs, t1, t2;
+        ASSERT_TRUE(static_cast<bool>(l >> t >> fs >> t1 >> t2)) << line;
+        tau[0].push_back(t1);
+        tau[1].push_back(t2);
+    }
+    const double ts = oc_->candidates.at(static_cast<size_t>(oc_->chosen)).h.ts;
+    const int M = std::max(16, static_cast<int>(std::lround(0.02 / ts)));
+    std::vector<double> w(static_cast<size_t>(M));
+    double wsum = 0.0;
+    for (int j = 0; j < M; ++j) wsum += (w[static_cast<size_t>(j)] = 0.5 - 0.5 * std::cos(2 * M_PI * (j + 0.5) / M));
+    double hann = 0.0, second_difference = 0.0;
+    for (const std::vector<double>& x : tau) {
+        ASSERT_GT(x.size(), static_cast<size_t>(M));
+        for (size_t k = 0; k + static_cast<size_t>(M) <= x.size(); ++k) {
+            double acc = 0.0;
+            for (int j = 0; j < M; ++j) acc += (j % 2 ? -1.0 : 1.0) * w[static_cast<size_t>(j)] * x[k + static_cast<size_t>(j)];
+            hann = std::max(hann, std::abs(acc) / wsum);
+        }
+        for (size_t k = 2; k < x.size(); ++k) second_difference = std::max(second_difference, std::abs(x[k] - 2 * x[k - 1] + x[k - 2]) / 4);
+    }
+    const double reported = oc_->candidates.at(static_cast<size_t>(oc_->chosen)).fig.nyquist_chatter_torque_nm;
+    EXPECT_NEAR(hann, reported, 1e-4 + 1e-5 * reported);  // the file's 6 digits
+    EXPECT_GT(second_difference, 5.0 * reported);
 }
 
 TEST_F(Paper, SameSpecGivesByteIdenticalC) {
