@@ -8,11 +8,11 @@
  *     --lcm-url URL where to publish (default: $LCM_DEFAULT_URL or LCM's multicast)
  *     --poll-ms MS how often to look for new bytes at the end of a log (default 10)
  *
- * The logs are followed one after the other, as HIL runs write them: LOG i is followed until it
- * is read to its end and a later LOG exists (its run has started, so run i has ended; a LOG
- * that never appears is skipped once a later one does). SIGINT/SIGTERM: read what is left of
- * the current log and of every later log that exists, then exit. The logs must be new: the
- * caller removes old ones first (a log that exists when it is reached is read from its start).
+ * Every LOG is followed at once from when it appears (HIL runs write them one after the other
+ * or, on several runners, at the same time), each read from its start. SIGINT/SIGTERM: read
+ * what is left of every log, report each (a LOG that never appeared is named), then exit; the
+ * tool also exits when no LOG is left to follow (each bad or not a log file). The logs must be
+ * new: the caller removes old ones first.
  *
  * Events are parsed in lcm-logger's format (sync word 0xEDA1DA01, event number, time stamp,
  * channel and data lengths, all big-endian); a partial event at the end of the file waits for
@@ -49,12 +49,6 @@ static int usage(void) { return hc_cli_usage_error("hc-lcm-follow", usage_text, 
 static uint32_t be32(const unsigned char *p)
 {
     return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3];
-}
-
-static int exists(const char *path)
-{
-    struct stat st;
-    return stat(path, &st) == 0;
 }
 
 typedef struct follower {
@@ -172,51 +166,45 @@ int main(int argc, char **argv)
     sigaction(SIGINT, &sa, NULL);
     sigaction(SIGTERM, &sa, NULL);
 
-    follower fw;
-    memset(&fw, 0, sizeof fw);
-    fw.buf = malloc(BUF_SIZE);
-    if (fw.buf == NULL) return 1;
+    follower *fws = calloc((size_t)nlogs, sizeof *fws);
+    if (fws == NULL) return 1;
     int bad = 0;
     uint64_t failed = 0;
-    int cur = 0;
-    while (cur < nlogs) {
-        if (fw.f == NULL) {
-            fw.path = logs[cur];
-            const int orc = hc_input_fopen(fw.path, &fw.f);
-            if (orc < 0 && orc != -ENOENT) { /* there, but not a log file we can follow */
-                fprintf(stderr, "hc-lcm-follow: %s: %s; skipped\n", fw.path, hc_input_strerror(orc));
-                bad = 1;
-                cur++;
-                continue;
+    int closed = 0; /* logs not followed further: bad, or not a log file */
+    for (;;) {
+        const int last = stop; /* one more full pass after the signal */
+        for (int j = 0; j < nlogs; j++) {
+            follower *fw = &fws[j];
+            if (fw->path != NULL && fw->f == NULL) continue; /* skipped */
+            if (fw->f == NULL) {
+                const int orc = hc_input_fopen(logs[j], &fw->f);
+                if (orc == -ENOENT) continue; /* not there (yet) */
+                fw->path = logs[j];
+                if (orc < 0) { /* there, but not a log file we can follow */
+                    fprintf(stderr, "hc-lcm-follow: %s: %s; skipped\n", fw->path, hc_input_strerror(orc));
+                    fw->f = NULL;
+                    bad = 1;
+                    closed++;
+                    continue;
+                }
+                fw->buf = malloc(BUF_SIZE);
+                if (fw->buf == NULL) return 1;
             }
-            fw.len = 0;
-            fw.offset = 0;
-            fw.published = fw.failed = 0;
-            fw.bad = 0;
+            if (!fw->bad && pump(fw, lcm) < 0) closed++;
         }
-        int later = 0; /* a later log exists: this one's writer is done */
-        for (int j = cur + 1; j < nlogs && !later; j++) later = exists(logs[j]);
-        if (fw.f == NULL) { /* not there (yet) */
-            if (later || stop) {
-                fprintf(stderr, "hc-lcm-follow: %s never appeared; skipped\n", logs[cur]);
-                cur++;
-            } else {
-                sleep_ms(poll_ms);
-            }
-            continue;
-        }
-        int rc = pump(&fw, lcm);
-        if (rc < 0 || later || stop) {
-            if (rc == 0) pump(&fw, lcm); /* anything appended since */
-            bad |= fw.bad;
-            failed += fw.failed;
-            finish(&fw);
-            cur++;
-            continue;
-        }
+        if (last || closed == nlogs) break; /* signalled, or nothing left to follow */
         sleep_ms(poll_ms);
     }
-    free(fw.buf);
+    for (int j = 0; j < nlogs; j++) {
+        follower *fw = &fws[j];
+        if (fw->path == NULL) fprintf(stderr, "hc-lcm-follow: %s never appeared; skipped\n", logs[j]);
+        if (fw->f == NULL) continue;
+        bad |= fw->bad;
+        failed += fw->failed;
+        finish(fw);
+        free(fw->buf);
+    }
+    free(fws);
     lcm_destroy(lcm);
     if (failed)
         fprintf(stderr, "hc-lcm-follow: %" PRIu64 " publishes FAILED: a viewer missed them (the "

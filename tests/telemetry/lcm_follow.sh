@@ -3,6 +3,7 @@
 # writes while the tool follows them, with a recorder (hc-lcm-record) on the same udpm:
 #   - log A is written in two parts, cut inside an event: the tool waits for the rest; log B
 #     (the next run) appears later; log C never appears and is skipped at SIGTERM;
+#   - logs D and E grow at the same time (two runners): every event of both is published;
 #   - what was recorded is A's events then B's, every field (lcm2csv of the logs themselves is
 #     the independent truth: hc-telem-testpub wrote them through hc_telem's file:// writer);
 #   - a log that is not an LCM log is refused with its byte offset and exit status 1.
@@ -64,6 +65,32 @@ for ch in HC_TRUTH HC_CONTROLLER HC_BUS; do
     fail "$ch: recorded = A's then B's messages" "$(diff <(echo "$want") <(echo "$got") | head -n 3 | cut -c1-100)"
   fi
 done
+
+# Two runners: logs D and E grow at the same time (D's first half, all of E, D's second half);
+# every event of both is published (a tool that took E's appearance as the end of D would drop
+# D's second half).
+"$BIN/hc-lcm-record" --lcm-url "$url" "$out/recorded2.lcm" 2>"$out/recorder2.txt" &
+rp=$!
+for _ in $(seq 100); do grep -q 'recording to' "$out/recorder2.txt" 2>/dev/null && break; sleep 0.05; done
+"$BIN/hc-lcm-follow" --lcm-url "$url" "$out/D.lcm" "$out/E.lcm" 2>"$out/follow2.txt" &
+fp=$!
+head -c "$cut" "$out/src/A.lcm" >"$out/D.lcm"
+sleep 0.5
+cp "$out/src/B.lcm" "$out/E.lcm"
+sleep 0.5
+tail -c +$((cut + 1)) "$out/src/A.lcm" >>"$out/D.lcm"
+sleep 0.5
+kill -TERM "$fp"
+wait "$fp"
+expect_eq "two logs at once: exit status" 0 $?
+sleep 0.3
+kill -INT "$rp"; wait "$rp"
+grep -q "D.lcm: $na events published, 0 failed" "$out/follow2.txt"
+expect_eq "two logs at once: every event of D published ($na)" 0 $?
+grep -q "E.lcm: 300 events published, 0 failed" "$out/follow2.txt"
+expect_eq "two logs at once: every event of E published (300)" 0 $?
+nrec=$("$BIN/lcm2csv" --stats "$out/recorded2.lcm" 2>/dev/null | awk '$1 ~ /^HC_/ { n += $2 } END { print n + 0 }')
+expect_eq "two logs at once: the recording holds both" "$((na + 300))" "$nrec"
 
 # Not an LCM log: refused with the byte offset.
 head -c 64 /dev/zero >"$out/bad.lcm"
