@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <unordered_map>
 
 
 namespace hc::sd {
@@ -33,17 +34,25 @@ const StateSpace& checked_h(const LoopSpec& s, const StateSpace& h) {
 SampledLoop::SampledLoop(const LoopSpec& s, const StateSpace& h)
     : h_(checked_h(s, h)), g22_(loop_plant(s)), ts_(s.ts_s), nyquist_(M_PI / s.ts_s) {}
 
-std::complex<double> SampledLoop::at(int axis, double w) const {
+Eigen::MatrixXcd SampledLoop::matrix_at(double w) const {
     const std::complex<double> z = std::polar(1.0, w * ts_);
-    return loop_at_a_time(h_.at_s(z) * g22_.at_s(z), axis);
+    return h_.at_s(z) * g22_.at_s(z);
 }
+
+std::complex<double> SampledLoop::at(int axis, double w) const { return loop_at_a_time(matrix_at(w), axis); }
 
 std::vector<Margins> sampled_loop_margins(const LoopSpec& s, const StateSpace& h) {
     const SampledLoop l(s, h);
+    std::unordered_map<double, Eigen::MatrixXcd> m_at;  // the loop matrix once per w: every axis sweeps the same grid
+    auto loop_at = [&](int axis, double w) {
+        auto it = m_at.find(w);
+        if (it == m_at.end()) it = m_at.emplace(w, l.matrix_at(w)).first;
+        return loop_at_a_time(it->second, axis);
+    };
     std::vector<Margins> m(static_cast<size_t>(s.axes()));
     for (int axis = 0; axis < s.axes(); ++axis)
         m[static_cast<size_t>(axis)] =
-            loop_margins([&](double w) { return l.at(axis, w); }, 1e-2, (1.0 - 1e-9) * l.nyquist_rad_s());
+            loop_margins([&](double w) { return loop_at(axis, w); }, 1e-2, (1.0 - 1e-9) * l.nyquist_rad_s());
     return m;
 }
 

@@ -26,7 +26,8 @@ StateSpace loop_plant(const LoopSpec& s);
 class SampledLoop {
   public:
     SampledLoop(const LoopSpec& s, const StateSpace& h);
-    std::complex<double> at(int axis, double w_rad_s) const;
+    std::complex<double> at(int axis, double w_rad_s) const;  // loop_at_a_time(matrix_at(w), axis)
+    Eigen::MatrixXcd matrix_at(double w_rad_s) const;         // H(z) G22(z), z = exp(j w ts)
     double nyquist_rad_s() const { return nyquist_; }
 
   private:
