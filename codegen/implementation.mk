@@ -29,6 +29,9 @@ CPPFLAGS_tests += -I. -isystem /usr/include/eigen3
 CODEGEN_TEST_SRCS := $(sort $(wildcard tests/codegen/test_*.cpp))
 $(foreach t,$(CODEGEN_TEST_SRCS),$(eval EXTRA_CXXFLAGS_$(t) := $(CODEGEN_TEST_CPPFLAGS)))
 CODEGEN_TESTS := $(CODEGEN_TEST_SRCS:%.cpp=$(BUILD)/%)
+# the full-weight tests check the synthesis stage of hinfgen on their designs (before the
+# libraries: the link reads $^ in order)
+$(BUILD)/tests/codegen/test_weights: $(BUILD)/obj/codegen/hinfgen/synthesis_stage.o
 $(CODEGEN_TESTS): $(CODEGEN_LIBS)
 # the firmware's and the host simulation's copies of the arm against the robot description
 EXTRA_CXXFLAGS_tests/codegen/test_robot_copies.cpp += -Ifirmware/core

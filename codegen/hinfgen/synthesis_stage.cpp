@@ -1,6 +1,8 @@
 // synthesis_stage.cpp: see synthesis_stage.hpp.
 #include "hinfgen/synthesis_stage.hpp"
 
+#include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -84,36 +86,179 @@ std::string margins_md(const Margins& m) {
                                                        : std::string("inf (no gain crossover)"));
 }
 
+// The axes a weight acts on: its nonzero rows and columns (fallback when it has none).
+std::vector<int> weighted_axes(const WeightMatrix& w, int fallback) {
+    std::vector<int> a;
+    for (int i = 0; i < w.n; ++i)
+        if (!w.row_is_zero(i) || !w.col_is_zero(i)) a.push_back(i);
+    if (a.empty()) a.push_back(fallback);
+    return a;
+}
+
+// sigma_min of W(j w) on its nonzero rows and columns (a full weight's bound on every entry of
+// the sensitivity it weighs: ||W S|| <= gamma gives |S_ij| <= gamma / sigma_min(W)); 0 for none.
+double weight_sigma_min(const WeightMatrix& w, double om) {
+    std::vector<int> r, c;
+    for (int i = 0; i < w.n; ++i) {
+        if (!w.row_is_zero(i)) r.push_back(i);
+        if (!w.col_is_zero(i)) c.push_back(i);
+    }
+    if (r.empty() || c.empty()) return 0.0;
+    CMat m(static_cast<Eigen::Index>(r.size()), static_cast<Eigen::Index>(c.size()));
+    for (size_t i = 0; i < r.size(); ++i)
+        for (size_t j = 0; j < c.size(); ++j) m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = eval_tf(w(r[i], c[j]), om);
+    return Eigen::JacobiSVD<CMat>(m).singularValues().minCoeff();
+}
+
+// W(j w) as an n x n complex matrix.
+CMat weight_at(const WeightMatrix& w, double om) {
+    CMat m(w.n, w.n);
+    for (int i = 0; i < w.n; ++i)
+        for (int j = 0; j < w.n; ++j) m(i, j) = eval_tf(w(i, j), om);
+    return m;
+}
+
+std::string entry_index(int i) { return std::to_string(i + 1) + std::to_string(i + 1); }
+
+std::string entries_text(const std::string& what, const std::vector<int>& axes) {
+    std::string t;
+    for (int i : axes) t += (t.empty() ? "" : ", ") + what + "," + entry_index(i);
+    return t;
+}
+
 // Figures 3 and 4 (magnitudes in dB) and the continuous loop (fig 5): their data and one gnuplot
-// script, figures.gp, in out (codegen/emit/bode_plot.hpp); the caller renders it.
-void write_figures(const Spec& spec, const ContinuousDesign& d, const std::string& out, const Margins& mx, const Margins& mz,
+// script, figures.gp, in out (codegen/emit/bode_plot.hpp); the caller renders it. Fig 3 shows
+// S_xx,ii of every position-weighted axis (nonzero W1x row or column; the first axis if none),
+// fig 4 S_ff,ii of every force-weighted axis (likewise W1f; the last axis if none), each with its
+// bound: gamma/|W1,ii| for a diagonal weight (the paper's 1/|W1x,11|: W1x S_xx W2x is not the
+// active block), gamma/sigma_min(W1) for a full one. Fig 5: every axis' loop.
+void write_figures(const Spec& spec, const ContinuousDesign& d, const std::string& out, const std::vector<Margins>& margins,
                    const std::function<cplx(int, double)>& loop_at) {
-    const int ix = 0, iz = spec.n - 1;
-    const TransferFunction& wf = spec.w1f[static_cast<size_t>(iz)];
+    const std::vector<int> px = weighted_axes(spec.w1x, 0), pf = weighted_axes(spec.w1f, spec.n - 1);
     const std::vector<double> ws = plot::log_grid(1e-3, 1e6, 901);
-    const TransferFunction& w1x = spec.w1x[static_cast<size_t>(ix)];
-    plot::BodeCurve sxx{"|S_xx,11|", {}, "lw 2"}, wx{"1/|W1x,11|", {}, "dt 2 lw 2"}, sff{"|S_ff,22|", {}, "lw 2"},
-        wg{"gamma/|W1f,22|", {}, "dt 2 lw 2"};
-    plot::BodeCurve lx{"L_x (x axis)", {}, "lw 2", &mx}, lz{"L_z (z axis, force)", {}, "lw 2", &mz};
+    const double gamma = d.hinf.gamma_achieved;
+    std::vector<plot::BodeCurve> c3, c4, c5;
+    for (int i : px) {
+        c3.push_back({"|S_xx," + entry_index(i) + "|", {}, "lw 2"});
+        if (spec.w1x.is_diagonal()) c3.push_back({"1/|W1x," + entry_index(i) + "|", {}, "dt 2 lw 2"});
+    }
+    if (!spec.w1x.is_diagonal()) c3.push_back({"1/sigma_min(W1x)", {}, "dt 2 lw 2"});
+    for (int i : pf) {
+        c4.push_back({"|S_ff," + entry_index(i) + "|", {}, "lw 2"});
+        if (spec.w1f.is_diagonal()) c4.push_back({"gamma/|W1f," + entry_index(i) + "|", {}, "dt 2 lw 2"});
+    }
+    if (!spec.w1f.is_diagonal()) c4.push_back({"gamma/sigma_min(W1f)", {}, "dt 2 lw 2"});
+    const std::vector<int> fa = weighted_axes(spec.w1f, -1);
+    for (int i = 0; i < spec.n; ++i) {
+        const std::string& a = spec.arm.task_axes.at(static_cast<size_t>(i));
+        const bool force = std::find(fa.begin(), fa.end(), i) != fa.end();
+        c5.push_back({"L_" + a + " (" + a + " axis" + (force ? ", force" : "") + ")", {}, "lw 2", &margins.at(static_cast<size_t>(i))});
+    }
     const SensitivityResponse from_q(spec, d.mm, d.Q, false);
+    auto inv = [](double v, double g) { return v > 0 ? g / v : NAN; };
     for (double w : ws) {
         const Sensitivities sq = from_q.at(w);
-        const double a = std::abs(eval_tf(w1x, w)), b = std::abs(eval_tf(wf, w));
-        sxx.h.push_back(std::abs(sq.Sxx(ix, ix)));
-        wx.h.push_back(a > 0 ? 1.0 / a : NAN);
-        sff.h.push_back(std::abs(sq.Sff(iz, iz)));
-        wg.h.push_back(b > 0 ? d.hinf.gamma_achieved / b : NAN);
-        lx.h.push_back(loop_at(ix, w));
-        lz.h.push_back(loop_at(iz, w));
+        size_t k = 0;
+        for (int i : px) {
+            c3[k++].h.push_back(std::abs(sq.Sxx(i, i)));
+            if (spec.w1x.is_diagonal()) c3[k++].h.push_back(inv(std::abs(eval_tf(spec.w1x(i, i), w)), 1.0));
+        }
+        if (!spec.w1x.is_diagonal()) c3[k].h.push_back(inv(weight_sigma_min(spec.w1x, w), 1.0));
+        k = 0;
+        for (int i : pf) {
+            c4[k++].h.push_back(std::abs(sq.Sff(i, i)));
+            if (spec.w1f.is_diagonal()) c4[k++].h.push_back(inv(std::abs(eval_tf(spec.w1f(i, i), w)), gamma));
+        }
+        if (!spec.w1f.is_diagonal()) c4[k].h.push_back(inv(weight_sigma_min(spec.w1f, w), gamma));
+        for (int i = 0; i < spec.n; ++i) c5[static_cast<size_t>(i)].h.push_back(loop_at(i, w));
     }
     const std::string head = banner(spec, "#"), name = printable(spec.name);
-    plot::BodeFigure f3{"fig3_sxx", head, "Fig 3: position sensitivity S_xx,11 (" + name + ")", "magnitude (dB)", false};
-    plot::BodeFigure f4{"fig4_sff", head, "Fig 4: force sensitivity S_ff,22 (" + name + ")", "magnitude (dB)", false};
+    plot::BodeFigure f3{"fig3_sxx", head, "Fig 3: position sensitivity " + entries_text("S_xx", px) + " (" + name + ")",
+                        "magnitude (dB)", false};
+    plot::BodeFigure f4{"fig4_sff", head, "Fig 4: force sensitivity " + entries_text("S_ff", pf) + " (" + name + ")",
+                        "magnitude (dB)", false};
     plot::BodeFigure f5{"fig5_loop", head, "Continuous loop of " + name + " (eq 2 with H of eq 10), one axis at a time, broken at y",
                         "|L| (dB)", true};
-    const std::string gp = plot::write_bode(out, f3, ws, {sxx, wx}) + "reset\n" + plot::write_bode(out, f4, ws, {sff, wg}) +
-                           "reset\n" + plot::write_bode(out, f5, ws, {lx, lz});
+    const std::string gp = plot::write_bode(out, f3, ws, c3) + "reset\n" + plot::write_bode(out, f4, ws, c4) + "reset\n" +
+                           plot::write_bode(out, f5, ws, c5);
     write_file(out + "/figures.gp", gp);
+}
+
+// The weighted-force and weighted-position peaks on a dense grid, from Q by eq 12 (every axis),
+// and the relative difference of S_ff from Q (eq 12) and from H (eq 9) on the force axes.
+// Diagonal weights: |W1f,ii S_ff,ii| and |W1x,ii S_xx,ii / E_ii| per axis; full ones: sigma_max
+// of W1f S_ff and of W1x S_xx W2x (the blocks d_x -> z_f, d_x -> z_x of the closed loop, so each
+// is at most gamma). Throws if the force peak exceeds gamma_achieved beyond the evaluation error.
+struct GridPeaks {
+    double wf_peak = 0.0, wx_peak = 0.0, route_diff = 0.0;
+};
+
+GridPeaks grid_peaks(const Spec& spec, const ContinuousDesign& d) {
+    const int n = spec.n;
+    GridPeaks g;
+    double wf_excess = 0.0;
+    const std::vector<int> fa = weighted_axes(spec.w1f, n - 1);
+    const FreqResp gi_resp(d.mm.Ginv), eg_resp(d.mm.EGinv), q_resp(d.Q), h_resp(d.H), qt_resp(transposed(d.Q));
+    for (double w : logspace(-4.0, 7.0, 2201)) {
+        const CMat gi = gi_resp.at_w(w), eg = eg_resp.at_w(w), q = q_resp.at_w(w);
+        const Sensitivities sq = sensitivities_q_at(spec, gi, eg, q, w);
+        const Sensitivities sh = sensitivities_h_at(spec, gi, eg, h_resp.at_w(w), w);
+        // S_ff = I - E G^-1 Q cancels: its evaluation error is ~ 4e-6 |W1f| |E G^-1 Q| (Q evaluations
+        // through different realizations agree to ~2e-6 relative; README), plus 1e-6 relative,
+        // plus twice the measured evaluation error: E G^-1 times the difference of Q evaluated
+        // through two realizations (Q and its transpose, transposed back). A Q whose DC gain sits
+        // 1e5 below its feedthrough (E = 1e7 N/m, rho = 1e-6) evaluates to ~5e-10 of |D|, which
+        // E G^-1 = 2.5e4 turns into 4e-5 of |W1f S_ff|.
+        const CMat egq = eg * q, egdq = eg * (q - qt_resp.at_w(w).transpose());
+        if (spec.w1f.is_diagonal()) {
+            for (int i = 0; i < n; ++i) {
+                const cplx wfz = eval_tf(spec.w1f(i, i), w);
+                const double v = std::abs(wfz * sq.Sff(i, i));
+                g.wf_peak = std::max(g.wf_peak, v);
+                const double allow = d.hinf.gamma_achieved * (1.0 + 1e-6) + 4e-6 * std::abs(wfz) * std::abs(egq(i, i)) +
+                                     2.0 * std::abs(wfz) * std::abs(egdq(i, i));
+                wf_excess = std::max(wf_excess, v - allow);
+            }
+        } else {
+            const CMat wf = weight_at(spec.w1f, w);
+            const double v = sigma_max(wf * sq.Sff), sw = sigma_max(wf);
+            g.wf_peak = std::max(g.wf_peak, v);
+            const double allow = d.hinf.gamma_achieved * (1.0 + 1e-6) + 4e-6 * sw * sigma_max(egq) + 2.0 * sw * sigma_max(egdq);
+            wf_excess = std::max(wf_excess, v - allow);
+        }
+        if (spec.w1x.is_diagonal()) {
+            for (int i = 0; i < n; ++i)
+                g.wx_peak = std::max(g.wx_peak, std::abs(eval_tf(spec.w1x(i, i), w) * sq.Sxx(i, i) /
+                                                         spec.stiffness_n_per_m[static_cast<size_t>(i)]));
+        } else {
+            const Vec e = Eigen::Map<const Vec>(spec.stiffness_n_per_m.data(), n);
+            g.wx_peak = std::max(g.wx_peak, sigma_max(weight_at(spec.w1x, w) * sq.Sxx * e.cwiseInverse().asDiagonal()));
+        }
+        for (int i : fa)
+            g.route_diff = std::max(g.route_diff, std::abs(sq.Sff(i, i) - sh.Sff(i, i)) / std::max(1e-300, std::abs(sq.Sff(i, i))));
+    }
+    if (wf_excess > 0.0)
+        throw std::runtime_error("synthesis check failed: |W1f S_ff| = " + fmt(g.wf_peak) + " exceeds gamma_achieved " +
+                                 fmt(d.hinf.gamma_achieved) + " on the grid");
+    return g;
+}
+
+// |W1f(inf)|, the exact lower bound of gamma_opt: E G^-1 Q is strictly proper for every proper
+// Q, so the block d_x -> z_f tends to W1f(inf). Diagonal: the largest |W1f,ii(inf)|; full:
+// sigma_max(W1f(inf)).
+double w1f_at_infinity(const WeightMatrix& w) {
+    auto inf = [](const TransferFunction& f) {
+        return f.is_zero() ? 0.0 : (f.num.size() == f.den.size() ? f.num[0] / f.den[0] : 0.0);
+    };
+    if (w.is_diagonal()) {
+        double m = 0.0;
+        for (int i = 0; i < w.n; ++i) m = std::max(m, std::abs(inf(w(i, i))));
+        return m;
+    }
+    Mat d(w.n, w.n);
+    for (int i = 0; i < w.n; ++i)
+        for (int j = 0; j < w.n; ++j) d(i, j) = inf(w(i, j));
+    return Eigen::JacobiSVD<Mat>(d).singularValues()(0);
 }
 
 }  // namespace
@@ -127,46 +272,28 @@ void check_and_report_synthesis(const Spec& spec, const ContinuousDesign& d, con
     const StateSpace CL = lft(d.mm.P, d.Q, d.mm.nmeas, d.mm.ncon);
     if (!is_stable(CL)) throw std::runtime_error("synthesis check failed: closed loop from the realized Q is not stable");
     const double cl_norm = hinf_norm(CL).value;
-    // Dense grid: |W1f,zz S_ff,zz| and |W1x,xx S_xx,xx W2x| (from Q by eq 12) and from H by eq 9.
-    double wf_peak = 0.0, wx_peak = 0.0, route_diff = 0.0, wf_excess = 0.0;
-    const FreqResp gi_resp(d.mm.Ginv), eg_resp(d.mm.EGinv), q_resp(d.Q), h_resp(d.H), qt_resp(transposed(d.Q));
-    for (double w : logspace(-4.0, 7.0, 2201)) {
-        const CMat gi = gi_resp.at_w(w), eg = eg_resp.at_w(w), q = q_resp.at_w(w);
-        const Sensitivities sq = sensitivities_q_at(spec, gi, eg, q, w);
-        const Sensitivities sh = sensitivities_h_at(spec, gi, eg, h_resp.at_w(w), w);
-        const cplx wfz = eval_tf(spec.w1f[static_cast<size_t>(iz)], w);
-        const double v = std::abs(wfz * sq.Sff(iz, iz));
-        wf_peak = std::max(wf_peak, v);
-        // S_ff = I - E G^-1 Q cancels: its evaluation error is ~ 4e-6 |W1f| |E G^-1 Q| (Q evaluations
-        // through different realizations agree to ~2e-6 relative; README), plus 1e-6 relative,
-        // plus twice the measured evaluation error: E G^-1 times the difference of Q evaluated
-        // through two realizations (Q and its transpose, transposed back). A Q whose DC gain sits
-        // 1e5 below its feedthrough (E = 1e7 N/m, rho = 1e-6) evaluates to ~5e-10 of |D|, which
-        // E G^-1 = 2.5e4 turns into 4e-5 of |W1f S_ff|.
-        const CMat egq = eg * q, egdq = eg * (q - qt_resp.at_w(w).transpose());
-        const double allow = d.hinf.gamma_achieved * (1.0 + 1e-6) + 4e-6 * std::abs(wfz) * std::abs(egq(iz, iz)) +
-                             2.0 * std::abs(wfz) * std::abs(egdq(iz, iz));
-        wf_excess = std::max(wf_excess, v - allow);
-        wx_peak = std::max(wx_peak, std::abs(eval_tf(spec.w1x[static_cast<size_t>(ix)], w) * sq.Sxx(ix, ix) /
-                                             spec.stiffness_n_per_m[static_cast<size_t>(ix)]));
-        route_diff = std::max(route_diff, std::abs(sq.Sff(iz, iz) - sh.Sff(iz, iz)) / std::max(1e-300, std::abs(sq.Sff(iz, iz))));
-    }
-    if (wf_excess > 0.0)
-        throw std::runtime_error("synthesis check failed: |W1f S_ff| = " + fmt(wf_peak) + " exceeds gamma_achieved " +
-                                 fmt(d.hinf.gamma_achieved) + " on the grid");
+    const GridPeaks gp = grid_peaks(spec, d);
+    const double wf_peak = gp.wf_peak, wx_peak = gp.wx_peak, route_diff = gp.route_diff;
     const Sensitivities s0 = sensitivities_from_q(spec, d.mm, d.Q, 0.0);
     const Mat q_dc = FreqResp(d.Q).at_w(0.0).real();
     const Mat h_dc = FreqResp(d.H).at_w(0.0).real();
     const Vec hsv = hankel_sv(d.H);
     const CVec qp = poles(d.Q), hp = poles(d.H);
-    // |W1f(inf)| for the weighted-force entry: the exact lower bound of gamma_opt.
-    const TransferFunction& wf = spec.w1f[static_cast<size_t>(iz)];
-    const double wf_inf = wf.is_zero() ? 0.0 : (wf.num.size() == wf.den.size() ? std::abs(wf.num[0] / wf.den[0]) : 0.0);
+    const double wf_inf = w1f_at_infinity(spec.w1f);
+    const TransferFunction& wf = spec.w1f(iz, iz);
 
     rep.string("name", spec.name);
     rep.string("spec", spec.path);
     rep.string("generator", kToolVersion);
     robot_report(spec, rep);
+    {
+        auto form = [](const WeightMatrix& w) { return Report::quote(w.full_form ? "full" : "diagonal"); };
+        rep.raw("weights_form", "{\"w1x\": " + form(spec.w1x) + ", \"w1f\": " + form(spec.w1f) + "}");
+        std::string fa;
+        for (int i : weighted_axes(spec.w1f, -1))
+            if (i >= 0) fa += (fa.empty() ? "" : ", ") + Report::quote(spec.arm.task_axes.at(static_cast<size_t>(i)));
+        rep.raw("force_axes", "[" + fa + "]");
+    }
     rep.number("gamma_lower_bound", d.hinf.gamma_lower_bound);
     rep.number("gamma_lower_bound_w1f_inf", wf_inf);
     rep.number("gamma_opt", d.hinf.gamma_opt);
@@ -218,8 +345,8 @@ void check_and_report_synthesis(const Spec& spec, const ContinuousDesign& d, con
         finite_or_null(p + "gain_crossover_rad_s", m->gain_crossover_rad_s);
     }
 
-    // figures 3-5: the first axis (position, the paper's x) and the last (force, z)
-    if (figures) write_figures(spec, d, out, margins.front(), margins.back(), loop_at);
+    // figures 3-5: every position-weighted, force-weighted and every axis (write_figures)
+    if (figures) write_figures(spec, d, out, margins, loop_at);
 
     // report.md
     std::ostringstream md;

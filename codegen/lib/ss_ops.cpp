@@ -1,6 +1,7 @@
 // ss_ops.cpp: see ss_ops.hpp.
 #include "ss_ops.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
 #include <cmath>
 #include <sstream>
@@ -399,6 +400,55 @@ StateSpace scale_states(const StateSpace& G, Vec* tout) {
     }
     if (tout) *tout = t;
     return B;
+}
+
+}  // namespace hc
+
+namespace hc {
+
+StateSpace tf_matrix_ss(int p, int q, const std::vector<std::vector<double>>& num,
+                        const std::vector<std::vector<double>>& den) {
+    if (p < 0 || q < 0 || num.size() != static_cast<size_t>(p * q) || den.size() != num.size())
+        throw NumericsError("tf_matrix_ss: expected p * q numerators and denominators");
+    StateSpace G = gain(Mat::Zero(p, q));
+    for (int i = 0; i < p; ++i)
+        for (int j = 0; j < q; ++j) {
+            const size_t k = static_cast<size_t>(i * q + j);
+            const StateSpace e = tf2ss(num[k], den[k]);
+            if (e.nx() == 0 && e.D(0, 0) == 0.0) continue;
+            Mat in = Mat::Zero(1, q), out = Mat::Zero(p, 1);
+            in(0, j) = 1.0;
+            out(i, 0) = 1.0;
+            G = parallel(G, series(series(gain(in), e), gain(out)));
+        }
+    return G.nx() > 0 ? minreal(G) : G;
+}
+
+CVec invariant_zeros(const StateSpace& G) {
+    check_ss(G, "invariant_zeros");
+    if (G.ny() != G.nu()) throw NumericsError("invariant_zeros: G must be square");
+    const Eigen::Index n = G.nx(), m = G.nu();
+    if (n == 0) {
+        if (Eigen::FullPivLU<Mat>(G.D).rank() < m) throw NumericsError("invariant_zeros: singular pencil (D singular, no states)");
+        return CVec(0);
+    }
+    Mat M(n + m, n + m), N = Mat::Zero(n + m, n + m);
+    M << G.A, G.B, G.C, G.D;
+    N.topLeftCorner(n, n).setIdentity();
+    Eigen::GeneralizedEigenSolver<Mat> qz(M, N, false);
+    if (qz.info() != Eigen::Success) throw NumericsError("invariant_zeros: QZ did not converge");
+    const double scale = std::max(1.0, M.norm());
+    std::vector<cplx> z;
+    for (Eigen::Index k = 0; k < n + m; ++k) {
+        const cplx a = qz.alphas()(k);
+        const double b = qz.betas()(k);
+        if (std::abs(a) <= 1e-13 * scale && std::abs(b) <= 1e-13)
+            throw NumericsError("invariant_zeros: singular pencil (det G(s) is identically zero)");
+        if (std::abs(b) > 0.0 && std::abs(a / b) < 1e12) z.push_back(a / b);
+    }
+    CVec r(static_cast<Eigen::Index>(z.size()));
+    for (size_t k = 0; k < z.size(); ++k) r(static_cast<Eigen::Index>(k)) = z[k];
+    return r;
 }
 
 }  // namespace hc

@@ -26,6 +26,14 @@
 //                         the image equal those of the original (balanced stays balanced) and
 //                         the H-infinity norm is invariant (derivation in codegen/sampled/README.md).
 //   simulate(G, u)        discrete response from zero state, one column of u per step
+//   tf_matrix_ss(p, q, num, den)  a p x q matrix of SISO transfer functions (row-major, entry
+//                         (i, j) from input j to output i; an all-zero num is a zero entry): each
+//                         nonzero entry's tf2ss fed by its input and summed into its output,
+//                         then minreal (the entries of a row or column may share poles)
+//   invariant_zeros(G)    square G: the finite generalized eigenvalues of the Rosenbrock pencil
+//                         ([A B; C D], [I 0; 0 0]) (QZ), |s| < 1e12; they contain the
+//                         transmission zeros. Throws if G is not square or if the pencil is
+//                         singular (det G(s) identically zero)
 #pragma once
 
 #include <vector>
@@ -49,6 +57,9 @@ StateSpace bilinear_d2c(const StateSpace& G);
 StateSpace to_wplane(const StateSpace& G);              // discrete G -> continuous in w
 StateSpace from_wplane(const StateSpace& G, double ts); // continuous in w -> discrete, step ts
 Mat simulate(const StateSpace& G, const Mat& u);
+StateSpace tf_matrix_ss(int p, int q, const std::vector<std::vector<double>>& num,
+                        const std::vector<std::vector<double>>& den);
+CVec invariant_zeros(const StateSpace& G);
 // The sample time of a combination of a and b (rule above); throws naming who otherwise.
 double common_ts(const StateSpace& a, const StateSpace& b, const char* who);
 

@@ -124,6 +124,9 @@ int task_row(const std::string& axis) {
     if (axis == "x") return 0;
     if (axis == "y") return 1;
     if (axis == "z") return 2;
+    if (axis == "rx") return 3;  // KDL's Jacobian: rows 3..5 the angular velocity in the root frame
+    if (axis == "ry") return 4;
+    if (axis == "rz") return 5;
     return -1;
 }
 
@@ -190,7 +193,7 @@ Pose at_pose(const Robot& robot, const std::vector<double>& q, const std::vector
     p.jacobian.resize(n, n);
     for (unsigned a = 0; a < n; ++a) {
         const int row = task_row(task_axes[a]);
-        if (row < 0) fail(robot.path, el, "unknown task axis \"" + task_axes[a] + "\" (expected x, y or z)", "bad_option");
+        if (row < 0) fail(robot.path, el, "unknown task axis \"" + task_axes[a] + "\" (expected x, y, z, rx, ry or rz)", "bad_option");
         for (unsigned j = 0; j < n; ++j) p.jacobian(a, j) = jk(static_cast<unsigned>(row), j);
     }
     p.mass = mk.data;

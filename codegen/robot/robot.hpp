@@ -6,7 +6,7 @@
 // urdfdom parses the file; KDL (orocos_kdl, on the chain robot.cpp builds from urdfdom's model)
 // computes J (ChainJntToJacSolver) and M
 // (ChainDynParam). Task axes are translations of the tool link's origin along the root frame's
-// x, y or z. Every refusal is an hc::SpecError naming the URDF element and what to change.
+// x, y or z, or rotations of the tool link about them (rx, ry, rz). Every refusal is an hc::SpecError naming the URDF element and what to change.
 #pragma once
 
 #include <memory>
@@ -42,7 +42,8 @@ struct Robot {
 // inertia tensor; every moving joint with positive velocity and effort limits.
 Robot load_robot(const std::string& urdf_path, const std::string& tool_link);
 
-// Task axis names: "x", "y", "z" (translation of the tool origin along the root frame's axis).
+// Task axis names: "x", "y", "z" (translation of the tool origin along the root frame's axis,
+// rows 0..2) and "rx", "ry", "rz" (rotation of the tool link about it: the angular rows 3..5).
 // Returns the row of the 6-row KDL Jacobian, or -1 for an unknown name.
 int task_row(const std::string& axis);
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -138,6 +139,23 @@ std::vector<StiffnessPoint> sweep_of(const LoopSpec& s, const std::vector<double
 StateSpace closed_loop_contact(const LoopSpec& s, const MatrixXd& e_true, const StateSpace& h) {
     check_compensator(s, h);
     return hc::lft(contact_plant(s, e_true), h, s.axes(), s.axes());
+}
+
+std::string stiffness_point_text(const LoopSpec& s, double k, double other) {
+    auto g6 = [](double v) {
+        char b[40];
+        std::snprintf(b, sizeof b, "%.6g", v);
+        return std::string(std::isfinite(v) ? b : "inf");
+    };
+    const std::vector<int> fa = force_axes(s);
+    const int xa = first_unswept_axis(s);
+    std::string t;
+    for (int i = 0; i < s.axes(); ++i)
+        if (i != xa && (fa.empty() ? i == s.axes() - 1 : std::find(fa.begin(), fa.end(), i) != fa.end()))
+            t += "E_" + s.axis_names.at(static_cast<size_t>(i)) + " = ";
+    t += g6(k) + " N/m";
+    if (xa >= 0) t += ", E_" + s.axis_names.at(static_cast<size_t>(xa)) + " = " + g6(other) + " N/m";
+    return t;
 }
 
 int first_unswept_axis(const LoopSpec& s) {

@@ -65,6 +65,10 @@ struct StiffnessCheck {
     std::vector<StiffnessPoint> x_free, x_spec;
 };
 StiffnessCheck stiffness_check(const LoopSpec& s, const StateSpace& h, double lo, double hi, int n);
+// A point of that check named by the loop's task axes, for messages: the swept axes at k, then
+// the first unswept axis at other ("E_z = 1e+06 N/m, E_x = 0 N/m" for the paper's axes; three
+// swept axes: "E_x = E_y = E_z = 1e+06 N/m"), numbers as %.6g.
+std::string stiffness_point_text(const LoopSpec& s, double k, double other);
 
 // The contact plants of that check (a matrix exponential each), built once for every
 // compensator checked on the same loop and range; stiffness_check(grid, h) is

@@ -36,9 +36,9 @@ LoopSpec loop_of(const hc::Spec& sp) {
     s.kp = sp.kp;
     s.jacobian = mat_of(sp.jacobian);
     s.lambda = mat_of(sp.lambda);
-    for (int i = 0; i < m; ++i) {
-        s.w1x.push_back(tf_of(sp.w1x.at(static_cast<size_t>(i))));
-        s.w1f.push_back(tf_of(sp.w1f.at(static_cast<size_t>(i))));
+    for (auto [to, from] : {std::pair<TfMatrix*, const WeightMatrix*>{&s.w1x, &sp.w1x}, {&s.w1f, &sp.w1f}}) {
+        to->n = from->n;
+        for (const TransferFunction& f : from->entries) to->entries.push_back(tf_of(f));
     }
     s.w2x = stiffness_inverse(s.stiffness);  // eq 27: W2x = E^-1, the only w2x the spec accepts
     s.w2f = Eigen::MatrixXd::Zero(m, m);     // eq 27: w2f = "zero", likewise

@@ -68,23 +68,43 @@ StateSpace weighted_plant(const LoopSpec& s, const StateSpace& pa, double ts) {
     if (has_f) win.block(in_fdo(m), m, m, m) = s.w2f;
     win.block(in_y(m), nd, m, m) = MatrixXd::Identity(m, m);
     std::vector<int> rows;
-    StateSpace wblk;
-    bool first = true;
-    auto add = [&](int row, const Tf& w) {
-        if (w.is_zero()) return;
-        rows.push_back(row);
-        const StateSpace wc = hc::tf2ss(w.num, w.den);
-        const StateSpace wk = ts > 0.0 ? hc::bilinear_c2d(wc, ts, s.prewarp_rad_s) : wc;
-        wblk = first ? wk : hc::append(wblk, wk);
-        first = false;
+    std::vector<StateSpace> blocks;
+    auto add = [&](int out0, const TfMatrix& w) {
+        if (w.is_diagonal()) {  // entry by entry, the zero ones dropped
+            for (int i = 0; i < m; ++i) {
+                const Tf& t = w(i, i);
+                if (t.is_zero()) continue;
+                rows.push_back(out0 + i);
+                const StateSpace wc = hc::tf2ss(t.num, t.den);
+                blocks.push_back(ts > 0.0 ? hc::bilinear_c2d(wc, ts, s.prewarp_rad_s) : wc);
+            }
+            return;
+        }
+        // a full matrix on its nonzero columns (the errors it weighs), its zero rows dropped
+        std::vector<int> r, c;
+        for (int i = 0; i < m; ++i) {
+            if (!w.row_is_zero(i)) r.push_back(i);
+            if (!w.col_is_zero(i)) c.push_back(i);
+        }
+        std::vector<std::vector<double>> num, den;
+        for (int i : r)
+            for (int j : c) {
+                num.push_back(w(i, j).num);
+                den.push_back(w(i, j).den);
+            }
+        for (int j : c) rows.push_back(out0 + j);
+        const StateSpace wc = hc::tf_matrix_ss(static_cast<int>(r.size()), static_cast<int>(c.size()), num, den);
+        blocks.push_back(ts > 0.0 ? hc::bilinear_c2d(wc, ts, s.prewarp_rad_s) : wc);
     };
-    for (int i = 0; i < m; ++i) add(out_xe(m) + i, s.w1x.at(static_cast<size_t>(i)));
-    for (int i = 0; i < m; ++i) add(out_fe(m) + i, s.w1f.at(static_cast<size_t>(i)));
+    add(out_xe(m), s.w1x);
+    add(out_fe(m), s.w1f);
     MatrixXd restd = MatrixXd::Identity(2 * m, 2 * m);
     restd.topLeftCorner(m, m) *= s.rho;
     for (int i = 0; i < m; ++i) rows.push_back(out_tau(m) + i);
     for (int i = 0; i < m; ++i) rows.push_back(out_e(m) + i);
-    wblk = first ? hc::gain(restd, ts) : hc::append(wblk, hc::gain(restd, ts));
+    StateSpace wblk = blocks.empty() ? hc::gain(restd, ts) : blocks.front();
+    for (size_t b = 1; b < blocks.size(); ++b) wblk = hc::append(wblk, blocks[b]);
+    if (!blocks.empty()) wblk = hc::append(wblk, hc::gain(restd, ts));
     MatrixXd sel = MatrixXd::Zero(static_cast<int>(rows.size()), num_analysis_out(m));
     for (size_t i = 0; i < rows.size(); ++i) sel(static_cast<int>(i), rows[i]) = 1.0;
     StateSpace g = hc::series(hc::series(hc::gain(win, ts), pa), hc::series(hc::gain(sel, ts), wblk));
@@ -99,10 +119,37 @@ bool Tf::is_zero() const {
     return true;
 }
 
+TfMatrix TfMatrix::diagonal(const std::vector<Tf>& d) {
+    TfMatrix w;
+    w.n = static_cast<int>(d.size());
+    w.entries.assign(d.size() * d.size(), Tf{});
+    for (int i = 0; i < w.n; ++i) w.entries[static_cast<size_t>(i * w.n + i)] = d[static_cast<size_t>(i)];
+    return w;
+}
+
+bool TfMatrix::is_diagonal() const {
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            if (i != j && !(*this)(i, j).is_zero()) return false;
+    return true;
+}
+
+bool TfMatrix::row_is_zero(int i) const {
+    for (int j = 0; j < n; ++j)
+        if (!(*this)(i, j).is_zero()) return false;
+    return true;
+}
+
+bool TfMatrix::col_is_zero(int j) const {
+    for (int i = 0; i < n; ++i)
+        if (!(*this)(i, j).is_zero()) return false;
+    return true;
+}
+
 std::vector<int> force_axes(const LoopSpec& s) {
     std::vector<int> f;
-    for (int i = 0; i < static_cast<int>(s.w1f.size()); ++i)
-        if (!s.w1f[static_cast<size_t>(i)].is_zero()) f.push_back(i);
+    for (int i = 0; i < s.w1f.n; ++i)
+        if (!s.w1f.row_is_zero(i) || !s.w1f.col_is_zero(i)) f.push_back(i);
     return f;
 }
 
@@ -126,8 +173,8 @@ LoopSpec paper_loop(double ts_s, int delay_steps) {
     s.lambda.resize(2, 2);
     s.jacobian << 0.0, 1.7321, 2.0, 1.0;
     s.lambda << 0.6805, -0.5773, -0.5773, 1.0417;
-    s.w1x = {Tf{{1.0, 1.0}, {10.0, 1.0}}, Tf{{0.0}, {1.0}}};
-    s.w1f = {Tf{{0.0}, {1.0}}, Tf{{0.01, 1.0}, {0.1, 1.0}}};
+    s.w1x = TfMatrix::diagonal({Tf{{1.0, 1.0}, {10.0, 1.0}}, Tf{{0.0}, {1.0}}});
+    s.w1f = TfMatrix::diagonal({Tf{{0.0}, {1.0}}, Tf{{0.01, 1.0}, {0.1, 1.0}}});
     return s;
 }
 

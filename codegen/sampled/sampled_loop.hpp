@@ -13,7 +13,7 @@
 // The analysis plant has inputs [r(m); fdo(m); y(m)] (fdo = f_d - f_o) and outputs
 // [x_e(m); f_e(m); tau(m); a(m); e(m)] (the arm is non-redundant: m joints). The generalized plant of the sampled design weights it as
 // eq 21 does: d -> r = W2x d (and fdo = W2f d_f when W2f != 0), z = [W1x x_e; W1f f_e; W3 tau]
-// with the Tustin-discretized W1x, W1f (zero diagonal entries dropped), measurement e, control y.
+// with the Tustin-discretized W1x, W1f (zero rows and columns dropped), measurement e, control y.
 // Derivation and the choices made here: codegen/sampled/README.md.
 #pragma once
 
@@ -30,6 +30,17 @@ struct Tf {  // SISO continuous transfer function, descending powers of s; num =
     bool is_zero() const;
 };
 
+// A weight W1 as an m x m matrix of Tf: entry (i, j) maps error j to weighted output i.
+struct TfMatrix {
+    int n = 0;
+    std::vector<Tf> entries;  // n * n, row-major
+    static TfMatrix diagonal(const std::vector<Tf>& d);
+    const Tf& operator()(int i, int j) const { return entries.at(static_cast<size_t>(i * n + j)); }
+    bool is_diagonal() const;  // every off-diagonal entry zero
+    bool row_is_zero(int i) const;
+    bool col_is_zero(int j) const;
+};
+
 // Made by sd::loop_of from a spec (codegen/sampled/loop_from_spec.hpp) or by paper_loop; the
 // zeros below are no values of any spec (the spec's defaults are in codegen/synth/spec.hpp).
 // Every vector has m = axes() entries, every matrix is m x m.
@@ -40,7 +51,7 @@ struct LoopSpec {
     std::vector<double> kp, kv;                                    // eq 25
     Eigen::MatrixXd stiffness;                                     // eq 24 K_E (diagonal)
     Eigen::MatrixXd jacobian, lambda;                              // eq 29
-    std::vector<Tf> w1x, w1f;                                      // eq 26, diagonal entries
+    TfMatrix w1x, w1f;                                             // eq 26 (diagonal or full)
     Eigen::MatrixXd w2x;                                           // eq 27 (E^-1)
     Eigen::MatrixXd w2f;                                           // eq 27
     double rho = 0.0;                                              // eq 28
@@ -48,7 +59,8 @@ struct LoopSpec {
     int axes() const { return static_cast<int>(stiffness.rows()); }
 };
 
-// The force-controlled axes: those with a nonzero force weight W1f,ii (eq 26; the paper's z).
+// The force-controlled axes: those with a nonzero row or column of the force weight W1f (eq 26;
+// the paper's z, W1f,22).
 std::vector<int> force_axes(const LoopSpec& s);
 // The axis the force step of evaluate() and the stiffness sweep's S_ff report act on: the last
 // force-controlled axis (the paper's z), or the last axis when no axis is force-controlled.

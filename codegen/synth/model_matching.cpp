@@ -11,13 +11,23 @@ namespace hc {
 
 namespace {
 
-StateSpace diag_weights(const std::vector<TransferFunction>& w) {
-    StateSpace G = gain(Mat(0, 0));
-    for (const TransferFunction& t : w) {
-        const StateSpace g = t.is_zero() ? gain(Mat::Zero(1, 1)) : tf2ss(t.num, t.den);
-        G = append(G, g);
+// W1 (n x n) as one realization: a diagonal one entry by entry (a zero entry a zero gain, so
+// that its output row stays), a full one as a transfer matrix (codegen/lib tf_matrix_ss).
+StateSpace weight_system(const WeightMatrix& w) {
+    if (w.is_diagonal()) {
+        StateSpace G = gain(Mat(0, 0));
+        for (int i = 0; i < w.n; ++i) {
+            const TransferFunction& t = w(i, i);
+            G = append(G, t.is_zero() ? gain(Mat::Zero(1, 1)) : tf2ss(t.num, t.den));
+        }
+        return G;
     }
-    return G;
+    std::vector<std::vector<double>> num, den;
+    for (const TransferFunction& t : w.entries) {
+        num.push_back(t.num);
+        den.push_back(t.den);
+    }
+    return tf_matrix_ss(w.n, w.n, num, den);
 }
 
 // Core: input u (n), states [g_i; g_i'] per axis, outputs [g; E g; s^2 g] (3n).
@@ -96,7 +106,7 @@ ModelMatching build_model_matching(const Spec& s) {
     M.block(2 * n, 4 * n, n, n) = rJt;                            //        +rho J^T d_f
     M.block(2 * n, 5 * n, n, n) = -2.0 * rJt * s.lambda;          //        -2 rho J^T Lambda u
     M.block(3 * n, 3 * n, n, n) = I;                              // y = d_x
-    const StateSpace W = append(append(diag_weights(s.w1x), diag_weights(s.w1f)), gain(Mat::Identity(2 * n, 2 * n)));
+    const StateSpace W = append(append(weight_system(s.w1x), weight_system(s.w1f)), gain(Mat::Identity(2 * n, 2 * n)));
     mm.P = series(series(C6, gain(M)), W);
     return mm;
 }

@@ -17,6 +17,7 @@
 
 #include "model_matching.hpp"
 #include "sha256.hpp"
+#include "ss_ops.hpp"
 #include "spawn.hpp"  // printable
 #include "can/linux/hc_input.h"
 #include "toml_precheck.hpp"
@@ -32,6 +33,39 @@ double Spec::Implementation::tau_max_over_joints_n_m() const {
 bool TransferFunction::is_zero() const {
     for (double c : num)
         if (c != 0.0) return false;
+    return true;
+}
+
+WeightMatrix WeightMatrix::diagonal(const std::vector<TransferFunction>& d) {
+    WeightMatrix w;
+    w.n = static_cast<int>(d.size());
+    w.entries.assign(d.size() * d.size(), TransferFunction{{0.0}, {1.0}});
+    for (int i = 0; i < w.n; ++i) w.entries[static_cast<size_t>(i * w.n + i)] = d[static_cast<size_t>(i)];
+    return w;
+}
+
+bool WeightMatrix::is_diagonal() const {
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            if (i != j && !(*this)(i, j).is_zero()) return false;
+    return true;
+}
+
+bool WeightMatrix::row_is_zero(int i) const {
+    for (int j = 0; j < n; ++j)
+        if (!(*this)(i, j).is_zero()) return false;
+    return true;
+}
+
+bool WeightMatrix::col_is_zero(int j) const {
+    for (int i = 0; i < n; ++i)
+        if (!(*this)(i, j).is_zero()) return false;
+    return true;
+}
+
+bool WeightMatrix::is_zero() const {
+    for (const TransferFunction& f : entries)
+        if (!f.is_zero()) return false;
     return true;
 }
 
@@ -115,11 +149,11 @@ const std::vector<SchemaKey>& spec_schema() {
     static const std::vector<SchemaKey> k = {
         {"name", "string", "", "[a-z_][a-z0-9_]*, at most 48 characters", "required",
          "names the output folder build/gen/<name>/ and the emitted C symbols"},
-        {"environment.mass_kg", "n numbers", "kg", range_text(kMass), "required",
+        {"environment.mass_kg", "n numbers", "kg (kg m^2 on rx, ry, rz)", range_text(kMass), "required",
          "environment mass per axis (eq 6); 0 for the implementation stages"},
-        {"environment.damping_n_s_per_m", "n numbers", "N s/m", range_text(kDamping), "required",
+        {"environment.damping_n_s_per_m", "n numbers", "N s/m (N m s/rad on rx, ry, rz)", range_text(kDamping), "required",
          "environment damping per axis (eq 6); 0 for the implementation stages"},
-        {"environment.stiffness_n_per_m", "n numbers", "N/m", range_text(kStiffness), "required",
+        {"environment.stiffness_n_per_m", "n numbers", "N/m (N m/rad on rx, ry, rz)", range_text(kStiffness), "required",
          "surface stiffness E per axis (eqs 6, 24); its length sets n, 1 to 6 axes"},
         {"target.kv", "n numbers", "1/s", range_text(kKv), "required", "G(s) = s^2 + kv s + kp per axis (eq 25)"},
         {"target.kp", "n numbers", "1/s^2", range_text(kKp), "required", "G(s) = s^2 + kv s + kp per axis (eq 25)"},
@@ -129,15 +163,18 @@ const std::vector<SchemaKey>& spec_schema() {
          "the end-effector link: the chain runs from the description's root link to it"},
         {"arm.design_q_rad", "n numbers", "rad (m for prismatic)", "within the joint limits", "required",
          "the design configuration: J and Lambda = (J M^-1 J^T)^-1 there (eq 29) go into report.json"},
-        {"arm.task_axes", "n strings", "", "distinct, each \"x\", \"y\" or \"z\"", "required",
-         "the Cartesian axis of each environment entry: a translation of the tool link along the root frame's axis"},
+        {"arm.task_axes", "n strings", "", "distinct, each \"x\", \"y\", \"z\", \"rx\", \"ry\" or \"rz\"", "required",
+         "the task axis of each entry: x, y, z translate the tool link along the root frame's axis (m, N, N/m); rx, ry, rz "
+         "rotate it about that axis (rad, N m, N m/rad): every per-axis key takes that axis' units"},
         {"arm.max_jacobian_condition", "number", "", range_text(kJacobianCondition), "100",
          "refuse a design configuration with cond(J) above this (near a singularity)"},
-        {"weights.w1x", "n tables {num, den}", "",
-         "proper, stable, minimum phase; |poles|, |zeros| in " + range_text(kWeightFreq) + " rad/s; peak gain <= 1e9",
-         "required", "position-error weight, descending powers of s; num = [0.0] is zero (eq 26)"},
-        {"weights.w1f", "n tables {num, den}", "", "as w1x; not every W1 entry zero", "required",
-         "force-error weight (eq 26)"},
+        {"weights.w1x", "n tables {num, den}, or n x n", "",
+         "proper, stable, minimum phase; |poles|, |zeros| in " + range_text(kWeightFreq) +
+             " rad/s; peak gain <= 1e9; n x n: entries proper and stable, the nonzero rows and columns a square "
+             "block invertible at s = 0 with its invariant zeros in Re s < 0",
+         "required", "position-error weight, descending powers of s; num = [0.0] is zero; n x n row-major: [i][j] from error j to output i (eq 26)"},
+        {"weights.w1f", "n tables {num, den}, or n x n", "", "as w1x; not every W1 entry zero", "required",
+         "force-error weight (eq 26); the force-controlled axes are those with a nonzero row or column"},
         {"weights.w2x", "string", "", "\"inverse_stiffness\"", "required", "W2x = E^-1 (eq 27)"},
         {"weights.w2f", "string", "", "\"zero\"", "required", "W2f = 0 (eq 27)"},
         {"weights.rho", "number", "", range_text(kRho), "required", "torque weight W3tau = rho I (eq 28)"},
@@ -151,7 +188,7 @@ const std::vector<SchemaKey>& spec_schema() {
         {"implementation.prewarp_rad_s", "number", "rad/s", "[0, pi/ts_s)", "0", "Tustin prewarp frequency (0: none)"},
         {"implementation.chatter_limit", "number", "", "> 0", "0.1",
          "admissible Nyquist torque component / force-step peak torque"},
-        {"implementation.stiffness_range_n_per_m", "2 numbers", "N/m", range_text(kStiffness) + ", lo <= hi", "none",
+        {"implementation.stiffness_range_n_per_m", "2 numbers", "N/m (N m/rad on rx, ry, rz)", range_text(kStiffness) + ", lo <= hi", "none",
          "the emitted loop must be stable on this range of surface stiffness"},
         {"implementation.stiffness_grid_points", "integer", "", int_range_text(kMinGridPoints, kMaxGridPoints), "9", "log grid points of that range"},
         {"implementation.force_lowpass_hz", "up to 8 numbers", "Hz", range_text(kLowpass) + ", below pi/ts_s", "none",
@@ -159,7 +196,7 @@ const std::vector<SchemaKey>& spec_schema() {
         {"implementation.force_lowpass_backoff", "number", "", range_text(kLowpassBackoff), "0.01",
          "gamma backoff of the design those low-pass candidates go with"},
         {"compensator.kind", "string", "", "\"hinf\" or \"constant\"", "\"hinf\"", "constant: H = diag(gain), no synthesis"},
-        {"compensator.gain_m_per_s2_per_n", "n numbers", "m/s^2/N", "finite", "required for constant",
+        {"compensator.gain_m_per_s2_per_n", "n numbers", "m/s^2/N (rad/s^2/(N m) on rx, ry, rz)", "finite", "required for constant",
          "the constant compensator's gains"},
     };
     return k;
@@ -335,9 +372,10 @@ class Reader {
         return n->value<std::string>().value();
     }
 
-    // One diagonal weight entry: proper, stable and minimum phase (paper sec IV, after eq 23:
-    // "stable, proper, real-rational, and minimum phase"); num = [0.0] is a zero entry.
-    TransferFunction tf(const toml::node* n, const std::string& full) const {
+    // One weight entry: proper, stable and (a diagonal entry) minimum phase (paper sec IV, after
+    // eq 23: "stable, proper, real-rational, and minimum phase"); num = [0.0] is a zero entry. An
+    // entry of a full matrix is not held to minimum phase: the matrix is (check_full_weight).
+    TransferFunction tf(const toml::node* n, const std::string& full, bool minimum_phase = true) const {
         if (!n->is_table())
             fail(n, full, "expected a table { num = [...], den = [...] }, got " + type_name(*n), "wrong_type");
         const toml::table* t = n->as_table();
@@ -373,6 +411,7 @@ class Reader {
         for (const cplx& p : r) within({std::abs(p)}, nd, full + ".den", kWeightFreq);
         if (!poly_roots(f.num, r))
             fail(nn, full + ".num", "the numerator's roots cannot be computed (coefficients out of range)", "out_of_range");
+        if (!minimum_phase) r.clear();
         for (const cplx& z : r)
             if (!(z.real() < 0.0))
                 fail(nn, full + ".num",
@@ -395,6 +434,80 @@ class Reader {
         std::vector<TransferFunction> v;
         for (size_t i = 0; i < a.size(); ++i) v.push_back(tf(a.get(i), full + "[" + std::to_string(i) + "]"));
         return v;
+    }
+
+    // W1x or W1f: n diagonal tables, or an n x n array of tables (row-major, a full matrix).
+    WeightMatrix weight(const toml::node* n, const std::string& full, int dim) const {
+        const std::string expect = "an array of " + std::to_string(dim) + " tables { num, den } (diagonal) or of " +
+                                   std::to_string(dim) + " arrays of " + std::to_string(dim) + " such tables (full, row-major)";
+        if (!n->is_array()) fail(n, full, "expected " + expect + ", got " + type_name(*n), "wrong_type");
+        const toml::array& a = *n->as_array();
+        if (a.empty() || !a.get(0)->is_array()) return WeightMatrix::diagonal(diag_tfs(n, full, dim));
+        if (static_cast<int>(a.size()) != dim)
+            fail(n, full, "expected " + std::to_string(dim) + " rows (one per weighted output), got " + std::to_string(a.size()),
+                 "wrong_dimension");
+        WeightMatrix w;
+        w.n = dim;
+        w.full_form = true;
+        for (int i = 0; i < dim; ++i) {
+            const std::string ri = full + "[" + std::to_string(i) + "]";
+            const toml::node* row = a.get(static_cast<size_t>(i));
+            if (!row->is_array()) fail(row, ri, "expected a row: an array of " + std::to_string(dim) + " tables, got " + type_name(*row), "wrong_type");
+            if (static_cast<int>(row->as_array()->size()) != dim)
+                fail(row, ri, "expected " + std::to_string(dim) + " entries (one per error), got " +
+                                  std::to_string(row->as_array()->size()), "wrong_dimension");
+            for (int j = 0; j < dim; ++j)
+                w.entries.push_back(tf(row->as_array()->get(static_cast<size_t>(j)), ri + "[" + std::to_string(j) + "]", false));
+        }
+        check_full_weight(w, n, full);
+        return w;
+    }
+
+    // A full W1: its nonzero rows and columns a square block, invertible at s = 0 (so that the
+    // weighted error bounds every error of that block at low frequency) and minimum phase (its
+    // invariant zeros in the open left half plane: W^-1 stable, as the paper asks of each entry).
+    void check_full_weight(const WeightMatrix& w, const toml::node* n, const std::string& full) const {
+        std::vector<int> rows, cols;
+        for (int i = 0; i < w.n; ++i) {
+            if (!w.row_is_zero(i)) rows.push_back(i);
+            if (!w.col_is_zero(i)) cols.push_back(i);
+        }
+        if (rows.empty()) return;
+        auto list = [](const std::vector<int>& v) {
+            std::string t;
+            for (int i : v) t += (t.empty() ? "" : ", ") + std::to_string(i);
+            return t;
+        };
+        if (rows.size() != cols.size())
+            fail(n, full, "expected the nonzero rows and columns to form a square block, got rows {" + list(rows) +
+                              "} and columns {" + list(cols) + "}: such a W is singular", "singular_weight");
+        const int k = static_cast<int>(rows.size());
+        std::vector<std::vector<double>> num, den;
+        CMat w0(k, k);
+        for (int i = 0; i < k; ++i)
+            for (int j = 0; j < k; ++j) {
+                const TransferFunction& f = w(rows[static_cast<size_t>(i)], cols[static_cast<size_t>(j)]);
+                num.push_back(f.num);
+                den.push_back(f.den);
+                w0(i, j) = eval_tf(f, 0.0);
+            }
+        const Vec sv = Eigen::JacobiSVD<CMat>(w0).singularValues();
+        if (!(sv(k - 1) > 1e-9 * sv(0)))
+            fail(n, full, "expected W(0) of the nonzero block invertible, got singular values " + fmt(sv(0)) + " ... " +
+                              fmt(sv(k - 1)) + " (a direction of the errors that the weight ignores at DC)",
+                 "singular_weight");
+        CVec z;
+        try {
+            z = invariant_zeros(tf_matrix_ss(k, k, num, den));
+        } catch (const std::exception& e) {
+            fail(n, full, std::string("the zeros of the weight cannot be computed: ") + e.what(), "singular_weight");
+        }
+        for (Eigen::Index i = 0; i < z.size(); ++i)
+            if (!(z(i).real() < 0.0))
+                fail(n, full,
+                     "expected a minimum-phase weight (every invariant zero of W in the open left half plane, paper sec "
+                     "IV), got a zero at " + root_str(z(i)),
+                     "nonminimum_phase_weight");
     }
 
     void positive(const std::vector<double>& v, const toml::node* n, const std::string& full, bool strict,
@@ -558,11 +671,11 @@ void read_arm(const Reader& r, const toml::table* arm, Spec& s, const std::strin
     a.tool_link = r.string(nt, "arm.tool_link");
     const toml::node* nq = r.get(arm, "arm", "design_q_rad", true, "an array of joint positions");
     a.design_q_rad = r.numbers(nq, "arm.design_q_rad", -1);
-    const toml::node* na = r.get(arm, "arm", "task_axes", true, "an array of \"x\", \"y\" or \"z\"");
+    const toml::node* na = r.get(arm, "arm", "task_axes", true, "an array of \"x\", \"y\", \"z\", \"rx\", \"ry\" or \"rz\"");
     if (!na->is_array()) r.fail(na, "arm.task_axes", "expected an array of strings", "wrong_type");
     for (size_t i = 0; i < na->as_array()->size(); ++i) {
         const std::string ax = r.string(na->as_array()->get(i), "arm.task_axes");
-        if (robot::task_row(ax) < 0) r.fail(na, "arm.task_axes", "unknown axis \"" + ax + "\" (expected x, y or z)", "bad_option");
+        if (robot::task_row(ax) < 0) r.fail(na, "arm.task_axes", "unknown axis \"" + ax + "\" (expected x, y, z, rx, ry or rz)", "bad_option");
         for (const std::string& b : a.task_axes)
             if (b == ax) r.fail(na, "arm.task_axes", "axis \"" + ax + "\" twice", "bad_option");
         a.task_axes.push_back(ax);
@@ -661,15 +774,13 @@ Spec parse_root(const toml::table& root, const std::string& path) {
 
     const toml::table* w = r.table("weights", true);
     r.known_keys(*w, "weights");
-    const std::string tfs = "an array of " + std::to_string(s.n) + " tables { num = [...], den = [...] }";
-    s.w1x = r.diag_tfs(r.get(w, "weights", "w1x", true, tfs), "weights.w1x", s.n);
+    const std::string tfs = "an array of " + std::to_string(s.n) + " tables { num = [...], den = [...] } (or " +
+                            std::to_string(s.n) + " rows of them)";
+    s.w1x = r.weight(r.get(w, "weights", "w1x", true, tfs), "weights.w1x", s.n);
     const toml::node* n1f = r.get(w, "weights", "w1f", true, tfs);
-    s.w1f = r.diag_tfs(n1f, "weights.w1f", s.n);
+    s.w1f = r.weight(n1f, "weights.w1f", s.n);
     {
-        bool all_zero = true;
-        for (const auto* v : {&s.w1x, &s.w1f})
-            for (const TransferFunction& f : *v) all_zero = all_zero && f.is_zero();
-        if (all_zero)
+        if (s.w1x.is_zero() && s.w1f.is_zero())
             r.fail(n1f, "weights.w1f",
                    "every entry of W1x and W1f is zero: the cost of eq 21 then weighs no position or force error and "
                    "any Q is optimal; give at least one nonzero W1 entry (eq 26)",

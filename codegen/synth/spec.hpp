@@ -9,11 +9,16 @@
 //   [target]       kv in (0, 1e5] 1/s, kp in (0, 1e9] 1/s^2: n numbers (eq 25: G = s^2 + kv s + kp)
 //   [arm]          urdf (the robot description, relative to the spec file), tool_link,
 //                  design_q_rad (one per joint, within the joint limits), task_axes (n of "x",
-//                  "y", "z"), max_jacobian_condition (default 100): J and Lambda at the design
+//                  "y", "z": translations; "rx", "ry", "rz": rotations about the root frame's
+//                  axes, whose per-axis numbers are in N m/rad, N m, rad, kg m^2), max_jacobian_condition (default 100): J and Lambda at the design
 //                  configuration (eq 29) are computed from the description (codegen/robot);
 //                  singular values of J in [1e-6, 1e3] m/rad, of Lambda in [1e-6, 1e6] kg
 //   [weights]      w1x, w1f: n diagonal entries { num = [...], den = [...] } (descending powers
-//                  of s; num = [0.0] is a zero entry); each proper and stable (eqs 26)
+//                  of s; num = [0.0] is a zero entry), each proper, stable and minimum phase
+//                  (eqs 26); or an n x n array of such tables, row-major (w1x[i][j] from error j
+//                  to weighted output i): a full transfer matrix, its entries proper and stable,
+//                  its nonzero rows and columns a square block W that is invertible at s = 0 and
+//                  minimum phase (the invariant zeros of W in the open left half plane)
 //                  w2x = "inverse_stiffness" (eq 27: W2x = E^-1, so E W2x = I)
 //                  w2f = "zero" (eq 27; see codegen/README.md for why only zero is supported)
 //                  rho in (0, 1e3] (eq 28: W3tau = rho I); not every W1 entry zero; every
@@ -45,7 +50,7 @@
 // unknown_key, wrong_type, wrong_dimension, non_finite, out_of_range, bad_option, bad_name,
 // renamed_key (an old key name: the message names the new one), removed_key (a key whose value
 // is now computed: the message says what to write), improper_weight,
-// unstable_weight, nonminimum_phase_weight, zero_weight, unstable_G, singular_jacobian,
+// unstable_weight, nonminimum_phase_weight, singular_weight, zero_weight, unstable_G, singular_jacobian,
 // d12_rank_deficient, ts_too_coarse, unsupported (implementation scope); from the
 // robot description (codegen/robot/robot.hpp, "FILE: element: ..."): robot_syntax, tool_link,
 // joint_type, joint_limits, no_inertia, bad_mass, inertia_not_pd.
@@ -72,6 +77,20 @@ struct TransferFunction {
     bool is_zero() const;
 };
 
+// A weight W1 (eq 26) as an n x n transfer matrix: entry (i, j) maps error j to weighted output
+// i. The spec writes it as its n diagonal entries (the off-diagonal ones zero) or in full.
+struct WeightMatrix {
+    int n = 0;
+    std::vector<TransferFunction> entries;  // n * n, row-major
+    bool full_form = false;                 // written as an n x n array in the spec
+    static WeightMatrix diagonal(const std::vector<TransferFunction>& d);
+    const TransferFunction& operator()(int i, int j) const { return entries.at(static_cast<size_t>(i * n + j)); }
+    bool is_diagonal() const;  // every off-diagonal entry zero
+    bool row_is_zero(int i) const;
+    bool col_is_zero(int j) const;
+    bool is_zero() const;
+};
+
 struct Spec {
     std::string path;  // the file it came from (for messages)
     std::string text_sha256;  // sha256 of the text it was parsed from (the banners and report.json)
@@ -84,12 +103,12 @@ struct Spec {
         std::string urdf;                    // resolved path of the robot description
         std::string tool_link;
         std::vector<double> design_q_rad;
-        std::vector<std::string> task_axes;  // n of "x", "y", "z"
+        std::vector<std::string> task_axes;  // n of "x", "y", "z", "rx", "ry", "rz"
         double max_jacobian_condition = 100.0;
         robot::Robot robot;
         double jacobian_condition = 0.0;
     } arm;
-    std::vector<TransferFunction> w1x, w1f;
+    WeightMatrix w1x, w1f;
     std::string w2x = "inverse_stiffness";
     std::string w2f = "zero";
     double rho = 0.0;

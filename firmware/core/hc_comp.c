@@ -33,7 +33,7 @@ int hc_design_check(const hc_design *d)
             d->kv_per_s[i] < 0.0f)
             return -EINVAL;
     }
-    for (int i = 0; i < 2; ++i)
+    for (int i = 0; i < HC_AXES; ++i)
         if (!isfinite(d->tau_max_nm[i]) || !(d->tau_max_nm[i] > 0.0f))
             return -EINVAL;
     return 0;

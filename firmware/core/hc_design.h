@@ -20,7 +20,12 @@
 #include <stdint.h>
 
 #define HC_DESIGN_ABI 2
-#define HC_AXES 2            /* Cartesian axes x, z; also compensator inputs and outputs */
+#ifndef HC_AXES
+#define HC_AXES 2            /* task axes (the paper's x, z); also compensator inputs and outputs */
+#endif
+#if HC_AXES < 1 || HC_AXES > 6
+#error "HC_AXES must be 1 to 6 (a manipulator's task space has at most 6 axes)"
+#endif
 #define HC_COMP_MAX_NX 16    /* largest compensator order the executor accepts */
 
 typedef struct hc_design {
@@ -36,7 +41,7 @@ typedef struct hc_design {
     const float *l;          /* nx x HC_AXES anti-windup gain (zeros: none) */
     float kp_per_s2[HC_AXES];/* eq 25: G(s) = s^2 + kv s + kp, per axis */
     float kv_per_s[HC_AXES];
-    float tau_max_nm[2];     /* joint torque limits the design assumed */
+    float tau_max_nm[HC_AXES]; /* joint torque limits the design assumed (one joint per axis) */
     float stiffness_max_n_per_m; /* stiffest surface the design holds (N/m, per Cartesian axis):
                                     the spec's stiffness_range_n_per_m[1], or its largest
                                     environment stiffness without a range; > 0. Bounds the

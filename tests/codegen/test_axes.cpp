@@ -16,6 +16,8 @@
 //     DC closed form per axis, S_ff = (I + E Kp^-1 H(1))^-1, from the re-read coefficients.
 //   - The firmware core (HC_AXES 2) refuses to compile a 1- or 3-axis design, with its message;
 //     it compiles a 2-axis one.
+//   - six_axes_wrist.toml: x, y, z, rx, ry, rz on a gantry with a spherical wrist: J and Lambda
+//     against their closed form, a verified design, compiled by the core at HC_AXES = 6.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -46,6 +48,7 @@ namespace {
 
 const char* kOneAxis = "tests/codegen/axes_specs/one_axis_z.toml";
 const char* kThreeAxes = "tests/codegen/axes_specs/three_axes_xyz.toml";
+const char* kSixAxes = "tests/codegen/axes_specs/six_axes_wrist.toml";
 const char* kPaper = "codegen/specs/lee_yae_example.toml";
 
 std::string tmp_dir(const std::string& name) {
@@ -76,8 +79,8 @@ sd::LoopSpec slice(const sd::LoopSpec& s, int i) {
     o.lambda = one(s.lambda);
     o.w2x = one(s.w2x);
     o.w2f = one(s.w2f);
-    o.w1x = {s.w1x[k]};
-    o.w1f = {s.w1f[k]};
+    o.w1x = sd::TfMatrix::diagonal({s.w1x(i, i)});
+    o.w1f = sd::TfMatrix::diagonal({s.w1f(i, i)});
     return o;
 }
 
@@ -253,9 +256,10 @@ TEST(Axes, ForceLowpassOnTheForceAxes) {
 namespace {
 
 // The pipeline on a spec, as hinfgen runs it (sampled-data solver, continuous design).
-impl::Outcome run_pipeline(const std::string& spec, const std::string& dir) {
+impl::Outcome run_pipeline(const std::string& spec, const std::string& dir, bool plots = true) {
     impl::Inputs in(parse_spec(spec));
     in.out_dir = dir;
+    in.plots = plots;
     in.version = "test";
     const int m = in.spec.n;
     in.solver = impl::make_wplane_solver(1e-6, 1e-3);
@@ -356,4 +360,78 @@ TEST(AxesAbi, TheCoreCompilesATwoAxisDesign) {
     d.stiffness_max_n_per_m = 1e5;
     emit::write_compensator(dir, d);
     EXPECT_EQ(compile_against_core(dir, dir + "/cc.err"), 0) << text_of(dir + "/cc.err");
+}
+
+// Six task axes, three of them rotational (rx, ry, rz: the angular rows of KDL's Jacobian), on
+// the gantry with a spherical wrist (axes_specs/robots/gantry_wrist6.urdf). Closed form at q:
+// the wrist joint axes in the root frame are z4 = e_z, z5 = Rz(q4) e_y, z6 = Rz(q4) Ry(q5) e_x;
+// the tool point is the wrist centre, so J = diag(I3, [z4 z5 z6]); every wrist body has its
+// centre of mass there and an isotropic inertia i_k, so M = diag(m_x.., m_y.., m_z.., M_w) with
+// M_w(a, b) = (sum over k >= max(a, b) of i_k) z_a . z_b, and Lambda = (J M^-1 J^T)^-1.
+TEST(SixAxes, JacobianAndLambdaOfTheWristAgainstTheirClosedForm) {
+    const Spec sp = parse_spec(kSixAxes);
+    ASSERT_EQ(sp.n, 6);
+    const double q4 = 0.3, q5 = 0.4;
+    const Eigen::Matrix3d Rz = Eigen::AngleAxisd(q4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d Ry = Eigen::AngleAxisd(q5, Eigen::Vector3d::UnitY()).toRotationMatrix();
+    Eigen::Matrix3d Z;
+    Z.col(0) = Eigen::Vector3d::UnitZ();
+    Z.col(1) = Rz * Eigen::Vector3d::UnitY();
+    Z.col(2) = Rz * Ry * Eigen::Vector3d::UnitX();
+    MatrixXd J = MatrixXd::Zero(6, 6);
+    J.topLeftCorner(3, 3).setIdentity();
+    J.bottomRightCorner(3, 3) = Z;
+    // masses (kg) of carriage_x, carriage_y, slider, wrist_1, wrist_2, flange; wrist spheres r = 0.05 m
+    const double m[6] = {2.0, 1.5, 1.0, 0.5, 0.4, 0.3};
+    double i[3];
+    for (int k = 0; k < 3; ++k) i[k] = 0.4 * m[3 + k] * 0.05 * 0.05;
+    MatrixXd M = MatrixXd::Zero(6, 6);
+    for (int a = 0; a < 3; ++a)
+        for (int k = a; k < 6; ++k) M(a, a) += m[k];
+    for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) {
+            double s = 0.0;
+            for (int k = std::max(a, b); k < 3; ++k) s += i[k];
+            M(3 + a, 3 + b) = s * Z.col(a).dot(Z.col(b));
+        }
+    const MatrixXd L = (J * M.inverse() * J.transpose()).inverse();
+    EXPECT_LT((sp.jacobian - J).cwiseAbs().maxCoeff(), 1e-12) << sp.jacobian;
+    EXPECT_LT((sp.lambda - L).cwiseAbs().maxCoeff(), 1e-9 * L.cwiseAbs().maxCoeff()) << sp.lambda << "\n" << L;
+    // the wrist's task-space inertia is a rotational one (kg m^2), coupled between rx, ry, rz
+    EXPECT_LT(L.bottomRightCorner(3, 3).cwiseAbs().maxCoeff(), 5e-3);
+    EXPECT_GT(std::abs(L(3, 4)), 1e-6);
+}
+
+// The pipeline emits a verified 6-axis design, with a 6-axis loop and per-axis keys named by
+// task_axes; the firmware core refuses it as built (HC_AXES 2) and compiles it at HC_AXES = 6.
+TEST(SixAxes, EmitsAVerifiedDesignTheCoreCompilesAtSixAxes) {
+    const Spec sp = parse_spec(kSixAxes);
+    const std::string dir = tmp_dir(sp.name);
+    const impl::Outcome oc = run_pipeline(kSixAxes, dir, false);  // the figures: 1- and 3-axis cases
+    ASSERT_GE(oc.chosen, 0) << oc.reason;
+    EXPECT_TRUE(oc.emitted.stable);
+    ASSERT_TRUE(oc.have_margins);
+    EXPECT_EQ(static_cast<int>(oc.emitted_margins.size()), 6);
+    EXPECT_LE(oc.emitted_order, 16);
+    const emit::Coeffs back = emit::read_compensator(dir + "/compensator.c", sp.name);
+    ASSERT_EQ(back.h.nu(), 6);
+    // eq 8 at DC from the re-read numbers, as for 1 and 3 axes
+    const sd::LoopSpec& l = sd::loop_of(sp);
+    const MatrixXd H1 = hc::dc_gain(back.h);
+    const Eigen::VectorXd kp = Eigen::Map<const Eigen::VectorXd>(l.kp.data(), 6);
+    const MatrixXd sff = (MatrixXd::Identity(6, 6) + l.stiffness * kp.cwiseInverse().asDiagonal() * H1).inverse();
+    EXPECT_LT((toml_matrix(text_of(dir + "/sampled_dc.toml"), "sff", 6) - sff).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_NE(compile_against_core(dir, dir + "/cc2.err"), 0);
+    const char* cc = std::getenv("HC_TEST_CC");
+    EXPECT_EQ(run_process({cc ? cc : "cc", "-std=c99", "-Wall", "-Werror", "-fsyntax-only", "-DHC_AXES=6", "-I", "firmware/core",
+                           dir + "/compensator.c"},
+                          "", "", dir + "/cc6.err"),
+              0)
+        << text_of(dir + "/cc6.err");
+}
+
+TEST(SixAxes, StiffnessPointsAreNamedByTheTaskAxes) {
+    EXPECT_EQ(sd::stiffness_point_text(sd::paper_loop(), 1e6, 0.0), "E_z = 1e+06 N/m, E_x = 0 N/m");
+    EXPECT_EQ(sd::stiffness_point_text(sd::loop_of(parse_spec(kThreeAxes)), 2e5, 0.0), "E_x = E_y = E_z = 200000 N/m");
+    EXPECT_EQ(sd::stiffness_point_text(sd::loop_of(parse_spec(kOneAxis)), 1e4, 0.0), "E_z = 10000 N/m");
 }

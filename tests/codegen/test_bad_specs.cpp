@@ -108,7 +108,7 @@ TEST(BadSpecs, EveryErrorClassOfTheIssueHasAFile) {
     std::set<std::string> kinds;
     for (const std::string& f : bad_specs()) kinds.insert(header(f).kind);
     for (const char* k : {"missing_key", "unknown_key", "wrong_dimension", "wrong_type", "non_finite", "unstable_weight",
-                          "nonminimum_phase_weight", "improper_weight", "unstable_G", "d12_rank_deficient",
+                          "nonminimum_phase_weight", "singular_weight", "improper_weight", "unstable_G", "d12_rank_deficient",
                           "ts_too_coarse", "unsupported", "syntax", "zero_weight", "renamed_key", "bad_name", "removed_key",
                           "singular_jacobian", "robot_syntax", "tool_link", "joint_type", "joint_limits", "no_inertia",
                           "bad_mass", "inertia_not_pd", "io"})

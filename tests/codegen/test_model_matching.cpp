@@ -80,7 +80,7 @@ TEST(PaperDesign, WeightedForceBelowGammaOnDenseGrid) {
     for (double e = -4.0; e <= 7.0; e += 0.005) {
         const double w = std::pow(10.0, e);
         const Sensitivities sq = sensitivities_from_q(s, d.mm, d.Q, w);
-        const double v = std::abs(eval_tf(s.w1f[1], w) * sq.Sff(1, 1));
+        const double v = std::abs(eval_tf(s.w1f(1, 1), w) * sq.Sff(1, 1));
         ASSERT_LE(v, d.hinf.gamma_achieved * (1 + 1e-5)) << "at w = " << w;  // evaluation accuracy ~2e-6 (README)
         // eq 12 (from Q) and eq 9 (from H) must agree.
         const Sensitivities sh = sensitivities_from_h(s, d.mm, d.H, w);

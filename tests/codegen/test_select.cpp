@@ -94,6 +94,7 @@ TEST(Select, EveryRejectionReasonInItsOrder) {
     off.stiffness_worst_max_abs_pole = 1.5;
     off.stiffness_worst_n_per_m = 1e6;
     off.stiffness_worst_ex = 1e5;
+    off.stiffness_worst_at = "E_z = 1e+06 N/m, E_x = 100000 N/m";
     cs.push_back(off);                                        // 3: off the stiffness range
     cs.push_back(cand("a", "clbt", 4, 1.03));                 // 4: above its full order by 3 %
     cs.push_back(unstable(cand("b", "full", 5, 1.0), 1.1));   // 5: path b's full order unstable

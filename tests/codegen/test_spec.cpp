@@ -58,8 +58,8 @@ TEST(Spec, PaperExampleIsEqs24To29) {
         }
     EXPECT_EQ(s.arm.robot.name, "lee_yae_2link");
     EXPECT_EQ(s.arm.robot.joints.size(), 2u);
-    EXPECT_TRUE(s.w1x[1].is_zero());
-    EXPECT_EQ(s.w1f[1].num[0], 0.01);
+    EXPECT_TRUE(s.w1x(1, 1).is_zero());
+    EXPECT_EQ(s.w1f(1, 1).num[0], 0.01);
     EXPECT_EQ(s.rho, 1e-6);
     EXPECT_EQ(s.backoff, 1e-3);
     EXPECT_TRUE(s.implementation.present);
@@ -123,7 +123,7 @@ TEST(SpecErrors, UnstableWeight) {
 
 TEST(SpecErrors, ImproperWeight) {
     const std::string t = replace(paper_text(), "num = [0.01, 1.0], den = [0.1, 1.0]", "num = [1.0, 0.01, 1.0], den = [0.1, 1.0]");
-    expect_error(t, "key 'weights.w1f[1]': expected a proper transfer function (numerator degree <= denominator degree), got degrees 2 > 1");
+    expect_error(t, "key 'weights.w1f(1, 1)': expected a proper transfer function (numerator degree <= denominator degree), got degrees 2 > 1");
 }
 
 TEST(SpecErrors, UnknownOption) {

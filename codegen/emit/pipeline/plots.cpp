@@ -131,10 +131,10 @@ void sensitivity_figure(const PlotInput& p, std::vector<std::string>& gp) {
     const std::vector<double>& ws = p.ws;
     const StateSpace cl = sd::closed_loop_analysis(s, p.emitted_h);
     const int m = s.axes(), sa = sd::step_axis(s);  // S_xx of the first axis, S_ff of the step axis
-    const size_t k = static_cast<size_t>(sa);
     const std::string ff = std::to_string(sa + 1) + std::to_string(sa + 1);
-    const StateSpace w1x = hc::bilinear_c2d(hc::tf2ss(s.w1x[0].num, s.w1x[0].den), T, s.prewarp_rad_s);
-    const StateSpace w1f = hc::bilinear_c2d(hc::tf2ss(s.w1f[k].num, s.w1f[k].den), T, s.prewarp_rad_s);
+    // the diagonal entries W1x,11 and W1f,kk (of a full weight too: the curve then is that entry's)
+    const StateSpace w1x = hc::bilinear_c2d(hc::tf2ss(s.w1x(0, 0).num, s.w1x(0, 0).den), T, s.prewarp_rad_s);
+    const StateSpace w1f = hc::bilinear_c2d(hc::tf2ss(s.w1f(sa, sa).num, s.w1f(sa, sa).den), T, s.prewarp_rad_s);
     plot::BodeCurve sxx{"|S_xx,11|", {}, "lw 2"}, wx{"1/|W1x,11|", {}, "dt 2 lw 1"}, sff{"|S_ff," + ff + "|", {}, "lw 2"},
         wf{"gamma/|W1f," + ff + "|", {}, "dt 2 lw 1"};
     for (double w : ws) {

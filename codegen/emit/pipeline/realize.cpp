@@ -49,7 +49,7 @@ void loop_checks(RealizationCheck& r, const Candidate& c, const Inputs& in) {
         r.stiffness_stable = sk.stable;
         if (!sk.stable) {
             r.note = "unstable on the stiffness range with the float32 numbers (max |z| " + g6(sk.worst_max_abs_pole) +
-                     " at E_z = " + g6(sk.worst_stiffness) + " N/m, E_x = " + g6(sk.worst_ex) + " N/m)";
+                     " at " + sd::stiffness_point_text(in.loop, sk.worst_stiffness, sk.worst_ex) + ")";
             return;
         }
     }

@@ -32,8 +32,8 @@ std::string rejection(const Candidate& c, const std::vector<Candidate>& cs, cons
     if (!c.failure.empty()) return c.failure;
     if (!c.fig.stable) return "unstable sampled loop (max |z| " + g6(c.fig.max_abs_pole) + ")";
     if (!on_range(c, cr))
-        return "unstable on the stiffness range (max |z| " + g6(c.stiffness_worst_max_abs_pole) + " at E_z = " +
-               g6(c.stiffness_worst_n_per_m) + " N/m, E_x = " + g6(c.stiffness_worst_ex) + " N/m)";
+        return "unstable on the stiffness range (max |z| " + g6(c.stiffness_worst_max_abs_pole) + " at " +
+               c.stiffness_worst_at + ")";
     if (!free_order && c.order != cr.fixed_order) return "order fixed at " + std::to_string(cr.fixed_order);
     if (free_order && f && c.fig.gamma > (1 + tol) * f->fig.gamma) return "gamma above its full order by more than reduction_tol";
     if (free_order && !std::isfinite(best_full))

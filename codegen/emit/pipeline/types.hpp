@@ -79,6 +79,7 @@ struct Candidate {
     // [implementation] stiffness_range_n_per_m set: the contact-plant check (sd::stiffness_check)
     bool stiffness_checked = false, stiffness_stable = false;
     double stiffness_worst_max_abs_pole = 0.0, stiffness_worst_n_per_m = 0.0, stiffness_worst_ex = 0.0;
+    std::string stiffness_worst_at;  // that point named by the task axes (sd::stiffness_point_text)
     // the selection's verdict (select.hpp), then the realization's (realize.hpp)
     bool admissible = false;
     int rank = 0;        // 1 = emitted, 2, 3, ...: the preference order; 0 = not ranked

@@ -29,6 +29,7 @@ void check_range(Candidate& c, const Inputs& in) {
     c.stiffness_worst_max_abs_pole = k.worst_max_abs_pole;
     c.stiffness_worst_n_per_m = k.worst_stiffness;
     c.stiffness_worst_ex = k.worst_ex;
+    c.stiffness_worst_at = sd::stiffness_point_text(in.loop, k.worst_stiffness, k.worst_ex);
 }
 
 }  // namespace
