@@ -123,7 +123,7 @@ TEST(SpecErrors, UnstableWeight) {
 
 TEST(SpecErrors, ImproperWeight) {
     const std::string t = replace(paper_text(), "num = [0.01, 1.0], den = [0.1, 1.0]", "num = [1.0, 0.01, 1.0], den = [0.1, 1.0]");
-    expect_error(t, "key 'weights.w1f(1, 1)': expected a proper transfer function (numerator degree <= denominator degree), got degrees 2 > 1");
+    expect_error(t, "key 'weights.w1f[1]': expected a proper transfer function (numerator degree <= denominator degree), got degrees 2 > 1");
 }
 
 TEST(SpecErrors, UnknownOption) {
