@@ -254,7 +254,8 @@ double peak_gain(const TransferFunction& f) {
 
 std::string root_str(const cplx& r) {
     std::ostringstream m;
-    m << r.real() << (r.imag() >= 0 ? "+" : "") << r.imag() << "i";
+    const double im = r.imag() == 0.0 ? 0.0 : r.imag();  // -0 prints as 0
+    m << r.real() << (im >= 0 ? "+" : "") << im << "i";
     return m.str();
 }
 
