@@ -58,8 +58,8 @@ TEST(Spec, PaperExampleIsEqs24To29) {
         }
     EXPECT_EQ(s.arm.robot.name, "lee_yae_2link");
     EXPECT_EQ(s.arm.robot.joints.size(), 2u);
-    EXPECT_TRUE(s.w1x[1].is_zero());
-    EXPECT_EQ(s.w1f[1].num[0], 0.01);
+    EXPECT_TRUE(s.w1x(1, 1).is_zero());
+    EXPECT_EQ(s.w1f(1, 1).num[0], 0.01);
     EXPECT_EQ(s.rho, 1e-6);
     EXPECT_EQ(s.backoff, 1e-3);
     EXPECT_TRUE(s.implementation.present);
