@@ -120,6 +120,23 @@ std::string range_text(const Interval& r) {
 
 std::string int_range_text(int lo, int hi) { return std::to_string(lo) + " .. " + std::to_string(hi); }
 
+// A default as the schema prints it: an integer as one, else the shortest %g text that reads
+// back as the value, a two-digit exponent shortened ("1e-06" -> "1e-6"). The values come from a default Spec, so the
+// schema and the parser cannot disagree.
+std::string default_text(double v) {
+    if (v == std::floor(v) && std::abs(v) < 1e15) return std::to_string(static_cast<long long>(v));
+    char b[40];
+    for (int prec = 1; prec <= 17; ++prec) {
+        std::snprintf(b, sizeof b, "%.*g", prec, v);
+        if (std::strtod(b, nullptr) == v) break;
+    }
+    std::string t(b);
+    const size_t e = t.find("e");
+    if (e != std::string::npos && e + 2 < t.size() && t[e + 2] == '0') t.erase(e + 2, 1);
+    return t;
+}
+std::string default_text(int v) { return std::to_string(v); }
+
 std::string range_text(const PhysRange& r) {
     std::ostringstream m;
     m << (r.lo_open ? "(" : "[") << r.lo << ", " << r.hi << "]";
@@ -146,6 +163,8 @@ const std::map<std::string, std::string> kRenamed = {
 // The schema: every key, in file order. known_keys() and `hinfgen --schema` read this table;
 // the ranges of physical quantities are the PhysRange constants above, which the checks use.
 const std::vector<SchemaKey>& spec_schema() {
+    static const Spec d;  // the defaults, as parse_spec leaves them when a key is absent
+    static const Spec::Implementation& di = d.implementation;
     static const std::vector<SchemaKey> k = {
         {"name", "string", "", "[a-z_][a-z0-9_]*, at most 48 characters", "required",
          "names the output folder build/gen/<name>/ and the emitted C symbols"},
@@ -166,7 +185,7 @@ const std::vector<SchemaKey>& spec_schema() {
         {"arm.task_axes", "n strings", "", "distinct, each \"x\", \"y\", \"z\", \"rx\", \"ry\" or \"rz\"", "required",
          "the task axis of each entry: x, y, z translate the tool link along the root frame's axis (m, N, N/m); rx, ry, rz "
          "rotate it about that axis (rad, N m, N m/rad): every per-axis key takes that axis' units"},
-        {"arm.max_jacobian_condition", "number", "", range_text(kJacobianCondition), "100",
+        {"arm.max_jacobian_condition", "number", "", range_text(kJacobianCondition), default_text(d.arm.max_jacobian_condition),
          "refuse a design configuration with cond(J) above this (near a singularity)"},
         {"weights.w1x", "n tables {num, den}, or n x n", "",
          "proper, stable, minimum phase; |poles|, |zeros| in " + range_text(kWeightFreq) +
@@ -178,24 +197,24 @@ const std::vector<SchemaKey>& spec_schema() {
         {"weights.w2x", "string", "", "\"inverse_stiffness\"", "required", "W2x = E^-1 (eq 27)"},
         {"weights.w2f", "string", "", "\"zero\"", "required", "W2f = 0 (eq 27)"},
         {"weights.rho", "number", "", range_text(kRho), "required", "torque weight W3tau = rho I (eq 28)"},
-        {"synthesis.gamma_rel_tol", "number", "", range_text(kGammaRelTol), "1e-6", "relative tolerance of the gamma bisection"},
-        {"synthesis.backoff", "number", "", range_text(kBackoff), "1e-3", "the central controller at (1 + backoff) gamma_opt"},
-        {"implementation.ts_s", "number", "s", range_text(kTs), "0.001", "control step of the firmware"},
-        {"implementation.delay_steps", "integer", "steps", int_range_text(0, kMaxDelaySteps), "1", "samples-to-torque delay"},
-        {"implementation.reduction_tol", "number", "", range_text(kReductionTol), "0.02", "relative gamma tolerance of the order choice"},
-        {"implementation.order", "integer or \"auto\"", "", int_range_text(0, kMaxOrder), "\"auto\"", "emit exactly this order"},
-        {"implementation.tau_max_n_m", "n numbers", "N m", range_text(kTorque), "150 each", "joint torque limits"},
-        {"implementation.prewarp_rad_s", "number", "rad/s", "[0, pi/ts_s)", "0", "Tustin prewarp frequency (0: none)"},
-        {"implementation.chatter_limit", "number", "", "> 0", "0.1",
+        {"synthesis.gamma_rel_tol", "number", "", range_text(kGammaRelTol), default_text(d.gamma_rel_tol), "relative tolerance of the gamma bisection"},
+        {"synthesis.backoff", "number", "", range_text(kBackoff), default_text(d.backoff), "the central controller at (1 + backoff) gamma_opt"},
+        {"implementation.ts_s", "number", "s", range_text(kTs), default_text(di.ts_s), "control step of the firmware"},
+        {"implementation.delay_steps", "integer", "steps", int_range_text(0, kMaxDelaySteps), default_text(di.delay_steps), "samples-to-torque delay"},
+        {"implementation.reduction_tol", "number", "", range_text(kReductionTol), default_text(di.reduction_tol), "relative gamma tolerance of the order choice"},
+        {"implementation.order", "integer or \"auto\"", "", int_range_text(0, kMaxOrder), di.order < 0 ? "\"auto\"" : default_text(di.order), "emit exactly this order"},
+        {"implementation.tau_max_n_m", "n numbers", "N m", range_text(kTorque), default_text(kDefaultTauMaxNm) + " each", "joint torque limits"},
+        {"implementation.prewarp_rad_s", "number", "rad/s", "[0, pi/ts_s)", default_text(di.prewarp_rad_s), "Tustin prewarp frequency (0: none)"},
+        {"implementation.chatter_limit", "number", "", "> 0", default_text(di.chatter_limit),
          "admissible Nyquist torque component / force-step peak torque"},
         {"implementation.stiffness_range_n_per_m", "2 numbers", "N/m (N m/rad on rx, ry, rz)", range_text(kStiffness) + ", lo <= hi", "none",
          "the emitted loop must be stable on this range of surface stiffness"},
-        {"implementation.stiffness_grid_points", "integer", "", int_range_text(kMinGridPoints, kMaxGridPoints), "9", "log grid points of that range"},
+        {"implementation.stiffness_grid_points", "integer", "", int_range_text(kMinGridPoints, kMaxGridPoints), default_text(di.stiffness_grid_points), "log grid points of that range"},
         {"implementation.force_lowpass_hz", "up to 8 numbers", "Hz", range_text(kLowpass) + ", below pi/ts_s", "none",
          "candidates with a 2nd-order low-pass on the z force error"},
-        {"implementation.force_lowpass_backoff", "number", "", range_text(kLowpassBackoff), "0.01",
+        {"implementation.force_lowpass_backoff", "number", "", range_text(kLowpassBackoff), default_text(di.force_lowpass_backoff),
          "gamma backoff of the design those low-pass candidates go with"},
-        {"compensator.kind", "string", "", "\"hinf\" or \"constant\"", "\"hinf\"", "constant: H = diag(gain), no synthesis"},
+        {"compensator.kind", "string", "", "\"hinf\" or \"constant\"", "\"" + d.compensator_kind + "\"", "constant: H = diag(gain), no synthesis"},
         {"compensator.gain_m_per_s2_per_n", "n numbers", "m/s^2/N (rad/s^2/(N m) on rx, ry, rz)", "finite", "required for constant",
          "the constant compensator's gains"},
     };
@@ -817,7 +836,7 @@ Spec parse_root(const toml::table& root, const std::string& path) {
             r.range(s.backoff, kBackoff, n, "synthesis.backoff");
         }
     }
-    s.implementation.tau_max_n_m.assign(static_cast<size_t>(s.n), 150.0);
+    s.implementation.tau_max_n_m.assign(static_cast<size_t>(s.n), kDefaultTauMaxNm);
     const toml::node* nts = nullptr;
     const toml::node* nlp = nullptr;  // implementation.force_lowpass_hz, checked against Nyquist last
     std::vector<double> lowpass_hz;

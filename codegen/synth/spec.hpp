@@ -91,6 +91,8 @@ struct WeightMatrix {
     bool is_zero() const;
 };
 
+constexpr double kDefaultTauMaxNm = 150.0;  // implementation.tau_max_n_m of every joint when absent
+
 struct Spec {
     std::string path;  // the file it came from (for messages)
     std::string text_sha256;  // sha256 of the text it was parsed from (the banners and report.json)
@@ -120,7 +122,7 @@ struct Spec {
         int delay_steps = 1;
         double reduction_tol = 0.02;
         int order = -1;                // -1 ("auto"): chosen by reduction_tol
-        std::vector<double> tau_max_n_m;  // default 150 N m per joint
+        std::vector<double> tau_max_n_m;  // default kDefaultTauMaxNm per joint
         double prewarp_rad_s = 0.0;
         double chatter_limit = 0.1;
         std::vector<double> stiffness_range_n_per_m;  // empty: no stiffness-range check; else [lo, hi]
