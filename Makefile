@@ -24,6 +24,14 @@ SCENARIO ?= paper_contact
 VM_ACCEL ?= tcg
 # ccache is used when installed (not required; CI builds without it).
 CCACHE   := $(shell command -v ccache 2>/dev/null)
+comma    := ,
+space    := $(subst ,, )
+# ccache reuses a compile that read a precompiled header only with these two sloppiness flags
+# (ccache(1), "Precompiled headers"); they are added to the user's own for this build's compiles.
+ifneq ($(CCACHE),)
+  CCACHE_SLOPPINESS_OWN := $(subst $(comma),$(space),$(shell $(CCACHE) --get-config sloppiness 2>/dev/null))
+  export CCACHE_SLOPPINESS := $(subst $(space),$(comma),$(sort $(CCACHE_SLOPPINESS_OWN) pch_defines time_macros))
+endif
 CC       := $(CCACHE) gcc
 CXX      := $(CCACHE) g++
 
@@ -64,6 +72,8 @@ ifeq ($(SANITIZE),1)
   OPT := -O1 -g
   CC  := $(CCACHE) clang
   CXX := $(CCACHE) clang++
+  # clang records the headers' mtimes in a PCH; ccache needs that off to reuse one (ccache(1))
+  PCH_CXXFLAGS := -Xclang -fno-pch-timestamp
   SAN_WARN := -Wno-error
 endif
 CFLAGS   := $(CSTD) $(OPT) $(WARN) $(DEPFLAGS) -ffunction-sections -fdata-sections $(SAN_FLAGS) $(SAN_WARN)
@@ -82,6 +92,12 @@ CLEAN_EXTRA :=
 .DEFAULT_GOAL := all
 .PHONY: all gen clean deps help
 .DELETE_ON_ERROR:
+
+# $(eval $(call use_pch,HEADER,SOURCES)): see the precompiled header rule below.
+define use_pch
+$(foreach s,$(2),$(eval EXTRA_CXXFLAGS_$(s) += -include $(BUILD)/obj/$(1)))
+$(2:%.cpp=$(BUILD)/obj/%.o): $(BUILD)/obj/$(1).gch
+endef
 
 # Every .mk file, in the order they build on each other's variables (each file's header names
 # what it provides). A missing or renamed file is an error.
@@ -120,6 +136,18 @@ $(BUILD)/obj/%.o: %.cpp
 	$(call say,CXX,$<)
 	@mkdir -p $(@D)
 	$(Q)$(CXX) $(CXXFLAGS) $(CPPFLAGS_$(firstword $(subst /, ,$<))) $(EXTRA_CXXFLAGS_$<) -c $< -o $@
+
+# Precompiled headers. A folder's .mk names a header and the C++ sources that use it with
+# $(eval $(call use_pch,HEADER,SOURCES)). HEADER compiles once per tree to $(BUILD)/obj/HEADER.gch
+# with the flags the generic rule gives a source at HEADER's path, which must be those of SOURCES
+# (the flags that differ between them are -I and -Wno-* only); each source is compiled with
+# -include $(BUILD)/obj/HEADER (gcc and clang take the .gch beside that name) and depends on the
+# .gch, whose own -MMD file lists the headers it read. No header lies beside the .gch, so one that
+# does not match the flags is a build error, never a silent parse of everything.
+$(BUILD)/obj/%.hpp.gch: %.hpp
+	$(call say,PCH,$<)
+	@mkdir -p $(@D)
+	$(Q)$(CXX) $(CXXFLAGS) $(PCH_CXXFLAGS) $(CPPFLAGS_$(firstword $(subst /, ,$<))) $(EXTRA_CXXFLAGS_$<) -x c++-header $< -o $@
 
 # One rule for every test program: tests/<dir>/<name>.c or .cpp builds to
 # $(BUILD)/tests/<dir>/<name>, linked from its object, the objects and libraries its folder's .mk

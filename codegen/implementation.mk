@@ -70,3 +70,11 @@ $(BUILD)/gen/%/compensator.c $(BUILD)/gen/%/compensator.h $(BUILD)/gen/%/compens
 	$(Q)$(BIN)/hinfgen --spec $< --out $(BUILD)/gen/$*
 gen: $(IMPL_GEN_OUT)
 	$(Q)$(if $(filter $(SPEC),$(DESIGNS:%=codegen/specs/%.toml)),true,$(BIN)/hinfgen --spec $(SPEC) --out-root $(BUILD)/gen)
+
+# Precompiled headers (the top-level Makefile's use_pch): codegen/lib/precompiled.hpp (Eigen and
+# the common standard headers) for every codegen source, tests/codegen/precompiled.hpp (that and
+# GoogleTest) for the suites; the header of the suites gets their flags.
+CODEGEN_SRCS := $(HC_NUMERICS_SRCS) $(HC_SYNTH_SRCS) $(IMPL_SRCS) $(HINFGEN_SRCS) codegen/emit/cli/hinfimpl.cpp
+$(eval $(call use_pch,codegen/lib/precompiled.hpp,$(CODEGEN_SRCS)))
+EXTRA_CXXFLAGS_tests/codegen/precompiled.hpp := $(CODEGEN_TEST_CPPFLAGS)
+$(eval $(call use_pch,tests/codegen/precompiled.hpp,$(CODEGEN_TEST_SRCS)))
