@@ -110,7 +110,7 @@ constexpr Interval kBackoff{0.0, 1.0, false, true};
 constexpr Interval kReductionTol{0.0, 10.0, false, true};
 constexpr Interval kLowpassBackoff{0.0, 0.05, true, false};
 constexpr Interval kJacobianCondition{1.0, 1e12, false, false};
-constexpr int kMaxDelaySteps = 20, kMaxOrder = 16, kMinGridPoints = 2, kMaxGridPoints = 64;
+constexpr int kMaxDelaySteps = 20, kMaxOrder = kMaxCompensatorOrder, kMinGridPoints = 2, kMaxGridPoints = 64;
 
 std::string range_text(const Interval& r) {
     std::ostringstream m;

@@ -92,6 +92,9 @@ struct WeightMatrix {
 };
 
 constexpr double kDefaultTauMaxNm = 150.0;  // implementation.tau_max_n_m of every joint when absent
+// The largest compensator order the firmware executor runs (HC_COMP_MAX_NX in
+// firmware/core/hc_design.h): the bound of implementation.order, of the selection and of emission.
+constexpr int kMaxCompensatorOrder = 16;
 
 struct Spec {
     std::string path;  // the file it came from (for messages)

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "codegen/emit/pipeline/select.hpp"
+#include "firmware/core/hc_design.h"
 
 using namespace hc;
 using impl::Candidate;
@@ -206,6 +207,23 @@ TEST(Select, FixedOrderRanksOnlyThatOrder) {
     // the admissible ones by gamma (same order), then the one fallback of order 4 (tier 2)
     EXPECT_EQ(ranked_indices(s), (std::vector<int>{2, 1, 4}));
     EXPECT_EQ(tiers(s), (std::vector<int>{impl::kAdmissible, impl::kAdmissible, 2}));
+}
+
+// The firmware executor runs at most HC_COMP_MAX_NX = 16 states (firmware/core/hc_design.h): a
+// larger order is rejected with that reason, is no fallback and no last resort; the full order
+// above it still serves as its path's gamma reference.
+TEST(Select, OrdersAboveTheExecutorsLimitAreNeverRanked) {
+    EXPECT_EQ(criteria().max_order, HC_COMP_MAX_NX);
+    std::vector<Candidate> cs = {cand("p", "full", 24, 1.0), cand("p", "clbt", 17, 1.0), cand("p", "clbt", 16, 1.01),
+                                 cand("p", "clbt", 12, 1.5)};
+    const impl::Selection s = impl::select(cs, criteria());
+    EXPECT_EQ(s.verdicts[0].reason, "order 24 above the firmware executor's 16 (HC_COMP_MAX_NX)");
+    EXPECT_EQ(s.verdicts[1].reason, "order 17 above the firmware executor's 16 (HC_COMP_MAX_NX)");
+    EXPECT_TRUE(s.verdicts[2].admissible) << s.verdicts[2].reason;  // within 2 % of the order-24 reference
+    EXPECT_EQ(s.verdicts[3].reason, "gamma above its full order by more than reduction_tol");
+    EXPECT_EQ(ranked_indices(s), (std::vector<int>{2, 3}));  // 3 as a fallback; never 0 or 1
+    const impl::Selection only_big = impl::select({unstable(cand("q", "full", 20, 1.0), 1.2)}, criteria());
+    EXPECT_TRUE(only_big.ranked.empty());
 }
 
 TEST(Select, NothingStableLeavesTheFirstBuiltCandidateAsLastResort) {

@@ -30,6 +30,8 @@ std::string rejection(const Candidate& c, const std::vector<Candidate>& cs, cons
     const double tol = cr.reduction_tol;
     const Candidate* f = reference_of(cs, c.path);
     if (!c.failure.empty()) return c.failure;
+    if (c.order > cr.max_order)
+        return "order " + std::to_string(c.order) + " above the firmware executor's " + std::to_string(cr.max_order) + " (HC_COMP_MAX_NX)";
     if (!c.fig.stable) return "unstable sampled loop (max |z| " + g6(c.fig.max_abs_pole) + ")";
     if (!on_range(c, cr))
         return "unstable on the stiffness range (max |z| " + g6(c.stiffness_worst_max_abs_pole) + " at " +
@@ -55,7 +57,8 @@ std::vector<Ranked> fallbacks(const std::vector<Candidate>& cs, const std::vecto
                               double* best_fallback) {
     std::vector<int> rest;
     for (int i = 0; i < static_cast<int>(cs.size()); ++i)
-        if (!v[i].admissible && cs[i].failure.empty() && cs[i].fig.stable && (cr.fixed_order < 0 || cs[i].order == cr.fixed_order))
+        if (!v[i].admissible && cs[i].failure.empty() && cs[i].fig.stable && cs[i].order <= cr.max_order &&
+            (cr.fixed_order < 0 || cs[i].order == cr.fixed_order))
             rest.push_back(i);
     double best = kInf;
     for (int i : rest)
@@ -107,7 +110,7 @@ Selection select(const std::vector<Candidate>& cs, const SelectionCriteria& cr) 
     sel.ranked.insert(sel.ranked.end(), fb.begin(), fb.end());
     if (sel.ranked.empty())
         for (int i = 0; i < static_cast<int>(cs.size()); ++i)
-            if (cs[i].failure.empty()) {
+            if (cs[i].failure.empty() && cs[i].order <= cr.max_order) {
                 sel.ranked.push_back({i, kLastResort});
                 break;
             }

@@ -3,7 +3,8 @@
 // rejected with its reason.
 //
 // A candidate is admissible when, in this order of rejection reasons:
-//   it was built and evaluated (else its failure), its sampled loop is stable, it is stable on
+//   it was built and evaluated (else its failure), its order is at most max_order (the firmware
+//   executor's HC_COMP_MAX_NX; such a candidate is no fallback either), its sampled loop is stable, it is stable on
 //   the stiffness range (range_required), its order is the fixed one (fixed_order >= 0);
 //   with the order free: its gamma is within reduction_tol of its path's full-order gamma, a
 //   full-order candidate is stable (on the range) to compare with, its path's full order is
@@ -30,6 +31,7 @@ struct SelectionCriteria {
     double tau_max_nm = 0.0;     // force-step peak torque limit (tau_max_over_joints_n_m)
     double chatter_limit = 0.0;  // Nyquist torque / step peak torque
     int fixed_order = -1;        // >= 0: only this order; -1: the lowest admissible
+    int max_order = kMaxCompensatorOrder;  // the firmware executor's largest order: above it never emitted
     bool range_required = false; // stable on the stiffness range required
 };
 
