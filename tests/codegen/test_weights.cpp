@@ -19,11 +19,11 @@
 #include <complex>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "codegen/emit/emit.hpp"
 #include "codegen/emit/implementation.hpp"
 #include "codegen/emit/wplane_solver.hpp"
 #include "codegen/lib/norms.hpp"
@@ -50,12 +50,6 @@ std::string tmp_dir(const std::string& name) {
     return d;
 }
 
-std::string text_of(const std::string& path) {
-    std::ifstream f(path);
-    std::ostringstream s;
-    s << f.rdbuf();
-    return s.str();
-}
 
 // t with the line "key = ..." replaced by "key = value".
 std::string set_line(std::string t, const std::string& key, const std::string& value) {
@@ -68,7 +62,7 @@ std::string set_line(std::string t, const std::string& key, const std::string& v
 // The spec text with its urdf made absolute, so that a copy in another folder finds it.
 std::string relocated(const std::string& spec_path) {
     const Spec s = parse_spec(spec_path);
-    return set_line(text_of(spec_path), "urdf", "\"" + std::filesystem::absolute(s.arm.urdf).string() + "\"");
+    return set_line(emit::read_file(spec_path), "urdf", "\"" + std::filesystem::absolute(s.arm.urdf).string() + "\"");
 }
 
 std::string write_spec(const std::string& dir, const std::string& name, const std::string& text) {
@@ -163,7 +157,7 @@ impl::Outcome run_pipeline(const Spec& spec, const std::string& dir) {
 
 // A file's text without the banner lines that name the spec file or its hash.
 std::string without_spec_lines(const std::string& path) {
-    std::istringstream in(text_of(path));
+    std::istringstream in(emit::read_file(path));
     std::string l, out;
     while (std::getline(in, l))
         if (l.find("sha256") == std::string::npos && l.find(".toml") == std::string::npos) out += l + "\n";
